@@ -1,0 +1,78 @@
+// Speed of the inner evaluation (`halfcar evaluate` of studies/seed_vehicle.json) and of
+// its parts: one Riccati solve cold and warm, one spectral response, one linearization.
+#include <benchmark/benchmark.h>
+
+#include "control/preview_lqr.h"
+#include "io/json_reader.h"
+#include "linearization/statistical_linearization.h"
+#include "response/half_car_response.h"
+#include "study/design_spec.h"
+
+namespace halfcar {
+namespace {
+
+Design SeedDesign() {
+  return ParseDesignSpec(io::ReadJsonFile(std::string(HALFCAR_SOURCE_DIR) +
+                                          "/studies/seed_vehicle.json"),
+                         HALFCAR_SOURCE_DIR);
+}
+
+void BM_EvaluateSeedVehicle(benchmark::State& state) {
+  Design d = SeedDesign();
+  d.linearization.method = state.range(0) == 0 ? LinearizationOptions::Method::kAnderson
+                                               : LinearizationOptions::Method::kDamped;
+  int iterations = 0;
+  for (auto _ : state) {
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+    iterations = s.iterations;
+    benchmark::DoNotOptimize(s.response.front.tyre_deflection);
+  }
+  state.counters["fixed_point_iterations"] = iterations;
+  state.counters["us_per_iteration"] = benchmark::Counter(
+      iterations * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(state.range(0) == 0 ? "anderson" : "damped");
+}
+BENCHMARK(BM_EvaluateSeedVehicle)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_EvaluateLongPreviewLowSpeed(benchmark::State& state) {
+  Design d = SeedDesign();
+  d.road.speed = 5;
+  d.control.preview_distance = 10;
+  for (auto _ : state) benchmark::DoNotOptimize(SolveEquivalentLinearization(d).iterations);
+}
+BENCHMARK(BM_EvaluateLongPreviewLowSpeed)->Unit(benchmark::kMicrosecond);
+
+struct Parts {
+  Design d = SeedDesign();
+  LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {1.495, -0.091}, {1.496, -0.087});
+  Eigen::MatrixXd Q = LqrStateWeight(d.control), R = LqrControlWeight(d.control);
+};
+
+void BM_CareSchur(benchmark::State& state) {
+  Parts p;
+  for (auto _ : state) benchmark::DoNotOptimize(Care(p.m.A, p.m.G, p.Q, p.R).S(0, 0));
+}
+BENCHMARK(BM_CareSchur)->Unit(benchmark::kMicrosecond);
+
+void BM_CareWarmNewton(benchmark::State& state) {
+  Parts p;
+  const Eigen::MatrixXd S0 = Care(p.m.A, p.m.G, p.Q, p.R).S;
+  const LinearHalfCar next = BuildLinearHalfCar(p.d.vehicle, {1.4951, -0.0911}, {1.4962, -0.0874});
+  for (auto _ : state) benchmark::DoNotOptimize(CareWarm(next.A, next.G, p.Q, p.R, S0).S(0, 0));
+}
+BENCHMARK(BM_CareWarmNewton)->Unit(benchmark::kMicrosecond);
+
+void BM_SpectralResponse(benchmark::State& state) {
+  Parts p;
+  const PreviewLqrGains g = DesignPreviewLqr(p.m, p.d.vehicle, p.d.control, p.d.road.speed);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        ComputeHalfCarResponse(p.d.vehicle, p.m, g, p.d.control, p.d.road).heave_acceleration);
+  }
+}
+BENCHMARK(BM_SpectralResponse)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace halfcar
+
+BENCHMARK_MAIN();

@@ -1,0 +1,48 @@
+// Fitting 3 loops of 2,000 samples each from the default initial guess (grid initializer),
+// 1 % force noise. Target: <= 1 s. Counters: Ceres iterations of the best start and of all
+// starts.
+#include <benchmark/benchmark.h>
+
+#include "fitting/bouc_wen_fit.h"
+#include "fitting/synthetic_loops.h"
+
+namespace {
+
+using namespace halfcar::fitting;
+
+std::vector<LoopData> ExampleLoops() {
+  SharedVector p{};
+  p[kStiffness] = 20000; p[kAlpha] = 0.6; p[kDamping] = 800; p[kA] = 1;
+  p[kBeta] = 700; p[kGamma] = 2100; p[kN] = 1.5; p[kForceOffset] = 15;
+  std::vector<LoopData> loops;
+  const double amplitude[3] = {0.005, 0.010, 0.020}, frequency[3] = {0.5, 1.0, 2.0};
+  for (int l = 0; l < 3; ++l) {
+    SyntheticLoopSpec spec;
+    spec.amplitude = amplitude[l]; spec.frequency = frequency[l]; spec.cycles = 3;
+    spec.samples = 2000; spec.force_noise = 0.01; spec.seed = 101 + l;
+    loops.push_back(SimulateLoop(p, spec));
+  }
+  return loops;
+}
+
+void BM_FitThreeLoops(benchmark::State& state) {
+  const std::vector<LoopData> loops = ExampleLoops();
+  FitOptions options;
+  options.starts = static_cast<int>(state.range(0));
+  FitResult result;
+  for (auto _ : state) {
+    result = FitBoucWen(loops, options);
+    benchmark::DoNotOptimize(result.parameters);
+  }
+  state.counters["iterations"] = result.iterations;
+  state.counters["total_iterations"] = result.total_iterations;
+  state.counters["converged"] = result.converged;
+  state.counters["stiffness"] = result.parameters[kStiffness];
+  state.counters["n"] = result.parameters[kN];
+}
+BENCHMARK(BM_FitThreeLoops)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()
+    ->Iterations(3)->Repetitions(3)->ReportAggregatesOnly(true);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,77 @@
+// Monte Carlo throughput: seed vehicle, V = 20 m/s, P_d = 2 m, default road (1000 lines,
+// 100 Hz) and time step 1 ms. Reported as simulated seconds per wall second on one core
+// (counter sim_s_per_s); the parts: road + feedforward sampling, and the RK4 integration.
+#include <benchmark/benchmark.h>
+
+#include "io/json_reader.h"
+#include "linearization/statistical_linearization.h"
+#include "simulation/monte_carlo.h"
+#include "study/design_spec.h"
+
+namespace {
+
+using namespace halfcar;
+
+struct Setup {
+  Design design;
+  EquivalentLinearSolution linear;
+  MonteCarloOptions options;
+  Setup() {
+    nlohmann::json spec = io::ReadJsonFile(std::string(HALFCAR_SOURCE_DIR) + "/studies/seed_vehicle.json");
+    design = ParseDesignSpec(spec, HALFCAR_SOURCE_DIR);
+    linear = SolveEquivalentLinearization(design);
+    options.duration = 100;
+    options.threads = 1;
+  }
+};
+
+const Setup& Shared() {
+  static const Setup s;
+  return s;
+}
+
+void BM_Realization100s(benchmark::State& state) {
+  const Setup& s = Shared();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RunRealization(s.design, s.linear, s.options, i++));
+  }
+  state.counters["sim_s_per_s"] =
+      benchmark::Counter(s.options.duration * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Realization100s)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_InputsOnly100s(benchmark::State& state) {
+  const Setup& s = Shared();
+  const NonlinearHalfCar model(s.design.vehicle);
+  const PreviewFeedforward ff(s.linear.gains, model.road_matrix());
+  const double delay = s.design.vehicle.wheelbase() / s.design.road.speed;
+  int i = 0;
+  for (auto _ : state) {
+    std::mt19937_64 rng = RealizationGenerator(1, i++);
+    const RoadProfile road(s.design.road, s.options.road, rng);
+    benchmark::DoNotOptimize(
+        BuildRealizationInputs(road, ff, delay, s.options.time_step, s.options.steps()));
+  }
+}
+BENCHMARK(BM_InputsOnly100s)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_IntegrationOnly100s(benchmark::State& state) {
+  const Setup& s = Shared();
+  const NonlinearHalfCar model(s.design.vehicle);
+  const PreviewFeedforward ff(s.linear.gains, model.road_matrix());
+  std::mt19937_64 rng = RealizationGenerator(1, 0);
+  const RoadProfile road(s.design.road, s.options.road, rng);
+  const RealizationInputs in = BuildRealizationInputs(
+      road, ff, s.design.vehicle.wheelbase() / s.design.road.speed, s.options.time_step,
+      s.options.steps());
+  const SimulationSettings settings{s.options.steps(), s.options.transient_steps(), Actuator::kActive};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(SimulateRealization(model, s.linear.gains.feedback, in, settings));
+  }
+}
+BENCHMARK(BM_IntegrationOnly100s)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

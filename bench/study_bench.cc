@@ -1,0 +1,65 @@
+// Study runs end to end (fresh store each time, no plots): the default study's sweep
+// (Figs. 2-8, 231 designs, 2 threads) and the shipped 30-point Pareto study.
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <benchmark/benchmark.h>
+
+#include "study/evaluation_store.h"
+#include "study/study_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace halfcar::study;
+
+fs::path ScratchDir(const std::string& name) {
+  return fs::temp_directory_path() / ("halfcar_study_bench_" + std::to_string(::getpid())) / name;
+}
+
+void RunFresh(benchmark::State& state, const std::string& study_file, bool without_monte_carlo) {
+  StudySpec spec = LoadStudySpec(std::string(HALFCAR_SOURCE_DIR) + "/studies/" + study_file);
+  if (without_monte_carlo) spec.monte_carlo.reset();
+  RunOptions options;
+  options.out_dir = ScratchDir(spec.name).string();
+  options.plots = false;
+  options.progress = false;
+  long evaluations = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    fs::remove_all(options.out_dir);
+    state.ResumeTiming();
+    const RunResult r = RunStudy(spec, options);
+    evaluations = r.computed;
+  }
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+  fs::remove_all(options.out_dir);
+}
+
+void BM_SeedPaperSweep(benchmark::State& state) { RunFresh(state, "seed_paper.json", true); }
+BENCHMARK(BM_SeedPaperSweep)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_ComfortVsRoadHoldingPareto(benchmark::State& state) {
+  RunFresh(state, "comfort_vs_road_holding.json", false);
+}
+BENCHMARK(BM_ComfortVsRoadHoldingPareto)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Resumed sweep: every design served from the store.
+void BM_SeedPaperSweepFromStore(benchmark::State& state) {
+  StudySpec spec = LoadStudySpec(std::string(HALFCAR_SOURCE_DIR) + "/studies/seed_paper.json");
+  spec.monte_carlo.reset();
+  RunOptions options;
+  options.out_dir = ScratchDir("stored").string();
+  options.plots = false;
+  options.progress = false;
+  fs::remove_all(options.out_dir);
+  RunStudy(spec, options);
+  for (auto _ : state) benchmark::DoNotOptimize(RunStudy(spec, options).from_store);
+  fs::remove_all(options.out_dir);
+}
+BENCHMARK(BM_SeedPaperSweepFromStore)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

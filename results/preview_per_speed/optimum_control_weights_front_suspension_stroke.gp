@@ -1,0 +1,11 @@
+set terminal pngcairo size 900,650 font ',11'
+set output 'optimum_control_weights_front_suspension_stroke.png'
+set datafile separator ','
+set datafile missing 'NaN'
+set title 'Optimum /control/weights/front/suspension_stroke against /road/speed' noenhanced
+set xlabel '/road/speed' noenhanced
+set ylabel '/control/weights/front/suspension_stroke' noenhanced
+set grid
+set key top left noenhanced
+set logscale y
+plot 'optimum.csv' skip 1 using 1:4 with linespoints pt 7 lw 2 title '/control/weights/front/suspension_stroke'

@@ -1,0 +1,11 @@
+set terminal pngcairo size 900,650 font ',11'
+set output 'optimum_control_weights_front_tyre_deflection.png'
+set datafile separator ','
+set datafile missing 'NaN'
+set title 'Optimum /control/weights/front/tyre_deflection against /road/speed' noenhanced
+set xlabel '/road/speed' noenhanced
+set ylabel '/control/weights/front/tyre_deflection' noenhanced
+set grid
+set key top left noenhanced
+set logscale y
+plot 'optimum.csv' skip 1 using 1:3 with linespoints pt 7 lw 2 title '/control/weights/front/tyre_deflection'

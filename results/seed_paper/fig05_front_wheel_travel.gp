@@ -1,0 +1,15 @@
+set terminal pngcairo size 900,650 font ',11'
+set output 'fig05_front_wheel_travel.png'
+set datafile separator ','
+set datafile missing 'NaN'
+set title 'Fig. 5: rms front wheel travel (suspension stroke) against speed' noenhanced
+set xlabel 'speed V [m/s]' noenhanced
+set ylabel 'rms front suspension stroke [mm]' noenhanced
+set grid
+set key top right noenhanced
+plot 'fig05_front_wheel_travel.csv' skip 1 using 1:2 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 0', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:3 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 0.5', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:4 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 1', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:5 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 2', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:6 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 3', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:7 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 5'

@@ -1,0 +1,15 @@
+set terminal pngcairo size 900,650 font ',11'
+set output 'fig08_rear_control_force.png'
+set datafile separator ','
+set datafile missing 'NaN'
+set title 'Fig. 8: rms rear control force against speed' noenhanced
+set xlabel 'speed V [m/s]' noenhanced
+set ylabel 'rms rear control force [N]' noenhanced
+set grid
+set key top right noenhanced
+plot 'fig08_rear_control_force.csv' skip 1 using 1:2 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 0', \
+     'fig08_rear_control_force.csv' skip 1 using 1:3 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 0.5', \
+     'fig08_rear_control_force.csv' skip 1 using 1:4 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 1', \
+     'fig08_rear_control_force.csv' skip 1 using 1:5 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 2', \
+     'fig08_rear_control_force.csv' skip 1 using 1:6 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 3', \
+     'fig08_rear_control_force.csv' skip 1 using 1:7 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 5'

@@ -1,0 +1,15 @@
+set terminal pngcairo size 900,650 font ',11'
+set output 'fig13_rear_tyre_deflection_mc.png'
+set datafile separator ','
+set datafile missing 'NaN'
+set title 'Fig. 13: rms rear tyre deflection, simulation against equivalent linearization' noenhanced
+set xlabel 'speed V [m/s]' noenhanced
+set ylabel 'rms rear tyre deflection [mm]' noenhanced
+set grid
+set key top left noenhanced
+plot 'fig13_rear_tyre_deflection_mc.csv' skip 1 using 1:2 with lines lw 2 dt 1 lc rgb '#1f77b4' title 'equivalent linearization, P_d [m] = 0', \
+     'fig13_rear_tyre_deflection_mc.csv' skip 1 using 1:3 with lines lw 1 dt 3 lc rgb '#1f77b4' title 'band-limited linear (100 Hz), P_d [m] = 0', \
+     'fig13_rear_tyre_deflection_mc_2se.csv' skip 1 using 1:4:5 with yerrorbars pt 7 ps 1.3 lc rgb '#1f77b4' title 'Monte Carlo (+-2 s.e.), P_d [m] = 0', \
+     'fig13_rear_tyre_deflection_mc.csv' skip 1 using 1:6 with lines lw 2 dt 2 lc rgb '#d62728' title 'equivalent linearization, P_d [m] = 2', \
+     'fig13_rear_tyre_deflection_mc.csv' skip 1 using 1:7 with lines lw 1 dt 3 lc rgb '#d62728' title 'band-limited linear (100 Hz), P_d [m] = 2', \
+     'fig13_rear_tyre_deflection_mc_2se.csv' skip 1 using 1:8:9 with yerrorbars pt 3 ps 1.3 lc rgb '#d62728' title 'Monte Carlo (+-2 s.e.), P_d [m] = 2'

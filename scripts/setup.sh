@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs every build, test and plotting dependency of halfcar from Debian packages.
+# Safe to run any number of times: it does nothing when all packages are present.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config gfortran
+  libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev
+  liblapack-dev libblas-dev libslicot-dev
+  coinor-libipopt-dev libnlopt-cxx-dev libceres-dev libpagmo-dev
+  libsqlite3-dev gnuplot-nox
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}" >&2
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,66 @@
+#include "control/preview_lqr.h"
+
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+#include "io/errors.h"
+
+namespace halfcar {
+
+Eigen::MatrixXd LqrStateWeight(const ControlParameters& c) {
+  using namespace state;
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(kSize, kSize);
+  Q(kFrontTyreDeflection, kFrontTyreDeflection) = c.front.tyre_deflection;
+  Q(kFrontStroke, kFrontStroke) = c.front.suspension_stroke;
+  Q(kRearTyreDeflection, kRearTyreDeflection) = c.rear.tyre_deflection;
+  Q(kRearStroke, kRearStroke) = c.rear.suspension_stroke;
+  return Q;
+}
+
+Eigen::MatrixXd LqrControlWeight(const ControlParameters& c) {
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(2, 2);
+  R(0, 0) = c.front.control_force;
+  R(1, 1) = c.rear.control_force;
+  return R;
+}
+
+std::string ToString(ControlLaw law) {
+  return law == ControlLaw::kPassive ? "passive" : "preview_lqr";
+}
+
+PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParameters& vehicle,
+                                 const ControlParameters& control, double speed,
+                                 const Eigen::MatrixXd* warm_S,
+                                 const CareOptions& care_options) {
+  PreviewLqrGains g;
+  const int n = state::kSize;
+  g.rear_horizon = vehicle.wheelbase() / speed;
+  if (control.law == ControlLaw::kPassive) {
+    g.S = Eigen::MatrixXd::Zero(n, n);
+    g.feedback = Eigen::MatrixXd::Zero(2, n);
+    g.preview_input = Eigen::MatrixXd::Zero(2, n);
+    g.N = Eigen::MatrixXd::Zero(n, n);
+    g.Ac = model.A;
+    return g;
+  }
+  g.active = true;
+  g.front_horizon = control.preview_distance / speed;
+  g.rear_horizon += g.front_horizon;
+  g.rear_previewed = control.wheelbase_preview;
+  const Eigen::MatrixXd Q = LqrStateWeight(control);
+  const Eigen::MatrixXd R = LqrControlWeight(control);
+  g.care = warm_S ? CareWarm(model.A, model.G, Q, R, *warm_S, care_options)
+                  : Care(model.A, model.G, Q, R, care_options);
+  g.S = g.care.S;
+  // R is diagonal and positive: R^-1 G' row by row.
+  g.preview_input = model.G.transpose();
+  g.preview_input.row(0) /= control.front.control_force;
+  g.preview_input.row(1) /= control.rear.control_force;
+  g.feedback = g.preview_input * g.S;
+  g.N = model.G * g.preview_input;
+  g.Ac = model.A - model.G * g.feedback;
+  return g;
+}
+
+}  // namespace halfcar

@@ -1,0 +1,41 @@
+#pragma once
+// Optimal LQR with road preview for the (equivalent linear) half car (paper §3.1, physics
+// notes §3): minimize J = integral of x'Qx + u'Ru with
+//   Q = diag(q_tyre_f, q_stroke_f, 0, 0, q_tyre_r, q_stroke_r, 0, 0, 0, 0), R = diag(rho_f, rho_r),
+// u = -R^-1 G' (S x + r),  r' = -Ac' r - S D w',  Ac = A - G R^-1 G' S.
+// The controller knows the front road input over the horizon P_d / V and, with wheelbase
+// preview, the rear one over P_d / V + (a + b) / V.
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "control/riccati.h"
+#include "model/half_car_model.h"
+#include "control/control_parameters.h"
+
+namespace halfcar {
+
+struct PreviewLqrGains {
+  bool active = false;               // false: passive suspension, u = 0
+  Eigen::MatrixXd S;                 // 10 x 10 Riccati solution (zero if passive)
+  Eigen::MatrixXd feedback;          // 2 x 10, K = R^-1 G' S   (u = -K x - R^-1 G' r)
+  Eigen::MatrixXd preview_input;     // 2 x 10, R^-1 G'
+  Eigen::MatrixXd Ac;                // closed loop A - G K
+  Eigen::MatrixXd N;                 // G R^-1 G'
+  double front_horizon = 0;          // [s] T1 = P_d / V
+  double rear_horizon = 0;           // [s] T2 = T1 + (a + b) / V
+  bool rear_previewed = false;       // wheelbase preview on (and control active)
+  CareSolution care;                 // Riccati diagnostics (empty if passive)
+};
+
+Eigen::MatrixXd LqrStateWeight(const ControlParameters& control);
+Eigen::MatrixXd LqrControlWeight(const ControlParameters& control);
+
+// Designs the controller on `model`. `warm_S` (if given) starts the Riccati solve from a
+// nearby solution. Throws SolverError when no stabilizing solution exists.
+PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParameters& vehicle,
+                                 const ControlParameters& control, double speed,
+                                 const Eigen::MatrixXd* warm_S = nullptr,
+                                 const CareOptions& care_options = {});
+
+}  // namespace halfcar

@@ -1,0 +1,66 @@
+#pragma once
+// Continuous algebraic Riccati equation, MATLAB's care(A, B, Q, R):
+//   A' S + S A - S B R^-1 B' S + Q = 0,
+// S the stabilizing solution (A - B R^-1 B' S Hurwitz).
+//
+// Cold solves use Laub's Schur vector method on the Hamiltonian (SLICOT SB02MD, with
+// scaling), polished by Newton–Kleinman steps. Warm solves (a nearby S is known, as in the
+// statistical-linearization loop) run Newton–Kleinman from it: each step is one Lyapunov
+// solve (SB03MD) and convergence is quadratic, so one or two steps reach round-off. A warm
+// start that is not stabilizing, or does not converge, falls back to the Schur method.
+#include <Eigen/Core>
+
+namespace halfcar {
+
+struct CareOptions {
+  // Target relative residual; Newton steps run until it is met (or stagnate).
+  double residual_tolerance = 1e-13;
+  // Newton–Kleinman steps after which a warm start gives up and falls back to Schur.
+  int max_newton_steps = 8;
+  // Closed-loop poles cost an extra eigenvalue solve; callers that decompose the closed loop
+  // anyway (the response computation) switch this off and check stability themselves.
+  bool compute_closed_loop_poles = true;
+};
+
+struct CareSolution {
+  Eigen::MatrixXd S;                  // n x n, symmetric positive semidefinite
+  Eigen::VectorXcd closed_loop_poles; // eigenvalues of A - B R^-1 B' S (if computed)
+  double relative_residual = 0;       // see CareRelativeResidual
+  int newton_steps = 0;               // Newton–Kleinman steps taken
+  bool used_schur = false;            // whether the Schur method ran (cold or fallback)
+};
+
+// A: n x n; B: n x m; Q: n x n symmetric >= 0; R: m x m symmetric > 0; (A, B) stabilizable
+// and no unobservable mode of (Q, A) on the imaginary axis. Throws SolverError when no
+// stabilizing solution exists or the achieved residual is above 1e-8.
+CareSolution Care(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                  const Eigen::Ref<const Eigen::MatrixXd>& B,
+                  const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                  const Eigen::Ref<const Eigen::MatrixXd>& R, const CareOptions& options = {});
+
+// As Care, starting Newton–Kleinman from S0 (n x n).
+CareSolution CareWarm(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                      const Eigen::Ref<const Eigen::MatrixXd>& B,
+                      const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                      const Eigen::Ref<const Eigen::MatrixXd>& R,
+                      const Eigen::Ref<const Eigen::MatrixXd>& S0,
+                      const CareOptions& options = {});
+
+// ||A'S + SA - S N S + Q||_F / (||A'S||_F + ||SA||_F + ||S N S||_F + ||Q||_F), N = B R^-1 B'.
+double CareRelativeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                            const Eigen::Ref<const Eigen::MatrixXd>& N,
+                            const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                            const Eigen::Ref<const Eigen::MatrixXd>& S);
+
+// MATLAB's [K, S, E] = lqr(A, B, Q, R): u = -K x minimizes integral x'Qx + u'Ru.
+struct LqrSolution {
+  Eigen::MatrixXd K;   // m x n, R^-1 B' S
+  Eigen::MatrixXd S;   // n x n
+  Eigen::VectorXcd E;  // closed-loop poles
+};
+LqrSolution Lqr(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                const Eigen::Ref<const Eigen::MatrixXd>& B,
+                const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                const Eigen::Ref<const Eigen::MatrixXd>& R);
+
+}  // namespace halfcar

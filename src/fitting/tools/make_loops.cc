@@ -1,0 +1,53 @@
+// halfcar_make_loops: writes one synthetic test-rig loop (CSV: t, x, F) from stated Bouc–Wen
+// spring parameters, with seeded measurement noise. scripts/make_fit_data.sh makes the
+// example data in data/fit/ with it.
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "fitting/synthetic_loops.h"
+#include "io/errors.h"
+#include "io/json_reader.h"
+
+int main(int argc, char** argv) {
+  using namespace halfcar::fitting;
+  CLI::App app{"Synthetic force-displacement loop of a Bouc-Wen spring (CSV on -o)"};
+  SharedVector p{};
+  p[kStiffness] = 20000; p[kAlpha] = 0.5; p[kDamping] = 0; p[kA] = 1; p[kBeta] = 50;
+  p[kGamma] = 50; p[kN] = 1; p[kForceOffset] = 0;
+  SyntheticLoopSpec spec;
+  std::string output;
+  app.add_option("--stiffness", p[kStiffness], "k [N/m]")->capture_default_str();
+  app.add_option("--alpha", p[kAlpha], "alpha [-]")->capture_default_str();
+  app.add_option("--damping", p[kDamping], "c [N s/m]")->capture_default_str();
+  app.add_option("--A", p[kA], "A [-]")->capture_default_str();
+  app.add_option("--beta", p[kBeta], "beta [m^-n]")->capture_default_str();
+  app.add_option("--gamma", p[kGamma], "gamma [m^-n]")->capture_default_str();
+  app.add_option("--n", p[kN], "n [-]")->capture_default_str();
+  app.add_option("--force-offset", p[kForceOffset], "F0 [N]")->capture_default_str();
+  app.add_option("--amplitude", spec.amplitude, "X [m]")->capture_default_str();
+  app.add_option("--frequency", spec.frequency, "f [Hz]")->capture_default_str();
+  app.add_option("--cycles", spec.cycles, "record length in periods")->capture_default_str();
+  app.add_option("--samples", spec.samples, "number of samples")->capture_default_str()
+      ->check(CLI::Range(2, 10000000));
+  app.add_option("--force-noise", spec.force_noise, "noise std / force range")->capture_default_str();
+  app.add_option("--seed", spec.seed, "noise seed")->capture_default_str();
+  app.add_option("-o,--output", output, "CSV file to write")->required();
+  CLI11_PARSE(app, argc, argv);
+
+  const LoopData loop = SimulateLoop(p, spec);
+  std::string text = "t,x,F\n";
+  char line[128];
+  for (size_t i = 0; i < loop.size(); ++i) {
+    std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g\n", loop.time[i], loop.displacement[i], loop.force[i]);
+    text += line;
+  }
+  try {
+    halfcar::io::WriteFileAtomically(output, text);
+  } catch (const halfcar::InputError& e) {
+    std::cerr << "halfcar_make_loops: error: " << e.what() << "\n";
+    return halfcar::kExitInputError;
+  }
+  return 0;
+}

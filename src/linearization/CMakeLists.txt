@@ -1,0 +1,1 @@
+target_sources(halfcar_lib PRIVATE gaussian_bouc_wen.cc statistical_linearization.cc)

@@ -1,0 +1,34 @@
+#pragma once
+// The statistical-linearization fixed point (paper §2-3, physics notes §3): the Bouc–Wen
+// springs are replaced by dz/dt = C v + K z whose coefficients depend on the response
+// statistics, which depend on the controller designed on the linear model:
+//   (C_f, K_f, C_r, K_r) -> A -> CARE -> closed-loop response -> (v, z) statistics -> (C, K).
+// Solved by Anderson acceleration (or plain relaxation) with the Riccati equation warm-started
+// from the previous iterate.
+#include <string>
+#include <vector>
+
+#include "control/preview_lqr.h"
+#include "response/half_car_response.h"
+#include "study/design_spec.h"
+
+namespace halfcar {
+
+struct EquivalentLinearSolution {
+  bool converged = false;
+  int iterations = 0;             // fixed-point map evaluations
+  double residual = 0;            // final max relative change of (C_f, K_f, C_r, K_r)
+  std::vector<double> residual_history;
+  int riccati_schur_solves = 0;   // cold/fallback Schur solves (the rest were warm Newton)
+  LinearizedHysteresis front, rear;
+  LinearHalfCar model;            // equivalent linear model at (front, rear)
+  PreviewLqrGains gains;          // controller designed on it
+  HalfCarResponse response;       // response of that closed loop
+};
+
+// Runs the fixed point for `design`. Throws SolverError (with the iteration and the last
+// residual) when it does not converge within options.max_iterations, when the Riccati
+// equation has no stabilizing solution, or when the closed loop is unstable.
+EquivalentLinearSolution SolveEquivalentLinearization(const Design& design);
+
+}  // namespace halfcar

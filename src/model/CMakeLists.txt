@@ -1,0 +1,1 @@
+target_sources(halfcar_lib PRIVATE bouc_wen.cc half_car_model.cc)

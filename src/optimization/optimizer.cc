@@ -1,0 +1,173 @@
+// Optimize and CheckNloptAlgorithm (optimizer.h): option checks, multi-start, dispatch.
+#include "optimization/optimizer.h"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+#include "io/errors.h"
+#include "optimization/evaluation_tracker.h"
+#include "optimization/ipopt_backend.h"
+#include "optimization/nlopt_backend.h"
+
+namespace halfcar::optimization {
+namespace {
+
+void CheckOptions(const OptimizerOptions& options) {
+  std::ostringstream message;
+  if (options.library != "ipopt" && options.library != "nlopt") {
+    throw InputError("optimizer library '" + options.library +
+                     "' is not one of: ipopt, nlopt");
+  }
+  if (options.library == "nlopt") {
+    const std::string error = CheckNloptAlgorithm(options.algorithm);
+    if (!error.empty()) throw InputError(error);
+  }
+  if (!(options.relative_tolerance > 0 && options.relative_tolerance < 1)) {
+    message << "optimizer relative_tolerance " << options.relative_tolerance
+            << " must be in (0, 1)";
+  } else if (!(options.constraint_tolerance > 0 && std::isfinite(options.constraint_tolerance))) {
+    message << "optimizer constraint_tolerance " << options.constraint_tolerance
+            << " must be > 0";
+  } else if (options.max_evaluations < 1) {
+    message << "optimizer max_evaluations " << options.max_evaluations << " must be >= 1";
+  } else if (!(options.max_time >= 0)) {
+    message << "optimizer max_time " << options.max_time << " must be >= 0 (0: no limit)";
+  } else if (options.starts < 1) {
+    message << "optimizer starts " << options.starts << " must be >= 1";
+  }
+  if (!message.str().empty()) throw InputError(message.str());
+}
+
+// Better = feasible before infeasible, then lower objective (or lower violation).
+bool Better(const Problem& problem, const std::vector<internal::ScaledInequality>& inequalities,
+            double tolerance, const OptimizationResult& a, const OptimizationResult& b) {
+  if (!a.best.ok) return false;
+  if (!b.best.ok) return true;
+  const double va = internal::MaxViolation(inequalities, a.best.metrics);
+  const double vb = internal::MaxViolation(inequalities, b.best.metrics);
+  const bool fa = va <= tolerance, fb = vb <= tolerance;
+  if (fa != fb) return fa;
+  if (!fa) return va < vb;
+  return internal::MinimizeSenseObjective(problem, 0, a.best.metrics) <
+         internal::MinimizeSenseObjective(problem, 0, b.best.metrics);
+}
+
+}  // namespace
+
+std::string CheckNloptAlgorithm(const std::string& name) {
+  internal::NloptAlgorithmChoice choice;
+  std::string error;
+  internal::ParseNloptAlgorithm(name, choice, error);
+  return error;
+}
+
+OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& options,
+                            const Eigen::VectorXd& start_unit, ProgressCallback progress) {
+  if (const std::string error = CheckProblem(problem); !error.empty()) throw InputError(error);
+  CheckOptions(options);
+  const Eigen::Index n = static_cast<Eigen::Index>(problem.variables.size());
+  if (start_unit.size() != 0 && start_unit.size() != n) {
+    std::ostringstream message;
+    message << "start point has " << start_unit.size() << " entries, the problem has " << n
+            << " variables";
+    throw InputError(message.str());
+  }
+  const auto clock_start = std::chrono::steady_clock::now();
+
+  std::vector<Eigen::VectorXd> starts;
+  if (start_unit.size() == n) {
+    starts.push_back(start_unit.cwiseMax(0.0).cwiseMin(1.0));
+  } else {
+    Eigen::VectorXd initial(n);
+    for (Eigen::Index i = 0; i < n; ++i) initial[i] = problem.variables[i].initial;
+    starts.push_back(ToUnit(problem, initial));
+  }
+  std::mt19937_64 random(options.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  while (static_cast<int>(starts.size()) < options.starts) {
+    Eigen::VectorXd u(n);
+    for (Eigen::Index i = 0; i < n; ++i) u[i] = uniform(random);
+    starts.push_back(u);
+  }
+
+  const auto inequalities = internal::MakeInequalities(problem);
+  std::unique_ptr<GradientProvider> gradient = MakeCentralDifferenceGradient();
+  OptimizationResult best;
+  bool have_best = false;
+  int evaluations = 0, failed = 0;
+  std::vector<double> history;
+  for (size_t s = 0; s < starts.size(); ++s) {
+    // The budget is shared: each start gets an equal part of what is left.
+    const int remaining = options.max_evaluations - evaluations;
+    const int budget = remaining / static_cast<int>(starts.size() - s);
+    if (budget < 1) break;
+    OptimizerOptions run_options = options;
+    run_options.max_evaluations = budget;
+    if (options.max_time > 0) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+      if (elapsed >= options.max_time) break;
+      run_options.max_time = (options.max_time - elapsed) / static_cast<double>(starts.size() - s);
+    }
+    internal::EvaluationTracker tracker(problem, run_options, budget, evaluations, progress);
+    const internal::RunStatus status =
+        options.library == "ipopt"
+            ? internal::RunIpopt(tracker, *gradient, starts[s], run_options)
+            : internal::RunNlopt(tracker, *gradient, starts[s], run_options,
+                                 options.seed + static_cast<unsigned>(s));
+    OptimizationResult run;
+    tracker.FillResult(run);
+    run.termination = status.termination;
+    run.success = status.converged && tracker.found_feasible();
+    if (run.message.empty()) run.message = status.message;
+    if (options.verbose) {
+      std::cerr << options.library << " start " << s + 1 << "/" << starts.size() << ": "
+                << run.termination << ", " << run.evaluations << " evaluations ("
+                << run.failed_evaluations << " failed)";
+      if (run.best.ok) {
+        std::cerr << ", objective "
+                  << run.best.metrics[problem.objectives[0].metric];
+      }
+      std::cerr << (run.message.empty() ? "" : "; " + run.message) << "\n";
+    }
+    evaluations += run.evaluations;
+    failed += run.failed_evaluations;
+    // History continues over the starts as the best over all of them.
+    for (double value : run.best_history) {
+      const double previous = history.empty() ? NAN : history.back();
+      if (std::isnan(previous)) {
+        history.push_back(value);
+      } else if (std::isnan(value)) {
+        history.push_back(previous);
+      } else {
+        history.push_back(problem.objectives[0].maximize ? std::max(previous, value)
+                                                         : std::min(previous, value));
+      }
+    }
+    // Among runs reaching the same best, a converged one wins.
+    if (!have_best || Better(problem, inequalities, options.constraint_tolerance, run, best) ||
+        (run.success && !best.success && !Better(problem, inequalities,
+                                                 options.constraint_tolerance, best, run))) {
+      best = std::move(run);
+      have_best = true;
+    }
+  }
+  best.evaluations = evaluations;
+  best.failed_evaluations = failed;
+  best.best_history = std::move(history);
+  best.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  if (best.success && best.message.empty()) {
+    std::ostringstream message;
+    message << options.library << (options.library == "nlopt" ? " " + options.algorithm : "")
+            << " converged (" << best.termination << ") after " << evaluations
+            << " evaluations";
+    best.message = message.str();
+  }
+  return best;
+}
+
+}  // namespace halfcar::optimization

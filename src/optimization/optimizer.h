@@ -1,0 +1,100 @@
+#pragma once
+// Single-objective and Pareto optimization of a Problem with Ipopt, NLopt or pagmo2.
+// Optimizers work in unit coordinates (problem.h: ToUnit/FromUnit), so log-scaled weights
+// spanning decades are as well conditioned as linear ones.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "optimization/problem.h"
+
+namespace halfcar::optimization {
+
+// Derivatives of all metrics with respect to the unit coordinates. An interface, so that an
+// exact (adjoint/forward) provider can replace finite differences later.
+class GradientProvider {
+ public:
+  virtual ~GradientProvider() = default;
+  // Jacobian (metrics x variables) at unit point u where `center` = evaluate(FromUnit(u)).
+  // Returns false if any needed evaluation failed.
+  virtual bool Jacobian(const Problem& problem, const Eigen::VectorXd& u,
+                        const Evaluation& center, Eigen::MatrixXd& jacobian) = 0;
+};
+
+// Central differences with a per-variable step (relative to the unit box, one-sided at a
+// bound), evaluated on `threads` threads (0 = all cores).
+std::unique_ptr<GradientProvider> MakeCentralDifferenceGradient(int threads = 0,
+                                                                double step = 1e-5);
+
+struct OptimizerOptions {
+  std::string library = "ipopt";      // "ipopt" | "nlopt"
+  std::string algorithm = "LD_SLSQP"; // NLopt algorithm name (ignored by ipopt)
+  double relative_tolerance = 1e-6;   // on the objective / variables
+  // Allowed violation of the scaled constraints (metric - bound) / scale for a design to
+  // count as feasible; also Ipopt's constr_viol_tol and NLopt's constraint tolerance.
+  double constraint_tolerance = 1e-6;
+  int max_evaluations = 2000;         // design evaluations (gradient ones included)
+  double max_time = 0;                // [s], 0 = no limit
+  int starts = 1;                     // >1: extra starts drawn uniformly in the unit box
+  unsigned seed = 1;                  // for the extra starts and stochastic algorithms
+  bool verbose = false;
+};
+
+// Checks an NLopt algorithm name ("LN_COBYLA", "GN_ISRES", ...); empty string if valid,
+// else the message listing what is allowed.
+std::string CheckNloptAlgorithm(const std::string& name);
+
+struct OptimizationResult {
+  bool success = false;          // optimizer reported convergence and the best is feasible
+  std::string termination;       // optimizer's own status name
+  std::string message;           // one line for users
+  Eigen::VectorXd x;             // best design (physical values)
+  Evaluation best;               // its evaluation
+  int evaluations = 0;           // problem.evaluate calls
+  int failed_evaluations = 0;
+  double wall_time = 0;          // [s]
+  std::vector<double> best_history;  // best feasible objective after each evaluation
+};
+
+// Called after each evaluation (for progress on stderr).
+using ProgressCallback = std::function<void(int evaluations, double best_objective,
+                                            bool feasible)>;
+
+// Minimizes problem.objectives[0] (sign-flipped if maximize) subject to problem.constraints,
+// starting from the variables' `initial` (or `start`, unit coordinates, if non-empty).
+OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& options,
+                            const Eigen::VectorXd& start_unit = {},
+                            ProgressCallback progress = {});
+
+struct ParetoOptions {
+  std::string method = "epsilon_constraint";  // | "weighted_sum" | "nsga2"
+  int points = 20;
+  unsigned seed = 1;
+  int generations = 100;  // nsga2
+  OptimizerOptions optimizer;
+  // Hypervolume reference in the objectives' own values (maximized ones as they are);
+  // empty: nadir + 0.1 (nadir - ideal) of the front found (pareto_front.h).
+  Eigen::VectorXd reference_point;
+};
+
+struct ParetoResult {
+  std::vector<Eigen::VectorXd> x;        // non-dominated designs (physical values)
+  std::vector<Evaluation> evaluations;   // their evaluations
+  std::vector<Eigen::VectorXd> objectives;  // their objective values (own sense), by point
+  Eigen::VectorXd reference_point;       // for the hypervolume, in objective space
+  double hypervolume = 0;
+  int knee = -1;                         // index into x of the knee point
+  int evaluations_used = 0;
+  int failed_evaluations = 0;
+  double wall_time = 0;
+  bool success = false;                  // a front of at least 2 points was found
+  std::string message;
+};
+
+ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& options,
+                                ProgressCallback progress = {});
+
+}  // namespace halfcar::optimization

@@ -1,0 +1,67 @@
+#pragma once
+// A design-optimization problem as the optimizers see it: n bounded variables (each on a
+// linear or log scale), a vector of metrics per design, one or more objectives among them
+// and bound constraints on others. Evaluation may fail (no stabilizing controller,
+// linearization not converged): a failure carries its reason and is reported to each
+// optimizer in its own terms, never thrown through it.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace halfcar::optimization {
+
+enum class VariableScale { kLinear, kLog };
+
+struct Variable {
+  std::string name;      // JSON Pointer into the design, e.g. "/control/preview_distance"
+  double lower = 0;      // physical units
+  double upper = 1;
+  double initial = 0.5;
+  VariableScale scale = VariableScale::kLinear;
+};
+
+// Result of evaluating one design.
+struct Evaluation {
+  bool ok = false;
+  std::string reason;            // why it failed (empty when ok)
+  Eigen::VectorXd metrics;       // all metrics, indexed like Problem::metric_names
+  double wall_time = 0;          // [s]
+};
+
+struct Objective {
+  int metric = 0;                // index into metrics
+  bool maximize = false;
+};
+
+struct Constraint {
+  int metric = 0;
+  std::optional<double> min, max;
+  // Typical magnitude the optimizers divide (metric - bound) by; default |bound|, or 1 for a
+  // zero bound.
+  std::optional<double> scale;
+};
+
+struct Problem {
+  std::vector<Variable> variables;
+  std::vector<std::string> metric_names;  // JSON Pointers into the evaluate output
+  std::vector<Objective> objectives;
+  std::vector<Constraint> constraints;
+  // Evaluates the design at physical variable values x (thread-safe; may be called in
+  // parallel for finite differences).
+  std::function<Evaluation(const Eigen::VectorXd& x)> evaluate;
+};
+
+// Maps physical values to the optimizer's internal coordinates in [0, 1] per variable
+// (log10 for log-scaled variables) and back.
+Eigen::VectorXd ToUnit(const Problem& problem, const Eigen::VectorXd& x);
+Eigen::VectorXd FromUnit(const Problem& problem, const Eigen::VectorXd& u);
+
+// Empty if the problem is well formed (bounds ordered, log bounds positive, initial inside,
+// metric indices valid, constraint min <= max, evaluate set), else a one-line message naming
+// the offending variable or constraint.
+std::string CheckProblem(const Problem& problem);
+
+}  // namespace halfcar::optimization

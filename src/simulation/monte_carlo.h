@@ -1,0 +1,56 @@
+#pragma once
+// Monte Carlo validation of an equivalent-linear design (paper §4.2, physics notes §5):
+// R independent road realizations, each integrated through the nonlinear half car with the
+// gains of the converged equivalent-linear model, pooled into rms estimates with their
+// sampling uncertainty. Realization i draws its road from seed_seq{seed, i} and results are
+// combined in index order, so the numbers do not depend on the thread count.
+#include <functional>
+
+#include <Eigen/Core>
+
+#include "linearization/statistical_linearization.h"
+#include "simulation/half_car_simulation.h"
+#include "simulation/monte_carlo_spec.h"
+#include "simulation/rms_statistics.h"
+
+namespace halfcar {
+
+struct MonteCarloProgress {
+  int done = 0;
+  int total = 0;
+  double elapsed = 0;  // [s] wall time
+};
+using MonteCarloProgressCallback = std::function<void(const MonteCarloProgress&)>;
+
+// Everything of realization 0 worth plotting.
+struct FirstRealization {
+  TimeHistory history;
+  Eigen::VectorXd road_front, road_rear;  // [m] road displacement at t = n dt
+  Eigen::MatrixXd inputs;                 // half-step inputs (RealizationInputs::samples)
+};
+
+struct MonteCarloResult {
+  Eigen::MatrixXd mean_squares;     // R x output::kCount
+  RmsStatistics statistics;         // pooled rms, standard error, 95 % interval
+  SeriesSampling sampling = SeriesSampling::kAuto;  // route used for the road series
+  int threads = 1;
+  double wall_time = 0;             // [s]
+  double simulated_time = 0;        // [s] R * duration
+};
+
+// Runs the study. `linear` is SolveEquivalentLinearization(design). `progress` (optional) is
+// called from the calling thread about every 0.25 s and at the end; `first` (optional)
+// receives the histories of realization 0. Throws SolverError if a realization diverges.
+MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolution& linear,
+                               const MonteCarloOptions& options,
+                               const MonteCarloProgressCallback& progress = nullptr,
+                               FirstRealization* first = nullptr);
+
+// One realization (what each worker runs): road, inputs, integration.
+RealizationResult RunRealization(const Design& design, const EquivalentLinearSolution& linear,
+                                 const MonteCarloOptions& options, int index,
+                                 FirstRealization* first = nullptr,
+                                 SeriesSampling method = SeriesSampling::kAuto,
+                                 SeriesSampling* used = nullptr);
+
+}  // namespace halfcar

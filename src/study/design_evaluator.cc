@@ -1,0 +1,135 @@
+#include "study/design_evaluator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "io/errors.h"
+#include "study/design_spec.h"
+#include "study/evaluate.h"
+#include "study/json_pointer_design.h"
+
+namespace halfcar::study {
+
+const char* ToString(EvaluationSource source) {
+  switch (source) {
+    case EvaluationSource::kComputed: return "computed";
+    case EvaluationSource::kStore: return "store";
+    case EvaluationSource::kRepeat: return "repeat";
+  }
+  return "?";
+}
+
+DesignEvaluator::DesignEvaluator(nlohmann::json design, std::string base_dir,
+                                 std::vector<std::string> variable_paths, EvaluationStore* store)
+    : design_(std::move(design)), base_dir_(std::move(base_dir)),
+      variable_paths_(std::move(variable_paths)), store_(store) {}
+
+void DesignEvaluator::SetMetrics(std::vector<std::string> metric_names,
+                                 std::vector<std::string> required) {
+  metric_names_ = std::move(metric_names);
+  required_ = std::move(required);
+}
+
+void DesignEvaluator::SetFixed(std::vector<std::string> paths, std::vector<double> values) {
+  fixed_paths_ = std::move(paths);
+  fixed_values_ = std::move(values);
+}
+
+nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values) const {
+  return ApplyVariables(ApplyVariables(design_, fixed_paths_, fixed_values_), variable_paths_,
+                        values);
+}
+
+DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values) {
+  const nlohmann::json design = DesignAt(values);
+  const std::string key = CanonicalDesignText(design);
+  if (store_) {
+    if (auto stored = store_->Find(key)) {
+      DesignOutcome o;
+      o.ok = stored->ok;
+      o.reason = stored->reason;
+      o.output = o.ok ? nlohmann::json::parse(stored->output) : nlohmann::json();
+      o.wall_time = stored->wall_time;
+      o.from_store = true;
+      o.key = key;
+      return o;
+    }
+  }
+  DesignOutcome o;
+  o.key = key;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const Design d = ParseDesignSpec(design, base_dir_);
+    const halfcar::Evaluation e = halfcar::Evaluate(d);
+    if (!e.converged) throw SolverError("statistical linearization did not converge");
+    o.output = EvaluationToJson(d, e, nullptr);
+    o.output.erase("spec");
+    o.ok = true;
+  } catch (const InputError& e) {
+    o.reason = std::string("invalid design: ") + e.what();
+  } catch (const SolverError& e) {
+    o.reason = e.what();
+  } catch (const std::exception& e) {
+    o.reason = std::string("evaluation error: ") + e.what();
+  }
+  o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (store_) {
+    store_->Put(key, {o.ok, o.reason, o.ok ? o.output.dump() : std::string(), o.wall_time});
+  }
+  ++computed_;
+  {
+    std::lock_guard lock(mutex_);
+    computed_here_.insert(key);
+  }
+  return o;
+}
+
+optimization::Evaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
+  optimization::Evaluation e;
+  e.ok = outcome.ok;
+  e.reason = outcome.reason;
+  e.wall_time = outcome.wall_time;
+  e.metrics = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(metric_names_.size()),
+                                        std::numeric_limits<double>::quiet_NaN());
+  if (!outcome.ok) return e;
+  for (size_t i = 0; i < metric_names_.size(); ++i) {
+    if (auto v = ReadMetric(outcome.output, metric_names_[i])) e.metrics[i] = *v;
+  }
+  for (const auto& metric : required_) {
+    const auto v = ReadMetric(outcome.output, metric);
+    if (!v || !std::isfinite(*v)) {
+      e.ok = false;
+      e.reason = "metric " + metric + " is not a finite number in this design's output";
+      break;
+    }
+  }
+  return e;
+}
+
+optimization::Evaluation DesignEvaluator::Evaluate(const std::vector<double>& values, long order) {
+  const DesignOutcome outcome = EvaluateDesign(values);
+  optimization::Evaluation e = Metrics(outcome);
+  if (!e.ok) ++failed_;
+  std::lock_guard lock(mutex_);
+  EvaluationSource source = EvaluationSource::kRepeat;
+  if (recorded_.insert(outcome.key).second) {
+    source = computed_here_.count(outcome.key) ? EvaluationSource::kComputed : EvaluationSource::kStore;
+  }
+  if (source == EvaluationSource::kStore) ++from_store_;
+  if (source == EvaluationSource::kRepeat) ++repeated_;
+  const long sequence = sequence_++;
+  records_.push_back({order >= 0 ? order : sequence, fixed_values_, values, e, source});
+  return e;
+}
+
+std::vector<EvaluationRecord> DesignEvaluator::records() const {
+  std::lock_guard lock(mutex_);
+  std::vector<EvaluationRecord> out = records_;
+  std::stable_sort(out.begin(), out.end(),
+                   [](const EvaluationRecord& a, const EvaluationRecord& b) { return a.order < b.order; });
+  return out;
+}
+
+}  // namespace halfcar::study

@@ -1,0 +1,43 @@
+#pragma once
+// Resumable record of design evaluations: an SQLite database in the study's output directory,
+// keyed by the canonical design text (json_pointer_design.h), so a study that is interrupted
+// and started again repeats none of the evaluations it already has. WAL journaling and one
+// transaction per record leave a consistent database after Ctrl-C or kill -9.
+#include <mutex>
+#include <optional>
+#include <string>
+
+struct sqlite3;
+
+namespace halfcar::study {
+
+struct StoredEvaluation {
+  bool ok = false;
+  std::string reason;   // why the evaluation failed (empty when ok)
+  std::string output;   // the `evaluate` output document without its spec echo (JSON text)
+  double wall_time = 0; // [s] of the original computation
+};
+
+class EvaluationStore {
+ public:
+  // Opens (creating if needed) the database file. Throws InputError if it cannot be opened or
+  // is not an evaluation store.
+  explicit EvaluationStore(const std::string& file);
+  ~EvaluationStore();
+  EvaluationStore(const EvaluationStore&) = delete;
+  EvaluationStore& operator=(const EvaluationStore&) = delete;
+
+  // Thread-safe.
+  std::optional<StoredEvaluation> Find(const std::string& design) const;
+  void Put(const std::string& design, const StoredEvaluation& evaluation);
+  long long Count() const;
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  sqlite3* db_ = nullptr;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace halfcar::study

@@ -1,0 +1,50 @@
+#include "study/progress.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace halfcar::study {
+
+Progress::Progress(std::string label, long total, bool enabled)
+    : label_(std::move(label)), total_(total), enabled_(enabled),
+      start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+double Progress::Elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void Progress::Update(long done, long failed, std::optional<double> best, bool feasible) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard lock(mutex_);
+  if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::seconds(1)) return;
+  last_ = now;
+  printed_ = true;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  std::string line = "halfcar run: " + label_ + ": " + std::to_string(done);
+  if (total_ > 0) line += "/" + std::to_string(total_);
+  line += " evaluations, " + std::to_string(failed) + " failed";
+  if (best) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, ", best %.6g%s", *best, feasible ? "" : " (infeasible)");
+    line += buffer;
+  }
+  if (total_ > 0 && done > 0 && done < total_) {
+    const double eta = elapsed * static_cast<double>(total_ - done) / static_cast<double>(done);
+    line += ", ETA " + std::to_string(static_cast<long>(std::ceil(eta))) + " s";
+  } else {
+    line += ", " + std::to_string(static_cast<long>(elapsed)) + " s";
+  }
+  std::fprintf(stderr, "%s\n", line.c_str());
+}
+
+void Progress::Finish(long done, long failed) {
+  if (!enabled_) return;
+  std::lock_guard lock(mutex_);
+  if (!printed_) return;
+  std::fprintf(stderr, "halfcar run: %s: done, %ld evaluations, %ld failed, %.1f s\n",
+               label_.c_str(), done, failed,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+}
+
+}  // namespace halfcar::study

@@ -1,0 +1,42 @@
+#pragma once
+// Runs a study (study_spec.h) into an output directory: sweep, optimize (optionally once per
+// value of a for_each path) or Pareto front, with every evaluation kept in the directory's
+// evaluation store so an interrupted run resumes without repeating any.
+//
+// Files written (all atomically): evaluations.csv, summary.json, evaluations.sqlite, and
+//   sweep:    <figure>.csv/.gp/.png per figure
+//   optimize: convergence.csv/.png, best_design.json (for_each: optimum.csv and plots of the
+//             optimal variables and objective against the for_each value)
+//   pareto:   pareto.csv, pareto_knee.csv, pareto.png, best_design.json (the knee)
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "study/study_spec.h"
+
+namespace halfcar::study {
+
+struct RunOptions {
+  std::string out_dir;   // created if missing
+  bool plots = true;     // run gnuplot
+  bool progress = true;  // progress lines on stderr
+  int threads = 0;       // parallel sweep evaluations; 0 = the study's `threads`
+};
+
+struct RunResult {
+  nlohmann::json summary;          // what summary.json holds
+  long evaluations = 0;            // evaluations the study asked for (evaluations.csv rows)
+  long computed = 0;               // designs computed in this run
+  long from_store = 0;             // rows served from the store's records of earlier runs
+  long repeated = 0;               // rows repeating a design an earlier row has
+  long failed = 0;
+  std::vector<std::string> warnings;  // e.g. plots that could not be drawn
+};
+
+// Throws InputError for metric pointers that do not resolve to numbers in the evaluate
+// output of the study's first design (naming /study/objectives/0/metric, ...), and
+// SolverError if that first design cannot be evaluated at all.
+RunResult RunStudy(const StudySpec& spec, const RunOptions& options);
+
+}  // namespace halfcar::study

@@ -1,0 +1,1 @@
+halfcar_add_test(evaluate_cli_test)

@@ -1,0 +1,52 @@
+#pragma once
+// Runs the halfcar executable in a child shell and captures exit code, stdout and stderr.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+namespace halfcar::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+inline std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline CliResult RunHalfcar(const std::string& args) {
+  const auto dir = std::filesystem::temp_directory_path() / "halfcar_cli_test";
+  std::filesystem::create_directories(dir);
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(std::rand());
+  const std::string out = (dir / ("out_" + tag)).string(), err = (dir / ("err_" + tag)).string();
+  const std::string cmd =
+      std::string(HALFCAR_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadWholeFile(out);
+  r.err = ReadWholeFile(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+// Writes `text` to a fresh temporary spec file and returns its path.
+inline std::string WriteTempFile(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "halfcar_cli_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / (std::to_string(::getpid()) + "_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+}  // namespace halfcar::testing

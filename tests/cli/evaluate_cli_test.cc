@@ -1,0 +1,173 @@
+// `halfcar evaluate` end to end: output document, and one test per class of bad input
+// (exit code 2, one line naming the JSON path, the value and what is allowed, no output file).
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_runner.h"
+#include "io/json_reader.h"
+
+namespace halfcar {
+namespace {
+
+using nlohmann::json;
+using testing::RunHalfcar;
+using testing::WriteTempFile;
+
+json SeedSpec() {
+  return io::ReadJsonFile(std::string(HALFCAR_SOURCE_DIR) + "/studies/seed_vehicle.json");
+}
+
+TEST(EvaluateCli, WritesTheDocumentedKeysAndEchoesSpecAndVersion) {
+  const std::string out = WriteTempFile("evaluate_out.json", "");
+  std::filesystem::remove(out);
+  const auto r = RunHalfcar("evaluate " + std::string(HALFCAR_SOURCE_DIR) +
+                            "/studies/seed_vehicle.json -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = io::ReadJsonFile(out);
+  for (const char* axle : {"front", "rear"}) {
+    for (const char* key : {"tyre_deflection", "suspension_stroke", "control_force",
+                            "hysteretic_displacement"}) {
+      EXPECT_GT(doc["rms"][axle][key].get<double>(), 0.0) << axle << key;
+    }
+  }
+  EXPECT_GT(doc["rms"]["body"]["heave_acceleration"].get<double>(), 0.0);
+  EXPECT_GT(doc["rms"]["body"]["pitch_acceleration"].get<double>(), 0.0);
+  EXPECT_GT(doc["performance_index"].get<double>(), 0.0);
+  EXPECT_TRUE(doc["linearization"]["converged"].get<bool>());
+  EXPECT_GT(doc["linearization"]["iterations"].get<int>(), 0);
+  EXPECT_LT(doc["linearization"]["front"]["K_eq"].get<double>(), 0.0);
+  EXPECT_EQ(doc["spec"], SeedSpec());
+  EXPECT_FALSE(doc["version"].get<std::string>().empty());
+}
+
+TEST(EvaluateCli, PassiveLawNeedsNoWeightsAndOmitsPerformanceIndex) {
+  json spec = SeedSpec();
+  spec["control"] = {{"law", "passive"}};
+  const auto r = RunHalfcar("evaluate " + WriteTempFile("passive.json", spec.dump()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_FALSE(doc.contains("performance_index"));
+  EXPECT_EQ(doc["rms"]["front"]["control_force"].get<double>(), 0.0);
+}
+
+TEST(EvaluateCli, HelpExplainsTheCommand) {
+  const auto r = RunHalfcar("evaluate --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("spec"), std::string::npos);
+  EXPECT_NE(r.out.find("--output"), std::string::npos);
+}
+
+struct BadInput {
+  const char* name;
+  std::function<std::string()> make_spec_text;  // file contents
+  const char* expected;                         // exact one-line message after the prefix
+};
+
+json With(const std::string& pointer, const json& value) {
+  json spec = SeedSpec();
+  spec[json::json_pointer(pointer)] = value;
+  return spec;
+}
+
+json Without(const std::string& parent, const std::string& key) {
+  json spec = SeedSpec();
+  spec[json::json_pointer(parent)].erase(key);
+  return spec;
+}
+
+class EvaluateBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(EvaluateBadInput, ExitsWithCode2AndOneLineNamingPathValueAndRule) {
+  const BadInput& c = GetParam();
+  const std::string spec = WriteTempFile(std::string(c.name) + ".json", c.make_spec_text());
+  const std::string out = spec + ".result.json";
+  std::filesystem::remove(out);
+  const auto r = RunHalfcar("evaluate " + spec + " -o " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err, "halfcar evaluate: error: " + std::string(c.expected) + "\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryClass, EvaluateBadInput,
+    ::testing::Values(
+        BadInput{"missing_key", [] { return Without("/vehicle/front", "damping").dump(); },
+                 "/vehicle/front/damping: missing (required in /vehicle/front)"},
+        BadInput{"unknown_key", [] { return With("/road/roughnes", 1e-5).dump(); },
+                 "/road/roughnes: unknown key (not part of the spec; check spelling)"},
+        BadInput{"wrong_type", [] { return With("/vehicle/sprung_mass", "730").dump(); },
+                 "/vehicle/sprung_mass: \"730\" is not allowed (expected a finite number > 0, "
+                 "found a string)"},
+        BadInput{"zero_mass", [] { return With("/vehicle/front/unsprung_mass", 0).dump(); },
+                 "/vehicle/front/unsprung_mass: 0 is not allowed (expected a finite number > 0)"},
+        BadInput{"negative_inertia", [] { return With("/vehicle/pitch_inertia", -1).dump(); },
+                 "/vehicle/pitch_inertia: -1 is not allowed (expected a finite number > 0)"},
+        BadInput{"zero_stiffness", [] { return With("/vehicle/rear/tyre_stiffness", 0).dump(); },
+                 "/vehicle/rear/tyre_stiffness: 0 is not allowed (expected a finite number > 0)"},
+        BadInput{"zero_speed", [] { return With("/road/speed", 0).dump(); },
+                 "/road/speed: 0 is not allowed (expected a finite number > 0)"},
+        BadInput{"negative_roughness", [] { return With("/road/roughness", -1e-5).dump(); },
+                 "/road/roughness: -1e-05 is not allowed (expected a finite number > 0)"},
+        BadInput{"zero_control_weight",
+                 [] { return With("/control/weights/rear/control_force", 0).dump(); },
+                 "/control/weights/rear/control_force: 0 is not allowed (expected a finite "
+                 "number > 0)"},
+        BadInput{"negative_damping", [] { return With("/vehicle/front/damping", -5).dump(); },
+                 "/vehicle/front/damping: -5 is not allowed (expected a finite number >= 0)"},
+        BadInput{"negative_state_weight",
+                 [] { return With("/control/weights/front/tyre_deflection", -1).dump(); },
+                 "/control/weights/front/tyre_deflection: -1 is not allowed (expected a finite "
+                 "number >= 0)"},
+        BadInput{"alpha_above_one", [] { return With("/vehicle/rear/alpha", 1.5).dump(); },
+                 "/vehicle/rear/alpha: 1.5 is not allowed (expected a finite number in [0, 1])"},
+        BadInput{"exponent_below_one", [] { return With("/vehicle/front/bouc_wen/n", 0.5).dump(); },
+                 "/vehicle/front/bouc_wen/n: 0.5 is not allowed (expected a finite number >= 1)"},
+        BadInput{"negative_preview", [] { return With("/control/preview_distance", -2).dump(); },
+                 "/control/preview_distance: -2 is not allowed (expected a finite number >= 0)"},
+        BadInput{"unknown_law", [] { return With("/control/law", "skyhook").dump(); },
+                 "/control/law: \"skyhook\" is not allowed (expected one of \"passive\", "
+                 "\"preview_lqr\")"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.name); });
+
+TEST(EvaluateCli, MalformedJsonNamesFileAndPosition) {
+  const std::string spec = WriteTempFile("malformed2.json", "{\"vehicle\": {");
+  const auto r = RunHalfcar("evaluate " + spec);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("halfcar evaluate: error: " + spec + ": malformed JSON: parse error at line 1", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
+TEST(EvaluateCli, OverflowingNumberIsRejectedAsMalformed) {
+  std::string text = SeedSpec().dump();
+  const std::string key = "\"sprung_mass\":730";
+  text.replace(text.find(key), key.size(), "\"sprung_mass\":1e999");
+  const std::string spec = WriteTempFile("infinite.json", text);
+  const auto r = RunHalfcar("evaluate " + spec);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "halfcar evaluate: error: " + spec +
+                       ": malformed JSON: number overflow parsing '1e999' (numbers must be "
+                       "finite)\n");
+}
+
+TEST(EvaluateCli, MissingFileIsNamed) {
+  const auto r = RunHalfcar("evaluate /nonexistent/spec.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "halfcar evaluate: error: /nonexistent/spec.json: cannot open file (missing "
+                   "or unreadable)\n");
+}
+
+TEST(EvaluateCli, SolverFailureExitsWithCode3AndSaysWhatFailed) {
+  json spec = SeedSpec();
+  spec["linearization"] = {{"max_iterations", 2}};
+  const auto r = RunHalfcar("evaluate " + WriteTempFile("few_iterations.json", spec.dump()));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.err.rfind("halfcar evaluate: solver failed: statistical linearization did not "
+                        "converge: 2 iterations, last relative change ", 0), 0u) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+}  // namespace
+}  // namespace halfcar

@@ -1,0 +1,98 @@
+#include "control/riccati.h"
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "control/preview_lqr.h"
+#include "io/errors.h"
+#include "support_seed_vehicle.h"
+
+namespace halfcar {
+namespace {
+
+TEST(Care, DoubleIntegratorHasTheAnalyticSolution) {
+  Eigen::MatrixXd A(2, 2), B(2, 1), Q = Eigen::MatrixXd::Identity(2, 2), R(1, 1);
+  A << 0, 1, 0, 0;
+  B << 0, 1;
+  R << 1;
+  const CareSolution sol = Care(A, B, Q, R);
+  Eigen::MatrixXd S(2, 2);
+  S << std::sqrt(3.0), 1, 1, std::sqrt(3.0);
+  EXPECT_LT((sol.S - S).norm(), 1e-13);
+  const LqrSolution lqr = Lqr(A, B, Q, R);
+  EXPECT_NEAR(lqr.K(0, 0), 1.0, 1e-13);
+  EXPECT_NEAR(lqr.K(0, 1), std::sqrt(3.0), 1e-13);
+  for (int i = 0; i < 2; ++i) EXPECT_LT(lqr.E[i].real(), 0.0);
+}
+
+class HalfCarCare : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const Design d = testing::SeedDesign();  // cheap control, rho = 0.5e-8
+    model_ = BuildLinearHalfCar(d.vehicle, {1.495, -0.091}, {1.496, -0.087});
+    Q_ = LqrStateWeight(d.control);
+    R_ = LqrControlWeight(d.control);
+  }
+  LinearHalfCar model_;
+  Eigen::MatrixXd Q_, R_;
+};
+
+TEST_F(HalfCarCare, CheapControlRegimeMeetsResidualSymmetryDefinitenessAndStability) {
+  const CareSolution sol = Care(model_.A, model_.G, Q_, R_);
+  const Eigen::MatrixXd N = model_.G * R_.inverse() * model_.G.transpose();
+  // Residual recomputed here, not taken from the solver.
+  const Eigen::MatrixXd res =
+      model_.A.transpose() * sol.S + sol.S * model_.A - sol.S * N * sol.S + Q_;
+  const double scale = 2 * (sol.S * model_.A).norm() + (sol.S * N * sol.S).norm() + Q_.norm();
+  EXPECT_LE(res.norm() / scale, 1e-10);
+  EXPECT_LT((sol.S - sol.S.transpose()).norm(), 1e-14 * sol.S.norm());
+  const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sol.S).eigenvalues();
+  EXPECT_GT(eig.minCoeff(), 0.0);
+  const Eigen::VectorXcd poles = (model_.A - N * sol.S).eigenvalues();
+  for (Eigen::Index i = 0; i < poles.size(); ++i) EXPECT_LT(poles[i].real(), 0.0);
+}
+
+TEST_F(HalfCarCare, WarmStartConvergesToTheSameSolutionInFewNewtonSteps) {
+  const CareSolution cold = Care(model_.A, model_.G, Q_, R_);
+  // A nearby model (as in the next fixed-point iterate).
+  const LinearHalfCar next = BuildLinearHalfCar(testing::SeedDesign().vehicle, {1.4951, -0.0911},
+                                                {1.4962, -0.0874});
+  const CareSolution warm = CareWarm(next.A, next.G, Q_, R_, cold.S);
+  const CareSolution ref = Care(next.A, next.G, Q_, R_);
+  EXPECT_FALSE(warm.used_schur);
+  EXPECT_LE(warm.newton_steps, 3);
+  EXPECT_LT((warm.S - ref.S).norm(), 1e-9 * ref.S.norm());
+  EXPECT_LE(warm.relative_residual, 1e-12);
+}
+
+TEST_F(HalfCarCare, NonStabilizingWarmStartFallsBackToSchur) {
+  const CareSolution warm =
+      CareWarm(model_.A, model_.G, Q_, R_, -1e6 * Eigen::MatrixXd::Identity(10, 10));
+  const CareSolution cold = Care(model_.A, model_.G, Q_, R_);
+  EXPECT_TRUE(warm.used_schur);
+  EXPECT_LT((warm.S - cold.S).norm(), 1e-9 * cold.S.norm());
+}
+
+TEST(Care, UnstabilizableSystemIsReported) {
+  Eigen::MatrixXd A(2, 2), B(2, 1), Q = Eigen::MatrixXd::Identity(2, 2), R(1, 1);
+  A << 1, 0, 0, -1;  // unstable mode x1 not reachable from u
+  B << 0, 1;
+  R << 1;
+  try {
+    Care(A, B, Q, R);
+    FAIL() << "expected SolverError";
+  } catch (const SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("no stabilizing solution"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Care, IndefiniteControlWeightIsReported) {
+  Eigen::MatrixXd A = -Eigen::MatrixXd::Identity(2, 2), B(2, 1), R(1, 1);
+  B << 0, 1;
+  R << -1;
+  EXPECT_THROW(Care(A, B, Eigen::MatrixXd::Identity(2, 2), R), SolverError);
+}
+
+}  // namespace
+}  // namespace halfcar

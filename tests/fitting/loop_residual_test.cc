@@ -1,0 +1,121 @@
+#include "fitting/loop_residual.h"
+
+#include <cmath>
+
+#include <ceres/ceres.h>
+#include <gtest/gtest.h>
+
+#include "fitting/synthetic_loops.h"
+
+namespace halfcar::fitting {
+namespace {
+
+SharedVector Spring(double n, double damping) {
+  SharedVector p{};
+  p[kStiffness] = 20000; p[kAlpha] = 0.4; p[kDamping] = damping; p[kA] = 1.2;
+  p[kBeta] = 0.3 * 200 * std::pow(0.006, 1 - n);
+  p[kGamma] = 0.7 * 200 * std::pow(0.006, 1 - n);  // saturation near 6 mm
+  p[kN] = n; p[kForceOffset] = 12;
+  return p;
+}
+
+LoopData Loop(const SharedVector& p, int samples = 400) {
+  SyntheticLoopSpec spec;
+  spec.amplitude = 0.015; spec.frequency = 1.5; spec.cycles = 2; spec.samples = samples;
+  return SimulateLoop(p, spec);
+}
+
+TEST(LoopResidual, SmoothRateMatchesModelLawAwayFromZero) {
+  for (double n : {1.0, 1.5, 2.0, 3.2}) {
+    const SharedVector p = Spring(n, 0);
+    for (double z : {-0.008, -0.001, 0.0005, 0.004}) {
+      for (double v : {-0.2, 0.05, 0.3}) {
+        const double expected = BoucWenRate(BoucWenOf(p), z, v);
+        const double got = SmoothBoucWenRate(p[kA], p[kBeta], p[kGamma], p[kN], z, v, 1e-22);
+        EXPECT_NEAR(got, expected, 1e-9 * std::abs(expected) + 1e-12) << n << " " << z << " " << v;
+      }
+    }
+  }
+}
+
+TEST(LoopResidual, TrajectoryMatchesIndependentSimulator) {
+  // The simulator integrates with the exact sinusoidal velocity and 20 steps per sample; the
+  // residual with piecewise-linear displacement. Bouc–Wen is rate independent, so both give
+  // the same z at the samples up to the missed peaks between samples.
+  for (double n : {1.0, 2.0}) {
+    const SharedVector p = Spring(n, 500);
+    const LoopData loop = Loop(p, 2000);
+    LoopResidual residual(loop);
+    std::vector<double> r(loop.size());
+    const double z0 = 0.0;
+    ASSERT_TRUE(residual(p.data(), &z0, r.data()));
+    double force_range = 0;
+    for (double f : loop.force) force_range = std::max(force_range, std::abs(f));
+    for (size_t i = 0; i < loop.size(); ++i) EXPECT_NEAR(r[i], 0.0, 2e-4 * force_range) << i;
+  }
+}
+
+// Residual Jacobian by autodiff against central differences, at points where z crosses 0
+// (each half cycle) and for n < 2 where |z|^n is not smooth.
+TEST(LoopResidual, AutodiffJacobianMatchesCentralDifferences) {
+  for (double n : {1.0, 1.4, 2.0, 2.7}) {
+    SharedVector p = Spring(n, 300);
+    const LoopData loop = Loop(p, 300);
+    // Evaluate away from the data-generating point so residuals are not zero.
+    p[kStiffness] *= 1.1; p[kAlpha] *= 0.9; p[kBeta] *= 1.2; p[kGamma] *= 0.8; p[kN] += 0.05;
+    double z0 = 0.001;
+    auto* functor = new LoopResidual(loop);
+    ceres::AutoDiffCostFunction<LoopResidual, ceres::DYNAMIC, kNumShared, 1> cost(
+        functor, functor->num_residuals());
+    const int m = static_cast<int>(loop.size());
+    std::vector<double> r(m), js(m * kNumShared), jz(m);
+    const double* params[2] = {p.data(), &z0};
+    double* jac[2] = {js.data(), jz.data()};
+    ASSERT_TRUE(cost.Evaluate(params, r.data(), jac));
+    auto residuals = [&](const SharedVector& q, double zq) {
+      std::vector<double> out(m);
+      const double* pp[2] = {q.data(), &zq};
+      EXPECT_TRUE(cost.Evaluate(pp, out.data(), nullptr));
+      return out;
+    };
+    for (int j = 0; j <= kNumShared; ++j) {
+      SharedVector plus = p, minus = p;
+      double zp = z0, zm = z0;
+      double h;
+      if (j < kNumShared) {
+        h = 1e-6 * std::max(std::abs(p[j]), 1e-3);
+        plus[j] += h; minus[j] -= h;
+      } else {
+        h = 1e-8;
+        zp += h; zm -= h;
+      }
+      const auto rp = residuals(plus, zp), rm = residuals(minus, zm);
+      double max_abs = 0, max_err = 0;
+      for (int i = 0; i < m; ++i) {
+        const double numeric = (rp[i] - rm[i]) / (2 * h);
+        const double exact = j < kNumShared ? js[i * kNumShared + j] : jz[i];
+        ASSERT_TRUE(std::isfinite(exact));
+        max_abs = std::max(max_abs, std::abs(exact));
+        max_err = std::max(max_err, std::abs(numeric - exact));
+      }
+      EXPECT_LE(max_err, 1e-5 * max_abs + 1e-9) << "n " << n << " column " << j;
+    }
+  }
+}
+
+TEST(LoopResidual, DerivativesFiniteWithZExactlyZero) {
+  const SharedVector p = Spring(1.3, 0);
+  const LoopData loop = Loop(p, 100);
+  auto* functor = new LoopResidual(loop);
+  ceres::AutoDiffCostFunction<LoopResidual, ceres::DYNAMIC, kNumShared, 1> cost(functor, 100);
+  std::vector<double> r(100), js(100 * kNumShared), jz(100);
+  const double z0 = 0.0;  // the first interval starts at z = 0 exactly
+  const double* params[2] = {p.data(), &z0};
+  double* jac[2] = {js.data(), jz.data()};
+  ASSERT_TRUE(cost.Evaluate(params, r.data(), jac));
+  for (double d : js) EXPECT_TRUE(std::isfinite(d));
+  for (double d : jz) EXPECT_TRUE(std::isfinite(d));
+}
+
+}  // namespace
+}  // namespace halfcar::fitting

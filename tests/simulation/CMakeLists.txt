@@ -1,0 +1,7 @@
+halfcar_add_test(preview_feedforward_test)
+halfcar_add_test(band_limited_response_test)
+halfcar_add_test(monte_carlo_spec_test)
+halfcar_add_test(rms_statistics_test)
+halfcar_add_test(half_car_simulation_test)
+halfcar_add_test(monte_carlo_test)
+halfcar_add_test(simulate_command_test)

@@ -1,0 +1,130 @@
+// Time integration: steady-state harmonic response against the linear frequency response,
+// clipped actuator passivity, time-step convergence.
+#include "simulation/half_car_simulation.h"
+
+#include <cmath>
+#include <complex>
+
+#include <gtest/gtest.h>
+#include <Eigen/LU>
+
+#include "linearization/statistical_linearization.h"
+#include "simulation/monte_carlo.h"
+#include "simulation_test_util.h"
+
+namespace halfcar {
+namespace {
+
+using cd = std::complex<double>;
+
+// With alpha = 1 the Bouc–Wen variable does not act on the mechanics, so the nonlinear model
+// is the linear closed loop; a harmonic road must give the steady state
+//   x = (i w I - Ac)^-1 (D w' - N r) e^{i w t} with r from the preview response.
+TEST(HalfCarSimulation, HarmonicSteadyStateMatchesTheFrequencyResponse) {
+  const Design design = testing::SeedDesign(2.0, 1.0);
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  const NonlinearHalfCar model(design.vehicle);
+  const PreviewFeedforward ff(lin.gains, model.road_matrix());
+  const double delay = design.vehicle.wheelbase() / design.road.speed;
+  const double dt = 1e-3;
+  const int steps = 12000;
+  for (double w : {2 * M_PI * 1.2, 60.0, 300.0}) {
+    const cd rear(std::polar(1.0, -w * delay));
+    const Eigen::Vector2cd g = ff.Control(0, w) + rear * ff.Control(1, w);
+    RealizationInputs in;
+    in.time_step = dt;
+    in.samples.resize(2 * steps + 1, input::kCount);
+    for (int j = 0; j <= 2 * steps; ++j) {
+      const cd e = std::polar(1.0, w * j * 0.5 * dt);
+      in.samples(j, input::kFrontRoadVelocity) = e.real();
+      in.samples(j, input::kRearRoadVelocity) = (rear * e).real();
+      in.samples(j, input::kFrontFeedforward) = (g(0) * e).real();
+      in.samples(j, input::kRearFeedforward) = (g(1) * e).real();
+    }
+    TimeHistory h;
+    SimulateRealization(model, lin.gains.feedback, in, {steps, 0, Actuator::kActive}, &h);
+    const Eigen::VectorXcd r = ff.PreviewSignal(0, w) + rear * ff.PreviewSignal(1, w);
+    const Eigen::VectorXcd forcing = lin.model.D.col(0).cast<cd>() +
+                                     rear * lin.model.D.col(1).cast<cd>() -
+                                     lin.gains.N.cast<cd>() * r;
+    const Eigen::MatrixXcd shifted =
+        cd(0, w) * Eigen::MatrixXcd::Identity(10, 10) - lin.gains.Ac.cast<cd>();
+    const Eigen::VectorXcd x = shifted.partialPivLu().solve(forcing);
+    Eigen::MatrixXd Ox, Or;
+    HalfCarOutputMatrices(design.vehicle, lin.gains, Ox, Or);
+    const Eigen::VectorXcd o = Ox.cast<cd>() * x + Or.cast<cd>() * r;
+    // Last second (after 11 s the start-up transient has decayed below 1e-8).
+    for (int c : {output::kFrontTyreDeflection, output::kRearStroke, output::kFrontControlForce,
+                  output::kRearStrokeVelocity, output::kHeaveAcceleration}) {
+      double err = 0;
+      for (int n = steps - 1000; n <= steps; ++n) {
+        err = std::max(err, std::abs(h.outputs(n, c) - (o(c) * std::polar(1.0, w * n * dt)).real()));
+      }
+      // RK4 phase error ~ (w dt)^4 / 120 of the amplitude, plus 1e-7 for the transient.
+      const double tol = (std::pow(w * dt, 4) / 120 + 1e-7) * std::abs(o(c)) * 5;
+      EXPECT_LT(err, tol) << "w " << w << " output " << c << " amplitude " << std::abs(o(c));
+    }
+  }
+}
+
+TEST(HalfCarSimulation, ClippedSemiActiveNeverInjectsEnergy) {
+  const Design design = testing::SeedDesign(2.0);
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  MonteCarloOptions opt;
+  opt.duration = 10;
+  opt.transient = 1;
+  opt.actuator = Actuator::kSemiActiveClipped;
+  FirstRealization first;
+  RunRealization(design, lin, opt, 0, &first);
+  const Eigen::MatrixXd& o = first.history.outputs;
+  const Eigen::MatrixXd& demanded = first.history.demanded_force;
+  int clipped = 0, passed = 0;
+  for (Eigen::Index n = 0; n < o.rows(); ++n) {
+    const double pf = o(n, output::kFrontControlForce) * o(n, output::kFrontStrokeVelocity);
+    const double pr = o(n, output::kRearControlForce) * o(n, output::kRearStrokeVelocity);
+    ASSERT_LE(pf, 0.0) << n;
+    ASSERT_LE(pr, 0.0) << n;
+    for (int a = 0; a < 2; ++a) {
+      const double applied = o(n, output::kFrontControlForce + a);
+      if (applied == 0.0) {
+        ++clipped;
+      } else {
+        EXPECT_EQ(applied, demanded(n, a));
+        ++passed;
+      }
+    }
+  }
+  // The active design asks for power often: the clipping is exercised both ways.
+  EXPECT_GT(clipped, o.rows() / 5);
+  EXPECT_GT(passed, o.rows() / 5);
+}
+
+// Halving the step changes each realization's rms by far less than the sampling error of a
+// Monte Carlo estimate over these realizations.
+TEST(HalfCarSimulation, HalvingTheTimeStepChangesLessThanTheSamplingError) {
+  const Design design = testing::SeedDesign(2.0);
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  MonteCarloOptions coarse;
+  coarse.duration = 20;
+  coarse.transient = 4;
+  coarse.time_step = 1e-3;  // the default
+  MonteCarloOptions fine = coarse;
+  fine.time_step = 5e-4;
+  const int R = 6;
+  Eigen::MatrixXd ms_coarse(R, output::kCount), ms_fine(R, output::kCount);
+  for (int i = 0; i < R; ++i) {
+    ms_coarse.row(i) = RunRealization(design, lin, coarse, i).mean_square.transpose();
+    ms_fine.row(i) = RunRealization(design, lin, fine, i).mean_square.transpose();
+  }
+  const RmsStatistics s = PoolRms(ms_coarse);
+  for (int c = 0; c < output::kCount; ++c) {
+    double worst = 0;
+    for (int i = 0; i < R; ++i) {
+      worst = std::max(worst, std::abs(std::sqrt(ms_coarse(i, c)) - std::sqrt(ms_fine(i, c))));
+    }
+    EXPECT_LT(worst, 0.02 * s.standard_error(c)) << c;
+  }
+}
+
+}  // namespace
+}  // namespace halfcar

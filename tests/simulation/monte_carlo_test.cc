@@ -1,0 +1,134 @@
+// Monte Carlo against the band-limited equivalent-linear theory; determinism.
+#include "simulation/monte_carlo.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "simulation/band_limited_response.h"
+#include "simulation_test_util.h"
+
+namespace halfcar {
+namespace {
+
+Eigen::VectorXd Diagonal(const HalfCarResponse& r) { return r.covariance.diagonal().cwiseSqrt(); }
+
+// Each listed output's band-limited linear rms lies in the Monte Carlo interval at a
+// family-wise level of 99 % (Bonferroni: 1 - 0.01 / m per output).
+void ExpectAgreement(const Design& design, const std::vector<int>& outputs, int R, double duration) {
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  MonteCarloOptions opt;
+  opt.realizations = R;
+  opt.duration = duration;
+  opt.transient = 10;
+  opt.seed = 2024;
+  opt.threads = 2;
+  const MonteCarloResult mc = RunMonteCarlo(design, lin, opt);
+  EXPECT_EQ(mc.sampling, SeriesSampling::kFft);
+  const HalfCarResponse band = BandLimitedHalfCarResponse(
+      design.vehicle, lin.model, lin.gains, design.control, design.road, 2 * M_PI * 100);
+  const Eigen::VectorXd reference = Diagonal(band);
+  const RmsStatistics s = PoolRms(mc.mean_squares, 1 - 0.01 / outputs.size());
+  for (int c : outputs) {
+    EXPECT_GE(reference(c), s.lower(c)) << "output " << c << " mc " << s.rms(c) << " se "
+                                        << s.standard_error(c) << " linear " << reference(c);
+    EXPECT_LE(reference(c), s.upper(c)) << "output " << c << " mc " << s.rms(c) << " se "
+                                        << s.standard_error(c) << " linear " << reference(c);
+    // The interval is informative: sampling error below 3 % of the value.
+    EXPECT_LT(s.standard_error(c), 0.03 * s.rms(c)) << c;
+  }
+}
+
+std::vector<int> AllOutputs(bool with_hysteretic) {
+  std::vector<int> out;
+  for (int c = 0; c < output::kCount; ++c) {
+    if (!with_hysteretic && (c == output::kFrontHysteretic || c == output::kRearHysteretic)) continue;
+    out.push_back(c);
+  }
+  return out;
+}
+
+// Seed vehicle: Bouc–Wen with beta = gamma = 0.5 1/m and mm strokes is nearly linear, so the
+// equivalent-linear model is accurate for every output including z.
+TEST(MonteCarlo, NearlyLinearSeedVehicleAgreesWithoutPreview) {
+  ExpectAgreement(testing::SeedDesign(0.0), AllOutputs(true), 8, 50);
+}
+
+TEST(MonteCarlo, NearlyLinearSeedVehicleAgreesWithPreview) {
+  ExpectAgreement(testing::SeedDesign(2.0), AllOutputs(true), 8, 50);
+}
+
+// Linear springs (alpha = 1): the simulated model is exactly linear in the mechanics, which
+// checks the road scaling 2 pi c V and the preview feedforward end to end. z is left out:
+// it does not act on the mechanics and follows the nonlinear law.
+TEST(MonteCarlo, LinearVehicleAgreesWithTheLinearTheory) {
+  ExpectAgreement(testing::SeedDesign(2.0, 1.0), AllOutputs(false), 8, 50);
+}
+
+// Strong hysteresis (beta = gamma = 100 1/m, z saturates near A / 200 = 7.5 mm): the
+// Gaussian closure underestimates the rms of z, while stroke and tyre deflection, which z
+// influences only through (1 - alpha) k, stay close. A simulation agreeing on z here would not
+// be integrating the Bouc–Wen law.
+TEST(MonteCarlo, StrongHysteresisSeparatesZFromTheEquivalentLinearValue) {
+  nlohmann::json spec = testing::SeedSpec();
+  for (const char* axle : {"front", "rear"}) {
+    spec["vehicle"][axle]["bouc_wen"]["beta"] = 100;
+    spec["vehicle"][axle]["bouc_wen"]["gamma"] = 100;
+  }
+  const Design design = ParseDesignSpec(spec, HALFCAR_SOURCE_DIR);
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  MonteCarloOptions opt;
+  opt.realizations = 6;
+  opt.duration = 40;
+  opt.transient = 5;
+  opt.threads = 2;
+  const MonteCarloResult mc = RunMonteCarlo(design, lin, opt);
+  const Eigen::VectorXd linear = Diagonal(BandLimitedHalfCarResponse(
+      design.vehicle, lin.model, lin.gains, design.control, design.road, 2 * M_PI * 100));
+  const RmsStatistics& s = mc.statistics;
+  for (int z : {output::kFrontHysteretic, output::kRearHysteretic}) {
+    EXPECT_GT(s.rms(z), 1.05 * linear(z)) << z;
+    EXPECT_GT(s.rms(z) - linear(z), 10 * s.standard_error(z)) << z;
+  }
+  for (int c : {output::kFrontStroke, output::kRearStroke, output::kFrontTyreDeflection,
+                output::kRearTyreDeflection}) {
+    EXPECT_NEAR(s.rms(c) / linear(c), 1.0, 0.01) << c;
+  }
+}
+
+TEST(MonteCarlo, SameSeedGivesIdenticalNumbersForAnyThreadCount) {
+  const Design design = testing::SeedDesign(2.0);
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  MonteCarloOptions opt;
+  opt.realizations = 3;
+  opt.duration = 4;
+  opt.transient = 1;
+  opt.threads = 1;
+  const MonteCarloResult one = RunMonteCarlo(design, lin, opt);
+  opt.threads = 2;
+  const MonteCarloResult two = RunMonteCarlo(design, lin, opt);
+  EXPECT_EQ(two.threads, 2);
+  EXPECT_EQ(one.mean_squares, two.mean_squares);
+  opt.seed = 2;
+  const MonteCarloResult other = RunMonteCarlo(design, lin, opt);
+  EXPECT_NE(one.mean_squares, other.mean_squares);
+}
+
+TEST(MonteCarlo, FftAndPhasorRoadSamplingGiveTheSameRealization) {
+  const Design design = testing::SeedDesign(2.0);
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  MonteCarloOptions opt;
+  opt.duration = 3;
+  opt.transient = 0.5;
+  SeriesSampling used;
+  const RealizationResult fft = RunRealization(design, lin, opt, 5, nullptr, SeriesSampling::kFft, &used);
+  EXPECT_EQ(used, SeriesSampling::kFft);
+  const RealizationResult phasor = RunRealization(design, lin, opt, 5, nullptr, SeriesSampling::kPhasor, &used);
+  EXPECT_EQ(used, SeriesSampling::kPhasor);
+  for (int c = 0; c < output::kCount; ++c) {
+    EXPECT_NEAR(fft.mean_square(c), phasor.mean_square(c), 1e-8 * phasor.mean_square(c)) << c;
+  }
+}
+
+}  // namespace
+}  // namespace halfcar

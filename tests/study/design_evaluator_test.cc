@@ -1,0 +1,143 @@
+#include "study/design_evaluator.h"
+
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "study/design_spec.h"
+#include "study/evaluate.h"
+#include "study/json_pointer_design.h"
+#include "study/sweep.h"
+#include "study_test_util.h"
+
+namespace halfcar::study {
+namespace {
+
+// Linear springs (alpha = 1), passive, I = M a b: the half car splits into two quarter cars
+// with closed-form rms (physics notes §4).
+nlohmann::json QuarterCarDesign() {
+  nlohmann::json d = testing::SeedDesign();
+  d["vehicle"]["front"]["alpha"] = 1.0;
+  d["vehicle"]["rear"]["alpha"] = 1.0;
+  const double M = d["vehicle"]["sprung_mass"], a = d["vehicle"]["front"]["cg_distance"],
+               b = d["vehicle"]["rear"]["cg_distance"];
+  d["vehicle"]["pitch_inertia"] = M * a * b;
+  d["control"] = {{"law", "passive"}};
+  return d;
+}
+
+double QuarterCarStrokeRms(const nlohmann::json& d, double damping) {
+  const double M = d["vehicle"]["sprung_mass"], a = d["vehicle"]["front"]["cg_distance"],
+               b = d["vehicle"]["rear"]["cg_distance"], mu = d["vehicle"]["front"]["unsprung_mass"];
+  const double c = d["road"]["roughness"], V = d["road"]["speed"];
+  const double ms = M * b / (a + b), q = 2 * std::numbers::pi * c * V;
+  return std::sqrt(q * (ms + mu) / (2 * damping));
+}
+
+TEST(DesignEvaluator, MetricsMatchTheQuarterCarClosedForm) {
+  const nlohmann::json design = QuarterCarDesign();
+  DesignEvaluator evaluator(design, "", {"/vehicle/front/damping"}, nullptr);
+  evaluator.SetMetrics({"/rms/front/suspension_stroke", "/rms/body/heave_acceleration"}, {});
+  for (double damping : {800.0, 1290.0, 2500.0}) {
+    const auto e = evaluator.Evaluate({damping});
+    ASSERT_TRUE(e.ok) << e.reason;
+    EXPECT_NEAR(e.metrics[0], QuarterCarStrokeRms(design, damping), 1e-9 * e.metrics[0]) << damping;
+  }
+  EXPECT_EQ(evaluator.computed(), 3);
+  EXPECT_EQ(evaluator.records().size(), 3u);
+}
+
+TEST(DesignEvaluator, SameAsEvaluatingTheEditedSpecDirectly) {
+  nlohmann::json design = testing::SeedDesign();
+  DesignEvaluator evaluator(design, "", {"/control/preview_distance", "/road/speed"}, nullptr);
+  evaluator.SetMetrics({"/rms/front/tyre_deflection", "/performance_index"}, {"/performance_index"});
+  const auto e = evaluator.Evaluate({1.5, 25.0});
+  ASSERT_TRUE(e.ok);
+  design["control"]["preview_distance"] = 1.5;
+  design["road"]["speed"] = 25.0;
+  const Design d = ParseDesignSpec(design, "");
+  const auto direct = halfcar::Evaluate(d);
+  EXPECT_EQ(e.metrics[0], direct.response.front.tyre_deflection);
+  EXPECT_EQ(e.metrics[1], direct.response.performance_index);
+}
+
+TEST(DesignEvaluator, FailuresAreOutcomesWithTheirReason) {
+  nlohmann::json design = testing::SeedDesign();
+  DesignEvaluator evaluator(design, "", {"/vehicle/front/damping"}, nullptr);
+  evaluator.SetMetrics({"/rms/front/tyre_deflection"}, {"/rms/front/tyre_deflection"});
+  const auto invalid = evaluator.Evaluate({-5.0});
+  EXPECT_FALSE(invalid.ok);
+  EXPECT_NE(invalid.reason.find("/vehicle/front/damping: -5"), std::string::npos) << invalid.reason;
+  EXPECT_TRUE(std::isnan(invalid.metrics[0]));
+
+  design["linearization"] = {{"max_iterations", 1}};
+  DesignEvaluator stuck(design, "", {"/vehicle/front/damping"}, nullptr);
+  stuck.SetMetrics({"/rms/front/tyre_deflection"}, {});
+  const auto unconverged = stuck.Evaluate({1290.0});
+  EXPECT_FALSE(unconverged.ok);
+  EXPECT_FALSE(unconverged.reason.empty());
+  EXPECT_EQ(stuck.failed(), 1);
+
+  // A required metric the design does not produce (passive law: no performance index).
+  nlohmann::json passive = testing::SeedDesign();
+  passive["control"] = {{"law", "passive"}};
+  DesignEvaluator no_index(passive, "", {"/vehicle/front/damping"}, nullptr);
+  no_index.SetMetrics({"/performance_index"}, {"/performance_index"});
+  const auto missing = no_index.Evaluate({1290.0});
+  EXPECT_FALSE(missing.ok);
+  EXPECT_NE(missing.reason.find("/performance_index"), std::string::npos);
+}
+
+TEST(DesignEvaluator, StoreServesRepeatsBitForBit) {
+  const auto dir = testing::FreshDir("evaluator_store");
+  EvaluationStore store((dir / "e.sqlite").string());
+  DesignEvaluator evaluator(testing::SeedDesign(), "", {"/control/preview_distance"}, &store);
+  evaluator.SetMetrics({"/rms/front/tyre_deflection", "/rms/rear/control_force"}, {});
+  const auto first = evaluator.Evaluate({0.75});
+  const auto again = evaluator.Evaluate({0.75});
+  const auto failed = evaluator.Evaluate({-1.0});
+  const auto failed_again = evaluator.Evaluate({-1.0});
+  EXPECT_EQ(evaluator.computed(), 2);
+  EXPECT_EQ(evaluator.repeated(), 2);
+  EXPECT_EQ(evaluator.from_store(), 0);
+  EXPECT_EQ(store.Count(), 2);
+  EXPECT_EQ(first.metrics[0], again.metrics[0]);
+  EXPECT_EQ(first.metrics[1], again.metrics[1]);
+  EXPECT_FALSE(failed_again.ok);
+  EXPECT_EQ(failed.reason, failed_again.reason);
+  const auto records = evaluator.records();
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_EQ(records[0].source, EvaluationSource::kComputed);
+  EXPECT_EQ(records[1].source, EvaluationSource::kRepeat);
+  // A second evaluator (a later run) finds the records of the first.
+  DesignEvaluator later(testing::SeedDesign(), "", {"/control/preview_distance"}, &store);
+  later.SetMetrics({"/rms/front/tyre_deflection", "/rms/rear/control_force"}, {});
+  const auto stored = later.Evaluate({0.75});
+  EXPECT_EQ(later.computed(), 0);
+  EXPECT_EQ(later.from_store(), 1);
+  EXPECT_EQ(stored.metrics, first.metrics);
+}
+
+TEST(DesignEvaluator, ParallelEvaluationEqualsSerial) {
+  const nlohmann::json design = testing::SeedDesign();
+  std::vector<double> distances;
+  for (int i = 0; i < 24; ++i) distances.push_back(0.2 * i);
+  auto run = [&](int threads) {
+    DesignEvaluator evaluator(design, "", {"/control/preview_distance"}, nullptr);
+    evaluator.SetMetrics({"/rms/front/tyre_deflection", "/rms/body/heave_acceleration"}, {});
+    ParallelFor(static_cast<long>(distances.size()), threads,
+                [&](long i) { evaluator.Evaluate({distances[static_cast<size_t>(i)]}, i); });
+    return evaluator.records();
+  };
+  const auto serial = run(1), parallel = run(2);
+  ASSERT_EQ(serial.size(), parallel.size());
+  for (size_t i = 0; i < serial.size(); ++i) {
+    EXPECT_EQ(serial[i].values, parallel[i].values);
+    EXPECT_EQ(serial[i].evaluation.metrics, parallel[i].evaluation.metrics) << i;
+  }
+}
+
+}  // namespace
+}  // namespace halfcar::study

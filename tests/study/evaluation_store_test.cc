@@ -1,0 +1,82 @@
+#include "study/evaluation_store.h"
+
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "io/errors.h"
+
+namespace halfcar::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempFile(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("halfcar_store_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / name;
+  fs::remove(file);
+  fs::remove(file.string() + "-wal");
+  fs::remove(file.string() + "-shm");
+  return file;
+}
+
+TEST(EvaluationStore, StoresAndFindsByExactDesign) {
+  const fs::path file = TempFile("a.sqlite");
+  EvaluationStore store(file.string());
+  EXPECT_EQ(store.Count(), 0);
+  EXPECT_FALSE(store.Find("{\"x\":1.0}"));
+  store.Put("{\"x\":1.0}", {true, "", "{\"rms\":1}", 0.25});
+  store.Put("{\"x\":2.0}", {false, "no stabilizing solution", "", 0.5});
+  EXPECT_EQ(store.Count(), 2);
+  const auto a = store.Find("{\"x\":1.0}");
+  ASSERT_TRUE(a);
+  EXPECT_TRUE(a->ok);
+  EXPECT_EQ(a->output, "{\"rms\":1}");
+  EXPECT_EQ(a->wall_time, 0.25);
+  const auto b = store.Find("{\"x\":2.0}");
+  ASSERT_TRUE(b);
+  EXPECT_FALSE(b->ok);
+  EXPECT_EQ(b->reason, "no stabilizing solution");
+  EXPECT_FALSE(store.Find("{\"x\":1.00}"));  // the key is the exact text
+}
+
+TEST(EvaluationStore, SurvivesReopening) {
+  const fs::path file = TempFile("b.sqlite");
+  {
+    EvaluationStore store(file.string());
+    store.Put("d", {true, "", "{}", 1.0});
+  }
+  EvaluationStore again(file.string());
+  EXPECT_EQ(again.Count(), 1);
+  ASSERT_TRUE(again.Find("d"));
+}
+
+TEST(EvaluationStore, ConcurrentWritersLoseNothing) {
+  const fs::path file = TempFile("c.sqlite");
+  EvaluationStore store(file.string());
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&store, t]() {
+      for (int i = 0; i < 50; ++i) store.Put(std::to_string(t * 1000 + i), {true, "", "{}", 0});
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(store.Count(), 200);
+}
+
+TEST(EvaluationStore, ANonDatabaseFileIsAnInputError) {
+  const fs::path file = TempFile("d.sqlite");
+  {
+    std::FILE* f = std::fopen(file.c_str(), "w");
+    std::fputs("this is not a database, just some text that is long enough to matter\n", f);
+    std::fclose(f);
+  }
+  EXPECT_THROW(EvaluationStore(file.string()), InputError);
+  EXPECT_THROW(EvaluationStore("/nonexistent_dir_halfcar/x.sqlite"), InputError);
+}
+
+}  // namespace
+}  // namespace halfcar::study

@@ -1,0 +1,204 @@
+#include "study/study_runner.h"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "io/errors.h"
+#include "io/json_reader.h"
+#include "study/design_spec.h"
+#include "study_test_util.h"
+
+namespace halfcar::study {
+namespace {
+
+std::vector<std::vector<std::string>> ReadCsv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, ',')) row.push_back(field);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Linear springs, passive, I = M a b: the front stroke has a closed form (physics notes §4).
+nlohmann::json QuarterCarSweep() {
+  nlohmann::json doc = testing::SeedDesign();
+  for (const char* axle : {"front", "rear"}) doc["vehicle"][axle]["alpha"] = 1.0;
+  doc["vehicle"]["pitch_inertia"] = 730 * 1.011 * 1.803;
+  doc["control"] = {{"law", "passive"}};
+  doc["name"] = "quarter";
+  doc["study"] = nlohmann::json::parse(R"({
+    "kind": "sweep",
+    "variables": [{"path": "/vehicle/front/damping", "values": [800, 1290, 2500]},
+                  {"path": "/road/speed", "values": [10, 20]}],
+    "objectives": [{"metric": "/rms/body/heave_acceleration"}],
+    "constraints": [{"metric": "/rms/front/suspension_stroke", "max": 0.012}],
+    "figures": [{"name": "stroke", "x": "/vehicle/front/damping", "series": "/road/speed",
+                 "y": "/rms/front/suspension_stroke", "y_scale": 1000}]})");
+  return doc;
+}
+
+double StrokeRms(double damping, double speed) {
+  const double ms = 730 * 1.803 / (1.011 + 1.803), mu = 40;
+  const double q = 2 * std::numbers::pi * 1e-5 * speed;
+  return std::sqrt(q * (ms + mu) / (2 * damping));
+}
+
+TEST(RunStudy, SweepFigureHoldsTheClosedFormAndRerunComputesNothing) {
+  const auto dir = testing::FreshDir("runner_sweep");
+  const StudySpec spec = ParseStudySpec(QuarterCarSweep(), "");
+  RunOptions options;
+  options.out_dir = dir.string();
+  options.plots = false;
+  options.progress = false;
+  const RunResult first = RunStudy(spec, options);
+  EXPECT_EQ(first.evaluations, 6);
+  EXPECT_EQ(first.computed, 6);
+  EXPECT_EQ(first.from_store, 0);
+  EXPECT_EQ(first.failed, 0);
+
+  const auto fig = ReadCsv(dir / "stroke.csv");
+  ASSERT_EQ(fig.size(), 4u);  // header + 3 dampings
+  ASSERT_EQ(fig[0].size(), 3u);
+  EXPECT_EQ(fig[0][0], "/vehicle/front/damping");
+  const double dampings[] = {800, 1290, 2500}, speeds[] = {10, 20};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(std::stod(fig[i + 1][0]), dampings[i]);
+    for (int j = 0; j < 2; ++j) {
+      const double expected = 1000 * StrokeRms(dampings[i], speeds[j]);
+      EXPECT_NEAR(std::stod(fig[i + 1][j + 1]), expected, 1e-8 * expected);
+    }
+  }
+  const auto rows = ReadCsv(dir / "evaluations.csv");
+  EXPECT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows[0][1], "/vehicle/front/damping");
+  EXPECT_EQ(rows[0][2], "/road/speed");
+
+  // Best feasible design: the constraint (stroke <= 12 mm) excludes low damping at 20 m/s;
+  // the best heave acceleration among the rest, found independently here.
+  const nlohmann::json summary = io::ReadJsonFile((dir / "summary.json").string());
+  ASSERT_TRUE(summary.contains("best"));
+  EXPECT_EQ(summary["study"], QuarterCarSweep());
+  EXPECT_TRUE(summary.contains("version"));
+  const nlohmann::json best_design = summary["best"]["design"];
+  EXPECT_NO_THROW(ParseDesignSpec(best_design, "", {"name"}));
+  double best = 1e300;
+  const auto header = rows[0];
+  const size_t heave = std::find(header.begin(), header.end(), "/rms/body/heave_acceleration") - header.begin();
+  const size_t stroke = std::find(header.begin(), header.end(), "/rms/front/suspension_stroke") - header.begin();
+  ASSERT_LT(heave, header.size());
+  for (size_t r = 1; r < rows.size(); ++r) {
+    if (std::stod(rows[r][stroke]) <= 0.012) best = std::min(best, std::stod(rows[r][heave]));
+  }
+  EXPECT_EQ(summary["best"]["metrics"]["/rms/body/heave_acceleration"].get<double>(), best);
+
+  const RunResult second = RunStudy(spec, options);
+  EXPECT_EQ(second.computed, 0);
+  EXPECT_EQ(second.from_store, 6);
+  EXPECT_EQ(ReadCsv(dir / "stroke.csv"), fig);
+}
+
+TEST(RunStudy, MetricPointersAreCheckedAgainstTheEvaluateOutput) {
+  auto error_of = [](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json doc = QuarterCarSweep();
+    edit(doc);
+    RunOptions options;
+    options.out_dir = testing::FreshDir("runner_bad").string();
+    options.plots = false;
+    options.progress = false;
+    try {
+      RunStudy(ParseStudySpec(doc, ""), options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of([](auto& d) { d["study"]["objectives"][0]["metric"] = "/rms/body/heave"; })
+                .rfind("/study/objectives/0/metric: \"/rms/body/heave\" is not allowed", 0),
+            0u);
+  EXPECT_EQ(error_of([](auto& d) { d["study"]["constraints"][0]["metric"] = "/rms/front"; })
+                .rfind("/study/constraints/0/metric: ", 0),
+            0u);
+  // Passive design: no performance index.
+  EXPECT_EQ(error_of([](auto& d) { d["study"]["figures"][0]["y"] = "/performance_index"; })
+                .rfind("/study/figures/0/y: \"/performance_index\"", 0),
+            0u);
+}
+
+// One variable with a known optimum: the quarter car's mean-square tyre deflection is
+// q/(2 cs) [A + B cs^2] (physics notes §4), minimal at cs* = sqrt(A / B).
+TEST(RunStudy, OptimizeFindsTheClosedFormOptimalDamping) {
+  const double ms = 730 * 1.803 / (1.011 + 1.803), mu = 40, M = ms + mu, kt = 175500, ks = 19960;
+  const double A = mu + ks * ks * M * M * M / (kt * kt * ms * ms) - 2 * ks * mu * M / (kt * ms);
+  const double B = M * M / (kt * ms * ms);
+  const double c_star = std::sqrt(A / B);
+  nlohmann::json doc = QuarterCarSweep();
+  doc["name"] = "opt";
+  doc["study"] = nlohmann::json::parse(R"({
+    "kind": "optimize",
+    "variables": [{"path": "/vehicle/front/damping", "lower": 300, "upper": 6000, "initial": 1000,
+                   "scale": "log"}],
+    "objectives": [{"metric": "/rms/front/tyre_deflection"}],
+    "optimizer": {"library": "nlopt", "algorithm": "LN_BOBYQA", "relative_tolerance": 1e-10}})");
+  RunOptions options;
+  options.out_dir = testing::FreshDir("runner_opt").string();
+  options.plots = false;
+  options.progress = false;
+  for (const char* library : {"nlopt", "ipopt"}) {
+    doc["study"]["optimizer"]["library"] = library;
+    if (std::string(library) == "ipopt") doc["study"]["optimizer"].erase("algorithm");
+    const RunResult r = RunStudy(ParseStudySpec(doc, ""), options);
+    const auto& result = r.summary["result"];
+    ASSERT_TRUE(result["success"].get<bool>()) << library << ": " << result.dump();
+    const double c_opt = result["best"]["values"]["/vehicle/front/damping"];
+    // The minimum is flat (quadratic): 1e-8 in the objective is ~1e-4 in cs.
+    EXPECT_NEAR(c_opt, c_star, 2e-3 * c_star) << library;
+    EXPECT_GT(r.evaluations, 3);
+  }
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(options.out_dir) / "best_design.json"));
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(options.out_dir) / "convergence.csv"));
+}
+
+// The Monte Carlo figures: the linear column is the evaluate result, the simulation agrees
+// with it within sampling and band-limit error, and a rerun simulates nothing again.
+TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
+  nlohmann::json doc = testing::SeedDesign();
+  doc["name"] = "mc";
+  doc["monte_carlo"] = {{"realizations", 3}, {"duration", 12}, {"transient", 2}, {"seed", 7}};
+  doc["study"] = nlohmann::json::parse(R"({
+    "kind": "sweep",
+    "variables": [{"path": "/control/preview_distance", "values": [0, 2]}],
+    "monte_carlo": {"x": "/road/speed", "x_values": [20], "series": "/control/preview_distance",
+                    "series_values": [2],
+                    "figures": [{"name": "stroke_mc", "y": "/rms/front/suspension_stroke"}]}})");
+  RunOptions options;
+  options.out_dir = testing::FreshDir("runner_mc").string();
+  options.plots = false;
+  options.progress = false;
+  const RunResult first = RunStudy(ParseStudySpec(doc, ""), options);
+  EXPECT_EQ(first.summary["monte_carlo"]["computed"], 1);
+  const auto rows = ReadCsv(std::filesystem::path(options.out_dir) / "stroke_mc.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_EQ(rows[1].size(), 5u);
+  // Seed vehicle at 20 m/s, P_d = 2 m: 7.9984 mm (physics notes §4).
+  EXPECT_NEAR(std::stod(rows[1][1]), 7.9984e-3, 1e-7);
+  const double simulated = std::stod(rows[1][3]), error = std::stod(rows[1][4]);
+  EXPECT_GT(error, 0);
+  EXPECT_NEAR(simulated, std::stod(rows[1][2]), std::max(4 * error, 0.03 * simulated));
+  const RunResult second = RunStudy(ParseStudySpec(doc, ""), options);
+  EXPECT_EQ(second.summary["monte_carlo"]["computed"], 0);
+  EXPECT_EQ(second.summary["monte_carlo"]["from_store"], 1);
+  EXPECT_EQ(ReadCsv(std::filesystem::path(options.out_dir) / "stroke_mc.csv"), rows);
+}
+
+}  // namespace
+}  // namespace halfcar::study

@@ -1,0 +1,36 @@
+#pragma once
+// Shared by the study tests: the seed vehicle as a design document and small study builders.
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "io/json_reader.h"
+
+namespace halfcar::study::testing {
+
+inline std::string SourceDir() { return HALFCAR_SOURCE_DIR; }
+inline std::string StudiesDir() { return SourceDir() + "/studies"; }
+
+inline nlohmann::json SeedDesign() {
+  nlohmann::json spec = io::ReadJsonFile(StudiesDir() + "/seed_vehicle.json");
+  return spec;
+}
+
+// A study over the seed vehicle with the given study block (design inline).
+inline nlohmann::json StudyWith(const nlohmann::json& study_block, const std::string& name = "t") {
+  nlohmann::json doc = SeedDesign();
+  doc["name"] = name;
+  doc["study"] = study_block;
+  return doc;
+}
+
+inline std::filesystem::path FreshDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("halfcar_study_test_" + std::to_string(::getpid())) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace halfcar::study::testing
