@@ -124,7 +124,7 @@ MonteCarloFiguresResult RunMonteCarloFigures(const StudySpec& spec, EvaluationSt
       for (size_t k = 4; k < row.size(); k += 4) row[k] = FormatNumber(2 * std::stod(row[k]));
     }
     WriteCsv((fs::path(dir) / (f.name + "_2se.csv")).string(), two_se);
-    PlotSpec plot{f.title, f.x_label, f.y_label, {}, false, false, "top left"};
+    PlotSpec plot{f.title, f.x_label, f.y_label, {}, false, false, "top left", ""};
     const char* dashes[] = {"dt 1", "dt 2", "dt 3", "dt 4"};
     for (size_t s = 0; s < mc.series_values.size(); ++s) {
       const int base = 2 + 4 * static_cast<int>(s);

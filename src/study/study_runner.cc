@@ -331,7 +331,7 @@ void RunOptimize(Context& c, nlohmann::json& summary) {
     }
     WriteCsv(c.File("convergence.csv"), t);
     c.Plot({"Convergence: " + c.spec.name, "evaluation", "best feasible " + c.spec.objectives[0].metric,
-            {{"convergence.csv", 1, 2, "best so far", "lines lw 2"}}, false, false, "top right"},
+            {{"convergence.csv", 1, 2, "best so far", "lines lw 2"}}, false, false, "top right", ""},
            "convergence.png");
     if (r.x.size() > 0) {
       io::WriteFileAtomically(c.File("best_design.json"), DesignSpecAt(c, ToStd(r.x)).dump(2) + "\n");
@@ -386,7 +386,7 @@ void RunOptimize(Context& c, nlohmann::json& summary) {
             {{"optimum.csv", 1, k + 2, name, "linespoints pt 7 lw 2"}}, false,
             k < static_cast<int>(c.spec.variables.size()) &&
                 c.spec.variables[k].scale == optimization::VariableScale::kLog,
-            "top left"},
+            "top left", ""},
            png);
   }
   CsvTable t;
@@ -403,7 +403,7 @@ void RunOptimize(Context& c, nlohmann::json& summary) {
   }
   WriteCsv(c.File("convergence.csv"), t);
   PlotSpec plot{"Convergence: " + c.spec.name, "evaluation",
-                "best feasible " + c.spec.objectives[0].metric, {}, false, false, "top right"};
+                "best feasible " + c.spec.objectives[0].metric, {}, false, false, "top right", ""};
   for (size_t i = 0; i < histories.size(); ++i) {
     plot.curves.push_back({"convergence.csv", 1, static_cast<int>(i) + 2, t.header[i + 1], "lines lw 2"});
   }
@@ -477,7 +477,7 @@ void RunPareto(Context& c, nlohmann::json& summary) {
   const int o0 = MetricIndex(c.problem.metric_names, c.spec.objectives[0].metric);
   const int o1 = MetricIndex(c.problem.metric_names, c.spec.objectives[1].metric);
   PlotSpec plot{"Pareto front: " + c.spec.name, c.spec.objectives[0].metric,
-                c.spec.objectives[1].metric, {}, false, false, "top right"};
+                c.spec.objectives[1].metric, {}, false, false, "top right", ""};
   WriteEvaluationsCsv(c);  // the plot reads it
   plot.curves.push_back({"evaluations.csv", 2 + nf + nv + o0, 2 + nf + nv + o1, "all evaluations",
                          "points pt 7 ps 0.3 lc rgb '#b0b0b0'"});
