@@ -75,9 +75,28 @@ HalfCarResponse ComputeHalfCarResponse(const VehicleParameters& vehicle,
 HalfCarResponse HalfCarResponseFromGramian(const Eigen::MatrixXd& gram,
                                            const ControlParameters& control,
                                            const RoadParameters& road, bool controlled) {
+  return HalfCarResponseFromCovariance(2.0 * M_PI * road.roughness * road.speed * gram, control,
+                                       controlled);
+}
+
+namespace {
+
+GaussianStrokeStatistics StrokeStatistics(const Eigen::Matrix4d& P, int v, int z) {
+  GaussianStrokeStatistics s;
+  s.velocity_std = std::sqrt(std::max(P(v, v), 0.0));
+  s.z_std = std::sqrt(std::max(P(z, z), 0.0));
+  const double denom = s.velocity_std * s.z_std;
+  s.correlation = denom > 0 ? P(v, z) / denom : 0.0;
+  return s;
+}
+
+}  // namespace
+
+HalfCarResponse HalfCarResponseFromCovariance(Eigen::MatrixXd covariance,
+                                              const ControlParameters& control, bool controlled) {
   namespace o = output;
   HalfCarResponse r;
-  r.covariance = 2.0 * M_PI * road.roughness * road.speed * gram;
+  r.covariance = std::move(covariance);
   const Eigen::MatrixXd& P = r.covariance;
   auto rms = [&](int i) { return std::sqrt(std::max(P(i, i), 0.0)); };
   r.front = {rms(o::kFrontTyreDeflection), rms(o::kFrontStroke), rms(o::kFrontControlForce),
@@ -86,11 +105,12 @@ HalfCarResponse HalfCarResponseFromGramian(const Eigen::MatrixXd& gram,
             rms(o::kRearHysteretic), rms(o::kRearStrokeVelocity)};
   r.heave_acceleration = rms(o::kHeaveAcceleration);
   r.pitch_acceleration = rms(o::kPitchAcceleration);
-  Eigen::Matrix4d stroke_gram;
+  Eigen::Matrix4d stroke;
   for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) stroke_gram(i, j) = gram(kStrokeOutputs[i], kStrokeOutputs[j]);
+    for (int j = 0; j < 4; ++j) stroke(i, j) = P(kStrokeOutputs[i], kStrokeOutputs[j]);
   }
-  StrokeStatisticsFromGramian(stroke_gram, road, r.front_stroke, r.rear_stroke);
+  r.front_stroke = StrokeStatistics(stroke, 0, 1);
+  r.rear_stroke = StrokeStatistics(stroke, 2, 3);
   if (controlled) {
     r.performance_index =
         control.front.tyre_deflection * P(o::kFrontTyreDeflection, o::kFrontTyreDeflection) +
@@ -106,16 +126,8 @@ HalfCarResponse HalfCarResponseFromGramian(const Eigen::MatrixXd& gram,
 void StrokeStatisticsFromGramian(const Eigen::Matrix4d& gram, const RoadParameters& road,
                                  GaussianStrokeStatistics& front, GaussianStrokeStatistics& rear) {
   const Eigen::Matrix4d P = 2.0 * M_PI * road.roughness * road.speed * gram;
-  auto stats = [&](int v, int z) {
-    GaussianStrokeStatistics s;
-    s.velocity_std = std::sqrt(std::max(P(v, v), 0.0));
-    s.z_std = std::sqrt(std::max(P(z, z), 0.0));
-    const double denom = s.velocity_std * s.z_std;
-    s.correlation = denom > 0 ? P(v, z) / denom : 0.0;
-    return s;
-  };
-  front = stats(0, 1);
-  rear = stats(2, 3);
+  front = StrokeStatistics(P, 0, 1);
+  rear = StrokeStatistics(P, 2, 3);
 }
 
 }  // namespace halfcar

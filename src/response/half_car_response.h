@@ -58,6 +58,10 @@ std::vector<RoadStepHit> HalfCarRoadHits(const LinearHalfCar& model, const Previ
 // Which algorithm computes the Gramian.
 enum class GramianMethod { kSpectral, kVanLoan, kFrequencyDomain };
 
+// Stationary response from the covariance E[o o'] of the kCount outputs.
+HalfCarResponse HalfCarResponseFromCovariance(Eigen::MatrixXd covariance,
+                                              const ControlParameters& control, bool controlled);
+
 // Stationary response from the step-response Gramian of the kCount outputs.
 HalfCarResponse HalfCarResponseFromGramian(const Eigen::MatrixXd& gramian,
                                            const ControlParameters& control,

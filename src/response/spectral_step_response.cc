@@ -92,7 +92,7 @@ struct SpectralImpl {
     const Eigen::Index n = loop.Ac.rows();
     std::sort(hits.begin(), hits.end(),
               [](const RoadStepHit& a, const RoadStepHit& b) { return a.time < b.time; });
-    Eigen::EigenSolver<Eigen::MatrixXd> eig(loop.Ac, true);
+    Eigen::EigenSolver<Eigen::Matrix<double, N, N>> eig(loop.Ac, true);
     if (eig.info() != Eigen::Success) {
       throw SolverError("response: eigen-decomposition of the closed loop failed");
     }

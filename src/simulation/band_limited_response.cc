@@ -10,39 +10,6 @@
 
 namespace halfcar {
 
-void FillResponseFromCovariance(const ControlParameters& control, bool active,
-                                HalfCarResponse& r) {
-  namespace o = output;
-  const Eigen::MatrixXd& P = r.covariance;
-  auto rms = [&](int i) { return std::sqrt(std::max(P(i, i), 0.0)); };
-  r.front = {rms(o::kFrontTyreDeflection), rms(o::kFrontStroke), rms(o::kFrontControlForce),
-             rms(o::kFrontHysteretic), rms(o::kFrontStrokeVelocity)};
-  r.rear = {rms(o::kRearTyreDeflection), rms(o::kRearStroke), rms(o::kRearControlForce),
-            rms(o::kRearHysteretic), rms(o::kRearStrokeVelocity)};
-  r.heave_acceleration = rms(o::kHeaveAcceleration);
-  r.pitch_acceleration = rms(o::kPitchAcceleration);
-  auto stats = [&](int v, int z) {
-    GaussianStrokeStatistics s;
-    s.velocity_std = rms(v);
-    s.z_std = rms(z);
-    const double d = s.velocity_std * s.z_std;
-    s.correlation = d > 0 ? P(v, z) / d : 0.0;
-    return s;
-  };
-  r.front_stroke = stats(o::kFrontStrokeVelocity, o::kFrontHysteretic);
-  r.rear_stroke = stats(o::kRearStrokeVelocity, o::kRearHysteretic);
-  r.performance_index = 0;
-  if (active) {
-    r.performance_index =
-        control.front.tyre_deflection * P(o::kFrontTyreDeflection, o::kFrontTyreDeflection) +
-        control.front.suspension_stroke * P(o::kFrontStroke, o::kFrontStroke) +
-        control.rear.tyre_deflection * P(o::kRearTyreDeflection, o::kRearTyreDeflection) +
-        control.rear.suspension_stroke * P(o::kRearStroke, o::kRearStroke) +
-        control.front.control_force * P(o::kFrontControlForce, o::kFrontControlForce) +
-        control.rear.control_force * P(o::kRearControlForce, o::kRearControlForce);
-  }
-}
-
 HalfCarResponse BandLimitedHalfCarResponse(const VehicleParameters& vehicle,
                                            const LinearHalfCar& model,
                                            const PreviewLqrGains& gains,
@@ -87,11 +54,9 @@ HalfCarResponse BandLimitedHalfCarResponse(const VehicleParameters& vehicle,
     }
     w0 += width;
   }
-  HalfCarResponse r;
-  r.covariance = 2.0 * road.roughness * road.speed * integral;
-  r.covariance = 0.5 * (r.covariance + r.covariance.transpose()).eval();
-  FillResponseFromCovariance(control, gains.active, r);
-  return r;
+  const Eigen::MatrixXd covariance = 2.0 * road.roughness * road.speed * integral;
+  return HalfCarResponseFromCovariance(0.5 * (covariance + covariance.transpose()), control,
+                                       gains.active);
 }
 
 }  // namespace halfcar

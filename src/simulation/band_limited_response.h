@@ -20,8 +20,4 @@ HalfCarResponse BandLimitedHalfCarResponse(const VehicleParameters& vehicle,
                                            const ControlParameters& control,
                                            const RoadParameters& road, double cutoff);  // [rad/s]
 
-// Fills rms, (v, z) statistics and performance index of `r` from r.covariance.
-void FillResponseFromCovariance(const ControlParameters& control, bool active,
-                                HalfCarResponse& r);
-
 }  // namespace halfcar
