@@ -54,8 +54,9 @@ bool Admissible(const Coefficients& x) {
   return x.allFinite() && x[1] < 0.0 && x[3] < 0.0;
 }
 
-// Starting point: C = A, K from the n = 1 closure with a nominal stroke-velocity scale, so
-// that the first controller design sees a stable hysteretic mode.
+// Starting point: C = A (no hysteresis yet) and a small negative K (-0.1 A per second), so
+// that the first controller design sees a stable hysteretic mode (K = 0 leaves a mode at
+// zero and the Riccati equation without a stabilizing solution).
 Coefficients InitialGuess(const Design& d) {
   auto guess = [](const BoucWenParameters& p) {
     const double k = -std::max(0.1 * p.A, 1e-3);
