@@ -4,13 +4,11 @@
 #include <vector>
 
 #include "fitting/loop_data.h"
+#include "io/gnuplot.h"
 
 namespace halfcar::fitting {
 
-struct PlotOutcome {
-  bool written = false;
-  std::string message;  // why not, when not written
-};
+using PlotOutcome = io::PlotOutcome;
 
 // Writes `png_file` (via a temporary name, so no partial image remains). A missing or
 // failing gnuplot is reported in the outcome, never thrown: the fit itself stands.

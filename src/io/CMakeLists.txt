@@ -1,1 +1,1 @@
-target_sources(halfcar_lib PRIVATE json_reader.cc result_writer.cc)
+target_sources(halfcar_lib PRIVATE json_reader.cc result_writer.cc gnuplot.cc)

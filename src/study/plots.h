@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "io/gnuplot.h"
+
 namespace halfcar::study {
 
 struct PlotCurve {
@@ -24,10 +26,7 @@ struct PlotSpec {
   std::string settings;           // extra gnuplot commands before `plot` (e.g. a range)
 };
 
-struct PlotOutcome {
-  bool written = false;
-  std::string message;  // why not, when not written
-};
+using PlotOutcome = io::PlotOutcome;
 
 // The gnuplot script that draws `plot` into `png_file`.
 std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file);
