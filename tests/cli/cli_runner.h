@@ -8,6 +8,7 @@
 #include <string>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace halfcar::testing {
 
@@ -37,6 +38,24 @@ inline CliResult RunHalfcar(const std::string& args) {
   r.err = ReadWholeFile(err);
   std::filesystem::remove(out);
   std::filesystem::remove(err);
+  return r;
+}
+
+// Runs the halfcar executable with stderr merged into stdout (for messages whose stream
+// does not matter to the test).
+struct MergedCliResult {
+  int exit_code = -1;
+  std::string output;  // stderr and stdout together
+};
+
+inline MergedCliResult RunHalfcarMerged(const std::string& arguments) {
+  MergedCliResult r;
+  const std::string command = std::string(HALFCAR_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (pipe && fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
 

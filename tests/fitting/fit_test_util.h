@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "cli/cli_runner.h"
 #include "fitting/loop_data.h"
 
 namespace halfcar::fitting::testing {
@@ -27,20 +28,9 @@ inline void WriteCsv(const LoopData& loop, const std::filesystem::path& file) {
     out << loop.time[i] << "," << loop.displacement[i] << "," << loop.force[i] << "\n";
 }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;  // stderr and stdout together
-};
-
-inline RunResult Run(const std::string& arguments) {
-  RunResult r;
-  const std::string command = std::string(HALFCAR_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (pipe && fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pipe ? pclose(pipe) : -1;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+// The CLI, stderr merged into stdout.
+inline halfcar::testing::MergedCliResult Run(const std::string& arguments) {
+  return halfcar::testing::RunHalfcarMerged(arguments);
 }
 
 }  // namespace halfcar::fitting::testing

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/cli_runner.h"
 #include "simulation_test_util.h"
 
 namespace halfcar {
@@ -15,21 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;
-};
-
-RunResult RunCli(const std::string& arguments) {
-  RunResult r;
-  const std::string command = std::string(HALFCAR_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (pipe && fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pipe ? pclose(pipe) : -1;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing::RunHalfcarMerged;
 
 fs::path WriteSpec(const std::string& name, const nlohmann::json& monte_carlo) {
   const fs::path dir = fs::temp_directory_path() / ("halfcar_simulate_" + name);
@@ -44,7 +31,7 @@ fs::path WriteSpec(const std::string& name, const nlohmann::json& monte_carlo) {
 TEST(SimulateCommand, WritesResultAndHistories) {
   const fs::path dir = WriteSpec("ok", {{"realizations", 2}, {"duration", 6}, {"transient", 1},
                                         {"seed", 9}, {"threads", 2}});
-  const auto r = RunCli("simulate " + (dir / "spec.json").string() + " -o " +
+  const auto r = RunHalfcarMerged("simulate " + (dir / "spec.json").string() + " -o " +
                      (dir / "out.json").string() + " --histories " + (dir / "hist").string() +
                      " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -91,14 +78,14 @@ TEST(SimulateCommand, WritesResultAndHistories) {
 
 TEST(SimulateCommand, BadMonteCarloInputExitsWithTwoAndNamesThePath) {
   const fs::path dir = WriteSpec("bad", {{"realizations", 2}, {"transient", 200}});
-  const auto r = RunCli("simulate " + (dir / "spec.json").string() + " -o " + (dir / "out.json").string());
+  const auto r = RunHalfcarMerged("simulate " + (dir / "spec.json").string() + " -o " + (dir / "out.json").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.output,
             "halfcar simulate: error: /monte_carlo/transient: 200 is not allowed (expected a "
             "number < duration = 100 s (at least one step must be kept))\n");
   EXPECT_FALSE(fs::exists(dir / "out.json"));
   const fs::path dir2 = WriteSpec("bad_key", {{"actuatr", "active"}});
-  const auto r2 = RunCli("simulate " + (dir2 / "spec.json").string());
+  const auto r2 = RunHalfcarMerged("simulate " + (dir2 / "spec.json").string());
   EXPECT_EQ(r2.exit_code, 2);
   EXPECT_NE(r2.output.find("/monte_carlo/actuatr: unknown key"), std::string::npos) << r2.output;
 }

@@ -79,21 +79,9 @@ TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
   EXPECT_EQ(missing.exit_code, 2);
 }
 
-using Table = std::vector<std::vector<std::string>>;
+using Table = testing::CsvRows;
 
-Table ReadCsv(const fs::path& csv) {
-  std::ifstream in(csv);
-  Table rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) row.push_back(field);
-    rows.push_back(row);
-  }
-  return rows;
-}
+using testing::ReadCsv;
 
 // Same rows, same variables, same status; the response metrics (/rms, /performance_index)
 // equal to within the fixed point's tolerance. (A fresh computation of the same design is

@@ -15,19 +15,7 @@
 namespace halfcar::study {
 namespace {
 
-std::vector<std::vector<std::string>> ReadCsv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) row.push_back(field);
-    rows.push_back(row);
-  }
-  return rows;
-}
+using testing::ReadCsv;
 
 // Linear springs, passive, I = M a b: the front stroke has a closed form (physics notes §4).
 nlohmann::json QuarterCarSweep() {

@@ -1,7 +1,10 @@
 #pragma once
 // Shared by the study tests: the seed vehicle as a design document and small study builders.
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -31,6 +34,22 @@ inline std::filesystem::path FreshDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+// A CSV file as rows of fields (no quoting: the study writes none).
+using CsvRows = std::vector<std::vector<std::string>>;
+inline CsvRows ReadCsv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  CsvRows rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, ',')) row.push_back(field);
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 }  // namespace halfcar::study::testing
