@@ -32,7 +32,8 @@ std::string ToString(ControlLaw law) {
 PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParameters& vehicle,
                                  const ControlParameters& control, double speed,
                                  const Eigen::MatrixXd* warm_S,
-                                 const CareOptions& care_options) {
+                                 const CareOptions& care_options,
+                                 const ModalDecomposition* warm_closed_loop) {
   PreviewLqrGains g;
   const int n = state::kSize;
   g.rear_horizon = vehicle.wheelbase() / speed;
@@ -50,8 +51,19 @@ PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParame
   g.rear_previewed = control.wheelbase_preview;
   const Eigen::MatrixXd Q = LqrStateWeight(control);
   const Eigen::MatrixXd R = LqrControlWeight(control);
-  g.care = warm_S ? CareWarm(model.A, model.G, Q, R, *warm_S, care_options)
-                  : Care(model.A, model.G, Q, R, care_options);
+  // Fast routes first, each falling back to the robust one (Newton–Kleinman with SLICOT
+  // Lyapunov solves warm, the Schur method cold).
+  std::optional<CareSolution> fast =
+      warm_S ? (warm_closed_loop ? CareChord(model.A, model.G, Q, R, *warm_S, *warm_closed_loop,
+                                             care_options)
+                                 : std::nullopt)
+             : CareByEigenvectors(model.A, model.G, Q, R, care_options);
+  if (fast) {
+    g.care = std::move(*fast);
+  } else {
+    g.care = warm_S ? CareWarm(model.A, model.G, Q, R, *warm_S, care_options)
+                    : Care(model.A, model.G, Q, R, care_options);
+  }
   g.S = g.care.S;
   // R is diagonal and positive: R^-1 G' row by row.
   g.preview_input = model.G.transpose();

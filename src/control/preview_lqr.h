@@ -32,10 +32,13 @@ Eigen::MatrixXd LqrStateWeight(const ControlParameters& control);
 Eigen::MatrixXd LqrControlWeight(const ControlParameters& control);
 
 // Designs the controller on `model`. `warm_S` (if given) starts the Riccati solve from a
-// nearby solution. Throws SolverError when no stabilizing solution exists.
+// nearby solution; with `warm_closed_loop` (the modal decomposition of the closed loop that
+// warm_S gave) the solve runs CareChord first and Newton–Kleinman only if that fails.
+// Throws SolverError when no stabilizing solution exists.
 PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParameters& vehicle,
                                  const ControlParameters& control, double speed,
                                  const Eigen::MatrixXd* warm_S = nullptr,
-                                 const CareOptions& care_options = {});
+                                 const CareOptions& care_options = {},
+                                 const ModalDecomposition* warm_closed_loop = nullptr);
 
 }  // namespace halfcar

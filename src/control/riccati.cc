@@ -1,12 +1,16 @@
 #include "control/riccati.h"
 
 #include <cmath>
+#include <complex>
+#include <limits>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "control/slicot.h"
 #include "io/errors.h"
@@ -134,6 +138,7 @@ NewtonOutcome NewtonKleinman(const Eigen::Ref<const MatrixXd>& A, const MatrixXd
 CareSolution Finish(const Eigen::Ref<const MatrixXd>& A, const MatrixXd& N,
                     const Eigen::Ref<const MatrixXd>& Q, MatrixXd S, int steps, bool schur,
                     const CareOptions& options) {
+  // (schur: whether the Schur method ran; otherwise warm Newton–Kleinman alone.)
   CareSolution sol;
   sol.relative_residual = CareRelativeResidual(A, N, Q, S);
   if (options.compute_closed_loop_poles) {
@@ -142,7 +147,7 @@ CareSolution Finish(const Eigen::Ref<const MatrixXd>& A, const MatrixXd& N,
   }
   sol.S = std::move(S);
   sol.newton_steps = steps;
-  sol.used_schur = schur;
+  sol.method = schur ? CareMethod::kSchur : CareMethod::kNewtonKleinman;
   if (!(sol.relative_residual <= 1e-8)) {
     std::ostringstream s;
     s << "care: solution not accurate (relative residual " << sol.relative_residual << ")";
@@ -159,6 +164,20 @@ CareSolution Finish(const Eigen::Ref<const MatrixXd>& A, const MatrixXd& N,
 }
 
 }  // namespace
+
+const char* ToString(CareMethod method) {
+  switch (method) {
+    case CareMethod::kSchur:
+      return "schur";
+    case CareMethod::kNewtonKleinman:
+      return "newton_kleinman";
+    case CareMethod::kChord:
+      return "chord";
+    case CareMethod::kEigenvectors:
+      return "eigenvectors";
+  }
+  return "unknown";
+}
 
 double CareRelativeResidual(const Eigen::Ref<const MatrixXd>& A,
                             const Eigen::Ref<const MatrixXd>& N,
@@ -192,6 +211,124 @@ CareSolution CareWarm(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<cons
   S = SolveBySchur(A, N, Q);
   const NewtonOutcome polish = NewtonKleinman(A, N, Q, S, options);
   return Finish(A, N, Q, std::move(S), warm.steps + polish.steps, true, options);
+}
+
+std::optional<CareSolution> CareChord(const Eigen::Ref<const MatrixXd>& A,
+                                      const Eigen::Ref<const MatrixXd>& B,
+                                      const Eigen::Ref<const MatrixXd>& Q,
+                                      const Eigen::Ref<const MatrixXd>& R,
+                                      const Eigen::Ref<const MatrixXd>& S0,
+                                      const ModalDecomposition& near_closed_loop,
+                                      const CareOptions& options) {
+  CheckShapes(A, B, Q, R);
+  if (S0.rows() != A.rows() || S0.cols() != A.rows() || near_closed_loop.V.rows() != A.rows()) {
+    throw std::invalid_argument("care: warm start does not match the size of A");
+  }
+  const MatrixXd N = ControlWeightedGramian(B, R);
+  MatrixXd S = S0;
+  const ModalDecomposition* basis = &near_closed_loop;
+  ModalDecomposition refreshed;
+  CareSolution sol;
+  double previous = std::numeric_limits<double>::infinity();
+  for (int step = 0;; ++step) {
+    const MatrixXd SA = S * A;
+    const MatrixXd SNS = S * N * S;
+    const MatrixXd residual = SA.transpose() + SA - SNS + Q;
+    const double denom = 2 * SA.norm() + SNS.norm() + Q.norm();
+    const double relative = denom > 0 ? residual.norm() / denom : residual.norm();
+    if (!std::isfinite(relative)) return std::nullopt;
+    const double rate = relative / previous;
+    // Done at the target, or at the round-off floor just above it (as in NewtonKleinman).
+    if (relative <= options.residual_tolerance ||
+        (rate > 0.25 && relative < 1e3 * options.residual_tolerance)) {
+      if (options.compute_closed_loop_poles) {
+        const MatrixXd Ac = A - N * S;
+        sol.closed_loop_poles = Ac.eigenvalues();
+        if (!(sol.closed_loop_poles.real().maxCoeff() < 0.0)) return std::nullopt;
+      }
+      sol.S = std::move(S);
+      sol.relative_residual = relative;
+      sol.chord_steps = step;
+      sol.method = CareMethod::kChord;
+      return sol;
+    }
+    if (!(rate < 1.0) || step == options.max_chord_steps) return std::nullopt;
+    // A slow contraction means the frozen closed loop is too far from A - N S: decompose
+    // the current one (a Newton step) rather than take many cheap steps.
+    if (rate > 0.1) {
+      try {
+        refreshed = Diagonalize(A - N * S);
+      } catch (const SolverError&) {
+        return std::nullopt;
+      }
+      if (!(refreshed.lambda.real().maxCoeff() < 0.0)) return std::nullopt;
+      basis = &refreshed;
+      ++sol.newton_steps;
+    }
+    previous = relative;
+    S += ModalLyap(*basis, residual);
+  }
+}
+
+namespace {
+
+template <int N2>
+std::optional<CareSolution> CareByEigenvectorsImpl(const Eigen::Ref<const MatrixXd>& A,
+                                                   const Eigen::Ref<const MatrixXd>& B,
+                                                   const Eigen::Ref<const MatrixXd>& Q,
+                                                   const Eigen::Ref<const MatrixXd>& R,
+                                                   const CareOptions& options) {
+  using cd = std::complex<double>;
+  const Eigen::Index n = A.rows();
+  const MatrixXd N = ControlWeightedGramian(B, R);
+  Eigen::Matrix<double, N2, N2> H(2 * n, 2 * n);
+  H << A, -N, -0.5 * (Q + Q.transpose()), -A.transpose();
+  Eigen::EigenSolver<Eigen::Matrix<double, N2, N2>> eig(H, true);
+  if (eig.info() != Eigen::Success) return std::nullopt;
+  // The Hamiltonian's spectrum is symmetric about the imaginary axis: exactly n eigenvalues
+  // must lie clearly left of it.
+  const double scale = eig.eigenvalues().cwiseAbs().maxCoeff();
+  std::vector<Eigen::Index> stable;
+  for (Eigen::Index k = 0; k < 2 * n; ++k) {
+    const double re = eig.eigenvalues()[k].real();
+    if (std::abs(re) <= 1e-8 * scale) return std::nullopt;
+    if (re < 0.0) stable.push_back(k);
+  }
+  if (static_cast<Eigen::Index>(stable.size()) != n) return std::nullopt;
+  ModalDecomposition basis;
+  basis.lambda.resize(n);
+  Eigen::MatrixXcd X1(n, n), X2(n, n);
+  const auto vectors = eig.eigenvectors();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    basis.lambda[j] = eig.eigenvalues()[stable[j]];
+    X1.col(j) = vectors.col(stable[j]).head(n);
+    X2.col(j) = vectors.col(stable[j]).tail(n);
+  }
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(X1);
+  if (!(lu.rcond() > 1e-10)) return std::nullopt;
+  basis.U = lu.inverse();
+  const Eigen::MatrixXcd S_complex = X2 * basis.U;
+  basis.V = std::move(X1);
+  // For a real Hamiltonian the conjugate pairs make S real; a large imaginary part means
+  // the eigenvectors are not accurate enough to start from.
+  if (!(S_complex.imag().norm() <= 1e-6 * S_complex.real().norm())) return std::nullopt;
+  MatrixXd S = S_complex.real();
+  S = 0.5 * (S + S.transpose()).eval();
+  std::optional<CareSolution> sol = CareChord(A, B, Q, R, S, basis, options);
+  if (sol) sol->method = CareMethod::kEigenvectors;
+  return sol;
+}
+
+}  // namespace
+
+std::optional<CareSolution> CareByEigenvectors(const Eigen::Ref<const MatrixXd>& A,
+                                               const Eigen::Ref<const MatrixXd>& B,
+                                               const Eigen::Ref<const MatrixXd>& Q,
+                                               const Eigen::Ref<const MatrixXd>& R,
+                                               const CareOptions& options) {
+  CheckShapes(A, B, Q, R);
+  return A.rows() == 10 ? CareByEigenvectorsImpl<20>(A, B, Q, R, options)
+                        : CareByEigenvectorsImpl<Eigen::Dynamic>(A, B, Q, R, options);
 }
 
 LqrSolution Lqr(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const MatrixXd>& B,

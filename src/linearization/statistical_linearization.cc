@@ -25,13 +25,17 @@ struct MapValue {
 // One application of the fixed-point map. The Riccati equation is solved to round-off on
 // every iterate: a looser (inexact Newton) tolerance was measured to cost Anderson more
 // iterations than it saves in Newton steps.
-MapValue EvaluateMap(const Design& d, const Coefficients& x, const Eigen::MatrixXd* warm_S) {
+// `warm_S` and `warm_modes` are the previous iterate's Riccati solution and closed-loop
+// decomposition (CareChord refines the former in the basis of the latter).
+MapValue EvaluateMap(const Design& d, const Coefficients& x, const Eigen::MatrixXd* warm_S,
+                     const ModalDecomposition* warm_modes) {
   MapValue v;
   const LinearizedHysteresis front{x[0], x[1]}, rear{x[2], x[3]};
   v.model = BuildLinearHalfCar(d.vehicle, front, rear);
   CareOptions care;
   care.compute_closed_loop_poles = false;  // SpectralStepResponse checks stability
-  v.gains = DesignPreviewLqr(v.model, d.vehicle, d.control, d.road.speed, warm_S, care);
+  v.gains =
+      DesignPreviewLqr(v.model, d.vehicle, d.control, d.road.speed, warm_S, care, warm_modes);
   v.response = std::make_unique<SpectralStepResponse>(
       PreviewClosedLoop{v.gains.Ac, v.gains.N, v.gains.S}, HalfCarRoadHits(v.model, v.gains));
   Eigen::MatrixXd Ox, Or;
@@ -77,6 +81,7 @@ EquivalentLinearSolution SolveEquivalentLinearization(const Design& d) {
   const Coefficients scale = x.cwiseAbs().cwiseMax(1e-12);
   AndersonMixer mixer(opt.anderson_depth, opt.damping);
   Eigen::MatrixXd warm_S;
+  ModalDecomposition warm_modes;
   bool have_warm = false;
   Coefficients last_good_x = x, last_good_f = Coefficients::Zero();
   bool have_good = false;
@@ -84,7 +89,7 @@ EquivalentLinearSolution SolveEquivalentLinearization(const Design& d) {
   for (int it = 1; it <= opt.max_iterations; ++it) {
     MapValue v;
     try {
-      v = EvaluateMap(d, x, have_warm ? &warm_S : nullptr);
+      v = have_warm ? EvaluateMap(d, x, &warm_S, &warm_modes) : EvaluateMap(d, x, nullptr, nullptr);
     } catch (const SolverError& e) {
       if (!have_good) {
         std::ostringstream s;
@@ -99,9 +104,17 @@ EquivalentLinearSolution SolveEquivalentLinearization(const Design& d) {
       continue;
     }
     sol.iterations = it;
-    if (v.gains.care.used_schur) ++sol.riccati_schur_solves;
+    if (v.gains.active) {
+      switch (v.gains.care.method) {
+        case CareMethod::kEigenvectors: ++sol.riccati_eigenvector_solves; break;
+        case CareMethod::kSchur: ++sol.riccati_schur_solves; break;
+        case CareMethod::kChord: ++sol.riccati_chord_solves; break;
+        case CareMethod::kNewtonKleinman: ++sol.riccati_newton_solves; break;
+      }
+    }
     if (v.gains.active) {
       warm_S = v.gains.S;
+      warm_modes = v.response->modes();
       have_warm = true;
     }
     const Coefficients f = v.next - x;

@@ -4,7 +4,8 @@
 // statistics, which depend on the controller designed on the linear model:
 //   (C_f, K_f, C_r, K_r) -> A -> CARE -> closed-loop response -> (v, z) statistics -> (C, K).
 // Solved by Anderson acceleration (or plain relaxation) with the Riccati equation warm-started
-// from the previous iterate.
+// from the previous iterate: chord steps in the modal basis of the previous closed loop
+// (which the response computation has already decomposed), Newton–Kleinman if they stall.
 #include <string>
 #include <vector>
 
@@ -19,7 +20,13 @@ struct EquivalentLinearSolution {
   int iterations = 0;             // fixed-point map evaluations
   double residual = 0;            // final max relative change of (C_f, K_f, C_r, K_r)
   std::vector<double> residual_history;
-  int riccati_schur_solves = 0;   // cold/fallback Schur solves (the rest were warm Newton)
+  // How the Riccati equation was solved, one count per iteration (control/riccati.h): the
+  // cold start by eigenvectors (or Schur), the rest by chord steps in the previous closed
+  // loop's modes, with Newton–Kleinman and Schur as fallbacks.
+  int riccati_eigenvector_solves = 0;
+  int riccati_schur_solves = 0;
+  int riccati_chord_solves = 0;
+  int riccati_newton_solves = 0;
   LinearizedHysteresis front, rear;
   LinearHalfCar model;            // equivalent linear model at (front, rear)
   PreviewLqrGains gains;          // controller designed on it

@@ -1,1 +1,1 @@
-target_sources(halfcar_lib PRIVATE anderson.cc)
+target_sources(halfcar_lib PRIVATE anderson.cc modal_decomposition.cc)

@@ -2,8 +2,6 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
 
 #include "io/errors.h"
 #include "response/step_response.h"
@@ -45,61 +43,56 @@ inline cd DividedDifferenceFromExponentials(cd a, cd b, cd ea, cd eb, double tau
   return (ea - eb) / d;
 }
 
-// U N U' for symmetric positive semidefinite N, through its range when N is low rank.
-template <typename Mat>
-Mat ModalControlMatrix(const Mat& U, const Eigen::MatrixXd& N) {
-  const Eigen::Index n = N.rows();
-  // Columns of N that are nonzero span its range (G has few nonzero rows per column), but
-  // the general route is an eigen factorization; for the sizes here a direct product of
-  // the nonzero columns is exact and cheap.
-  std::vector<Eigen::Index> cols;
+// U N U' for symmetric N that is nonzero only on a few rows and columns (N = G R^-1 G', G
+// with few nonzero rows): the product runs over that k x k block only, n^2 k instead of n^3.
+template <int N>
+Eigen::Matrix<cd, N, N> ModalControlMatrix(const Eigen::Matrix<cd, N, N>& U,
+                                           const Eigen::MatrixXd& Nmat) {
+  const Eigen::Index n = Nmat.rows();
+  std::vector<Eigen::Index> idx;
   for (Eigen::Index j = 0; j < n; ++j) {
-    if (N.col(j).cwiseAbs().maxCoeff() > 0.0) cols.push_back(j);
+    if (Nmat.col(j).cwiseAbs().maxCoeff() > 0.0) idx.push_back(j);
   }
-  // U N U' = sum over nonzero entries N_ij of U_:i N_ij U_:j'.
-  Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic> UN = Eigen::MatrixXcd::Zero(n, n);
-  for (Eigen::Index j : cols) {
-    for (Eigen::Index i : cols) {
-      if (N(i, j) != 0.0) UN.col(j) += U.col(i) * N(i, j);
-    }
+  const Eigen::Index k = static_cast<Eigen::Index>(idx.size());
+  // Storage bounded by N: no heap allocation for the fixed-size case.
+  Eigen::Matrix<cd, N, Eigen::Dynamic, 0, N, N> Uk(n, k);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N> Nk(k, k);
+  for (Eigen::Index b = 0; b < k; ++b) {
+    Uk.col(b) = U.col(idx[b]);
+    for (Eigen::Index a = 0; a < k; ++a) Nk(a, b) = Nmat(idx[a], idx[b]);
   }
-  Mat M = Mat::Zero(n, n);
-  for (Eigen::Index j : cols) M += UN.col(j) * U.col(j).transpose();
-  return M;
+  const Eigen::Matrix<cd, N, Eigen::Dynamic, 0, N, N> UkNk = Uk * Nk.template cast<cd>();
+  return UkNk * Uk.transpose();
 }
 
 }  // namespace
 
 // Fixed-size storage for the half car (n = 10) keeps the many small complex products
 // allocation-free and unrolled; other sizes use dynamic matrices.
+//
+// On every interval the modal state is q(t) = Fo-terms D_c e^{Lambda (t - t_a)} plus
+// backward terms (X e + pb) e^{Lambda (t_b - t)}, so every output Gramian is a congruence of
+// a few n x n modal matrices that do not depend on the outputs:
+//   W = OxV Mxx OxV^H + OxV Mxr OrU'^H + (OxV Mxr OrU'^H)^H + OrU' Mrr OrU'^H.
+// Build accumulates Mxx, Mxr, Mrr over the intervals; Gramian only projects them.
 template <int N>
 struct SpectralImpl {
   using Mat = Eigen::Matrix<cd, N, N>;
   using Vec = Eigen::Matrix<cd, N, 1>;
-  struct Interval {
-    double tau;
-    Vec c, pb;  // forward coefficients, backward preview coefficients
-    Mat X;      // backward coefficients of q
-    Mat Wff, Wfb;
-  };
-  Eigen::VectorXcd lambda;
+  ModalDecomposition modes;
   Mat V, U;
-  std::vector<Interval> intervals;
-  Vec q_tail;
-  Mat W_tail;
+  Mat Mxx, Mxr, Mrr;
 
   void Build(const PreviewClosedLoop& loop, std::vector<RoadStepHit> hits) {
     const Eigen::Index n = loop.Ac.rows();
     std::sort(hits.begin(), hits.end(),
               [](const RoadStepHit& a, const RoadStepHit& b) { return a.time < b.time; });
-    Eigen::EigenSolver<Eigen::Matrix<double, N, N>> eig(loop.Ac, true);
-    if (eig.info() != Eigen::Success) {
-      throw SolverError("response: eigen-decomposition of the closed loop failed");
+    try {
+      modes = Diagonalize(loop.Ac);
+    } catch (const SolverError& e) {
+      throw SolverError(std::string("response: closed loop: ") + e.what());
     }
-    lambda = eig.eigenvalues();
-    V = eig.eigenvectors();
-    Eigen::PartialPivLU<Mat> lu(V);
-    U = lu.inverse();
+    const Eigen::VectorXcd& lambda = modes.lambda;
     for (Eigen::Index k = 0; k < n; ++k) {
       if (!(lambda[k].real() < 0.0)) {
         std::ostringstream s;
@@ -107,9 +100,14 @@ struct SpectralImpl {
         throw SolverError(s.str());
       }
     }
+    V = modes.V;
+    U = modes.U;
+    Mxx = Mat::Zero(n, n);
+    Mxr = Mat::Zero(n, n);
+    Mrr = Mat::Zero(n, n);
     // Modal form: q = U x, x = V q; r = U' p, p_m(t) = sum_i e^{lambda_m (T_i - t)} beta_im.
     // N = G R^-1 G' has rank m (2 for the half car): factor it so M costs n^2 m, not n^3.
-    const Mat M = ModalControlMatrix(U, loop.N);
+    const Mat M = ModalControlMatrix<N>(U, loop.N);
     std::vector<Vec> beta(hits.size());
     for (size_t i = 0; i < hits.size(); ++i) {
       if (hits[i].previewed) beta[i] = V.transpose() * (loop.S * hits[i].jump).cast<cd>();
@@ -122,42 +120,52 @@ struct SpectralImpl {
       q += U * hits[next].jump.cast<cd>();
       ++next;
     }
-    Vec e_tau(n);
+    Vec e_tau(n), c(n), pb(n);
+    Mat X(n, n), Wff(n, n), Wfb(n, n), XW(n, n);
     while (next < hits.size()) {
       const double t_b = hits[next].time;
       const double tau = t_b - t_a;
       if (tau > 0.0) {
-        Interval iv;
-        iv.tau = tau;
-        iv.pb = Vec::Zero(n);
+        pb.setZero();
         for (size_t i = next; i < hits.size(); ++i) {
           if (!hits[i].previewed) continue;
           for (Eigen::Index m = 0; m < n; ++m) {
-            iv.pb[m] += std::exp(lambda[m] * (hits[i].time - t_b)) * beta[i][m];
+            pb[m] += std::exp(lambda[m] * (hits[i].time - t_b)) * beta[i][m];
           }
         }
         for (Eigen::Index m = 0; m < n; ++m) e_tau[m] = std::exp(lambda[m] * tau);
         // Particular solution of q' = Lambda q - M p: q_k = sum_m X_km e^{lambda_m (t_b - t)}.
-        iv.X.resize(n, n);
-        for (Eigen::Index k = 0; k < n; ++k) {
-          for (Eigen::Index m = 0; m < n; ++m) {
-            iv.X(k, m) = M(k, m) * iv.pb[m] / (lambda[k] + lambda[m]);
+        for (Eigen::Index m = 0; m < n; ++m) {
+          for (Eigen::Index k = 0; k < n; ++k) {
+            X(k, m) = M(k, m) * pb[m] / (lambda[k] + lambda[m]);
           }
         }
-        iv.c = q - iv.X * e_tau;
-        iv.Wff.resize(n, n);
-        iv.Wfb.resize(n, n);
-        for (Eigen::Index j = 0; j < n; ++j) {
-          for (Eigen::Index l = 0; l < n; ++l) {
-            const cd lj = lambda[j], ll = std::conj(lambda[l]);
-            const cd el = std::conj(e_tau[l]);
-            // integral_0^tau e^{(lj + ll) s} ds and integral_0^tau e^{lj s} e^{ll (tau - s)} ds.
-            iv.Wff(j, l) = DividedDifferenceFromExponentials(lj + ll, 0.0, e_tau[j] * el, 1.0, tau);
-            iv.Wfb(j, l) = DividedDifferenceFromExponentials(lj, ll, e_tau[j], el, tau);
+        c = q - X * e_tau;
+        // integral_0^tau e^{(lj + conj ll) s} ds and integral_0^tau e^{lj s} e^{conj ll (tau - s)} ds;
+        // both are Hermitian in (j, l).
+        for (Eigen::Index l = 0; l < n; ++l) {
+          const cd ll = std::conj(lambda[l]);
+          const cd el = std::conj(e_tau[l]);
+          for (Eigen::Index j = l; j < n; ++j) {
+            const cd lj = lambda[j];
+            Wff(j, l) = DividedDifferenceFromExponentials(lj + ll, 0.0, e_tau[j] * el, 1.0, tau);
+            Wfb(j, l) = DividedDifferenceFromExponentials(lj, ll, e_tau[j], el, tau);
+            Wff(l, j) = std::conj(Wff(j, l));
+            Wfb(l, j) = std::conj(Wfb(j, l));
           }
         }
-        q = e_tau.cwiseProduct(iv.c) + iv.X.rowwise().sum();
-        intervals.push_back(std::move(iv));
+        // Forward-forward: D_c Wff D_c^H. Backward-backward (Wbb = Wff): (X, D_pb) Wff (.)^H.
+        // Forward-backward: D_c Wfb (X, D_pb)^H and its adjoint.
+        XW.noalias() = X * Wff;
+        Mxx.noalias() += XW * X.adjoint();
+        Mxr.noalias() += XW * pb.conjugate().asDiagonal();
+        const Mat CWfb = c.asDiagonal() * Wfb;
+        const Mat CWfbXh = CWfb * X.adjoint();
+        Mxx += CWfbXh + CWfbXh.adjoint();
+        Mxr.noalias() += CWfb * pb.conjugate().asDiagonal();
+        Mxx += c.asDiagonal() * Wff * c.conjugate().asDiagonal();
+        Mrr += pb.asDiagonal() * Wff * pb.conjugate().asDiagonal();
+        q = e_tau.cwiseProduct(c) + X.rowwise().sum();
       }
       while (next < hits.size() && hits[next].time <= t_b) {
         q += U * hits[next].jump.cast<cd>();
@@ -166,41 +174,30 @@ struct SpectralImpl {
       t_a = t_b;
     }
     // Tail: q(s) = e^{Lambda s} q_a, integral of e^{(lambda_j + conj lambda_l) s} = -1/(...).
-    q_tail = q;
-    W_tail.resize(n, n);
-    for (Eigen::Index j = 0; j < n; ++j) {
-      for (Eigen::Index l = 0; l < n; ++l) W_tail(j, l) = -1.0 / (lambda[j] + std::conj(lambda[l]));
+    for (Eigen::Index l = 0; l < n; ++l) {
+      for (Eigen::Index j = 0; j < n; ++j) {
+        Mxx(j, l) -= q[j] * std::conj(q[l]) / (lambda[j] + std::conj(lambda[l]));
+      }
     }
   }
 
   Eigen::MatrixXd Gramian(const Eigen::Ref<const Eigen::MatrixXd>& Ox,
                           const Eigen::Ref<const Eigen::MatrixXd>& Or) const {
     using PMat = Eigen::Matrix<cd, Eigen::Dynamic, N>;
-    const Eigen::Index p = Ox.rows();
-    const PMat OxV = Ox.cast<cd>().lazyProduct(V);
-    const PMat OrUt = Or.cast<cd>().lazyProduct(U.transpose());
-    Eigen::MatrixXcd W = Eigen::MatrixXcd::Zero(p, p);
-    // Products are evaluated into temporaries: a lazy product of a lazy product would
-    // recompute the inner sums for every coefficient.
-    PMat Fo, Bo, tmp;
-    Eigen::MatrixXcd term(p, p);
-    auto add_quadratic = [&](const PMat& left, const Mat& middle, const PMat& right, bool both) {
-      tmp.noalias() = left.lazyProduct(middle);
-      term.noalias() = tmp.lazyProduct(right.adjoint());
-      W += term;
-      if (both) W += term.adjoint();
-    };
-    for (const Interval& iv : intervals) {
-      Fo = OxV * iv.c.asDiagonal();
-      Bo = OxV.lazyProduct(iv.X);
-      Bo += OrUt * iv.pb.asDiagonal();
-      // Backward terms e^{lambda (tau - s)} integrate like forward ones: Wbb = Wff.
-      add_quadratic(Fo, iv.Wff, Fo, false);
-      add_quadratic(Bo, iv.Wff, Bo, false);
-      add_quadratic(Fo, iv.Wfb, Bo, true);
+    // Ox, Or are real: real times complex as two real products.
+    const Eigen::Index p = Ox.rows(), n = V.rows();
+    PMat OxV(p, n);
+    OxV.real() = Ox * V.real();
+    OxV.imag() = Ox * V.imag();
+    Eigen::MatrixXcd W = (OxV * Mxx) * OxV.adjoint();
+    // Outputs without a preview part (all but the control forces) skip the r terms.
+    if (Or.cwiseAbs().maxCoeff() > 0.0) {
+      PMat OrUt(p, n);
+      OrUt.real() = Or * U.real().transpose();
+      OrUt.imag() = Or * U.imag().transpose();
+      const Eigen::MatrixXcd T = (OxV * Mxr) * OrUt.adjoint();
+      W += T + T.adjoint() + (OrUt * Mrr) * OrUt.adjoint();
     }
-    Fo = OxV * q_tail.asDiagonal();
-    add_quadratic(Fo, W_tail, Fo, false);
     Eigen::MatrixXd out = W.real();
     return 0.5 * (out + out.transpose());
   }
@@ -234,7 +231,11 @@ Eigen::MatrixXd SpectralStepResponse::Gramian(const Eigen::Ref<const Eigen::Matr
 }
 
 const Eigen::VectorXcd& SpectralStepResponse::eigenvalues() const {
-  return impl_->fixed ? impl_->fixed->lambda : impl_->dynamic->lambda;
+  return modes().lambda;
+}
+
+const ModalDecomposition& SpectralStepResponse::modes() const {
+  return impl_->fixed ? impl_->fixed->modes : impl_->dynamic->modes;
 }
 
 Eigen::MatrixXd SpectralStepResponseGramian(const PreviewClosedLoop& loop,

@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "numerics/modal_decomposition.h"
+
 namespace halfcar {
 
 struct PreviewClosedLoop {
@@ -55,6 +57,9 @@ class SpectralStepResponse {
                           const Eigen::Ref<const Eigen::MatrixXd>& Or) const;
   // Closed-loop eigenvalues (by-product of the decomposition).
   const Eigen::VectorXcd& eigenvalues() const;
+  // The decomposition Ac = V diag(lambda) V^-1 itself (the fixed point reuses it to warm
+  // start the next Riccati solve).
+  const ModalDecomposition& modes() const;
 
   struct Impl;
 

@@ -59,7 +59,7 @@ TEST_F(HalfCarCare, WarmStartConvergesToTheSameSolutionInFewNewtonSteps) {
                                                 {1.4962, -0.0874});
   const CareSolution warm = CareWarm(next.A, next.G, Q_, R_, cold.S);
   const CareSolution ref = Care(next.A, next.G, Q_, R_);
-  EXPECT_FALSE(warm.used_schur);
+  EXPECT_FALSE(warm.used_schur());
   EXPECT_LE(warm.newton_steps, 3);
   EXPECT_LT((warm.S - ref.S).norm(), 1e-9 * ref.S.norm());
   EXPECT_LE(warm.relative_residual, 1e-12);
@@ -69,7 +69,7 @@ TEST_F(HalfCarCare, NonStabilizingWarmStartFallsBackToSchur) {
   const CareSolution warm =
       CareWarm(model_.A, model_.G, Q_, R_, -1e6 * Eigen::MatrixXd::Identity(10, 10));
   const CareSolution cold = Care(model_.A, model_.G, Q_, R_);
-  EXPECT_TRUE(warm.used_schur);
+  EXPECT_TRUE(warm.used_schur());
   EXPECT_LT((warm.S - cold.S).norm(), 1e-9 * cold.S.norm());
 }
 

@@ -46,8 +46,11 @@ TEST(StatisticalLinearization, AndersonBeatsDampedIterationToTheSameFixedPoint) 
       << anderson.iterations << " vs " << damped.iterations;
   EXPECT_NEAR(anderson.front.K, damped.front.K, 1e-9 * std::abs(damped.front.K));
   EXPECT_NEAR(anderson.rear.C, damped.rear.C, 1e-9);
-  // Warm-started Riccati: one Schur solve, the rest by Newton from the previous S.
-  EXPECT_EQ(anderson.riccati_schur_solves, 1);
+  // One cold Riccati solve, every later one warm from the previous iterate, and the cheap
+  // routes (eigenvectors cold, chord warm) suffice on this well-conditioned design.
+  EXPECT_EQ(anderson.riccati_eigenvector_solves, 1);
+  EXPECT_EQ(anderson.riccati_schur_solves, 0);
+  EXPECT_EQ(anderson.riccati_chord_solves, anderson.iterations - 1);
 }
 
 TEST(StatisticalLinearization, StrongHysteresisAndGeneralExponentsConverge) {
