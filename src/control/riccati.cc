@@ -3,7 +3,6 @@
 #include <cmath>
 #include <complex>
 #include <limits>
-#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -213,28 +212,35 @@ CareSolution CareWarm(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<cons
   return Finish(A, N, Q, std::move(S), warm.steps + polish.steps, true, options);
 }
 
-std::optional<CareSolution> CareChord(const Eigen::Ref<const MatrixXd>& A,
-                                      const Eigen::Ref<const MatrixXd>& B,
-                                      const Eigen::Ref<const MatrixXd>& Q,
-                                      const Eigen::Ref<const MatrixXd>& R,
-                                      const Eigen::Ref<const MatrixXd>& S0,
-                                      const ModalDecomposition& near_closed_loop,
-                                      const CareOptions& options) {
-  CheckShapes(A, B, Q, R);
-  if (S0.rows() != A.rows() || S0.cols() != A.rows() || near_closed_loop.V.rows() != A.rows()) {
-    throw std::invalid_argument("care: warm start does not match the size of A");
-  }
-  const MatrixXd N = ControlWeightedGramian(B, R);
-  MatrixXd S = S0;
+namespace {
+
+// CareChord's iteration; fixed-size storage for n = 10 keeps the many small products
+// unrolled. S N S is formed as (S B) R^-1 (S B)' since N = B R^-1 B' has rank m << n.
+template <int Nn>
+std::optional<CareSolution> CareChordImpl(const Eigen::Ref<const MatrixXd>& A_in,
+                                          const Eigen::Ref<const MatrixXd>& B,
+                                          const Eigen::Ref<const MatrixXd>& Q_in,
+                                          const Eigen::Ref<const MatrixXd>& R,
+                                          const Eigen::Ref<const MatrixXd>& S0,
+                                          const ModalDecomposition& near_closed_loop,
+                                          const CareOptions& options) {
+  using Mat = Eigen::Matrix<double, Nn, Nn>;
+  const Mat A = A_in, Q = Q_in;
+  const MatrixXd N_dynamic = ControlWeightedGramian(B, R);
+  const Mat N = N_dynamic;
+  const MatrixXd R_inv = R.inverse();
+  const double q_norm = Q.norm();
+  Mat S = S0;
   const ModalDecomposition* basis = &near_closed_loop;
   ModalDecomposition refreshed;
   CareSolution sol;
   double previous = std::numeric_limits<double>::infinity();
   for (int step = 0;; ++step) {
-    const MatrixXd SA = S * A;
-    const MatrixXd SNS = S * N * S;
-    const MatrixXd residual = SA.transpose() + SA - SNS + Q;
-    const double denom = 2 * SA.norm() + SNS.norm() + Q.norm();
+    const Mat SA = S.lazyProduct(A);
+    const MatrixXd SB = S * B;
+    const Mat SNS = SB * R_inv * SB.transpose();
+    const Mat residual = SA.transpose() + SA - SNS + Q;
+    const double denom = 2 * SA.norm() + SNS.norm() + q_norm;
     const double relative = denom > 0 ? residual.norm() / denom : residual.norm();
     if (!std::isfinite(relative)) return std::nullopt;
     const double rate = relative / previous;
@@ -246,7 +252,7 @@ std::optional<CareSolution> CareChord(const Eigen::Ref<const MatrixXd>& A,
         sol.closed_loop_poles = Ac.eigenvalues();
         if (!(sol.closed_loop_poles.real().maxCoeff() < 0.0)) return std::nullopt;
       }
-      sol.S = std::move(S);
+      sol.S = S;
       sol.relative_residual = relative;
       sol.chord_steps = step;
       sol.method = CareMethod::kChord;
@@ -268,6 +274,24 @@ std::optional<CareSolution> CareChord(const Eigen::Ref<const MatrixXd>& A,
     previous = relative;
     S += ModalLyap(*basis, residual);
   }
+}
+
+}  // namespace
+
+std::optional<CareSolution> CareChord(const Eigen::Ref<const MatrixXd>& A,
+                                      const Eigen::Ref<const MatrixXd>& B,
+                                      const Eigen::Ref<const MatrixXd>& Q,
+                                      const Eigen::Ref<const MatrixXd>& R,
+                                      const Eigen::Ref<const MatrixXd>& S0,
+                                      const ModalDecomposition& near_closed_loop,
+                                      const CareOptions& options) {
+  CheckShapes(A, B, Q, R);
+  if (S0.rows() != A.rows() || S0.cols() != A.rows() || near_closed_loop.V.rows() != A.rows()) {
+    throw std::invalid_argument("care: warm start does not match the size of A");
+  }
+  return A.rows() == 10
+             ? CareChordImpl<10>(A, B, Q, R, S0, near_closed_loop, options)
+             : CareChordImpl<Eigen::Dynamic>(A, B, Q, R, S0, near_closed_loop, options);
 }
 
 namespace {

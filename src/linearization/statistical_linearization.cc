@@ -79,7 +79,7 @@ EquivalentLinearSolution SolveEquivalentLinearization(const Design& d) {
   Coefficients x = InitialGuess(d);
   // Anderson works on coefficients scaled to O(1).
   const Coefficients scale = x.cwiseAbs().cwiseMax(1e-12);
-  AndersonMixer mixer(opt.anderson_depth, opt.damping);
+  AndersonMixer mixer(opt.anderson_depth, opt.anderson_mixing);
   Eigen::MatrixXd warm_S;
   ModalDecomposition warm_modes;
   bool have_warm = false;

@@ -13,6 +13,9 @@ struct ModalDecomposition {
   Eigen::VectorXcd lambda;  // eigenvalues (conjugate pairs for complex modes)
   Eigen::MatrixXcd V;       // right eigenvectors, one per column
   Eigen::MatrixXcd U;       // V^-1: rows are the left eigenvectors
+  // -1 / (lambda_k + lambda_l), the modal Lyapunov weights (ModalLyap); filled by
+  // Diagonalize, or left empty and then computed on each ModalLyap call.
+  Eigen::MatrixXcd lyap_weights;
 };
 
 // Throws SolverError when the eigenvalue iteration fails or the eigenvector matrix is

@@ -4,6 +4,7 @@
 
 
 #include "io/errors.h"
+#include "numerics/complex_product.h"
 #include "response/step_response.h"
 
 namespace halfcar {
@@ -82,6 +83,7 @@ struct SpectralImpl {
   ModalDecomposition modes;
   Mat V, U;
   Mat Mxx, Mxr, Mrr;
+  Eigen::Matrix<double, N, N> Pxx;  // integral of x x' dt = Re(V Mxx V^H)
 
   void Build(const PreviewClosedLoop& loop, std::vector<RoadStepHit> hits) {
     const Eigen::Index n = loop.Ac.rows();
@@ -156,11 +158,12 @@ struct SpectralImpl {
         }
         // Forward-forward: D_c Wff D_c^H. Backward-backward (Wbb = Wff): (X, D_pb) Wff (.)^H.
         // Forward-backward: D_c Wfb (X, D_pb)^H and its adjoint.
-        XW.noalias() = X * Wff;
-        Mxx.noalias() += XW * X.adjoint();
+        const Mat Xh = X.adjoint();
+        XW = ComplexProduct<N>(X, Wff);
+        Mxx += ComplexProduct<N>(XW, Xh);
         Mxr.noalias() += XW * pb.conjugate().asDiagonal();
         const Mat CWfb = c.asDiagonal() * Wfb;
-        const Mat CWfbXh = CWfb * X.adjoint();
+        const Mat CWfbXh = ComplexProduct<N>(CWfb, Xh);
         Mxx += CWfbXh + CWfbXh.adjoint();
         Mxr.noalias() += CWfb * pb.conjugate().asDiagonal();
         Mxx += c.asDiagonal() * Wff * c.conjugate().asDiagonal();
@@ -179,26 +182,27 @@ struct SpectralImpl {
         Mxx(j, l) -= q[j] * std::conj(q[l]) / (lambda[j] + std::conj(lambda[l]));
       }
     }
+    // The state Gramian itself, so that state outputs project in real arithmetic.
+    const Mat Vh = V.adjoint();
+    Pxx = ComplexProduct<N>(V, ComplexProduct<N>(Mxx, Vh)).real();
   }
 
   Eigen::MatrixXd Gramian(const Eigen::Ref<const Eigen::MatrixXd>& Ox,
                           const Eigen::Ref<const Eigen::MatrixXd>& Or) const {
     using PMat = Eigen::Matrix<cd, Eigen::Dynamic, N>;
-    // Ox, Or are real: real times complex as two real products.
     const Eigen::Index p = Ox.rows(), n = V.rows();
-    PMat OxV(p, n);
-    OxV.real() = Ox * V.real();
-    OxV.imag() = Ox * V.imag();
-    Eigen::MatrixXcd W = (OxV * Mxx) * OxV.adjoint();
+    Eigen::MatrixXd out = Ox * Pxx * Ox.transpose();
     // Outputs without a preview part (all but the control forces) skip the r terms.
     if (Or.cwiseAbs().maxCoeff() > 0.0) {
-      PMat OrUt(p, n);
+      // Ox, Or are real: real times complex as two real products.
+      PMat OxV(p, n), OrUt(p, n);
+      OxV.real() = Ox * V.real();
+      OxV.imag() = Ox * V.imag();
       OrUt.real() = Or * U.real().transpose();
       OrUt.imag() = Or * U.imag().transpose();
       const Eigen::MatrixXcd T = (OxV * Mxr) * OrUt.adjoint();
-      W += T + T.adjoint() + (OrUt * Mrr) * OrUt.adjoint();
+      out += (T + T.adjoint() + (OrUt * Mrr) * OrUt.adjoint()).real();
     }
-    Eigen::MatrixXd out = W.real();
     return 0.5 * (out + out.transpose());
   }
 };

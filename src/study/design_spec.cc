@@ -120,6 +120,8 @@ Design ReadDesign(ObjectReader& root, const std::string& base_dir) {
         l.IntegerOr("max_iterations", d.linearization.max_iterations, NumberRule::Count(1, 100000));
     d.linearization.damping =
         l.NumberOr("damping", d.linearization.damping, {0.0, 1.0, true, false});
+    d.linearization.anderson_mixing =
+        l.NumberOr("anderson_mixing", d.linearization.anderson_mixing, {0.0, 1.0, true, false});
     d.linearization.anderson_depth =
         l.IntegerOr("anderson_depth", d.linearization.anderson_depth, NumberRule::Count(1, 10));
     l.Finish();

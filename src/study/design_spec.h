@@ -18,7 +18,9 @@ struct LinearizationOptions {
   Method method = Method::kAnderson;  // Anderson mixing needs ~4x fewer iterations
   double tolerance = 1e-10;           // relative change of (C_f, K_f, C_r, K_r)
   int max_iterations = 200;
-  double damping = 0.5;               // relaxation of the damped iteration (and Anderson's)
+  double damping = 0.5;               // relaxation of the damped iteration, and of the
+                                      // fallback step after a rejected Anderson proposal
+  double anderson_mixing = 1.0;       // relaxation inside Anderson's update (1: undamped)
   int anderson_depth = 4;             // number of previous residuals Anderson mixes
 };
 

@@ -127,6 +127,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "/vehicle/front/bouc_wen/n: 0.5 is not allowed (expected a finite number >= 1)"},
         BadInput{"negative_preview", [] { return With("/control/preview_distance", -2).dump(); },
                  "/control/preview_distance: -2 is not allowed (expected a finite number >= 0)"},
+        BadInput{"mixing_above_one",
+                 [] { return With("/linearization/anderson_mixing", 1.5).dump(); },
+                 "/linearization/anderson_mixing: 1.5 is not allowed (expected a finite number "
+                 "in (0, 1])"},
         BadInput{"unknown_law", [] { return With("/control/law", "skyhook").dump(); },
                  "/control/law: \"skyhook\" is not allowed (expected one of \"passive\", "
                  "\"preview_lqr\")"}),
