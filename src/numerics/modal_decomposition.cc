@@ -3,6 +3,7 @@
 #include <cmath>
 #include <complex>
 #include <sstream>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -73,18 +74,84 @@ ModalDecomposition DiagonalizeImpl(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   m.lambda = lambda;
   m.V = V;
   m.U = U;
-  m.lyap_weights.resize(A.rows(), A.rows());
-  for (Eigen::Index l = 0; l < A.rows(); ++l) {
-    for (Eigen::Index k = 0; k < A.rows(); ++k) {
-      m.lyap_weights(k, l) = -1.0 / (m.lambda[k] + m.lambda[l]);
+  m.T = T;
+  m.T_inv = T_inv;
+  m.D = eig.pseudoEigenvalueMatrix();
+  std::vector<int> starts;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    starts.push_back(static_cast<int>(k));
+    if (lambda[k].imag() != 0.0 && k + 1 < n) ++k;
+  }
+  m.block_start = Eigen::Map<const Eigen::VectorXi>(starts.data(), starts.size());
+  return m;
+}
+
+// D_i' Y + Y D_j = -C for one block pair, D_i = [a_i b_i; -b_i a_i] (or a 1 x 1 block a_i
+// with b_i = 0), in closed form. A 2-vector (y1, y2) is the complex number y1 + i y2, on
+// which D' acts from the left and D from the right as multiplication by a + ib; a real
+// 2 x 2 Y splits into a part commuting with J = [0 1; -1 0] (p + iq ~ [p q; -q p]) and an
+// anticommuting part (r + it ~ [r t; t -r]), each solved by one complex division.
+template <typename Mat>
+void SolveBlockSylvester(const Mat& Ct, Eigen::Index ci, Eigen::Index p, double ai, double bi,
+                         Eigen::Index cj, Eigen::Index q, double aj, double bj, Mat& Y) {
+  const double s = ai + aj;
+  if (p == 1 && q == 1) {
+    Y(ci, cj) = -Ct(ci, cj) / s;
+  } else if (p == 2 && q == 1) {
+    const cd z = -cd(Ct(ci, cj), Ct(ci + 1, cj)) / cd(s, bi);
+    Y(ci, cj) = z.real();
+    Y(ci + 1, cj) = z.imag();
+  } else if (p == 1 && q == 2) {
+    const cd w = -cd(Ct(ci, cj), Ct(ci, cj + 1)) / cd(s, bj);
+    Y(ci, cj) = w.real();
+    Y(ci, cj + 1) = w.imag();
+  } else {
+    const double c11 = Ct(ci, cj), c12 = Ct(ci, cj + 1), c21 = Ct(ci + 1, cj),
+                 c22 = Ct(ci + 1, cj + 1);
+    const cd plus = -cd(0.5 * (c11 + c22), 0.5 * (c12 - c21)) / cd(s, bj - bi);
+    const cd minus = -cd(0.5 * (c11 - c22), 0.5 * (c12 + c21)) / cd(s, bi + bj);
+    Y(ci, cj) = plus.real() + minus.real();
+    Y(ci, cj + 1) = plus.imag() + minus.imag();
+    Y(ci + 1, cj) = minus.imag() - plus.imag();
+    Y(ci + 1, cj + 1) = plus.real() - minus.real();
+  }
+}
+
+template <int N>
+Eigen::MatrixXd ModalLyapReal(const ModalDecomposition& modes,
+                              const Eigen::Ref<const Eigen::MatrixXd>& C) {
+  using RMat = Eigen::Matrix<double, N, N>;
+  const Eigen::Index n = C.rows();
+  const RMat T = modes.T, T_inv = modes.T_inv, D = modes.D;
+  const RMat Cr = C;
+  const RMat CT = Cr.lazyProduct(T);
+  const RMat Ct = T.transpose().lazyProduct(CT);
+  RMat Y(n, n);
+  const Eigen::Index blocks = modes.block_start.size();
+  for (Eigen::Index j = 0; j < blocks; ++j) {
+    const Eigen::Index cj = modes.block_start[j];
+    const Eigen::Index q = (j + 1 < blocks ? modes.block_start[j + 1] : n) - cj;
+    const double aj = D(cj, cj), bj = q == 2 ? D(cj, cj + 1) : 0.0;
+    for (Eigen::Index i = 0; i <= j; ++i) {
+      const Eigen::Index ci = modes.block_start[i];
+      const Eigen::Index p = (i + 1 < blocks ? modes.block_start[i + 1] : n) - ci;
+      const double ai = D(ci, ci), bi = p == 2 ? D(ci, ci + 1) : 0.0;
+      SolveBlockSylvester(Ct, ci, p, ai, bi, cj, q, aj, bj, Y);
+      // Y is symmetric with C.
+      Y.block(cj, ci, q, p) = Y.block(ci, cj, p, q).transpose();
     }
   }
-  return m;
+  const RMat YTi = Y.lazyProduct(T_inv);
+  const RMat X = T_inv.transpose().lazyProduct(YTi);
+  return 0.5 * (X + X.transpose());
 }
 
 template <int N>
 Eigen::MatrixXd ModalLyapImpl(const ModalDecomposition& modes,
                               const Eigen::Ref<const Eigen::MatrixXd>& C) {
+  if (modes.T.rows() == C.rows() && modes.block_start.size() > 0) {
+    return ModalLyapReal<N>(modes, C);
+  }
   using RMat = Eigen::Matrix<double, N, N>;
   using CMat = Eigen::Matrix<cd, N, N>;
   const Eigen::Index n = C.rows();
@@ -96,12 +163,8 @@ Eigen::MatrixXd ModalLyapImpl(const ModalDecomposition& modes,
   CV.real() = Cr * Vr;
   CV.imag() = Cr * Vi;
   CMat Y = ComplexProduct<N>(V.transpose(), CV);
-  if (modes.lyap_weights.rows() == n) {
-    Y.array() *= CMat(modes.lyap_weights).array();
-  } else {
-    for (Eigen::Index l = 0; l < n; ++l) {
-      for (Eigen::Index k = 0; k < n; ++k) Y(k, l) /= -(modes.lambda[k] + modes.lambda[l]);
-    }
+  for (Eigen::Index l = 0; l < n; ++l) {
+    for (Eigen::Index k = 0; k < n; ++k) Y(k, l) /= -(modes.lambda[k] + modes.lambda[l]);
   }
   const RMat X = ComplexProduct<N>(U.transpose(), ComplexProduct<N>(Y, U)).real();
   return 0.5 * (X + X.transpose());

@@ -13,9 +13,12 @@ struct ModalDecomposition {
   Eigen::VectorXcd lambda;  // eigenvalues (conjugate pairs for complex modes)
   Eigen::MatrixXcd V;       // right eigenvectors, one per column
   Eigen::MatrixXcd U;       // V^-1: rows are the left eigenvectors
-  // -1 / (lambda_k + lambda_l), the modal Lyapunov weights (ModalLyap); filled by
-  // Diagonalize, or left empty and then computed on each ModalLyap call.
-  Eigen::MatrixXcd lyap_weights;
+  // The same basis in real form (filled by Diagonalize; may be left empty): A T = T D with
+  // D block diagonal, a 1 x 1 block per real mode and [a b; -b a] per pair a +- ib, whose
+  // columns x, y in T are the real and imaginary parts of the pair's eigenvector.
+  Eigen::MatrixXd T, T_inv;
+  Eigen::VectorXi block_start;  // first column of each block of D (size 1 or 2)
+  Eigen::MatrixXd D;
 };
 
 // Throws SolverError when the eigenvalue iteration fails or the eigenvector matrix is
@@ -23,8 +26,10 @@ struct ModalDecomposition {
 ModalDecomposition Diagonalize(const Eigen::Ref<const Eigen::MatrixXd>& A);
 
 // X solving A' X + X A + C = 0 for the A that `modes` decomposes; C symmetric. Requires
-// lambda_k + lambda_l != 0 for all k, l (true for A Hurwitz). X is the real part of the modal
-// back-transform; its error grows with the condition number of V.
+// lambda_k + lambda_l != 0 for all k, l (true for A Hurwitz). With the real form, Y = T'CT
+// solves D'Y + Y D = -T'CT block by block (1 x 1 to 4 x 4 systems) and X = T^-T Y T^-1, all
+// in real arithmetic; otherwise the complex route of the header comment. The error grows
+// with the condition number of the basis.
 Eigen::MatrixXd ModalLyap(const ModalDecomposition& modes,
                           const Eigen::Ref<const Eigen::MatrixXd>& C);
 

@@ -189,19 +189,17 @@ struct SpectralImpl {
 
   Eigen::MatrixXd Gramian(const Eigen::Ref<const Eigen::MatrixXd>& Ox,
                           const Eigen::Ref<const Eigen::MatrixXd>& Or) const {
-    using PMat = Eigen::Matrix<cd, Eigen::Dynamic, N>;
-    const Eigen::Index p = Ox.rows(), n = V.rows();
     Eigen::MatrixXd out = Ox * Pxx * Ox.transpose();
-    // Outputs without a preview part (all but the control forces) skip the r terms.
+    // Outputs without a preview part (all but the control forces) skip the r terms. With
+    // r = U' p: integral of x r' = Re(V Mxr conj(U)), of r r' = Re(U' Mrr conj(U)).
     if (Or.cwiseAbs().maxCoeff() > 0.0) {
-      // Ox, Or are real: real times complex as two real products.
-      PMat OxV(p, n), OrUt(p, n);
-      OxV.real() = Ox * V.real();
-      OxV.imag() = Ox * V.imag();
-      OrUt.real() = Or * U.real().transpose();
-      OrUt.imag() = Or * U.imag().transpose();
-      const Eigen::MatrixXcd T = (OxV * Mxr) * OrUt.adjoint();
-      out += (T + T.adjoint() + (OrUt * Mrr) * OrUt.adjoint()).real();
+      const Mat U_conj = U.conjugate();
+      const Eigen::Matrix<double, N, N> Pxr =
+          ComplexProduct<N>(V, ComplexProduct<N>(Mxr, U_conj)).real();
+      const Eigen::Matrix<double, N, N> Prr =
+          ComplexProduct<N>(U.transpose(), ComplexProduct<N>(Mrr, U_conj)).real();
+      const Eigen::MatrixXd cross = Ox * Pxr * Or.transpose();
+      out += cross + cross.transpose() + Or * Prr * Or.transpose();
     }
     return 0.5 * (out + out.transpose());
   }
