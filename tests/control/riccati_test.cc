@@ -73,6 +73,49 @@ TEST_F(HalfCarCare, NonStabilizingWarmStartFallsBackToSchur) {
   EXPECT_LT((warm.S - cold.S).norm(), 1e-9 * cold.S.norm());
 }
 
+TEST_F(HalfCarCare, EigenvectorMethodMatchesSchur) {
+  const std::optional<CareSolution> eig = CareByEigenvectors(model_.A, model_.G, Q_, R_);
+  ASSERT_TRUE(eig.has_value());
+  const CareSolution schur = Care(model_.A, model_.G, Q_, R_);
+  EXPECT_EQ(eig->method, CareMethod::kEigenvectors);
+  EXPECT_LE(eig->relative_residual, 1e-13);
+  EXPECT_LT((eig->S - schur.S).norm(), 1e-10 * schur.S.norm());
+  ASSERT_EQ(eig->closed_loop_poles.size(), 10);  // computed by default
+  EXPECT_LT(eig->closed_loop_poles.real().maxCoeff(), 0.0);
+}
+
+TEST_F(HalfCarCare, ChordFromTheNeighboursClosedLoopMatchesSchur) {
+  const CareSolution cold = Care(model_.A, model_.G, Q_, R_);
+  const Eigen::MatrixXd N = model_.G * R_.inverse() * model_.G.transpose();
+  const ModalDecomposition modes = Diagonalize(model_.A - N * cold.S);
+  const LinearHalfCar next = BuildLinearHalfCar(testing::SeedDesign().vehicle, {1.4951, -0.0911},
+                                                {1.4962, -0.0874});
+  const std::optional<CareSolution> chord = CareChord(next.A, next.G, Q_, R_, cold.S, modes);
+  ASSERT_TRUE(chord.has_value());
+  const CareSolution ref = Care(next.A, next.G, Q_, R_);
+  EXPECT_EQ(chord->method, CareMethod::kChord);
+  EXPECT_LE(chord->chord_steps, 4);
+  EXPECT_EQ(chord->newton_steps, 0);  // close enough that the basis is never refreshed
+  EXPECT_LE(chord->relative_residual, 1e-13);
+  EXPECT_LT((chord->S - ref.S).norm(), 1e-10 * ref.S.norm());
+}
+
+TEST_F(HalfCarCare, ChordFromAFarStartRefreshesOrGivesUpButIsNeverWrong) {
+  const CareSolution ref = Care(model_.A, model_.G, Q_, R_);
+  // Start from S = 0 in the passive closed loop's basis: the Riccati term is far from small.
+  const ModalDecomposition passive = Diagonalize(model_.A);
+  const std::optional<CareSolution> chord =
+      CareChord(model_.A, model_.G, Q_, R_, Eigen::MatrixXd::Zero(10, 10), passive);
+  if (chord) {
+    EXPECT_GT(chord->newton_steps, 0);
+    EXPECT_LT((chord->S - ref.S).norm(), 1e-10 * ref.S.norm());
+  }
+  // An unstable "closed loop" basis with a non-stabilizing start cannot return a solution.
+  const std::optional<CareSolution> bad = CareChord(
+      model_.A, model_.G, Q_, R_, -1e6 * Eigen::MatrixXd::Identity(10, 10), passive);
+  if (bad) EXPECT_LT((bad->S - ref.S).norm(), 1e-10 * ref.S.norm());
+}
+
 TEST(Care, UnstabilizableSystemIsReported) {
   Eigen::MatrixXd A(2, 2), B(2, 1), Q = Eigen::MatrixXd::Identity(2, 2), R(1, 1);
   A << 1, 0, 0, -1;  // unstable mode x1 not reachable from u

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "control/riccati.h"
 #include "io/errors.h"
 #include "support_seed_vehicle.h"
 
@@ -51,6 +52,24 @@ TEST(StatisticalLinearization, AndersonBeatsDampedIterationToTheSameFixedPoint) 
   EXPECT_EQ(anderson.riccati_eigenvector_solves, 1);
   EXPECT_EQ(anderson.riccati_schur_solves, 0);
   EXPECT_EQ(anderson.riccati_chord_solves, anderson.iterations - 1);
+}
+
+TEST(StatisticalLinearization, FastRiccatiRoutesAgreeWithSchurAtTheFixedPoint) {
+  Design d = testing::SeedDesign();
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  ASSERT_TRUE(s.converged);
+  // The final controller (chord steps in the loop) against an independent cold Schur solve
+  // on the final equivalent model.
+  const CareSolution schur =
+      Care(s.model.A, s.model.G, LqrStateWeight(d.control), LqrControlWeight(d.control));
+  EXPECT_LT((s.gains.S - schur.S).norm(), 1e-10 * schur.S.norm());
+  // Relaxing Anderson's update changes the path, not the fixed point.
+  d.linearization.anderson_mixing = 0.5;
+  const EquivalentLinearSolution relaxed = SolveEquivalentLinearization(d);
+  ASSERT_TRUE(relaxed.converged);
+  EXPECT_NEAR(relaxed.front.K, s.front.K, 1e-9 * std::abs(s.front.K));
+  EXPECT_NEAR(relaxed.rear.C, s.rear.C, 1e-9 * std::abs(s.rear.C));
+  EXPECT_LT(s.iterations, relaxed.iterations);
 }
 
 TEST(StatisticalLinearization, StrongHysteresisAndGeneralExponentsConverge) {

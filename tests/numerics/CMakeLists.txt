@@ -1,0 +1,1 @@
+halfcar_add_test(modal_decomposition_test)

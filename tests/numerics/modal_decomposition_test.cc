@@ -1,0 +1,94 @@
+#include "numerics/modal_decomposition.h"
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "control/lyapunov.h"
+#include "control/preview_lqr.h"
+#include "io/errors.h"
+#include "support_seed_vehicle.h"
+
+namespace halfcar {
+namespace {
+
+// A stable matrix with real modes and complex pairs, non-normal: Q diag-blocks Q^-1.
+Eigen::MatrixXd StableTestMatrix(int n, unsigned seed) {
+  std::srand(seed);
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+  int k = 0;
+  for (; k + 1 < n; k += 2) {  // pairs -a +- ib
+    const double a = 0.5 + k, b = 3.0 + 2 * k;
+    D(k, k) = D(k + 1, k + 1) = -a;
+    D(k, k + 1) = b;
+    D(k + 1, k) = -b;
+  }
+  if (k < n) D(k, k) = -0.1;  // one slow real mode
+  const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n) + 0.3 * Eigen::MatrixXd::Random(n, n);
+  return P * D * P.inverse();
+}
+
+// The closed loop of the seed vehicle (the matrix the fixed point decomposes).
+Eigen::MatrixXd SeedClosedLoop() {
+  const Design d = testing::SeedDesign();
+  const LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {1.495, -0.091}, {1.496, -0.087});
+  return DesignPreviewLqr(m, d.vehicle, d.control, d.road.speed).Ac;
+}
+
+void ExpectValidDecomposition(const Eigen::MatrixXd& A) {
+  const ModalDecomposition m = Diagonalize(A);
+  const Eigen::Index n = A.rows();
+  const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
+  EXPECT_LT((Ac * m.V - m.V * m.lambda.asDiagonal()).norm(), 1e-12 * A.norm() * m.V.norm());
+  EXPECT_LT((m.U * m.V - Eigen::MatrixXcd::Identity(n, n)).norm(), 1e-12);
+  // The real form: A T = T D, T^-1 T = I, D block diagonal with the same spectrum.
+  EXPECT_LT((A * m.T - m.T * m.D).norm(), 1e-12 * A.norm() * m.T.norm());
+  EXPECT_LT((m.T_inv * m.T - Eigen::MatrixXd::Identity(n, n)).norm(), 1e-12);
+  const Eigen::VectorXcd d_eig = m.D.eigenvalues();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    EXPECT_LT((d_eig.array() - m.lambda[k]).abs().minCoeff(), 1e-12 * m.lambda.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(Diagonalize, ReconstructsFixedSizeAndDynamicMatrices) {
+  ExpectValidDecomposition(StableTestMatrix(10, 1));  // fixed-size path
+  ExpectValidDecomposition(StableTestMatrix(7, 2));   // dynamic path, odd size
+  ExpectValidDecomposition(SeedClosedLoop());
+}
+
+TEST(Diagonalize, DefectiveMatrixIsReportedNotReturned) {
+  Eigen::MatrixXd J(3, 3);
+  J << -1, 1, 0, 0, -1, 1, 0, 0, -1;  // one Jordan block
+  EXPECT_THROW(Diagonalize(J), SolverError);
+}
+
+// ModalLyap solves A' X + X A + C = 0, i.e. lyap(A', C) in MATLAB's convention, which SB03MD
+// (Bartels–Stewart on the real Schur form) computes independently.
+void ExpectModalLyapMatchesSchur(const Eigen::MatrixXd& A, bool real_form) {
+  const Eigen::Index n = A.rows();
+  Eigen::MatrixXd C = Eigen::MatrixXd::Random(n, n);
+  C = (C * C.transpose()).eval();
+  ModalDecomposition m = Diagonalize(A);
+  if (!real_form) m.T.resize(0, 0);  // forces the complex route
+  const Eigen::MatrixXd X = ModalLyap(m, C);
+  const Eigen::MatrixXd X_schur = Lyap(A.transpose(), C);
+  EXPECT_LT((X - X_schur).norm(), 1e-10 * X_schur.norm()) << (real_form ? "real" : "complex");
+  EXPECT_LT((A.transpose() * X + X * A + C).norm(),
+            1e-10 * (2 * (X * A).norm() + C.norm()));
+  EXPECT_EQ((X - X.transpose()).norm(), 0.0);
+}
+
+TEST(ModalLyap, RealAndComplexRoutesMatchBartelsStewart) {
+  for (bool real_form : {true, false}) {
+    ExpectModalLyapMatchesSchur(StableTestMatrix(10, 3), real_form);
+    ExpectModalLyapMatchesSchur(StableTestMatrix(5, 4), real_form);
+    ExpectModalLyapMatchesSchur(SeedClosedLoop(), real_form);
+  }
+}
+
+TEST(ModalLyap, SizeMismatchIsAnArgumentError) {
+  const ModalDecomposition m = Diagonalize(StableTestMatrix(4, 5));
+  EXPECT_THROW(ModalLyap(m, Eigen::MatrixXd::Identity(3, 3)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace halfcar
