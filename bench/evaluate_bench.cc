@@ -1,8 +1,12 @@
 // Speed of the inner evaluation (`halfcar evaluate` of studies/seed_vehicle.json) and of
-// its parts: one Riccati solve cold and warm, one spectral response, one linearization.
+// its parts: Riccati solves cold (Schur, eigenvectors) and warm (Newton–Kleinman, chord),
+// the closed loop's modal decomposition, a modal Lyapunov solve, the spectral response.
 #include <benchmark/benchmark.h>
+#include <Eigen/LU>
 
 #include "control/preview_lqr.h"
+#include "numerics/modal_decomposition.h"
+#include "response/step_response.h"
 #include "io/json_reader.h"
 #include "linearization/statistical_linearization.h"
 #include "response/half_car_response.h"
@@ -61,6 +65,56 @@ void BM_CareWarmNewton(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(CareWarm(next.A, next.G, p.Q, p.R, S0).S(0, 0));
 }
 BENCHMARK(BM_CareWarmNewton)->Unit(benchmark::kMicrosecond);
+
+void BM_CareEigenvectors(benchmark::State& state) {
+  Parts p;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(CareByEigenvectors(p.m.A, p.m.G, p.Q, p.R)->S(0, 0));
+  }
+}
+BENCHMARK(BM_CareEigenvectors)->Unit(benchmark::kMicrosecond);
+
+// One warm fixed-point Riccati solve: chord steps in the previous closed loop's modes.
+void BM_CareChord(benchmark::State& state) {
+  Parts p;
+  const Eigen::MatrixXd S0 = Care(p.m.A, p.m.G, p.Q, p.R).S;
+  const Eigen::MatrixXd N = p.m.G * p.R.inverse() * p.m.G.transpose();
+  const ModalDecomposition modes = Diagonalize(p.m.A - N * S0);
+  const LinearHalfCar next = BuildLinearHalfCar(p.d.vehicle, {1.4951, -0.0911}, {1.4962, -0.0874});
+  CareOptions options;
+  options.compute_closed_loop_poles = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(CareChord(next.A, next.G, p.Q, p.R, S0, modes, options)->S(0, 0));
+  }
+}
+BENCHMARK(BM_CareChord)->Unit(benchmark::kMicrosecond);
+
+void BM_DiagonalizeClosedLoop(benchmark::State& state) {
+  Parts p;
+  const PreviewLqrGains g = DesignPreviewLqr(p.m, p.d.vehicle, p.d.control, p.d.road.speed);
+  for (auto _ : state) benchmark::DoNotOptimize(Diagonalize(g.Ac).lambda[0]);
+}
+BENCHMARK(BM_DiagonalizeClosedLoop)->Unit(benchmark::kMicrosecond);
+
+void BM_ModalLyap(benchmark::State& state) {
+  Parts p;
+  const PreviewLqrGains g = DesignPreviewLqr(p.m, p.d.vehicle, p.d.control, p.d.road.speed);
+  const ModalDecomposition modes = Diagonalize(g.Ac);
+  for (auto _ : state) benchmark::DoNotOptimize(ModalLyap(modes, p.Q)(0, 0));
+}
+BENCHMARK(BM_ModalLyap)->Unit(benchmark::kMicrosecond);
+
+// Modal decomposition and interval coefficients of one closed loop (once per iteration).
+void BM_SpectralBuild(benchmark::State& state) {
+  Parts p;
+  const PreviewLqrGains g = DesignPreviewLqr(p.m, p.d.vehicle, p.d.control, p.d.road.speed);
+  const std::vector<RoadStepHit> hits = HalfCarRoadHits(p.m, g);
+  for (auto _ : state) {
+    SpectralStepResponse r(PreviewClosedLoop{g.Ac, g.N, g.S}, hits);
+    benchmark::DoNotOptimize(r.eigenvalues()[0]);
+  }
+}
+BENCHMARK(BM_SpectralBuild)->Unit(benchmark::kMicrosecond);
 
 void BM_SpectralResponse(benchmark::State& state) {
   Parts p;

@@ -122,7 +122,9 @@ Eigen::MatrixXd ModalLyapReal(const ModalDecomposition& modes,
                               const Eigen::Ref<const Eigen::MatrixXd>& C) {
   using RMat = Eigen::Matrix<double, N, N>;
   const Eigen::Index n = C.rows();
-  const RMat T = modes.T, T_inv = modes.T_inv, D = modes.D;
+  // Fixed-size views of the dynamic storage (no copies).
+  const Eigen::Map<const RMat> T(modes.T.data(), n, n), T_inv(modes.T_inv.data(), n, n),
+      D(modes.D.data(), n, n);
   const RMat Cr = C;
   const RMat CT = Cr.lazyProduct(T);
   const RMat Ct = T.transpose().lazyProduct(CT);

@@ -183,8 +183,9 @@ struct SpectralImpl {
       }
     }
     // The state Gramian itself, so that state outputs project in real arithmetic.
-    const Mat Vh = V.adjoint();
-    Pxx = ComplexProduct<N>(V, ComplexProduct<N>(Mxx, Vh)).real();
+    const Mat Z = ComplexProduct<N>(Mxx, Mat(V.adjoint()));
+    Pxx.noalias() = V.real() * Z.real();
+    Pxx.noalias() -= V.imag() * Z.imag();
   }
 
   Eigen::MatrixXd Gramian(const Eigen::Ref<const Eigen::MatrixXd>& Ox,

@@ -43,6 +43,11 @@ nlohmann::json EvaluationToJson(const Design& design, const Evaluation& e,
     controller["front_preview_time"] = e.gains.front_horizon;
     controller["rear_preview_time"] = e.gains.rear_previewed ? e.gains.rear_horizon : 0.0;
     controller["riccati_relative_residual"] = e.gains.care.relative_residual;
+    // How the fixed point solved its Riccati equations (one count per iteration).
+    controller["riccati_solves"] = {{"eigenvectors", e.riccati_eigenvector_solves},
+                                    {"schur", e.riccati_schur_solves},
+                                    {"chord", e.riccati_chord_solves},
+                                    {"newton_kleinman", e.riccati_newton_solves}};
     std::vector<std::vector<double>> K(2, std::vector<double>(state::kSize));
     for (int i = 0; i < 2; ++i) {
       for (int j = 0; j < state::kSize; ++j) K[i][j] = e.gains.feedback(i, j);
