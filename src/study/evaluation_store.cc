@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include "io/errors.h"
+#include "version.h"
 
 namespace halfcar::study {
 
@@ -37,6 +38,10 @@ std::string Text(sqlite3_stmt* stmt, int column) {
   return text ? reinterpret_cast<const char*>(text) : "";
 }
 
+// Records are keyed by program version and design: a store written by another version of
+// halfcar (whose solver may give other numbers) is never reused, only recomputed.
+std::string Key(const std::string& design) { return std::string(kVersion) + "\n" + design; }
+
 }  // namespace
 
 EvaluationStore::EvaluationStore(const std::string& file) : file_(file) {
@@ -70,7 +75,8 @@ std::optional<StoredEvaluation> EvaluationStore::Find(const std::string& design)
   std::lock_guard lock(mutex_);
   Statement s(db_, "SELECT ok, reason, output, wall_time FROM evaluations WHERE design = ?",
               file_);
-  sqlite3_bind_text(s.get(), 1, design.data(), static_cast<int>(design.size()), SQLITE_STATIC);
+  const std::string key = Key(design);
+  sqlite3_bind_text(s.get(), 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
   const int rc = sqlite3_step(s.get());
   if (rc == SQLITE_DONE) return std::nullopt;
   if (rc != SQLITE_ROW) throw InputError(file_ + ": evaluation store error: " + sqlite3_errmsg(db_));
@@ -89,7 +95,8 @@ void EvaluationStore::Put(const std::string& design, const StoredEvaluation& e) 
               "INSERT OR REPLACE INTO evaluations (design, ok, reason, output, wall_time)"
               " VALUES (?, ?, ?, ?, ?)",
               file_);
-  sqlite3_bind_text(s.get(), 1, design.data(), static_cast<int>(design.size()), SQLITE_STATIC);
+  const std::string key = Key(design);
+  sqlite3_bind_text(s.get(), 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
   sqlite3_bind_int(s.get(), 2, e.ok ? 1 : 0);
   sqlite3_bind_text(s.get(), 3, e.reason.data(), static_cast<int>(e.reason.size()), SQLITE_STATIC);
   sqlite3_bind_text(s.get(), 4, e.output.data(), static_cast<int>(e.output.size()), SQLITE_STATIC);

@@ -1,7 +1,8 @@
 #pragma once
 // Resumable record of design evaluations: an SQLite database in the study's output directory,
-// keyed by the canonical design text (json_pointer_design.h), so a study that is interrupted
-// and started again repeats none of the evaluations it already has. WAL journaling and one
+// keyed by the program version and the canonical design text (json_pointer_design.h), so a
+// study that is interrupted and started again repeats none of the evaluations it already has,
+// and a store left by another version of halfcar is recomputed rather than trusted. WAL journaling and one
 // transaction per record leave a consistent database after Ctrl-C or kill -9.
 #include <mutex>
 #include <optional>

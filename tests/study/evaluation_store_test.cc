@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "io/errors.h"
 
@@ -52,6 +53,26 @@ TEST(EvaluationStore, SurvivesReopening) {
   EvaluationStore again(file.string());
   EXPECT_EQ(again.Count(), 1);
   ASSERT_TRUE(again.Find("d"));
+}
+
+TEST(EvaluationStore, RecordsOfAnotherProgramVersionAreNotReused) {
+  const fs::path file = TempFile("v.sqlite");
+  {
+    EvaluationStore store(file.string());
+    store.Put("d", {true, "", "{}", 1.0});
+  }
+  // The same design written by another version (its key carries that version).
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "INSERT INTO evaluations VALUES ('0.0.1\ne', 1, '', '{\"old\":1}', 1.0);"
+                         "INSERT INTO evaluations VALUES ('e', 1, '', '{\"older\":1}', 1.0);",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  EvaluationStore again(file.string());
+  EXPECT_TRUE(again.Find("d"));
+  EXPECT_FALSE(again.Find("e"));
 }
 
 TEST(EvaluationStore, ConcurrentWritersLoseNothing) {
