@@ -53,11 +53,12 @@ PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParame
   const Eigen::MatrixXd R = LqrControlWeight(control);
   // Fast routes first, each falling back to the robust one (Newton–Kleinman with SLICOT
   // Lyapunov solves warm, the Schur method cold).
-  std::optional<CareSolution> fast =
-      warm_S ? (warm_closed_loop ? CareChord(model.A, model.G, Q, R, *warm_S, *warm_closed_loop,
-                                             care_options)
-                                 : std::nullopt)
-             : CareByEigenvectors(model.A, model.G, Q, R, care_options);
+  std::optional<CareSolution> fast;
+  if (!warm_S) {
+    fast = CareByEigenvectors(model.A, model.G, Q, R, care_options);
+  } else if (warm_closed_loop) {
+    fast = CareChord(model.A, model.G, Q, R, *warm_S, *warm_closed_loop, care_options);
+  }
   if (fast) {
     g.care = std::move(*fast);
   } else {

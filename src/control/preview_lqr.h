@@ -31,9 +31,10 @@ struct PreviewLqrGains {
 Eigen::MatrixXd LqrStateWeight(const ControlParameters& control);
 Eigen::MatrixXd LqrControlWeight(const ControlParameters& control);
 
-// Designs the controller on `model`. `warm_S` (if given) starts the Riccati solve from a
-// nearby solution; with `warm_closed_loop` (the modal decomposition of the closed loop that
-// warm_S gave) the solve runs CareChord first and Newton–Kleinman only if that fails.
+// Designs the controller on `model`. A cold Riccati solve tries CareByEigenvectors, then the
+// Schur method. `warm_S` (if given) starts it from a nearby solution instead; with
+// `warm_closed_loop` (the modal decomposition of the closed loop that warm_S gave) it runs
+// CareChord first and Newton–Kleinman only if that fails.
 // Throws SolverError when no stabilizing solution exists.
 PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParameters& vehicle,
                                  const ControlParameters& control, double speed,
