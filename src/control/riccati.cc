@@ -302,7 +302,6 @@ std::optional<CareSolution> CareByEigenvectorsImpl(const Eigen::Ref<const Matrix
                                                    const Eigen::Ref<const MatrixXd>& Q,
                                                    const Eigen::Ref<const MatrixXd>& R,
                                                    const CareOptions& options) {
-  using cd = std::complex<double>;
   const Eigen::Index n = A.rows();
   const MatrixXd N = ControlWeightedGramian(B, R);
   Eigen::Matrix<double, N2, N2> H(2 * n, 2 * n);

@@ -1,7 +1,7 @@
 #pragma once
 // Products of small fixed-size complex matrices through their real and imaginary parts.
-// At 10 x 10, four unrolled real products take about 40 % of the time of Eigen's blocked
-// complex kernel (measured in bench/evaluate_bench's parts); dynamic sizes keep Eigen's.
+// At 10 x 10, four unrolled real products take about half the time of Eigen's blocked
+// complex kernel (0.7 against 1.4 us measured here); dynamic sizes keep Eigen's.
 #include <complex>
 
 #include <Eigen/Core>

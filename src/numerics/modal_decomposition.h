@@ -27,8 +27,8 @@ ModalDecomposition Diagonalize(const Eigen::Ref<const Eigen::MatrixXd>& A);
 
 // X solving A' X + X A + C = 0 for the A that `modes` decomposes; C symmetric. Requires
 // lambda_k + lambda_l != 0 for all k, l (true for A Hurwitz). With the real form, Y = T'CT
-// solves D'Y + Y D = -T'CT block by block (1 x 1 to 4 x 4 systems) and X = T^-T Y T^-1, all
-// in real arithmetic; otherwise the complex route of the header comment. The error grows
+// solves D'Y + Y D = -T'CT block pair by block pair (in closed form, one or two complex
+// divisions each) and X = T^-T Y T^-1, four real products in all; otherwise the complex route of the header comment. The error grows
 // with the condition number of the basis.
 Eigen::MatrixXd ModalLyap(const ModalDecomposition& modes,
                           const Eigen::Ref<const Eigen::MatrixXd>& C);
