@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(halfcar VERSION 0.2.0 LANGUAGES C CXX Fortran)
+project(halfcar VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -10,19 +10,13 @@ endif()
 
 option(HALFCAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HALFCAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HALFCAR_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(HALFCAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-find_package(PkgConfig REQUIRED)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(Boost 1.74 REQUIRED)
-find_package(LAPACK REQUIRED)
-find_package(BLAS REQUIRED)
-find_package(Ceres REQUIRED)
-find_package(NLopt REQUIRED)
-find_package(SQLite3 REQUIRED)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+include(HalfcarDependencies)
+include(HalfcarModule)
 
 add_subdirectory(src)
 
@@ -33,3 +27,5 @@ endif()
 if(HALFCAR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+include(HalfcarPackage)

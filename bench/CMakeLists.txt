@@ -2,7 +2,9 @@ find_package(benchmark REQUIRED)
 
 function(halfcar_add_benchmark name)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE halfcar_lib benchmark::benchmark ${ARGN})
+  target_link_libraries(${name} PRIVATE halfcar_study benchmark::benchmark ${ARGN})
+  halfcar_set_warnings(${name})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE HALFCAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 

@@ -6,28 +6,24 @@
 
 #include "control/preview_lqr.h"
 #include "numerics/modal_decomposition.h"
-#include "response/step_response.h"
-#include "io/json_reader.h"
-#include "linearization/statistical_linearization.h"
 #include "response/half_car_response.h"
-#include "study/design_spec.h"
+#include "response/step_response.h"
+#include "solver/statistical_linearization.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {
 
-Design SeedDesign() {
-  return ParseDesignSpec(io::ReadJsonFile(std::string(HALFCAR_SOURCE_DIR) +
-                                          "/studies/seed_vehicle.json"),
-                         HALFCAR_SOURCE_DIR);
-}
+using testing::SeedDesign;
 
 void BM_EvaluateSeedVehicle(benchmark::State& state) {
-  Design d = SeedDesign();
-  d.linearization.method = state.range(0) == 0 ? LinearizationOptions::Method::kAnderson
-                                               : LinearizationOptions::Method::kDamped;
+  const Design d = SeedDesign();
+  LinearizationOptions options;
+  options.method = state.range(0) == 0 ? LinearizationOptions::Method::kAnderson
+                                       : LinearizationOptions::Method::kDamped;
   int iterations = 0;
   for (auto _ : state) {
-    const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d, options);
     iterations = s.iterations;
     benchmark::DoNotOptimize(s.response.front.tyre_deflection);
   }
@@ -54,15 +50,15 @@ struct Parts {
 
 void BM_CareSchur(benchmark::State& state) {
   Parts p;
-  for (auto _ : state) benchmark::DoNotOptimize(Care(p.m.A, p.m.G, p.Q, p.R).S(0, 0));
+  for (auto _ : state) benchmark::DoNotOptimize(CareBySchur(p.m.A, p.m.G, p.Q, p.R).S(0, 0));
 }
 BENCHMARK(BM_CareSchur)->Unit(benchmark::kMicrosecond);
 
 void BM_CareWarmNewton(benchmark::State& state) {
   Parts p;
-  const Eigen::MatrixXd S0 = Care(p.m.A, p.m.G, p.Q, p.R).S;
+  const Eigen::MatrixXd S0 = CareBySchur(p.m.A, p.m.G, p.Q, p.R).S;
   const LinearHalfCar next = BuildLinearHalfCar(p.d.vehicle, {1.4951, -0.0911}, {1.4962, -0.0874});
-  for (auto _ : state) benchmark::DoNotOptimize(CareWarm(next.A, next.G, p.Q, p.R, S0).S(0, 0));
+  for (auto _ : state) benchmark::DoNotOptimize(CareByNewtonKleinman(next.A, next.G, p.Q, p.R, S0).S(0, 0));
 }
 BENCHMARK(BM_CareWarmNewton)->Unit(benchmark::kMicrosecond);
 
@@ -77,14 +73,14 @@ BENCHMARK(BM_CareEigenvectors)->Unit(benchmark::kMicrosecond);
 // One warm fixed-point Riccati solve: chord steps in the previous closed loop's modes.
 void BM_CareChord(benchmark::State& state) {
   Parts p;
-  const Eigen::MatrixXd S0 = Care(p.m.A, p.m.G, p.Q, p.R).S;
+  const Eigen::MatrixXd S0 = CareBySchur(p.m.A, p.m.G, p.Q, p.R).S;
   const Eigen::MatrixXd N = p.m.G * p.R.inverse() * p.m.G.transpose();
   const ModalDecomposition modes = Diagonalize(p.m.A - N * S0);
   const LinearHalfCar next = BuildLinearHalfCar(p.d.vehicle, {1.4951, -0.0911}, {1.4962, -0.0874});
   CareOptions options;
   options.compute_closed_loop_poles = false;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(CareChord(next.A, next.G, p.Q, p.R, S0, modes, options)->S(0, 0));
+    benchmark::DoNotOptimize(CareByChord(next.A, next.G, p.Q, p.R, S0, modes, options)->S(0, 0));
   }
 }
 BENCHMARK(BM_CareChord)->Unit(benchmark::kMicrosecond);

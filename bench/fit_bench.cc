@@ -8,12 +8,12 @@
 
 namespace {
 
-using namespace halfcar::fitting;
+using namespace halfcar;
 
 std::vector<LoopData> ExampleLoops() {
   SharedVector p{};
-  p[kStiffness] = 20000; p[kAlpha] = 0.6; p[kDamping] = 800; p[kA] = 1;
-  p[kBeta] = 700; p[kGamma] = 2100; p[kN] = 1.5; p[kForceOffset] = 15;
+  p[fit_parameter::kStiffness] = 20000; p[fit_parameter::kAlpha] = 0.6; p[fit_parameter::kDamping] = 800; p[fit_parameter::kA] = 1;
+  p[fit_parameter::kBeta] = 700; p[fit_parameter::kGamma] = 2100; p[fit_parameter::kN] = 1.5; p[fit_parameter::kForceOffset] = 15;
   std::vector<LoopData> loops;
   const double amplitude[3] = {0.005, 0.010, 0.020}, frequency[3] = {0.5, 1.0, 2.0};
   for (int l = 0; l < 3; ++l) {
@@ -37,8 +37,8 @@ void BM_FitThreeLoops(benchmark::State& state) {
   state.counters["iterations"] = result.iterations;
   state.counters["total_iterations"] = result.total_iterations;
   state.counters["converged"] = result.converged;
-  state.counters["stiffness"] = result.parameters[kStiffness];
-  state.counters["n"] = result.parameters[kN];
+  state.counters["stiffness"] = result.parameters[fit_parameter::kStiffness];
+  state.counters["n"] = result.parameters[fit_parameter::kN];
 }
 BENCHMARK(BM_FitThreeLoops)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()
     ->Iterations(3)->Repetitions(3)->ReportAggregatesOnly(true);

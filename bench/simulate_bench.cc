@@ -3,10 +3,9 @@
 // (counter sim_s_per_s); the parts: road + feedforward sampling, and the RK4 integration.
 #include <benchmark/benchmark.h>
 
-#include "io/json_reader.h"
-#include "linearization/statistical_linearization.h"
 #include "simulation/monte_carlo.h"
-#include "study/design_spec.h"
+#include "solver/statistical_linearization.h"
+#include "support/seed_vehicle.h"
 
 namespace {
 
@@ -17,8 +16,7 @@ struct Setup {
   EquivalentLinearSolution linear;
   MonteCarloOptions options;
   Setup() {
-    nlohmann::json spec = io::ReadJsonFile(std::string(HALFCAR_SOURCE_DIR) + "/studies/seed_vehicle.json");
-    design = ParseDesignSpec(spec, HALFCAR_SOURCE_DIR);
+    design = testing::SeedDesign();
     linear = SolveEquivalentLinearization(design);
     options.duration = 100;
     options.threads = 1;

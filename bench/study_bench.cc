@@ -12,7 +12,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using namespace halfcar::study;
+using namespace halfcar;
 
 fs::path ScratchDir(const std::string& name) {
   return fs::temp_directory_path() / ("halfcar_study_bench_" + std::to_string(::getpid())) / name;

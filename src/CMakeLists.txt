@@ -1,25 +1,23 @@
-# One library with the physics and numerics; the CLI is a thin executable over it.
-configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
+# The library, one module per folder, bottom to top (docs/architecture.md): each links only
+# modules listed before it. Up to and including `solver` nothing links JSON, SQLite, CLI11,
+# the optimizers or Ceres.
+configure_file(base/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/base/version.h @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/base/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/halfcar/base)
 
-add_library(halfcar_lib STATIC)
-set_target_properties(halfcar_lib PROPERTIES OUTPUT_NAME halfcar)
-target_include_directories(halfcar_lib PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}
-  ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_options(halfcar_lib PRIVATE -Wall -Wextra)
-target_link_libraries(halfcar_lib PUBLIC
-  Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers
-  ${SLICOT_LIBRARY} LAPACK::LAPACK BLAS::BLAS gfortran)
-
-# Each module lists its own sources with target_sources(halfcar_lib ...).
-foreach(module io numerics model linearization control response road simulation
-               fitting optimization study)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
+# Complex division without C99 inf/nan recovery where all operands are finite (eigenvalue
+# sums): __divdc3 was a measurable share of the modal response. Only where the compiler has it.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fcx-fortran-rules HALFCAR_HAVE_CX_FORTRAN_RULES)
+function(halfcar_fast_complex_division)
+  if(HALFCAR_HAVE_CX_FORTRAN_RULES)
+    set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                                PROPERTIES COMPILE_OPTIONS -fcx-fortran-rules)
   endif()
-endforeach()
+endfunction()
 
-add_executable(halfcar)
-add_subdirectory(cli)
-target_link_libraries(halfcar PRIVATE halfcar_lib CLI11::CLI11)
-target_compile_options(halfcar PRIVATE -Wall -Wextra)
+foreach(module base numerics model linearization control response solver road simulation
+               optimization fitting spec report study cli)
+  add_subdirectory(${module})
+endforeach()
+halfcar_write_layer_table()

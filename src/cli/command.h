@@ -5,7 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
-namespace halfcar::cli {
+namespace halfcar {
 
 using CommandAction = std::function<int()>;
 
@@ -19,4 +19,4 @@ Command RegisterFitCommand(CLI::App& parent);
 Command RegisterSimulateCommand(CLI::App& parent);
 Command RegisterRunCommand(CLI::App& parent);
 
-}  // namespace halfcar::cli
+}  // namespace halfcar

@@ -3,11 +3,12 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "io/json_reader.h"
-#include "io/result_writer.h"
-#include "study/evaluate.h"
+#include "report/evaluation_report.h"
+#include "report/result_writer.h"
+#include "spec/design_spec.h"
+#include "spec/json_reader.h"
 
-namespace halfcar::cli {
+namespace halfcar {
 
 namespace {
 struct EvaluateOptions {
@@ -28,15 +29,17 @@ Command RegisterEvaluateCommand(CLI::App& parent) {
   app->add_option("-o,--output", options->output_file,
                   "write the result here instead of stdout (written atomically)");
   return {app, [options]() {
-            const nlohmann::json spec = io::ReadJsonFile(options->spec_file);
+            const nlohmann::json spec = ReadJsonFile(options->spec_file);
             const std::string base =
                 std::filesystem::path(options->spec_file).parent_path().string();
             // Blocks used by other commands may sit in the same file.
-            const Design design = ParseDesignSpec(spec, base, {"monte_carlo", "name"});
-            const Evaluation e = Evaluate(design);
-            io::WriteJsonResult(EvaluationToJson(design, e, spec), options->output_file);
+            const DesignSpec design = ParseDesignSpec(spec, base, {"monte_carlo", "name"});
+            const EquivalentLinearSolution solution =
+                SolveEquivalentLinearization(design.design, design.linearization);
+            WriteJsonResult(EvaluationToJson(design.design, design.linearization, solution, spec),
+                            options->output_file);
             return 0;
           }};
 }
 
-}  // namespace halfcar::cli
+}  // namespace halfcar

@@ -4,13 +4,13 @@
 
 #include "cli/command.h"
 #include "fitting/bouc_wen_fit.h"
-#include "fitting/fit_report.h"
-#include "fitting/fit_spec.h"
-#include "fitting/loop_plot.h"
-#include "io/json_reader.h"
-#include "io/result_writer.h"
+#include "report/fit_report.h"
+#include "spec/fit_spec.h"
+#include "report/loop_plot.h"
+#include "spec/json_reader.h"
+#include "report/result_writer.h"
 
-namespace halfcar::cli {
+namespace halfcar {
 
 namespace {
 
@@ -23,11 +23,11 @@ struct FitArguments {
 
 int RunFit(const FitArguments& args) {
   namespace fs = std::filesystem;
-  const nlohmann::json spec_json = io::ReadJsonFile(args.spec_file);
+  const nlohmann::json spec_json = ReadJsonFile(args.spec_file);
   const std::string base_dir = fs::path(args.spec_file).parent_path().string();
-  const fitting::FitSpec spec = fitting::ParseFitSpec(spec_json, base_dir);
-  const std::vector<fitting::LoopData> loops = fitting::ReadLoops(spec);
-  const fitting::FitResult result = fitting::FitBoucWen(loops, spec.options);
+  const FitSpec spec = ParseFitSpec(spec_json, base_dir);
+  const std::vector<LoopData> loops = ReadLoops(spec);
+  const FitResult result = FitBoucWen(loops, spec.options);
 
   // Plots go next to the result file (or to --plot-dir); plot paths in the result are
   // relative to the result file's directory.
@@ -41,7 +41,7 @@ int RunFit(const FitArguments& args) {
     const fs::path result_dir = fs::path(args.output).parent_path();
     for (size_t l = 0; l < loops.size(); ++l) {
       const fs::path png = plot_dir / (stem + "_loop" + std::to_string(l + 1) + ".png");
-      const fitting::PlotOutcome outcome = fitting::WriteLoopPlot(
+      const PlotOutcome outcome = WriteLoopPlot(
           loops[l], result.model_force[l], png.string(),
           "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file);
       if (outcome.written) {
@@ -54,7 +54,7 @@ int RunFit(const FitArguments& args) {
   }
   for (const auto& w : result.warnings) std::cerr << "halfcar fit: warning: " << w << "\n";
   for (const auto& w : warnings) std::cerr << "halfcar fit: warning: " << w << "\n";
-  io::WriteJsonResult(fitting::FitReportJson(spec, spec_json, result, plots, warnings), args.output);
+  WriteJsonResult(FitReportJson(spec, spec_json, result, plots, warnings), args.output);
   return 0;
 }
 
@@ -73,4 +73,4 @@ Command RegisterFitCommand(CLI::App& parent) {
   return {app, [args] { return RunFit(*args); }};
 }
 
-}  // namespace halfcar::cli
+}  // namespace halfcar

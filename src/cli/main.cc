@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "cli/command.h"
-#include "io/errors.h"
-#include "version.h"
+#include "base/errors.h"
+#include "base/version.h"
 
 int main(int argc, char** argv) {
   using namespace halfcar;
@@ -15,11 +15,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("halfcar ") + kVersion);
   app.require_subcommand(1);
 
-  std::vector<cli::Command> commands = {
-      cli::RegisterEvaluateCommand(app),
-      cli::RegisterFitCommand(app),
-      cli::RegisterSimulateCommand(app),
-      cli::RegisterRunCommand(app),
+  std::vector<Command> commands = {
+      RegisterEvaluateCommand(app),
+      RegisterFitCommand(app),
+      RegisterSimulateCommand(app),
+      RegisterRunCommand(app),
   };
 
   try {

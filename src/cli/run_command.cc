@@ -4,7 +4,7 @@
 #include "cli/command.h"
 #include "study/study_runner.h"
 
-namespace halfcar::cli {
+namespace halfcar {
 
 namespace {
 struct RunCommandOptions {
@@ -34,13 +34,13 @@ Command RegisterRunCommand(CLI::App& parent) {
   app->add_flag("--no-plots", options->no_plots, "write CSV only, do not run gnuplot");
   app->add_flag("-q,--quiet", options->quiet, "no progress lines on stderr");
   return {app, [options]() {
-            const study::StudySpec spec = study::LoadStudySpec(options->study_file);
-            study::RunOptions run;
+            const StudySpec spec = LoadStudySpec(options->study_file);
+            RunOptions run;
             run.out_dir = options->out_dir;
             run.plots = !options->no_plots;
             run.progress = !options->quiet;
             run.threads = options->threads;
-            const study::RunResult r = study::RunStudy(spec, run);
+            const RunResult r = RunStudy(spec, run);
             for (const auto& w : r.warnings) std::cerr << "halfcar run: warning: " << w << "\n";
             const std::string dir =
                 options->out_dir.empty() ? "results/" + spec.name : options->out_dir;
@@ -53,4 +53,4 @@ Command RegisterRunCommand(CLI::App& parent) {
           }};
 }
 
-}  // namespace halfcar::cli
+}  // namespace halfcar

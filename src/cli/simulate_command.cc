@@ -6,14 +6,14 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "io/json_reader.h"
-#include "io/result_writer.h"
-#include "simulation/band_limited_response.h"
-#include "simulation/monte_carlo.h"
-#include "simulation/simulation_report.h"
-#include "study/evaluate.h"
+#include "report/result_writer.h"
+#include "report/simulation_report.h"
+#include "simulation/design_simulation.h"
+#include "spec/design_spec.h"
+#include "spec/json_reader.h"
+#include "spec/monte_carlo_spec.h"
 
-namespace halfcar::cli {
+namespace halfcar {
 
 namespace {
 struct SimulateOptions {
@@ -41,19 +41,14 @@ Command RegisterSimulateCommand(CLI::App& parent) {
                   "write first_realization.csv and road_psd.csv into this directory");
   app->add_flag("--quiet", options->quiet, "no progress on stderr");
   return {app, [options]() {
-            const nlohmann::json spec = io::ReadJsonFile(options->spec_file);
+            const nlohmann::json spec = ReadJsonFile(options->spec_file);
             const std::string base =
                 std::filesystem::path(options->spec_file).parent_path().string();
-            io::ObjectReader root(spec, "");
-            const Design design = ReadDesign(root, base);
+            ObjectReader root(spec, "");
+            const DesignSpec design = ReadDesignSpec(root, base);
             const MonteCarloOptions mc = ReadMonteCarloBlock(root);
             root.Find("name");
             root.Finish();
-
-            const EquivalentLinearSolution linear = Evaluate(design);
-            const HalfCarResponse band = BandLimitedHalfCarResponse(
-                design.vehicle, linear.model, linear.gains, design.control, design.road,
-                2.0 * M_PI * mc.road.cutoff_frequency);
 
             const bool show = !options->quiet && isatty(fileno(stderr));
             bool shown = false;
@@ -67,14 +62,16 @@ Command RegisterSimulateCommand(CLI::App& parent) {
             };
             FirstRealization first;
             const bool histories = !options->histories_dir.empty();
-            const MonteCarloResult result =
-                RunMonteCarlo(design, linear, mc, progress, histories ? &first : nullptr);
+            const DesignSimulation simulation =
+                SimulateDesign(design.design, design.linearization, mc, progress,
+                               histories ? &first : nullptr);
             if (shown) std::fprintf(stderr, "\n");
-            if (histories) WriteHistories(options->histories_dir, design, mc, first);
-            io::WriteJsonResult(SimulationToJson(design, linear, band, mc, result, spec),
-                                options->output_file);
+            if (histories) WriteHistories(options->histories_dir, design.design, mc, first);
+            WriteJsonResult(
+                SimulationToJson(design.design, design.linearization, mc, simulation, spec),
+                options->output_file);
             return 0;
           }};
 }
 
-}  // namespace halfcar::cli
+}  // namespace halfcar

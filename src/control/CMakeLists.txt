@@ -1,1 +1,5 @@
-target_sources(halfcar_lib PRIVATE lyapunov.cc riccati.cc preview_lqr.cc)
+# Riccati, Lyapunov, LQR and preview LQR (SLICOT for the Schur methods).
+halfcar_add_module(control
+  SOURCES lyapunov.cc riccati.cc preview_lqr.cc
+  DEPENDS numerics model
+  LIBRARIES SLICOT::SLICOT)

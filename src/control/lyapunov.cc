@@ -1,10 +1,10 @@
 #include "control/lyapunov.h"
 
+#include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "control/slicot.h"
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace halfcar {
 
@@ -16,17 +16,9 @@ Eigen::MatrixXd Lyap(const Eigen::Ref<const Eigen::MatrixXd>& A,
   }
   if (n == 0) return Eigen::MatrixXd(0, 0);
   Eigen::MatrixXd a = A;
-  Eigen::MatrixXd u(n, n);
-  // SB03MD with TRANA = 'T' solves A X + X A' = scale C.
   Eigen::MatrixXd c = -0.5 * (Q + Q.transpose());
-  double scale = 1.0, sep = 0.0, ferr = 0.0;
-  std::vector<double> wr(n), wi(n);
-  std::vector<int> iwork(n * n);
-  const int ldwork = 2 * n * n + 3 * n + 16;
-  std::vector<double> dwork(ldwork);
-  int info = 0;
-  sb03md_("C", "X", "N", "T", &n, a.data(), &n, u.data(), &n, c.data(), &n, &scale, &sep, &ferr,
-          wr.data(), wi.data(), iwork.data(), dwork.data(), &ldwork, &info, 1, 1, 1, 1);
+  double scale = 1.0;
+  const int info = internal::BartelsStewart(n).Solve(true, a, c, scale);
   if (info < 0) throw std::logic_error("Lyap: SB03MD argument " + std::to_string(-info));
   if (info > 0 && info <= n) {
     throw SolverError("lyap: real Schur form of A could not be computed (QR failed)");
@@ -48,5 +40,27 @@ double LyapunovRelativeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A,
   const double num = (AX + AX.transpose() + Q).norm();
   return denom > 0 ? num / denom : num;
 }
+
+namespace internal {
+
+BartelsStewart::BartelsStewart(int n)
+    : n_(n), u_(n, n), wr_(n), wi_(n), dwork_(2 * n * n + 3 * n + 16), iwork_(n * n) {}
+
+int BartelsStewart::Solve(bool transposed, Eigen::MatrixXd& a, Eigen::MatrixXd& c,
+                          double& scale) {
+  if (a.rows() != n_ || a.cols() != n_ || c.rows() != n_ || c.cols() != n_) {
+    throw std::invalid_argument("BartelsStewart: matrices do not match its size");
+  }
+  const int ldwork = static_cast<int>(dwork_.size());
+  double sep = 0.0, ferr = 0.0;
+  int info = 0;
+  scale = 1.0;
+  sb03md_("C", "X", "N", transposed ? "T" : "N", &n_, a.data(), &n_, u_.data(), &n_, c.data(),
+          &n_, &scale, &sep, &ferr, wr_.data(), wi_.data(), iwork_.data(), dwork_.data(),
+          &ldwork, &info, 1, 1, 1, 1);
+  return info;
+}
+
+}  // namespace internal
 
 }  // namespace halfcar

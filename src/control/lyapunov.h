@@ -1,6 +1,8 @@
 #pragma once
 // Continuous Lyapunov equation, MATLAB's lyap(A, Q):   A X + X A' + Q = 0.
 // Solved by the Bartels–Stewart method (SLICOT SB03MD, real Schur form of A).
+#include <vector>
+
 #include <Eigen/Core>
 
 namespace halfcar {
@@ -14,5 +16,29 @@ Eigen::MatrixXd Lyap(const Eigen::Ref<const Eigen::MatrixXd>& A,
 double LyapunovRelativeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A,
                                 const Eigen::Ref<const Eigen::MatrixXd>& Q,
                                 const Eigen::Ref<const Eigen::MatrixXd>& X);
+
+namespace internal {
+
+// SLICOT SB03MD (Bartels–Stewart: real Schur form of A, then a triangular solve), with its
+// workspace kept across solves of one size n (the Newton–Kleinman loop solves several):
+//   transposed = false:  A' X + X A = scale C;    transposed = true:  A X + X A' = scale C.
+// On return `a` holds the real Schur form of A and `c` the solution X (before dividing by
+// `scale`, 0 < scale <= 1, which SB03MD uses to avoid overflow). Returns SB03MD's INFO:
+// 0 success, 1..n QR failed, n + 1 eigenvalues with lambda_i + lambda_j ~ 0.
+class BartelsStewart {
+ public:
+  explicit BartelsStewart(int n);
+  int Solve(bool transposed, Eigen::MatrixXd& a, Eigen::MatrixXd& c, double& scale);
+  // Real parts of A's eigenvalues after a Solve (from the Schur form).
+  const std::vector<double>& eigenvalue_real_parts() const { return wr_; }
+
+ private:
+  int n_;
+  Eigen::MatrixXd u_;
+  std::vector<double> wr_, wi_, dwork_;
+  std::vector<int> iwork_;
+};
+
+}  // namespace internal
 
 }  // namespace halfcar

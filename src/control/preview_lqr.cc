@@ -4,7 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace halfcar {
 
@@ -23,10 +23,6 @@ Eigen::MatrixXd LqrControlWeight(const ControlParameters& c) {
   R(0, 0) = c.front.control_force;
   R(1, 1) = c.rear.control_force;
   return R;
-}
-
-std::string ToString(ControlLaw law) {
-  return law == ControlLaw::kPassive ? "passive" : "preview_lqr";
 }
 
 PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParameters& vehicle,
@@ -57,13 +53,13 @@ PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParame
   if (!warm_S) {
     fast = CareByEigenvectors(model.A, model.G, Q, R, care_options);
   } else if (warm_closed_loop) {
-    fast = CareChord(model.A, model.G, Q, R, *warm_S, *warm_closed_loop, care_options);
+    fast = CareByChord(model.A, model.G, Q, R, *warm_S, *warm_closed_loop, care_options);
   }
   if (fast) {
     g.care = std::move(*fast);
   } else {
-    g.care = warm_S ? CareWarm(model.A, model.G, Q, R, *warm_S, care_options)
-                    : Care(model.A, model.G, Q, R, care_options);
+    g.care = warm_S ? CareByNewtonKleinman(model.A, model.G, Q, R, *warm_S, care_options)
+                    : CareBySchur(model.A, model.G, Q, R, care_options);
   }
   g.S = g.care.S;
   // R is diagonal and positive: R^-1 G' row by row.

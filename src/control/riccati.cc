@@ -11,8 +11,10 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "control/lyapunov.h"
 #include "control/slicot.h"
-#include "io/errors.h"
+#include "base/errors.h"
+#include "base/number_rule.h"
 
 namespace halfcar {
 
@@ -21,7 +23,9 @@ namespace {
 using Eigen::MatrixXd;
 
 void CheckShapes(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const MatrixXd>& B,
-                 const Eigen::Ref<const MatrixXd>& Q, const Eigen::Ref<const MatrixXd>& R) {
+                 const Eigen::Ref<const MatrixXd>& Q, const Eigen::Ref<const MatrixXd>& R,
+                 const CareOptions& options) {
+  if (std::string why; !options.IsValid(&why)) throw std::invalid_argument("CareOptions: " + why);
   const auto n = A.rows(), m = B.cols();
   if (A.cols() != n || B.rows() != n || Q.rows() != n || Q.cols() != n || R.rows() != m ||
       R.cols() != m) {
@@ -91,11 +95,8 @@ NewtonOutcome NewtonKleinman(const Eigen::Ref<const MatrixXd>& A, const MatrixXd
                              const CareOptions& options) {
   const int n = static_cast<int>(A.rows());
   NewtonOutcome out;
-  std::vector<double> wr(n), wi(n);
-  std::vector<int> iwork(n * n);
-  const int ldwork = 2 * n * n + 3 * n + 16;
-  std::vector<double> dwork(ldwork);
-  MatrixXd a(n, n), u(n, n), c(n, n);
+  internal::BartelsStewart lyapunov(n);
+  MatrixXd a(n, n), c(n, n);
   double residual = CareRelativeResidual(A, N, Q, S);
   if (residual <= options.residual_tolerance) {
     out.converged = true;
@@ -106,15 +107,12 @@ NewtonOutcome NewtonKleinman(const Eigen::Ref<const MatrixXd>& A, const MatrixXd
     a = A - NS;
     c = -(Q + S * NS);
     c = 0.5 * (c + c.transpose()).eval();
-    double scale = 1.0, sep = 0.0, ferr = 0.0;
-    int info = 0;
-    // TRANA = 'N': a' X + X a = scale c.
-    sb03md_("C", "X", "N", "N", &n, a.data(), &n, u.data(), &n, c.data(), &n, &scale, &sep,
-            &ferr, wr.data(), wi.data(), iwork.data(), dwork.data(), &ldwork, &info, 1, 1, 1, 1);
+    double scale = 1.0;
+    const int info = lyapunov.Solve(false, a, c, scale);
     ++out.steps;
     if (info != 0) return out;
-    for (int i = 0; i < n; ++i) {
-      if (!(wr[i] < 0.0)) return out;  // the current gain does not stabilize: give up
+    for (double re : lyapunov.eigenvalue_real_parts()) {
+      if (!(re < 0.0)) return out;  // the current gain does not stabilize: give up
     }
     S = c / scale;
     S = 0.5 * (S + S.transpose()).eval();
@@ -164,6 +162,12 @@ CareSolution Finish(const Eigen::Ref<const MatrixXd>& A, const MatrixXd& N,
 
 }  // namespace
 
+bool CareOptions::IsValid(std::string* why) const {
+  return CheckSetting("residual_tolerance", residual_tolerance, {0.0, 1e-8, true, false}, why) &&
+         CheckSetting("max_newton_steps", max_newton_steps, NumberRule::Count(0, 100), why) &&
+         CheckSetting("max_chord_steps", max_chord_steps, NumberRule::Count(0, 1000), why);
+}
+
 const char* ToString(CareMethod method) {
   switch (method) {
     case CareMethod::kSchur:
@@ -189,20 +193,20 @@ double CareRelativeResidual(const Eigen::Ref<const MatrixXd>& A,
   return denom > 0 ? num / denom : num;
 }
 
-CareSolution Care(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const MatrixXd>& B,
+CareSolution CareBySchur(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const MatrixXd>& B,
                   const Eigen::Ref<const MatrixXd>& Q, const Eigen::Ref<const MatrixXd>& R,
                   const CareOptions& options) {
-  CheckShapes(A, B, Q, R);
+  CheckShapes(A, B, Q, R, options);
   const MatrixXd N = ControlWeightedGramian(B, R);
   MatrixXd S = SolveBySchur(A, N, Q);
   const NewtonOutcome polish = NewtonKleinman(A, N, Q, S, options);
   return Finish(A, N, Q, std::move(S), polish.steps, true, options);
 }
 
-CareSolution CareWarm(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const MatrixXd>& B,
+CareSolution CareByNewtonKleinman(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const MatrixXd>& B,
                       const Eigen::Ref<const MatrixXd>& Q, const Eigen::Ref<const MatrixXd>& R,
                       const Eigen::Ref<const MatrixXd>& S0, const CareOptions& options) {
-  CheckShapes(A, B, Q, R);
+  CheckShapes(A, B, Q, R, options);
   const MatrixXd N = ControlWeightedGramian(B, R);
   MatrixXd S = S0;
   const NewtonOutcome warm = NewtonKleinman(A, N, Q, S, options);
@@ -214,7 +218,7 @@ CareSolution CareWarm(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<cons
 
 namespace {
 
-// CareChord's iteration; fixed-size storage for n = 10 keeps the many small products
+// CareByChord's iteration; fixed-size storage for n = 10 keeps the many small products
 // unrolled. S N S is formed as (S B) R^-1 (S B)' since N = B R^-1 B' has rank m << n.
 template <int Nn>
 std::optional<CareSolution> CareChordImpl(const Eigen::Ref<const MatrixXd>& A_in,
@@ -278,14 +282,14 @@ std::optional<CareSolution> CareChordImpl(const Eigen::Ref<const MatrixXd>& A_in
 
 }  // namespace
 
-std::optional<CareSolution> CareChord(const Eigen::Ref<const MatrixXd>& A,
+std::optional<CareSolution> CareByChord(const Eigen::Ref<const MatrixXd>& A,
                                       const Eigen::Ref<const MatrixXd>& B,
                                       const Eigen::Ref<const MatrixXd>& Q,
                                       const Eigen::Ref<const MatrixXd>& R,
                                       const Eigen::Ref<const MatrixXd>& S0,
                                       const ModalDecomposition& near_closed_loop,
                                       const CareOptions& options) {
-  CheckShapes(A, B, Q, R);
+  CheckShapes(A, B, Q, R, options);
   if (S0.rows() != A.rows() || S0.cols() != A.rows() || near_closed_loop.V.rows() != A.rows()) {
     throw std::invalid_argument("care: warm start does not match the size of A");
   }
@@ -337,7 +341,7 @@ std::optional<CareSolution> CareByEigenvectorsImpl(const Eigen::Ref<const Matrix
   if (!(S_complex.imag().norm() <= 1e-6 * S_complex.real().norm())) return std::nullopt;
   MatrixXd S = S_complex.real();
   S = 0.5 * (S + S.transpose()).eval();
-  std::optional<CareSolution> sol = CareChord(A, B, Q, R, S, basis, options);
+  std::optional<CareSolution> sol = CareByChord(A, B, Q, R, S, basis, options);
   if (sol) sol->method = CareMethod::kEigenvectors;
   return sol;
 }
@@ -349,14 +353,14 @@ std::optional<CareSolution> CareByEigenvectors(const Eigen::Ref<const MatrixXd>&
                                                const Eigen::Ref<const MatrixXd>& Q,
                                                const Eigen::Ref<const MatrixXd>& R,
                                                const CareOptions& options) {
-  CheckShapes(A, B, Q, R);
+  CheckShapes(A, B, Q, R, options);
   return A.rows() == 10 ? CareByEigenvectorsImpl<20>(A, B, Q, R, options)
                         : CareByEigenvectorsImpl<Eigen::Dynamic>(A, B, Q, R, options);
 }
 
 LqrSolution Lqr(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const MatrixXd>& B,
                 const Eigen::Ref<const MatrixXd>& Q, const Eigen::Ref<const MatrixXd>& R) {
-  CareSolution care = Care(A, B, Q, R);
+  CareSolution care = CareBySchur(A, B, Q, R);
   LqrSolution out;
   out.K = R.llt().solve(B.transpose() * care.S);
   out.S = std::move(care.S);

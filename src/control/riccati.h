@@ -9,6 +9,7 @@
 // solve (SB03MD) and convergence is quadratic, so one or two steps reach round-off. A warm
 // start that is not stabilizing, or does not converge, falls back to the Schur method.
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -24,15 +25,20 @@ struct CareOptions {
   // Closed-loop poles cost an extra eigenvalue solve; callers that decompose the closed loop
   // anyway (the response computation) switch this off and check stability themselves.
   bool compute_closed_loop_poles = true;
-  // CareChord steps before it gives up (the caller then falls back to Newton–Kleinman).
+  // CareByChord steps before it gives up (the caller then falls back to Newton–Kleinman).
   int max_chord_steps = 12;
+
+  // residual_tolerance in (0, 1e-8], max_newton_steps in [0, 100], max_chord_steps in
+  // [0, 1000]; on failure *why names the field. Every Care* function throws
+  // std::invalid_argument for options that are not valid.
+  bool IsValid(std::string* why) const;
 };
 
 // The route that produced a CareSolution.
 enum class CareMethod {
   kSchur,          // SB02MD (cold, or a warm start's last fallback), then Newton polish
   kNewtonKleinman, // warm Newton–Kleinman with SB03MD Lyapunov solves
-  kChord,          // CareChord from a warm start
+  kChord,          // CareByChord from a warm start
   kEigenvectors,   // CareByEigenvectors (cold)
 };
 const char* ToString(CareMethod method);
@@ -42,7 +48,7 @@ struct CareSolution {
   Eigen::VectorXcd closed_loop_poles; // eigenvalues of A - B R^-1 B' S (if computed)
   double relative_residual = 0;       // see CareRelativeResidual
   int newton_steps = 0;               // Newton–Kleinman steps taken
-  int chord_steps = 0;                // CareChord steps taken
+  int chord_steps = 0;                // CareByChord steps taken
   CareMethod method = CareMethod::kSchur;
   bool used_schur() const { return method == CareMethod::kSchur; }
 };
@@ -50,20 +56,20 @@ struct CareSolution {
 // A: n x n; B: n x m; Q: n x n symmetric >= 0; R: m x m symmetric > 0; (A, B) stabilizable
 // and no unobservable mode of (Q, A) on the imaginary axis. Throws SolverError when no
 // stabilizing solution exists or the achieved residual is above 1e-8.
-CareSolution Care(const Eigen::Ref<const Eigen::MatrixXd>& A,
+CareSolution CareBySchur(const Eigen::Ref<const Eigen::MatrixXd>& A,
                   const Eigen::Ref<const Eigen::MatrixXd>& B,
                   const Eigen::Ref<const Eigen::MatrixXd>& Q,
                   const Eigen::Ref<const Eigen::MatrixXd>& R, const CareOptions& options = {});
 
 // As Care, starting Newton–Kleinman from S0 (n x n).
-CareSolution CareWarm(const Eigen::Ref<const Eigen::MatrixXd>& A,
+CareSolution CareByNewtonKleinman(const Eigen::Ref<const Eigen::MatrixXd>& A,
                       const Eigen::Ref<const Eigen::MatrixXd>& B,
                       const Eigen::Ref<const Eigen::MatrixXd>& Q,
                       const Eigen::Ref<const Eigen::MatrixXd>& R,
                       const Eigen::Ref<const Eigen::MatrixXd>& S0,
                       const CareOptions& options = {});
 
-// As CareWarm, by the chord (simplified Newton) method: every step solves the Newton
+// As CareByNewtonKleinman, by the chord (simplified Newton) method: every step solves the Newton
 // equation with the closed loop frozen at a nearby Ac0,
 //   Ac0' X + X Ac0 = -(A'S + SA - S N S + Q),   S <- S + X,
 // in the modal basis of Ac0 (a few complex products, no factorization). In the fixed point
@@ -71,9 +77,9 @@ CareSolution CareWarm(const Eigen::Ref<const Eigen::MatrixXd>& A,
 // made. Convergence is linear at a rate ~ ||(A - N S) - Ac0|| / sep(Ac0); when a step
 // contracts less than tenfold the current closed loop is decomposed afresh (a Newton step).
 // Returns nullopt when the residual grows, `max_chord_steps` pass, a closed loop is not
-// stable or not diagonalizable: the caller falls back to CareWarm. Closed-loop poles are
+// stable or not diagonalizable: the caller falls back to CareByNewtonKleinman. Closed-loop poles are
 // computed only if options.compute_closed_loop_poles.
-std::optional<CareSolution> CareChord(const Eigen::Ref<const Eigen::MatrixXd>& A,
+std::optional<CareSolution> CareByChord(const Eigen::Ref<const Eigen::MatrixXd>& A,
                                       const Eigen::Ref<const Eigen::MatrixXd>& B,
                                       const Eigen::Ref<const Eigen::MatrixXd>& Q,
                                       const Eigen::Ref<const Eigen::MatrixXd>& R,
@@ -83,7 +89,7 @@ std::optional<CareSolution> CareChord(const Eigen::Ref<const Eigen::MatrixXd>& A
 
 // Cold solve by the eigenvector method (MacFarlane, Potter): the stable eigenvectors
 // [X1; X2] of the Hamiltonian [A, -N; -Q, -A'] give S = X2 X1^-1, and (lambda, X1) is the
-// modal decomposition of A - N S, in which CareChord then polishes S to the target residual.
+// modal decomposition of A - N S, in which CareByChord then polishes S to the target residual.
 // About twice as fast as the Schur method at n = 10, but not backward stable for clustered
 // or defective spectra: returns nullopt when the stable/unstable split is unclear, X1 is
 // ill-conditioned or the polish stalls, and the caller falls back to Care.

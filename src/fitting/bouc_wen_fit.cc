@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -11,9 +12,9 @@
 
 #include "fitting/initial_guess.h"
 #include "fitting/loop_residual.h"
-#include "io/errors.h"
+#include "base/errors.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 namespace {
 
@@ -23,9 +24,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // not resolve it.
 constexpr double kIllConditioned = 1e-4;
 
-using LoopCost = ceres::AutoDiffCostFunction<LoopResidual, ceres::DYNAMIC, kNumShared, 1>;
+using LoopCost = ceres::AutoDiffCostFunction<LoopResidual, ceres::DYNAMIC, fit_parameter::kNumShared, 1>;
 using ScaledLoopCost =
-    ceres::AutoDiffCostFunction<ScaledLoopResidual, ceres::DYNAMIC, kNumShared, 1>;
+    ceres::AutoDiffCostFunction<ScaledLoopResidual, ceres::DYNAMIC, fit_parameter::kNumShared, 1>;
 
 // One local solve: the parameter storage (scaled: physical = theta * scale) and the
 // problem that points into it.
@@ -41,7 +42,7 @@ struct LocalSolve {
 
 std::vector<int> FixedIndices(const FitOptions& o, const Gauge& gauge) {
   std::vector<int> fixed;
-  for (int p = 0; p < kNumShared; ++p) {
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) {
     if (o.fixed[p] || p == gauge.parameter) fixed.push_back(p);
   }
   return fixed;
@@ -51,13 +52,13 @@ std::vector<int> FixedIndices(const FitOptions& o, const Gauge& gauge) {
 // scaled column has unit norm there (a column that vanishes keeps scale 1).
 void ChooseScales(const std::vector<LoopData>& loops, const SharedVector& start, double z0,
                   SharedVector* scale, std::vector<double>* z0_scale) {
-  Eigen::Matrix<double, kNumShared, 1> norm2 = Eigen::Matrix<double, kNumShared, 1>::Zero();
+  Eigen::Matrix<double, fit_parameter::kNumShared, 1> norm2 = Eigen::Matrix<double, fit_parameter::kNumShared, 1>::Zero();
   z0_scale->assign(loops.size(), 1.0);
   for (size_t l = 0; l < loops.size(); ++l) {
     auto* functor = new LoopResidual(loops[l]);
     LoopCost cost(functor, functor->num_residuals());
     const Eigen::Index m = static_cast<Eigen::Index>(loops[l].size());
-    Eigen::Matrix<double, Eigen::Dynamic, kNumShared, Eigen::RowMajor> js(m, kNumShared);
+    Eigen::Matrix<double, Eigen::Dynamic, fit_parameter::kNumShared, Eigen::RowMajor> js(m, fit_parameter::kNumShared);
     Eigen::VectorXd jz(m), r(m);
     const double* parameters[2] = {start.data(), &z0};
     double* jacobians[2] = {js.data(), jz.data()};
@@ -66,7 +67,7 @@ void ChooseScales(const std::vector<LoopData>& loops, const SharedVector& start,
     const double n = jz.norm();
     if (std::isfinite(n) && n > 0) (*z0_scale)[l] = 1.0 / n;
   }
-  for (int j = 0; j < kNumShared; ++j) {
+  for (int j = 0; j < fit_parameter::kNumShared; ++j) {
     const double n = std::sqrt(norm2[j]);
     (*scale)[j] = std::isfinite(n) && n > 0 ? 1.0 / n : 1.0;
   }
@@ -77,7 +78,7 @@ std::unique_ptr<LocalSolve> BuildProblem(const std::vector<LoopData>& loops, con
   auto s = std::make_unique<LocalSolve>();
   const double z0 = o.fixed_initial_z.value_or(0.0);
   ChooseScales(loops, start, z0, &s->scale, &s->z0_scale);
-  for (int j = 0; j < kNumShared; ++j) s->shared[j] = start[j] / s->scale[j];
+  for (int j = 0; j < fit_parameter::kNumShared; ++j) s->shared[j] = start[j] / s->scale[j];
   for (size_t l = 0; l < loops.size(); ++l) s->initial_z.push_back(z0 / s->z0_scale[l]);
   ceres::Problem::Options problem_options;
   s->problem = std::make_unique<ceres::Problem>(problem_options);
@@ -89,13 +90,13 @@ std::unique_ptr<LocalSolve> BuildProblem(const std::vector<LoopData>& loops, con
     if (o.fixed_initial_z) s->problem->SetParameterBlockConstant(&s->initial_z[l]);
   }
   const std::vector<int> fixed = FixedIndices(o, gauge);
-  if (static_cast<int>(fixed.size()) == kNumShared) {
+  if (static_cast<int>(fixed.size()) == fit_parameter::kNumShared) {
     s->problem->SetParameterBlockConstant(s->shared.data());
   } else {
     if (!fixed.empty()) {
-      s->problem->SetManifold(s->shared.data(), new ceres::SubsetManifold(kNumShared, fixed));
+      s->problem->SetManifold(s->shared.data(), new ceres::SubsetManifold(fit_parameter::kNumShared, fixed));
     }
-    for (int p = 0; p < kNumShared; ++p) {
+    for (int p = 0; p < fit_parameter::kNumShared; ++p) {
       if (std::find(fixed.begin(), fixed.end(), p) != fixed.end()) continue;
       if (std::isfinite(o.lower[p]))
         s->problem->SetParameterLowerBound(s->shared.data(), p, o.lower[p] / s->scale[p]);
@@ -107,7 +108,7 @@ std::unique_ptr<LocalSolve> BuildProblem(const std::vector<LoopData>& loops, con
 }
 
 SharedVector ImposeStart(const FitOptions& o, const Gauge& gauge, SharedVector p) {
-  for (int i = 0; i < kNumShared; ++i) {
+  for (int i = 0; i < fit_parameter::kNumShared; ++i) {
     if (o.fixed[i]) p[i] = *o.fixed[i];
     else p[i] = std::min(std::max(p[i], o.lower[i]), o.upper[i]);
   }
@@ -121,17 +122,17 @@ Eigen::MatrixXd FullJacobian(const LocalSolve& s, const std::vector<LoopData>& l
   size_t total = 0;
   for (const auto& l : loops) total += l.size();
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(total),
-                                            kNumShared + static_cast<Eigen::Index>(loops.size()));
+                                            fit_parameter::kNumShared + static_cast<Eigen::Index>(loops.size()));
   size_t row = 0;
   for (size_t l = 0; l < loops.size(); ++l) {
     const Eigen::Index m = static_cast<Eigen::Index>(loops[l].size());
-    Eigen::Matrix<double, Eigen::Dynamic, kNumShared, Eigen::RowMajor> js(m, kNumShared);
+    Eigen::Matrix<double, Eigen::Dynamic, fit_parameter::kNumShared, Eigen::RowMajor> js(m, fit_parameter::kNumShared);
     Eigen::VectorXd jz(m), r(m);
     const double* parameters[2] = {s.shared.data(), &s.initial_z[l]};
     double* jacobians[2] = {js.data(), jz.data()};
     s.costs[l]->Evaluate(parameters, r.data(), jacobians);
-    J.block(static_cast<Eigen::Index>(row), 0, m, kNumShared) = js;
-    J.block(static_cast<Eigen::Index>(row), kNumShared + static_cast<Eigen::Index>(l), m, 1) = jz;
+    J.block(static_cast<Eigen::Index>(row), 0, m, fit_parameter::kNumShared) = js;
+    J.block(static_cast<Eigen::Index>(row), fit_parameter::kNumShared + static_cast<Eigen::Index>(l), m, 1) = jz;
     row += loops[l].size();
   }
   return J;
@@ -153,6 +154,7 @@ std::vector<double> ModelForce(const LoopData& loop, const SharedVector& p, doub
 
 FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& options) {
   if (loops.empty()) throw InputError("fit: no loops to fit (expected at least one)");
+  if (std::string why; !options.IsValid(&why)) throw std::invalid_argument("FitOptions: " + why);
   const Gauge gauge = ChooseGauge(options);
   const auto clock_start = std::chrono::steady_clock::now();
 
@@ -166,9 +168,9 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
   if (has_user_guess) {
     SharedVector p = grid.empty() ? SharedVector{} : grid.front().parameters;
     if (grid.empty()) {
-      for (int i = 0; i < kNumShared; ++i) p[i] = std::isfinite(options.lower[i]) ? options.lower[i] : 0.0;
+      for (int i = 0; i < fit_parameter::kNumShared; ++i) p[i] = std::isfinite(options.lower[i]) ? options.lower[i] : 0.0;
     }
-    for (int i = 0; i < kNumShared; ++i) if (options.initial[i]) p[i] = *options.initial[i];
+    for (int i = 0; i < fit_parameter::kNumShared; ++i) if (options.initial[i]) p[i] = *options.initial[i];
     start_points.emplace_back("initial", p);
   }
   for (size_t g = 0; g < grid.size() && static_cast<int>(start_points.size()) < starts; ++g) {
@@ -206,7 +208,7 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
   }
 
   const LocalSolve& s = *best;
-  for (int j = 0; j < kNumShared; ++j) result.parameters[j] = s.shared[j] * s.scale[j];
+  for (int j = 0; j < fit_parameter::kNumShared; ++j) result.parameters[j] = s.shared[j] * s.scale[j];
   for (int j : FixedIndices(options, gauge)) {
     result.parameters[j] = j == gauge.parameter ? gauge.value : *options.fixed[j];  // exact
   }
@@ -236,7 +238,7 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
   // Estimated columns: free shared parameters, then free initial z.
   const std::vector<int> fixed = FixedIndices(options, gauge);
   std::vector<int> columns;
-  for (int p = 0; p < kNumShared; ++p) {
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) {
     result.fixed[p] = std::find(fixed.begin(), fixed.end(), p) != fixed.end();
     if (!result.fixed[p]) {
       columns.push_back(p);
@@ -245,7 +247,7 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
   }
   if (!result.initial_z_fixed) {
     for (size_t l = 0; l < loops.size(); ++l) {
-      columns.push_back(kNumShared + static_cast<int>(l));
+      columns.push_back(fit_parameter::kNumShared + static_cast<int>(l));
       result.estimated_names.push_back("initial_z[" + std::to_string(l) + "]");
     }
   }
@@ -283,7 +285,7 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
     cov_options.min_reciprocal_condition_number = 1e-14;
     ceres::Covariance covariance(cov_options);
     std::vector<const double*> blocks;
-    if (static_cast<int>(fixed.size()) < kNumShared) blocks.push_back(s.shared.data());
+    if (static_cast<int>(fixed.size()) < fit_parameter::kNumShared) blocks.push_back(s.shared.data());
     if (!result.initial_z_fixed) for (const double& z : s.initial_z) blocks.push_back(&z);
     std::vector<std::pair<const double*, const double*>> pairs;
     for (size_t a = 0; a < blocks.size(); ++a) {
@@ -291,12 +293,12 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
     }
     if (covariance.Compute(pairs, s.problem.get())) {
       // Assemble the ambient covariance of all columns, then select the estimated ones.
-      const int dim = kNumShared + static_cast<int>(loops.size());
+      const int dim = fit_parameter::kNumShared + static_cast<int>(loops.size());
       Eigen::MatrixXd full = Eigen::MatrixXd::Zero(dim, dim);
       auto offset = [&](const double* block) {
-        return block == s.shared.data() ? 0 : kNumShared + static_cast<int>(block - s.initial_z.data());
+        return block == s.shared.data() ? 0 : fit_parameter::kNumShared + static_cast<int>(block - s.initial_z.data());
       };
-      auto size = [&](const double* block) { return block == s.shared.data() ? kNumShared : 1; };
+      auto size = [&](const double* block) { return block == s.shared.data() ? fit_parameter::kNumShared : 1; };
       for (const auto& [a, b] : pairs) {
         Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> block(size(a), size(b));
         covariance.GetCovarianceBlock(a, b, block.data());
@@ -306,7 +308,7 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
       // Back to physical units: cov_p = diag(scale) cov_theta diag(scale).
       const double variance = result.residual_sigma * result.residual_sigma;
       auto column_scale = [&](int c) {
-        return c < kNumShared ? s.scale[c] : s.z0_scale[static_cast<size_t>(c - kNumShared)];
+        return c < fit_parameter::kNumShared ? s.scale[c] : s.z0_scale[static_cast<size_t>(c - fit_parameter::kNumShared)];
       };
       Eigen::MatrixXd cov(q, q);
       for (int i = 0; i < q; ++i) {
@@ -320,8 +322,8 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
         for (int j = 0; j < q; ++j) result.correlation(i, j) = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
       for (int i = 0; i < q; ++i) {
         const int c = columns[static_cast<size_t>(i)];
-        if (c < kNumShared) result.std_errors[c] = std::sqrt(cov(i, i));
-        else result.initial_z_std_error[static_cast<size_t>(c - kNumShared)] = std::sqrt(cov(i, i));
+        if (c < fit_parameter::kNumShared) result.std_errors[c] = std::sqrt(cov(i, i));
+        else result.initial_z_std_error[static_cast<size_t>(c - fit_parameter::kNumShared)] = std::sqrt(cov(i, i));
       }
       result.covariance_available = true;
     } else {
@@ -332,7 +334,7 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
     // Unresolved: a nearly singular Jacobian, or a spring parameter known to no better than
     // half its value. The combination named is the Jacobian's weakest direction.
     std::string poorly;
-    for (int p : {kStiffness, kAlpha, kA, kBeta, kGamma, kN}) {
+    for (int p : {fit_parameter::kStiffness, fit_parameter::kAlpha, fit_parameter::kA, fit_parameter::kBeta, fit_parameter::kGamma, fit_parameter::kN}) {
       if (!result.fixed[p] && std::isfinite(result.std_errors[p]) &&
           result.std_errors[p] > 0.5 * std::abs(result.parameters[p])) {
         poorly += (poorly.empty() ? "" : ", ") + ParamName(p);
@@ -366,4 +368,4 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
   return result;
 }
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

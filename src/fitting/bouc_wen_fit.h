@@ -12,7 +12,7 @@
 #include "fitting/fit_quality.h"
 #include "fitting/loop_data.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 struct StartReport {
   std::string source;        // "initial" (the user's guess) or "grid <rank>"
@@ -25,7 +25,7 @@ struct StartReport {
 struct FitResult {
   SharedVector parameters{};
   SharedVector std_errors{};              // NaN for fixed parameters
-  std::array<bool, kNumShared> fixed{};
+  std::array<bool, fit_parameter::kNumShared> fixed{};
   Gauge gauge;
   std::vector<double> initial_z;          // [m] per loop
   std::vector<double> initial_z_std_error;  // NaN when fixed
@@ -57,4 +57,4 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
 // Model force of `loop` for parameters `p` and initial z (the fit's discretization).
 std::vector<double> ModelForce(const LoopData& loop, const SharedVector& p, double initial_z);
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

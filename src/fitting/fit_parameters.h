@@ -9,9 +9,11 @@
 
 #include "model/bouc_wen.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 
-enum Param : int {
+// Indices of the shared parameters in a SharedVector.
+namespace fit_parameter {
+enum : int {
   kStiffness = 0,  // k [N/m]
   kAlpha,          // alpha [-]
   kDamping,        // c [N s/m]
@@ -22,13 +24,14 @@ enum Param : int {
   kForceOffset,    // F0 [N], sensor zero
   kNumShared
 };
+}  // namespace fit_parameter
 
 // Name of parameter p in specs and reports ("stiffness", ..., "force_offset").
 const std::string& ParamName(int p);
 // Index of a name, or -1. "initial_z" is not in this list (it is per loop).
 int ParamIndex(const std::string& name);
 
-using SharedVector = std::array<double, kNumShared>;
+using SharedVector = std::array<double, fit_parameter::kNumShared>;
 
 // Default box bounds: k > 0, 0 <= alpha <= 1, c >= 0, A > 0, n in [1, 10]; beta, gamma,
 // F0 free. (Strict bounds are closed at 0; the optimum of a meaningful fit lies inside.)
@@ -44,4 +47,4 @@ BoucWenParameters BoucWenOf(const SharedVector& p);
 // family of `p` with A = `new_A`.
 SharedVector RescaleHysteresis(const SharedVector& p, double new_A);
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

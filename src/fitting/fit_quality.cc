@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 FitQuality ComputeFitQuality(const std::vector<double>& measured, const std::vector<double>& model) {
   FitQuality q;
@@ -26,4 +26,4 @@ FitQuality ComputeFitQuality(const std::vector<double>& measured, const std::vec
   return q;
 }
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

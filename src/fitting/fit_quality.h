@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 struct FitQuality {
   double rmse = 0.0;   // [N] root mean square of model - measured
@@ -14,4 +14,4 @@ struct FitQuality {
 
 FitQuality ComputeFitQuality(const std::vector<double>& measured, const std::vector<double>& model);
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -7,14 +7,14 @@
 
 #include "fitting/loop_residual.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 namespace {
 
 double Clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
 
 void ImposeFixedAndBounds(const FitOptions& o, SharedVector* p) {
-  for (int i = 0; i < kNumShared; ++i) {
+  for (int i = 0; i < fit_parameter::kNumShared; ++i) {
     if (o.fixed[i]) (*p)[i] = *o.fixed[i];
     else (*p)[i] = Clamp((*p)[i], o.lower[i], o.upper[i]);
   }
@@ -35,13 +35,13 @@ std::vector<InitialCandidate> GridInitialGuesses(const std::vector<LoopData>& lo
     amplitude = std::max(amplitude, 0.5 * (*hi - *lo));
   }
   const Gauge gauge = ChooseGauge(options);
-  const double A = gauge.parameter == kA ? gauge.value : (options.fixed[kA] ? *options.fixed[kA] : 1.0);
+  const double A = gauge.parameter == fit_parameter::kA ? gauge.value : (options.fixed[fit_parameter::kA] ? *options.fixed[fit_parameter::kA] : 1.0);
   const double z0 = options.fixed_initial_z.value_or(0.0);
 
   std::vector<double> n_values;
-  if (options.fixed[kN]) n_values = {*options.fixed[kN]};
+  if (options.fixed[fit_parameter::kN]) n_values = {*options.fixed[fit_parameter::kN]};
   else {
-    for (double n : {1.0, 2.0, 3.0}) n_values.push_back(Clamp(n, options.lower[kN], options.upper[kN]));
+    for (double n : {1.0, 2.0, 3.0}) n_values.push_back(Clamp(n, options.lower[fit_parameter::kN], options.upper[fit_parameter::kN]));
     std::sort(n_values.begin(), n_values.end());
     n_values.erase(std::unique(n_values.begin(), n_values.end()), n_values.end());
   }
@@ -55,12 +55,12 @@ std::vector<InitialCandidate> GridInitialGuesses(const std::vector<LoopData>& lo
       for (double n : n_values) {
         SharedVector p{};
         const double saturation = A / std::pow(zu_rel * amplitude, n);  // beta + gamma
-        p[kA] = A;
-        p[kN] = n;
-        p[kGamma] = ratio * saturation;
-        p[kBeta] = (1.0 - ratio) * saturation;
-        if (options.fixed[kBeta]) p[kBeta] = *options.fixed[kBeta];
-        if (options.fixed[kGamma]) p[kGamma] = *options.fixed[kGamma];
+        p[fit_parameter::kA] = A;
+        p[fit_parameter::kN] = n;
+        p[fit_parameter::kGamma] = ratio * saturation;
+        p[fit_parameter::kBeta] = (1.0 - ratio) * saturation;
+        if (options.fixed[fit_parameter::kBeta]) p[fit_parameter::kBeta] = *options.fixed[fit_parameter::kBeta];
+        if (options.fixed[fit_parameter::kGamma]) p[fit_parameter::kGamma] = *options.fixed[fit_parameter::kGamma];
         size_t row = 0;
         bool finite = true;
         for (size_t l = 0; l < loops.size(); ++l) {
@@ -75,9 +75,9 @@ std::vector<InitialCandidate> GridInitialGuesses(const std::vector<LoopData>& lo
         if (!finite) continue;
         Eigen::VectorXd b = rhs;
         std::vector<int> unknown = {0, 1};
-        if (options.fixed[kDamping]) b -= *options.fixed[kDamping] * columns.col(2);
+        if (options.fixed[fit_parameter::kDamping]) b -= *options.fixed[fit_parameter::kDamping] * columns.col(2);
         else unknown.push_back(2);
-        if (options.fixed[kForceOffset]) b -= *options.fixed[kForceOffset] * columns.col(3);
+        if (options.fixed[fit_parameter::kForceOffset]) b -= *options.fixed[fit_parameter::kForceOffset] * columns.col(3);
         else unknown.push_back(3);
         Eigen::MatrixXd M(total, unknown.size());
         for (size_t j = 0; j < unknown.size(); ++j) M.col(j) = columns.col(unknown[j]);
@@ -86,20 +86,20 @@ std::vector<InitialCandidate> GridInitialGuesses(const std::vector<LoopData>& lo
         for (int j = 0; j < scale.size(); ++j) if (!(scale[j] > 0)) scale[j] = 1.0;
         const Eigen::MatrixXd Ms = M * scale.cwiseInverse().asDiagonal();
         const Eigen::VectorXd coef = Ms.colPivHouseholderQr().solve(b).cwiseQuotient(scale);
-        double coefficients[4] = {0, 0, options.fixed[kDamping].value_or(0.0),
-                                  options.fixed[kForceOffset].value_or(0.0)};
+        double coefficients[4] = {0, 0, options.fixed[fit_parameter::kDamping].value_or(0.0),
+                                  options.fixed[fit_parameter::kForceOffset].value_or(0.0)};
         for (size_t j = 0; j < unknown.size(); ++j) coefficients[unknown[j]] = coef[j];
         const double elastic = std::max(coefficients[0], 0.0);
         const double hysteretic = std::max(coefficients[1], 0.0);
-        p[kStiffness] = std::max(elastic + hysteretic, 1e-12);
-        p[kAlpha] = elastic / p[kStiffness];
-        p[kDamping] = coefficients[2];
-        p[kForceOffset] = coefficients[3];
+        p[fit_parameter::kStiffness] = std::max(elastic + hysteretic, 1e-12);
+        p[fit_parameter::kAlpha] = elastic / p[fit_parameter::kStiffness];
+        p[fit_parameter::kDamping] = coefficients[2];
+        p[fit_parameter::kForceOffset] = coefficients[3];
         ImposeFixedAndBounds(options, &p);
-        const Eigen::VectorXd fitted = p[kAlpha] * p[kStiffness] * columns.col(0) +
-                                       (1 - p[kAlpha]) * p[kStiffness] * columns.col(1) +
-                                       p[kDamping] * columns.col(2) +
-                                       p[kForceOffset] * columns.col(3);
+        const Eigen::VectorXd fitted = p[fit_parameter::kAlpha] * p[fit_parameter::kStiffness] * columns.col(0) +
+                                       (1 - p[fit_parameter::kAlpha]) * p[fit_parameter::kStiffness] * columns.col(1) +
+                                       p[fit_parameter::kDamping] * columns.col(2) +
+                                       p[fit_parameter::kForceOffset] * columns.col(3);
         const double cost = 0.5 * (fitted - rhs).squaredNorm();
         if (std::isfinite(cost)) candidates.push_back({p, cost});
       }
@@ -111,4 +111,4 @@ std::vector<InitialCandidate> GridInitialGuesses(const std::vector<LoopData>& lo
   return candidates;
 }
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -8,7 +8,7 @@
 #include "fitting/fit_options.h"
 #include "fitting/loop_data.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 struct InitialCandidate {
   SharedVector parameters{};
@@ -22,4 +22,4 @@ struct InitialCandidate {
 std::vector<InitialCandidate> GridInitialGuesses(const std::vector<LoopData>& loops,
                                                  const FitOptions& options, int count);
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

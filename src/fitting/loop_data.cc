@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 namespace {
 
@@ -158,4 +158,4 @@ LoopData ReadLoopCsv(const std::string& file, const LoopColumns& columns) {
   return ParseLoopCsv(in, file, columns);
 }
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

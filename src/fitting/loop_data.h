@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 // Names of the columns holding time, displacement and force.
 struct LoopColumns {
@@ -44,4 +44,4 @@ LoopData ReadLoopCsv(const std::string& file, const LoopColumns& columns);
 // sensor noise does not count). A closed loop needs at least 2.
 int CountDisplacementReversals(const std::vector<double>& displacement, double fraction = 0.1);
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -20,7 +20,7 @@
 #include "fitting/fit_parameters.h"
 #include "fitting/loop_data.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 inline double ScalarPart(double x) { return x; }
 template <typename T, int N>
@@ -63,7 +63,7 @@ class LoopResidual {
 
   int num_residuals() const { return static_cast<int>(loop_.size()); }
 
-  // shared: the kNumShared parameters; z0: initial z; residual: model minus measured force.
+  // shared: the fit_parameter::kNumShared parameters; z0: initial z; residual: model minus measured force.
   template <typename T>
   bool operator()(const T* shared, const T* z0, T* residual) const {
     return Evaluate(shared, z0[0], residual);
@@ -71,9 +71,9 @@ class LoopResidual {
 
   template <typename T>
   bool Evaluate(const T* shared, const T& z0, T* residual) const {
-    const T& k = shared[kStiffness];
-    const T& alpha = shared[kAlpha];
-    const T& c = shared[kDamping];
+    const T& k = shared[fit_parameter::kStiffness];
+    const T& alpha = shared[fit_parameter::kAlpha];
+    const T& c = shared[fit_parameter::kDamping];
     const T elastic = alpha * k;
     const T hysteretic = (1.0 - alpha) * k;
     T z = z0;
@@ -81,7 +81,7 @@ class LoopResidual {
     for (size_t i = 0; i < m; ++i) {
       if (i > 0 && !Advance(shared, i - 1, &z)) return false;
       residual[i] = c * sample_velocity_[i] + elastic * loop_.displacement[i] + hysteretic * z +
-                    shared[kForceOffset] - loop_.force[i];
+                    shared[fit_parameter::kForceOffset] - loop_.force[i];
     }
     return true;
   }
@@ -104,8 +104,8 @@ class LoopResidual {
   // |z|^(n-1) |v| times the interval must stay well inside RK4's stability region (~2.8).
   template <typename T>
   int SubstepCount(const T* p, const T& z, size_t interval, double h) const {
-    const double n = ScalarPart(p[kN]);
-    const double rate_jacobian = (std::abs(ScalarPart(p[kBeta])) + std::abs(ScalarPart(p[kGamma]))) *
+    const double n = ScalarPart(p[fit_parameter::kN]);
+    const double rate_jacobian = (std::abs(ScalarPart(p[fit_parameter::kBeta])) + std::abs(ScalarPart(p[fit_parameter::kGamma]))) *
                                  n * std::pow(std::abs(ScalarPart(z)) + 1e-30, n - 1.0) *
                                  std::abs(interval_velocity_[interval]);
     const double steps = std::ceil(rate_jacobian * h / 0.5);
@@ -120,10 +120,10 @@ class LoopResidual {
     const int steps = SubstepCount(p, *z, interval, h_total);
     const double h = h_total / steps;
     for (int s = 0; s < steps; ++s) {
-      const T k1 = SmoothBoucWenRate(p[kA], p[kBeta], p[kGamma], p[kN], *z, v, eps2_);
-      const T k2 = SmoothBoucWenRate(p[kA], p[kBeta], p[kGamma], p[kN], T(*z + 0.5 * h * k1), v, eps2_);
-      const T k3 = SmoothBoucWenRate(p[kA], p[kBeta], p[kGamma], p[kN], T(*z + 0.5 * h * k2), v, eps2_);
-      const T k4 = SmoothBoucWenRate(p[kA], p[kBeta], p[kGamma], p[kN], T(*z + h * k3), v, eps2_);
+      const T k1 = SmoothBoucWenRate(p[fit_parameter::kA], p[fit_parameter::kBeta], p[fit_parameter::kGamma], p[fit_parameter::kN], *z, v, eps2_);
+      const T k2 = SmoothBoucWenRate(p[fit_parameter::kA], p[fit_parameter::kBeta], p[fit_parameter::kGamma], p[fit_parameter::kN], T(*z + 0.5 * h * k1), v, eps2_);
+      const T k3 = SmoothBoucWenRate(p[fit_parameter::kA], p[fit_parameter::kBeta], p[fit_parameter::kGamma], p[fit_parameter::kN], T(*z + 0.5 * h * k2), v, eps2_);
+      const T k4 = SmoothBoucWenRate(p[fit_parameter::kA], p[fit_parameter::kBeta], p[fit_parameter::kGamma], p[fit_parameter::kN], T(*z + h * k3), v, eps2_);
       *z += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
     return std::isfinite(ScalarPart(*z));
@@ -153,8 +153,8 @@ class ScaledLoopResidual {
 
   template <typename T>
   bool operator()(const T* theta, const T* theta_z0, T* residual) const {
-    T p[kNumShared];
-    for (int j = 0; j < kNumShared; ++j) p[j] = theta[j] * scale_[j];
+    T p[fit_parameter::kNumShared];
+    for (int j = 0; j < fit_parameter::kNumShared; ++j) p[j] = theta[j] * scale_[j];
     if (!residual_.Evaluate(p, T(theta_z0[0] * z0_scale_), residual)) return false;
     if (loss_ != LossKind::kNone) {
       for (int i = 0; i < num_residuals(); ++i) residual[i] = Robustify(residual[i]);
@@ -194,4 +194,4 @@ class ScaledLoopResidual {
   double a_;
 };
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

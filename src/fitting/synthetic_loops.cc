@@ -5,7 +5,7 @@
 #include <numbers>
 #include <random>
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 namespace {
 
@@ -67,8 +67,8 @@ LoopData SimulateLoop(const SharedVector& p, const SyntheticLoopSpec& spec) {
     const double x = position(t);
     loop.time[i] = t;
     loop.displacement[i] = x;
-    loop.force[i] = p[kDamping] * velocity(t) + p[kAlpha] * p[kStiffness] * x +
-                    (1.0 - p[kAlpha]) * p[kStiffness] * z + p[kForceOffset];
+    loop.force[i] = p[fit_parameter::kDamping] * velocity(t) + p[fit_parameter::kAlpha] * p[fit_parameter::kStiffness] * x +
+                    (1.0 - p[fit_parameter::kAlpha]) * p[fit_parameter::kStiffness] * z + p[fit_parameter::kForceOffset];
   }
   NormalStream noise(spec.seed);
   const auto [lo, hi] = std::minmax_element(loop.force.begin(), loop.force.end());
@@ -80,4 +80,4 @@ LoopData SimulateLoop(const SharedVector& p, const SyntheticLoopSpec& spec) {
   return loop;
 }
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

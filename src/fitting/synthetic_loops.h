@@ -10,7 +10,7 @@
 #include "fitting/fit_parameters.h"
 #include "fitting/loop_data.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 
 struct SyntheticLoopSpec {
   double amplitude = 0.02;        // X [m]
@@ -26,4 +26,4 @@ struct SyntheticLoopSpec {
 // `p` holds the true parameters (force_offset included; initial z is 0).
 LoopData SimulateLoop(const SharedVector& p, const SyntheticLoopSpec& spec);
 
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -1,1 +1,5 @@
-target_sources(halfcar_lib PRIVATE gaussian_bouc_wen.cc statistical_linearization.cc)
+# Gaussian equivalent coefficients of the Bouc–Wen law.
+halfcar_add_module(linearization
+  SOURCES gaussian_bouc_wen.cc
+  DEPENDS model
+  LIBRARIES Boost::headers)

@@ -1,1 +1,5 @@
-target_sources(halfcar_lib PRIVATE bouc_wen.cc half_car_model.cc)
+# The half car: parameters, Bouc–Wen law, state-space models, the plain Design structs.
+halfcar_add_module(model
+  SOURCES bouc_wen.cc half_car_model.cc control_parameters.cc
+  DEPENDS base
+  LIBRARIES Eigen3::Eigen)

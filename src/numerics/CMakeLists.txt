@@ -1,4 +1,6 @@
-target_sources(halfcar_lib PRIVATE anderson.cc modal_decomposition.cc)
-# Complex division without C99 inf/nan recovery (operands are finite eigenvalue sums).
-set_source_files_properties(modal_decomposition.cc TARGET_DIRECTORY halfcar_lib
-                            PROPERTIES COMPILE_OPTIONS -fcx-fortran-rules)
+# Dense linear algebra on small matrices: Anderson mixing, modal decomposition and Lyapunov.
+halfcar_add_module(numerics
+  SOURCES anderson.cc modal_decomposition.cc
+  DEPENDS base
+  LIBRARIES Eigen3::Eigen)
+halfcar_fast_complex_division(modal_decomposition.cc)

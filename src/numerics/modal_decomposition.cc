@@ -8,7 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "io/errors.h"
+#include "base/errors.h"
 #include "numerics/complex_product.h"
 
 namespace halfcar {

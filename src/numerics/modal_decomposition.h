@@ -4,7 +4,7 @@
 //   A' X + X A + C = 0   <=>   X = U' [ -Y_kl / (lambda_k + lambda_l) ] U.
 // The closed loops of the half car have distinct, stable modes; the spectral response works
 // in the same basis, so one decomposition per closed loop serves the response and the next
-// Riccati refinement (control/riccati.h, CareChord).
+// Riccati refinement (control/riccati.h, CareByChord).
 #include <Eigen/Core>
 
 namespace halfcar {

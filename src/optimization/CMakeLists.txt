@@ -1,5 +1,6 @@
-find_package(Pagmo REQUIRED)
-target_sources(halfcar_lib PRIVATE
-  problem.cc central_difference_gradient.cc evaluation_tracker.cc ipopt_backend.cc
-  nlopt_backend.cc optimizer.cc pareto_front.cc pareto.cc)
-target_link_libraries(halfcar_lib PUBLIC PkgConfig::IPOPT NLopt::nlopt Pagmo::pagmo)
+# Single-objective and Pareto optimization: Ipopt, NLopt, pagmo2 NSGA-II.
+halfcar_add_module(optimization
+  SOURCES problem.cc central_difference_gradient.cc evaluation_tracker.cc ipopt_backend.cc
+          nlopt_backend.cc nsga2_backend.cc optimizer.cc pareto_front.cc pareto.cc
+  DEPENDS base
+  LIBRARIES Eigen3::Eigen PkgConfig::IPOPT NLopt::nlopt Pagmo::pagmo Threads::Threads)

@@ -7,7 +7,7 @@
 
 #include "optimization/optimizer.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
 // Per variable, either the central formula (f(u+h) - f(u-h)) / 2h or, within h of a bound,
@@ -22,7 +22,7 @@ class CentralDifferenceGradient final : public GradientProvider {
     if (threads_ <= 0) threads_ = std::max(1u, std::thread::hardware_concurrency());
   }
 
-  bool Jacobian(const Problem& problem, const Eigen::VectorXd& u, const Evaluation& center,
+  bool Jacobian(const Problem& problem, const Eigen::VectorXd& u, const ProblemEvaluation& center,
                 Eigen::MatrixXd& jacobian) override {
     if (!center.ok) return false;
     const Eigen::Index n = u.size();
@@ -45,13 +45,13 @@ class CentralDifferenceGradient final : public GradientProvider {
         points.push_back(FromUnit(problem, point));
       }
     }
-    std::vector<Evaluation> results(points.size());
+    std::vector<ProblemEvaluation> results(points.size());
     EvaluateAll(problem, points, results);
 
     jacobian.resize(center.metrics.size(), n);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const Evaluation& first = results[2 * i];
-      const Evaluation& second = results[2 * i + 1];
+      const ProblemEvaluation& first = results[2 * i];
+      const ProblemEvaluation& second = results[2 * i + 1];
       const auto [a, b] = offsets[i];
       if (first.ok && second.ok) {
         if (b == -a) {
@@ -61,7 +61,7 @@ class CentralDifferenceGradient final : public GradientProvider {
         }
       } else if (b == -a && (first.ok || second.ok)) {
         // A failed neighbour on one side: first-order difference from the other.
-        const Evaluation& good = first.ok ? first : second;
+        const ProblemEvaluation& good = first.ok ? first : second;
         const double offset = first.ok ? a : b;
         jacobian.col(i) = (good.metrics - center.metrics) / offset;
       } else if (b != -a && first.ok) {
@@ -75,7 +75,7 @@ class CentralDifferenceGradient final : public GradientProvider {
 
  private:
   void EvaluateAll(const Problem& problem, const std::vector<Eigen::VectorXd>& points,
-                   std::vector<Evaluation>& results) const {
+                   std::vector<ProblemEvaluation>& results) const {
     const int workers = std::min<int>(threads_, static_cast<int>(points.size()));
     std::atomic<size_t> next{0};
     auto work = [&] {
@@ -83,7 +83,7 @@ class CentralDifferenceGradient final : public GradientProvider {
         try {
           results[k] = problem.evaluate(points[k]);
         } catch (const std::exception& error) {
-          results[k] = Evaluation{};
+          results[k] = ProblemEvaluation{};
           results[k].reason = error.what();
         }
       }
@@ -107,4 +107,4 @@ std::unique_ptr<GradientProvider> MakeCentralDifferenceGradient(int threads, dou
   return std::make_unique<CentralDifferenceGradient>(threads, step);
 }
 
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-namespace halfcar::optimization::internal {
+namespace halfcar::internal {
 
 std::vector<ScaledInequality> MakeInequalities(const Problem& problem) {
   std::vector<ScaledInequality> inequalities;
@@ -35,16 +35,24 @@ double MinimizeSenseObjective(const Problem& problem, int k, const Eigen::Vector
   return objective.maximize ? -metrics[objective.metric] : metrics[objective.metric];
 }
 
-Evaluation SafeEvaluate(const Problem& problem, const Eigen::VectorXd& x) {
+Eigen::VectorXd MinimizeSenseObjectives(const Problem& problem, const Eigen::VectorXd& metrics) {
+  Eigen::VectorXd values(problem.objectives.size());
+  for (size_t k = 0; k < problem.objectives.size(); ++k) {
+    values[k] = MinimizeSenseObjective(problem, static_cast<int>(k), metrics);
+  }
+  return values;
+}
+
+ProblemEvaluation SafeEvaluate(const Problem& problem, const Eigen::VectorXd& x) {
   const auto start = std::chrono::steady_clock::now();
-  Evaluation evaluation;
+  ProblemEvaluation evaluation;
   try {
     evaluation = problem.evaluate(x);
   } catch (const std::exception& error) {
-    evaluation = Evaluation{};
+    evaluation = ProblemEvaluation{};
     evaluation.reason = error.what();
   } catch (...) {
-    evaluation = Evaluation{};
+    evaluation = ProblemEvaluation{};
     evaluation.reason = "unknown exception";
   }
   if (evaluation.wall_time == 0) {
@@ -95,7 +103,7 @@ EvaluationTracker::EvaluationTracker(const Problem& problem, const OptimizerOpti
   // the backend stops on its own or through BudgetExhausted().
   counted_problem_.evaluate = [this](const Eigen::VectorXd& x) {
     if (reserved_++ >= budget_) {
-      Evaluation refused;
+      ProblemEvaluation refused;
       refused.reason = "evaluation budget spent";
       return refused;
     }
@@ -103,12 +111,12 @@ EvaluationTracker::EvaluationTracker(const Problem& problem, const OptimizerOpti
   };
 }
 
-Evaluation EvaluationTracker::EvaluateUnit(const Eigen::VectorXd& u) {
+ProblemEvaluation EvaluationTracker::EvaluateUnit(const Eigen::VectorXd& u) {
   const Eigen::VectorXd clamped = u.cwiseMax(0.0).cwiseMin(1.0);
   return counted_problem_.evaluate(FromUnit(problem_, clamped));
 }
 
-Evaluation EvaluationTracker::Record(const Eigen::VectorXd& x, Evaluation evaluation) {
+ProblemEvaluation EvaluationTracker::Record(const Eigen::VectorXd& x, ProblemEvaluation evaluation) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++evaluations_;
   if (!evaluation.ok) {
@@ -148,11 +156,11 @@ double EvaluationTracker::ObjectiveScale() {
   return objective_scale_ > 0 ? objective_scale_ : 1.0;
 }
 
-double EvaluationTracker::ScaledObjective(const Evaluation& evaluation) {
+double EvaluationTracker::ScaledObjective(const ProblemEvaluation& evaluation) {
   return MinimizeSenseObjective(problem_, 0, evaluation.metrics) / ObjectiveScale();
 }
 
-Eigen::VectorXd EvaluationTracker::ScaledInequalities(const Evaluation& evaluation) const {
+Eigen::VectorXd EvaluationTracker::ScaledInequalities(const ProblemEvaluation& evaluation) const {
   Eigen::VectorXd values(inequalities_.size());
   for (size_t i = 0; i < inequalities_.size(); ++i) {
     const ScaledInequality& c = inequalities_[i];
@@ -213,7 +221,7 @@ void EvaluationTracker::FillResult(OptimizationResult& result) const {
             << least_violation_;
   } else {
     result.x.resize(0);
-    result.best = Evaluation{};
+    result.best = ProblemEvaluation{};
     result.best.reason = first_failure_;
     message << "all " << evaluations_ << " evaluations failed; first reason: "
             << first_failure_;
@@ -221,11 +229,11 @@ void EvaluationTracker::FillResult(OptimizationResult& result) const {
   result.message = message.str();
 }
 
-}  // namespace halfcar::optimization::internal
+}  // namespace halfcar::internal
 
-namespace halfcar::optimization::internal {
+namespace halfcar::internal {
 
-const Evaluation& PointCache::At(const Eigen::VectorXd& u) {
+const ProblemEvaluation& PointCache::At(const Eigen::VectorXd& u) {
   if (u_.size() != u.size() || u_ != u) {
     evaluation_ = tracker_.EvaluateUnit(u);
     u_ = u;
@@ -235,7 +243,7 @@ const Evaluation& PointCache::At(const Eigen::VectorXd& u) {
 
 const Eigen::MatrixXd* PointCache::JacobianAt(const Eigen::VectorXd& u) {
   if (jacobian_u_.size() != u.size() || jacobian_u_ != u) {
-    const Evaluation& center = At(u);
+    const ProblemEvaluation& center = At(u);
     jacobian_ok_ =
         center.ok && gradient_.Jacobian(tracker_.counted_problem(), u.cwiseMax(0.0).cwiseMin(1.0),
                                         center, jacobian_);
@@ -244,4 +252,4 @@ const Eigen::MatrixXd* PointCache::JacobianAt(const Eigen::VectorXd& u) {
   return jacobian_ok_ ? &jacobian_ : nullptr;
 }
 
-}  // namespace halfcar::optimization::internal
+}  // namespace halfcar::internal

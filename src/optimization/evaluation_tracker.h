@@ -13,7 +13,7 @@
 #include "optimization/optimizer.h"
 #include "optimization/problem.h"
 
-namespace halfcar::optimization::internal {
+namespace halfcar::internal {
 
 // c = sign * (metric - bound) / scale <= 0: `min <= metric` has sign -1, `metric <= max` +1.
 struct ScaledInequality {
@@ -29,12 +29,13 @@ std::vector<ScaledInequality> MakeInequalities(const Problem& problem);
 double MaxViolation(const std::vector<ScaledInequality>& inequalities,
                     const Eigen::VectorXd& metrics);
 
-// Objective k in the minimize sense (sign-flipped if maximized).
+// Objective k in the minimize sense (sign-flipped if maximized), and all of them.
 double MinimizeSenseObjective(const Problem& problem, int k, const Eigen::VectorXd& metrics);
+Eigen::VectorXd MinimizeSenseObjectives(const Problem& problem, const Eigen::VectorXd& metrics);
 
 // problem.evaluate made total: an exception, a wrong metric count or a non-finite objective
-// or constrained metric becomes a failed Evaluation with its reason.
-Evaluation SafeEvaluate(const Problem& problem, const Eigen::VectorXd& x);
+// or constrained metric becomes a failed ProblemEvaluation with its reason.
+ProblemEvaluation SafeEvaluate(const Problem& problem, const Eigen::VectorXd& x);
 
 // The scaled objective value returned for a failed design by backends that cannot be told
 // about failures (NLopt, pagmo): well above anything seen so far, but finite.
@@ -49,15 +50,15 @@ class EvaluationTracker {
                     int evaluation_offset, ProgressCallback progress);
 
   // Evaluates the design at unit point u (clamped into the box).
-  Evaluation EvaluateUnit(const Eigen::VectorXd& u);
+  ProblemEvaluation EvaluateUnit(const Eigen::VectorXd& u);
 
   // The problem with its evaluate routed through this tracker, for gradient providers.
   const Problem& counted_problem() const { return counted_problem_; }
 
   // Scaled objective (divided by |objective| at the first successful design) and
   // inequality values of an ok evaluation.
-  double ScaledObjective(const Evaluation& evaluation);
-  Eigen::VectorXd ScaledInequalities(const Evaluation& evaluation) const;
+  double ScaledObjective(const ProblemEvaluation& evaluation);
+  Eigen::VectorXd ScaledInequalities(const ProblemEvaluation& evaluation) const;
   // d(scaled objective)/du and d(scaled inequalities)/du from the metrics' Jacobian.
   Eigen::VectorXd ObjectiveGradient(const Eigen::MatrixXd& metric_jacobian);
   Eigen::MatrixXd InequalityJacobian(const Eigen::MatrixXd& metric_jacobian) const;
@@ -73,7 +74,7 @@ class EvaluationTracker {
   bool found_feasible() const;
 
  private:
-  Evaluation Record(const Eigen::VectorXd& x, Evaluation evaluation);
+  ProblemEvaluation Record(const Eigen::VectorXd& x, ProblemEvaluation evaluation);
   double ObjectiveScale();
 
   const Problem& problem_;
@@ -96,17 +97,17 @@ class EvaluationTracker {
   bool have_feasible_ = false;
   double best_objective_ = 0;   // minimize sense
   Eigen::VectorXd best_x_;
-  Evaluation best_;
+  ProblemEvaluation best_;
   bool have_any_ok_ = false;
   double least_violation_ = 0;
   Eigen::VectorXd least_violation_x_;
-  Evaluation least_violation_evaluation_;
+  ProblemEvaluation least_violation_evaluation_;
   std::vector<double> history_;
 };
 
-}  // namespace halfcar::optimization::internal
+}  // namespace halfcar::internal
 
-namespace halfcar::optimization::internal {
+namespace halfcar::internal {
 
 // How one backend run ended, in the backend's own terms.
 struct RunStatus {
@@ -121,7 +122,7 @@ class PointCache {
  public:
   PointCache(EvaluationTracker& tracker, GradientProvider& gradient)
       : tracker_(tracker), gradient_(gradient) {}
-  const Evaluation& At(const Eigen::VectorXd& u);
+  const ProblemEvaluation& At(const Eigen::VectorXd& u);
   // Metrics' Jacobian at u; nullptr if the design or a needed neighbour failed.
   const Eigen::MatrixXd* JacobianAt(const Eigen::VectorXd& u);
 
@@ -129,9 +130,9 @@ class PointCache {
   EvaluationTracker& tracker_;
   GradientProvider& gradient_;
   Eigen::VectorXd u_, jacobian_u_;
-  Evaluation evaluation_;
+  ProblemEvaluation evaluation_;
   Eigen::MatrixXd jacobian_;
   bool jacobian_ok_ = false;
 };
 
-}  // namespace halfcar::optimization::internal
+}  // namespace halfcar::internal

@@ -6,7 +6,7 @@
 #include <exception>
 #include <string>
 
-namespace halfcar::optimization::internal {
+namespace halfcar::internal {
 namespace {
 
 using Ipopt::Index;
@@ -77,7 +77,7 @@ class UnitBoxNlp final : public Ipopt::TNLP {
   }
 
   bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
-    const Evaluation& evaluation = cache_.At(Map(n, x));
+    const ProblemEvaluation& evaluation = cache_.At(Map(n, x));
     if (!evaluation.ok) return false;
     obj_value = tracker_.ScaledObjective(evaluation);
     return true;
@@ -91,7 +91,7 @@ class UnitBoxNlp final : public Ipopt::TNLP {
   }
 
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    const Evaluation& evaluation = cache_.At(Map(n, x));
+    const ProblemEvaluation& evaluation = cache_.At(Map(n, x));
     if (!evaluation.ok) return false;
     Eigen::Map<Eigen::VectorXd>(g, m) = tracker_.ScaledInequalities(evaluation);
     return true;
@@ -193,4 +193,4 @@ RunStatus RunIpopt(EvaluationTracker& tracker, GradientProvider& gradient,
   return status;
 }
 
-}  // namespace halfcar::optimization::internal
+}  // namespace halfcar::internal

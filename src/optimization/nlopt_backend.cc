@@ -5,7 +5,7 @@
 #include <cstring>
 #include <vector>
 
-namespace halfcar::optimization::internal {
+namespace halfcar::internal {
 namespace {
 
 bool NeedsSubsidiary(nlopt_algorithm a) {
@@ -49,7 +49,7 @@ void StopIfOutOfBudget(Context& context) {
 double Objective(unsigned n, const double* x, double* grad, void* data) {
   Context& context = *static_cast<Context*>(data);
   const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(x, n);
-  const Evaluation& evaluation = context.cache->At(u);
+  const ProblemEvaluation& evaluation = context.cache->At(u);
   double value;
   if (evaluation.ok) {
     value = context.tracker->ScaledObjective(evaluation);
@@ -73,7 +73,7 @@ void Constraints(unsigned m, double* result, unsigned n, const double* x, double
                  void* data) {
   Context& context = *static_cast<Context*>(data);
   const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(x, n);
-  const Evaluation& evaluation = context.cache->At(u);
+  const ProblemEvaluation& evaluation = context.cache->At(u);
   Eigen::Map<Eigen::VectorXd> values(result, m);
   if (evaluation.ok) {
     values = context.tracker->ScaledInequalities(evaluation);
@@ -214,4 +214,4 @@ RunStatus RunNlopt(EvaluationTracker& tracker, GradientProvider& gradient,
   return status;
 }
 
-}  // namespace halfcar::optimization::internal
+}  // namespace halfcar::internal

@@ -6,7 +6,7 @@
 
 #include "optimization/evaluation_tracker.h"
 
-namespace halfcar::optimization::internal {
+namespace halfcar::internal {
 
 // A parsed algorithm name: "LN_COBYLA", or "OUTER:INNER" for the algorithms that need a
 // subsidiary optimizer ("AUGLAG:LD_LBFGS", "G_MLSL_LDS:LN_BOBYQA").
@@ -31,4 +31,4 @@ RunStatus RunNlopt(EvaluationTracker& tracker, GradientProvider& gradient,
                    const Eigen::VectorXd& start_unit, const OptimizerOptions& options,
                    unsigned seed);
 
-}  // namespace halfcar::optimization::internal
+}  // namespace halfcar::internal

@@ -6,40 +6,16 @@
 #include <iostream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
-#include "io/errors.h"
+#include "base/errors.h"
+#include "base/number_rule.h"
 #include "optimization/evaluation_tracker.h"
 #include "optimization/ipopt_backend.h"
 #include "optimization/nlopt_backend.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
-
-void CheckOptions(const OptimizerOptions& options) {
-  std::ostringstream message;
-  if (options.library != "ipopt" && options.library != "nlopt") {
-    throw InputError("optimizer library '" + options.library +
-                     "' is not one of: ipopt, nlopt");
-  }
-  if (options.library == "nlopt") {
-    const std::string error = CheckNloptAlgorithm(options.algorithm);
-    if (!error.empty()) throw InputError(error);
-  }
-  if (!(options.relative_tolerance > 0 && options.relative_tolerance < 1)) {
-    message << "optimizer relative_tolerance " << options.relative_tolerance
-            << " must be in (0, 1)";
-  } else if (!(options.constraint_tolerance > 0 && std::isfinite(options.constraint_tolerance))) {
-    message << "optimizer constraint_tolerance " << options.constraint_tolerance
-            << " must be > 0";
-  } else if (options.max_evaluations < 1) {
-    message << "optimizer max_evaluations " << options.max_evaluations << " must be >= 1";
-  } else if (!(options.max_time >= 0)) {
-    message << "optimizer max_time " << options.max_time << " must be >= 0 (0: no limit)";
-  } else if (options.starts < 1) {
-    message << "optimizer starts " << options.starts << " must be >= 1";
-  }
-  if (!message.str().empty()) throw InputError(message.str());
-}
 
 // Better = feasible before infeasible, then lower objective (or lower violation).
 bool Better(const Problem& problem, const std::vector<internal::ScaledInequality>& inequalities,
@@ -57,6 +33,29 @@ bool Better(const Problem& problem, const std::vector<internal::ScaledInequality
 
 }  // namespace
 
+const char* ToString(OptimizerLibrary library) {
+  return library == OptimizerLibrary::kIpopt ? "ipopt" : "nlopt";
+}
+
+bool OptimizerOptions::IsValid(std::string* why) const {
+  if (library == OptimizerLibrary::kNlopt) {
+    if (const std::string error = CheckNloptAlgorithm(algorithm); !error.empty()) {
+      return Invalid(why, NotAllowed("algorithm", "\"" + algorithm + "\"", error));
+    }
+  }
+  return CheckSetting("relative_tolerance", relative_tolerance, {0.0, 1.0, true, true}, why) &&
+         CheckSetting("constraint_tolerance", constraint_tolerance, {0.0, 1.0, true, true},
+                      why) &&
+         CheckSetting("max_evaluations", max_evaluations, NumberRule::Count(1), why) &&
+         CheckSetting("max_time", max_time, NumberRule::NonNegative(), why) &&
+         CheckSetting("starts", starts, NumberRule::Count(1, 1000), why) &&
+         CheckSetting("seed", seed, NumberRule::Count(0, 2147483647), why);
+}
+
+std::string OptimizerOptions::AlgorithmName() const {
+  return library == OptimizerLibrary::kIpopt ? "ipopt" : algorithm;
+}
+
 std::string CheckNloptAlgorithm(const std::string& name) {
   internal::NloptAlgorithmChoice choice;
   std::string error;
@@ -67,7 +66,9 @@ std::string CheckNloptAlgorithm(const std::string& name) {
 OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& options,
                             const Eigen::VectorXd& start_unit, ProgressCallback progress) {
   if (const std::string error = CheckProblem(problem); !error.empty()) throw InputError(error);
-  CheckOptions(options);
+  if (std::string why; !options.IsValid(&why)) {
+    throw std::invalid_argument("OptimizerOptions: " + why);
+  }
   const Eigen::Index n = static_cast<Eigen::Index>(problem.variables.size());
   if (start_unit.size() != 0 && start_unit.size() != n) {
     std::ostringstream message;
@@ -114,7 +115,7 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
     }
     internal::EvaluationTracker tracker(problem, run_options, budget, evaluations, progress);
     const internal::RunStatus status =
-        options.library == "ipopt"
+        options.library == OptimizerLibrary::kIpopt
             ? internal::RunIpopt(tracker, *gradient, starts[s], run_options)
             : internal::RunNlopt(tracker, *gradient, starts[s], run_options,
                                  options.seed + static_cast<unsigned>(s));
@@ -124,7 +125,7 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
     run.success = status.converged && tracker.found_feasible();
     if (run.message.empty()) run.message = status.message;
     if (options.verbose) {
-      std::cerr << options.library << " start " << s + 1 << "/" << starts.size() << ": "
+      std::cerr << ToString(options.library) << " start " << s + 1 << "/" << starts.size() << ": "
                 << run.termination << ", " << run.evaluations << " evaluations ("
                 << run.failed_evaluations << " failed)";
       if (run.best.ok) {
@@ -162,7 +163,8 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (best.success && best.message.empty()) {
     std::ostringstream message;
-    message << options.library << (options.library == "nlopt" ? " " + options.algorithm : "")
+    message << ToString(options.library)
+            << (options.library == OptimizerLibrary::kNlopt ? " " + options.algorithm : "")
             << " converged (" << best.termination << ") after " << evaluations
             << " evaluations";
     best.message = message.str();
@@ -170,4 +172,4 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
   return best;
 }
 
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -11,7 +11,7 @@
 
 #include "optimization/problem.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 
 // Derivatives of all metrics with respect to the unit coordinates. An interface, so that an
 // exact (adjoint/forward) provider can replace finite differences later.
@@ -21,7 +21,7 @@ class GradientProvider {
   // Jacobian (metrics x variables) at unit point u where `center` = evaluate(FromUnit(u)).
   // Returns false if any needed evaluation failed.
   virtual bool Jacobian(const Problem& problem, const Eigen::VectorXd& u,
-                        const Evaluation& center, Eigen::MatrixXd& jacobian) = 0;
+                        const ProblemEvaluation& center, Eigen::MatrixXd& jacobian) = 0;
 };
 
 // Central differences with a per-variable step (relative to the unit box, one-sided at a
@@ -29,18 +29,27 @@ class GradientProvider {
 std::unique_ptr<GradientProvider> MakeCentralDifferenceGradient(int threads = 0,
                                                                 double step = 1e-5);
 
+enum class OptimizerLibrary { kIpopt, kNlopt };
+const char* ToString(OptimizerLibrary library);  // "ipopt", "nlopt"
+
+// Settings of one optimization (the `optimizer` block of a study; field names are its keys).
 struct OptimizerOptions {
-  std::string library = "ipopt";      // "ipopt" | "nlopt"
-  std::string algorithm = "LD_SLSQP"; // NLopt algorithm name (ignored by ipopt)
-  double relative_tolerance = 1e-6;   // on the objective / variables
-  // Allowed violation of the scaled constraints (metric - bound) / scale for a design to
-  // count as feasible; also Ipopt's constr_viol_tol and NLopt's constraint tolerance.
+  OptimizerLibrary library = OptimizerLibrary::kIpopt;
+  std::string algorithm = "LD_SLSQP"; // NLopt algorithm name (ignored by Ipopt)
+  double relative_tolerance = 1e-6;   // in (0, 1): on the objective / variables
+  // In (0, 1): allowed violation of the scaled constraints (metric - bound) / scale for a
+  // design to count as feasible; also Ipopt's constr_viol_tol and NLopt's constraint tolerance.
   double constraint_tolerance = 1e-6;
-  int max_evaluations = 2000;         // design evaluations (gradient ones included)
-  double max_time = 0;                // [s], 0 = no limit
-  int starts = 1;                     // >1: extra starts drawn uniformly in the unit box
+  int max_evaluations = 2000;         // >= 1 design evaluations (gradient ones included)
+  double max_time = 0;                // [s] >= 0, 0 = no limit
+  int starts = 1;                     // in [1, 1000]; > 1: extra starts uniform in the unit box
   unsigned seed = 1;                  // for the extra starts and stochastic algorithms
   bool verbose = false;
+
+  // On failure *why names the field ("starts: 0 is not allowed (expected ...)").
+  bool IsValid(std::string* why) const;
+  // "ipopt" or the NLopt algorithm name, as reports show it.
+  std::string AlgorithmName() const;
 };
 
 // Checks an NLopt algorithm name ("LN_COBYLA", "GN_ISRES", ...); empty string if valid,
@@ -52,7 +61,7 @@ struct OptimizationResult {
   std::string termination;       // optimizer's own status name
   std::string message;           // one line for users
   Eigen::VectorXd x;             // best design (physical values)
-  Evaluation best;               // its evaluation
+  ProblemEvaluation best;               // its evaluation
   int evaluations = 0;           // problem.evaluate calls
   int failed_evaluations = 0;
   double wall_time = 0;          // [s]
@@ -69,20 +78,29 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
                             const Eigen::VectorXd& start_unit = {},
                             ProgressCallback progress = {});
 
+enum class ParetoMethod { kEpsilonConstraint, kWeightedSum, kNsga2 };
+const char* ToString(ParetoMethod method);  // "epsilon_constraint", "weighted_sum", "nsga2"
+
+// Settings of a Pareto front (the `pareto` block of a study, plus its `optimizer` block for
+// the single-objective runs of the sweeps).
 struct ParetoOptions {
-  std::string method = "epsilon_constraint";  // | "weighted_sum" | "nsga2"
-  int points = 20;
+  ParetoMethod method = ParetoMethod::kEpsilonConstraint;
+  int points = 20;        // in [2, 10000]
   unsigned seed = 1;
-  int generations = 100;  // nsga2
+  int generations = 100;  // in [1, 100000], nsga2
   OptimizerOptions optimizer;
   // Hypervolume reference in the objectives' own values (maximized ones as they are);
   // empty: nadir + 0.1 (nadir - ideal) of the front found (pareto_front.h).
   Eigen::VectorXd reference_point;
+
+  // The ranges above and optimizer.IsValid ("optimizer/starts: ..."); the checks against a
+  // problem (2 or 3 objectives, reference point size) are ComputeParetoFront's.
+  bool IsValid(std::string* why) const;
 };
 
 struct ParetoResult {
   std::vector<Eigen::VectorXd> x;        // non-dominated designs (physical values)
-  std::vector<Evaluation> evaluations;   // their evaluations
+  std::vector<ProblemEvaluation> evaluations;   // their evaluations
   std::vector<Eigen::VectorXd> objectives;  // their objective values (own sense), by point
   Eigen::VectorXd reference_point;       // for the hypervolume, in objective space
   double hypervolume = 0;
@@ -97,4 +115,4 @@ struct ParetoResult {
 ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& options,
                                 ProgressCallback progress = {});
 
-}  // namespace halfcar::optimization
+}  // namespace halfcar

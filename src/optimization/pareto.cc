@@ -1,5 +1,5 @@
 // ComputeParetoFront (optimizer.h): epsilon-constraint and weighted-sum sweeps over single
-// objective runs, and NSGA-II (pagmo2).
+// objective runs, and NSGA-II (nsga2_backend.h).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,46 +8,26 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
 
-#include <pagmo/algorithm.hpp>
-#include <pagmo/algorithms/nsga2.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
-
-#include "io/errors.h"
+#include "base/errors.h"
+#include "base/number_rule.h"
 #include "optimization/evaluation_tracker.h"
+#include "optimization/nsga2_backend.h"
 #include "optimization/optimizer.h"
 #include "optimization/pareto_front.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
-struct Candidate {
-  Eigen::VectorXd x;
-  Evaluation evaluation;
-};
-
-Eigen::VectorXd MinimizeSenseObjectives(const Problem& problem, const Eigen::VectorXd& metrics) {
-  Eigen::VectorXd values(problem.objectives.size());
-  for (size_t k = 0; k < problem.objectives.size(); ++k) {
-    values[k] = internal::MinimizeSenseObjective(problem, static_cast<int>(k), metrics);
+void CheckParetoProblem(const Problem& problem, const ParetoOptions& options) {
+  if (std::string why; !options.IsValid(&why)) {
+    throw std::invalid_argument("ParetoOptions: " + why);
   }
-  return values;
-}
-
-void CheckParetoOptions(const Problem& problem, const ParetoOptions& options) {
   std::ostringstream message;
   const size_t objectives = problem.objectives.size();
-  if (options.method != "epsilon_constraint" && options.method != "weighted_sum" &&
-      options.method != "nsga2") {
-    message << "Pareto method '" << options.method
-            << "' is not one of: epsilon_constraint, weighted_sum, nsga2";
-  } else if (objectives < 2 || objectives > 3) {
+  if (objectives < 2 || objectives > 3) {
     message << "a Pareto front needs 2 or 3 objectives, the problem has " << objectives;
-  } else if (options.points < 2) {
-    message << "Pareto points " << options.points << " must be >= 2";
-  } else if (options.method == "nsga2" && options.generations < 1) {
-    message << "nsga2 generations " << options.generations << " must be >= 1";
   } else if (options.reference_point.size() != 0 &&
              options.reference_point.size() != static_cast<Eigen::Index>(objectives)) {
     message << "reference point has " << options.reference_point.size() << " entries, the "
@@ -57,9 +37,9 @@ void CheckParetoOptions(const Problem& problem, const ParetoOptions& options) {
 }
 
 // Bookkeeping over the single-objective runs of a sweep.
-class Sweep {
+class ParetoSweep {
  public:
-  Sweep(const Problem& problem, const ParetoOptions& options, ProgressCallback progress)
+  ParetoSweep(const Problem& problem, const ParetoOptions& options, ProgressCallback progress)
       : problem_(problem),
         options_(options),
         progress_(std::move(progress)),
@@ -67,7 +47,7 @@ class Sweep {
 
   // Runs Optimize on `sub` (same variables, metrics a superset of the problem's, leading
   // entries identical) and keeps its best design if feasible for the original problem.
-  const Candidate* Solve(const Problem& sub, const Eigen::VectorXd& start_unit,
+  const internal::DesignPoint* Solve(const Problem& sub, const Eigen::VectorXd& start_unit,
                          const std::string& label) {
     const int offset = evaluations_;
     ProgressCallback forward;
@@ -81,12 +61,12 @@ class Sweep {
     failed_ += result.failed_evaluations;
     ++runs_;
     if (options_.optimizer.verbose) {
-      std::cerr << options_.method << " " << label << ": " << result.termination << ", "
+      std::cerr << ToString(options_.method) << " " << label << ": " << result.termination << ", "
                 << result.evaluations << " evaluations; " << result.message << "\n";
     }
     // Only converged runs: a stalled one's design is feasible but may lie off the front.
     if (!result.success) return nullptr;
-    Candidate candidate{result.x, result.best};
+    internal::DesignPoint candidate{result.x, result.best};
     candidate.evaluation.metrics.conservativeResize(
         static_cast<Eigen::Index>(problem_.metric_names.size()));
     if (internal::MaxViolation(inequalities_, candidate.evaluation.metrics) >
@@ -97,13 +77,13 @@ class Sweep {
     return &candidates_.back();
   }
 
-  void Add(Candidate candidate) { candidates_.push_back(std::move(candidate)); }
+  void Add(internal::DesignPoint candidate) { candidates_.push_back(std::move(candidate)); }
   void CountEvaluations(int evaluations, int failed) {
     evaluations_ += evaluations;
     failed_ += failed;
   }
 
-  const std::vector<Candidate>& candidates() const { return candidates_; }
+  const std::vector<internal::DesignPoint>& candidates() const { return candidates_; }
   int evaluations() const { return evaluations_; }
   int failed() const { return failed_; }
   int runs() const { return runs_; }
@@ -113,7 +93,7 @@ class Sweep {
   const ParetoOptions& options_;
   ProgressCallback progress_;
   std::vector<internal::ScaledInequality> inequalities_;
-  std::vector<Candidate> candidates_;
+  std::vector<internal::DesignPoint> candidates_;
   int evaluations_ = 0, failed_ = 0, runs_ = 0;
 };
 
@@ -126,18 +106,18 @@ Eigen::VectorXd InitialUnit(const Problem& problem) {
 // Single-objective minima of each objective and the payoff table
 // payoff(k, j) = objective j (minimize sense) at the minimum of objective k.
 struct Anchors {
-  std::vector<Candidate> designs;
+  std::vector<internal::DesignPoint> designs;
   Eigen::MatrixXd payoff;
   Eigen::VectorXd ideal, nadir;
 };
 
-bool FindAnchors(const Problem& problem, Sweep& sweep, Anchors& anchors, std::string& error) {
+bool FindAnchors(const Problem& problem, ParetoSweep& sweep, Anchors& anchors, std::string& error) {
   const int count = static_cast<int>(problem.objectives.size());
   anchors.payoff.resize(count, count);
   for (int k = 0; k < count; ++k) {
     Problem single = problem;
     single.objectives = {problem.objectives[k]};
-    const Candidate* anchor = sweep.Solve(single, InitialUnit(problem), "anchor " +
+    const internal::DesignPoint* anchor = sweep.Solve(single, InitialUnit(problem), "anchor " +
                                           problem.metric_names[problem.objectives[k].metric]);
     if (anchor == nullptr) {
       error = "the single-objective run on " +
@@ -146,7 +126,7 @@ bool FindAnchors(const Problem& problem, Sweep& sweep, Anchors& anchors, std::st
       return false;
     }
     anchors.designs.push_back(*anchor);
-    anchors.payoff.row(k) = MinimizeSenseObjectives(problem, anchor->evaluation.metrics);
+    anchors.payoff.row(k) = internal::MinimizeSenseObjectives(problem, anchor->evaluation.metrics);
   }
   anchors.ideal = anchors.payoff.diagonal();
   anchors.nadir = anchors.payoff.colwise().maxCoeff().transpose();
@@ -174,7 +154,7 @@ Constraint EpsilonConstraint(const Problem& problem, const Anchors& anchors, int
 }
 
 void EpsilonConstraintSweep(const Problem& problem, const ParetoOptions& options,
-                            const Anchors& anchors, Sweep& sweep) {
+                            const Anchors& anchors, ParetoSweep& sweep) {
   const int count = static_cast<int>(problem.objectives.size());
   Problem sub = problem;
   sub.objectives = {problem.objectives[0]};
@@ -186,7 +166,7 @@ void EpsilonConstraintSweep(const Problem& problem, const ParetoOptions& options
     }
     // Warm start from the neighbouring point's solution; a cold start from the initial
     // design if that run does not converge.
-    const Candidate* found = sweep.Solve(sub, start, label);
+    const internal::DesignPoint* found = sweep.Solve(sub, start, label);
     if (found == nullptr) found = sweep.Solve(sub, InitialUnit(problem), label + " (cold)");
     if (found != nullptr) start = ToUnit(problem, found->x);
   };
@@ -215,7 +195,7 @@ void EpsilonConstraintSweep(const Problem& problem, const ParetoOptions& options
 }
 
 void WeightedSumSweep(const Problem& problem, const ParetoOptions& options,
-                      const Anchors& anchors, Sweep& sweep) {
+                      const Anchors& anchors, ParetoSweep& sweep) {
   const int count = static_cast<int>(problem.objectives.size());
   std::vector<Eigen::VectorXd> weights;
   if (count == 2) {
@@ -246,125 +226,59 @@ void WeightedSumSweep(const Problem& problem, const ParetoOptions& options,
     sub.objectives = {Objective{static_cast<int>(metric_count), false}};
     const Eigen::VectorXd weight = weights[w];
     sub.evaluate = [&problem, weight, range, &anchors, metric_count](const Eigen::VectorXd& x) {
-      Evaluation evaluation = internal::SafeEvaluate(problem, x);
+      ProblemEvaluation evaluation = internal::SafeEvaluate(problem, x);
       if (!evaluation.ok) return evaluation;
-      const Eigen::VectorXd values = MinimizeSenseObjectives(problem, evaluation.metrics);
+      const Eigen::VectorXd values = internal::MinimizeSenseObjectives(problem, evaluation.metrics);
       evaluation.metrics.conservativeResize(metric_count + 1);
       evaluation.metrics[metric_count] =
           weight.dot((values - anchors.ideal).cwiseQuotient(range));
       return evaluation;
     };
     const std::string label = "weight " + std::to_string(w + 1);
-    const Candidate* found = sweep.Solve(sub, start, label);
+    const internal::DesignPoint* found = sweep.Solve(sub, start, label);
     if (found == nullptr) found = sweep.Solve(sub, InitialUnit(problem), label + " (cold)");
     if (found != nullptr) start = ToUnit(problem, found->x);
   }
 }
 
-// pagmo's view of the problem: unit box, objectives in minimize sense. Infeasible designs
-// get every objective 1e20 (1 + violation) and failed ones 1e30, so that any feasible design
-// dominates them and less violation dominates more (pagmo's NSGA-II has no constraints).
-struct Nsga2Context {
-  const Problem* problem = nullptr;
-  std::vector<internal::ScaledInequality> inequalities;
-  double constraint_tolerance = 0;
-  ProgressCallback progress;
-  std::mutex mutex;
-  std::map<std::vector<double>, Evaluation> evaluated;
-  int evaluations = 0, failed = 0;
-  double best_first = NAN;
-};
+}  // namespace
 
-struct Nsga2Problem {
-  std::shared_ptr<Nsga2Context> context;
-
-  pagmo::vector_double fitness(const pagmo::vector_double& decision) const {
-    const Problem& problem = *context->problem;
-    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(decision.data(),
-                                                                decision.size());
-    const Evaluation evaluation = internal::SafeEvaluate(problem, FromUnit(problem, u));
-    const size_t count = problem.objectives.size();
-    pagmo::vector_double values(count, 1e30);
-    bool feasible = false;
-    if (evaluation.ok) {
-      const double violation = internal::MaxViolation(context->inequalities, evaluation.metrics);
-      feasible = violation <= context->constraint_tolerance;
-      const Eigen::VectorXd objectives = MinimizeSenseObjectives(problem, evaluation.metrics);
-      for (size_t k = 0; k < count; ++k) {
-        values[k] = feasible ? objectives[k] : 1e20 * (1 + violation);
-      }
-    }
-    std::lock_guard<std::mutex> lock(context->mutex);
-    ++context->evaluations;
-    if (!evaluation.ok) ++context->failed;
-    if (feasible && !(values[0] >= context->best_first)) context->best_first = values[0];
-    context->evaluated[decision] = evaluation;
-    if (context->progress) {
-      const double best = problem.objectives[0].maximize ? -context->best_first
-                                                         : context->best_first;
-      context->progress(context->evaluations, best, !std::isnan(best));
-    }
-    return values;
+const char* ToString(ParetoMethod method) {
+  switch (method) {
+    case ParetoMethod::kEpsilonConstraint: return "epsilon_constraint";
+    case ParetoMethod::kWeightedSum: return "weighted_sum";
+    case ParetoMethod::kNsga2: return "nsga2";
   }
-
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    const size_t n = context->problem->variables.size();
-    return {pagmo::vector_double(n, 0.0), pagmo::vector_double(n, 1.0)};
-  }
-
-  pagmo::vector_double::size_type get_nobj() const { return context->problem->objectives.size(); }
-  std::string get_name() const { return "halfcar design problem"; }
-};
-
-void Nsga2(const Problem& problem, const ParetoOptions& options, ProgressCallback progress,
-           Sweep& sweep) {
-  auto context = std::make_shared<Nsga2Context>();
-  context->problem = &problem;
-  context->inequalities = internal::MakeInequalities(problem);
-  context->constraint_tolerance = options.optimizer.constraint_tolerance;
-  context->progress = std::move(progress);
-  // pagmo's NSGA-II needs a population that is a multiple of 4 and at least 8.
-  const int population_size = std::max(8, (options.points + 3) / 4 * 4);
-  pagmo::problem udp{Nsga2Problem{context}};
-  pagmo::population population(udp, static_cast<pagmo::population::size_type>(population_size),
-                               options.seed);
-  pagmo::algorithm algorithm{pagmo::nsga2(static_cast<unsigned>(options.generations), 0.95, 10.,
-                                          0.01, 50., options.seed)};
-  population = algorithm.evolve(population);
-  for (const pagmo::vector_double& decision : population.get_x()) {
-    const auto it = context->evaluated.find(decision);
-    if (it == context->evaluated.end() || !it->second.ok) continue;
-    if (internal::MaxViolation(context->inequalities, it->second.metrics) >
-        context->constraint_tolerance) {
-      continue;
-    }
-    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(decision.data(), decision.size());
-    sweep.Add(Candidate{FromUnit(problem, u), it->second});
-  }
-  sweep.CountEvaluations(context->evaluations, context->failed);
+  return "?";
 }
 
-}  // namespace
+bool ParetoOptions::IsValid(std::string* why) const {
+  if (!CheckSetting("points", points, NumberRule::Count(2, 10000), why) ||
+      !CheckSetting("seed", seed, NumberRule::Count(0, 2147483647), why) ||
+      !CheckSetting("generations", generations, NumberRule::Count(1, 100000), why)) {
+    return false;
+  }
+  if (std::string inner; !optimizer.IsValid(&inner)) return Invalid(why, "optimizer/" + inner);
+  return true;
+}
 
 ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& options,
                                 ProgressCallback progress) {
   if (const std::string error = CheckProblem(problem); !error.empty()) throw InputError(error);
-  CheckParetoOptions(problem, options);
+  CheckParetoProblem(problem, options);
   const auto clock_start = std::chrono::steady_clock::now();
   ParetoResult result;
-  Sweep sweep(problem, options, progress);
-  if (options.method == "nsga2") {
-    Nsga2(problem, options, progress, sweep);
+  ParetoSweep sweep(problem, options, progress);
+  if (options.method == ParetoMethod::kNsga2) {
+    internal::Nsga2Outcome nsga2 = internal::RunNsga2(problem, options, progress);
+    for (internal::DesignPoint& point : nsga2.feasible) sweep.Add(std::move(point));
+    sweep.CountEvaluations(nsga2.evaluations, nsga2.failed);
   } else {
-    if (options.optimizer.library == "nlopt") {
-      const std::string error = CheckNloptAlgorithm(options.optimizer.algorithm);
-      if (!error.empty()) throw InputError(error);
-    }
     Anchors anchors;
     std::string error;
     if (!FindAnchors(problem, sweep, anchors, error)) {
-      result.message = options.method + ": " + error;
-    } else if (options.method == "epsilon_constraint") {
+      result.message = std::string(ToString(options.method)) + ": " + error;
+    } else if (options.method == ParetoMethod::kEpsilonConstraint) {
       EpsilonConstraintSweep(problem, options, anchors, sweep);
     } else {
       WeightedSumSweep(problem, options, anchors, sweep);
@@ -374,8 +288,8 @@ ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& opt
   result.failed_evaluations = sweep.failed();
 
   std::vector<Eigen::VectorXd> values;
-  for (const Candidate& c : sweep.candidates()) {
-    values.push_back(MinimizeSenseObjectives(problem, c.evaluation.metrics));
+  for (const internal::DesignPoint& c : sweep.candidates()) {
+    values.push_back(internal::MinimizeSenseObjectives(problem, c.evaluation.metrics));
   }
   const std::vector<int> front = NonDominatedSorted(values);
   std::vector<Eigen::VectorXd> front_values;
@@ -402,8 +316,9 @@ ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& opt
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (result.message.empty()) {
     std::ostringstream message;
-    message << options.method << ": " << front_values.size() << " non-dominated designs";
-    if (options.method != "nsga2") message << " from " << sweep.runs() << " runs";
+    message << ToString(options.method) << ": " << front_values.size()
+            << " non-dominated designs";
+    if (options.method != ParetoMethod::kNsga2) message << " from " << sweep.runs() << " runs";
     message << ", " << result.evaluations_used << " evaluations (" << result.failed_evaluations
             << " failed), hypervolume " << result.hypervolume;
     if (!result.success) message << "; fewer than 2 designs: no front";
@@ -412,4 +327,4 @@ ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& opt
   return result;
 }
 
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
 double Hypervolume2D(std::vector<Eigen::Vector2d> points, const Eigen::Vector2d& reference) {
@@ -138,4 +138,4 @@ int KneeIndex(const std::vector<Eigen::VectorXd>& points) {
   return knee;
 }
 
-}  // namespace halfcar::optimization
+}  // namespace halfcar

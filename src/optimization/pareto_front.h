@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace halfcar::optimization {
+namespace halfcar {
 
 // a dominates b: a <= b in every objective and a < b in at least one.
 bool Dominates(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
@@ -30,4 +30,4 @@ Eigen::VectorXd DefaultReferencePoint(const std::vector<Eigen::VectorXd>& points
 // degenerate plane.
 int KneeIndex(const std::vector<Eigen::VectorXd>& points);
 
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
 void CheckSize(const Problem& problem, const Eigen::VectorXd& v, const char* what) {
@@ -115,4 +115,4 @@ std::string CheckProblem(const Problem& problem) {
   return "";
 }
 
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -1,7 +1,7 @@
 #pragma once
 // A design-optimization problem as the optimizers see it: n bounded variables (each on a
 // linear or log scale), a vector of metrics per design, one or more objectives among them
-// and bound constraints on others. Evaluation may fail (no stabilizing controller,
+// and bound constraints on others. ProblemEvaluation may fail (no stabilizing controller,
 // linearization not converged): a failure carries its reason and is reported to each
 // optimizer in its own terms, never thrown through it.
 #include <functional>
@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-namespace halfcar::optimization {
+namespace halfcar {
 
 enum class VariableScale { kLinear, kLog };
 
@@ -24,7 +24,7 @@ struct Variable {
 };
 
 // Result of evaluating one design.
-struct Evaluation {
+struct ProblemEvaluation {
   bool ok = false;
   std::string reason;            // why it failed (empty when ok)
   Eigen::VectorXd metrics;       // all metrics, indexed like Problem::metric_names
@@ -51,7 +51,7 @@ struct Problem {
   std::vector<Constraint> constraints;
   // Evaluates the design at physical variable values x (thread-safe; may be called in
   // parallel for finite differences).
-  std::function<Evaluation(const Eigen::VectorXd& x)> evaluate;
+  std::function<ProblemEvaluation(const Eigen::VectorXd& x)> evaluate;
 };
 
 // Maps physical values to the optimizer's internal coordinates in [0, 1] per variable
@@ -64,4 +64,4 @@ Eigen::VectorXd FromUnit(const Problem& problem, const Eigen::VectorXd& u);
 // the offending variable or constraint.
 std::string CheckProblem(const Problem& problem);
 
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -10,7 +10,7 @@
 #include "response/step_response.h"
 #include "linearization/gaussian_bouc_wen.h"
 #include "model/half_car_model.h"
-#include "road/road_parameters.h"
+#include "model/road_parameters.h"
 
 namespace halfcar {
 

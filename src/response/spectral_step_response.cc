@@ -3,7 +3,7 @@
 #include <sstream>
 
 
-#include "io/errors.h"
+#include "base/errors.h"
 #include "numerics/complex_product.h"
 #include "response/step_response.h"
 

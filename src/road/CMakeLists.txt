@@ -1,1 +1,4 @@
-target_sources(halfcar_lib PRIVATE spectral_series.cc road_profile.cc psd_estimate.cc)
+# Random road realizations by the spectral representation, sampled fast; Welch PSD.
+halfcar_add_module(road
+  SOURCES spectral_series.cc road_profile.cc psd_estimate.cc
+  DEPENDS model)

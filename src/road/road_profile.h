@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "road/road_parameters.h"
+#include "model/road_parameters.h"
 #include "road/spectral_series.h"
 
 namespace halfcar {

@@ -1,3 +1,6 @@
-target_sources(halfcar_lib PRIVATE
-  preview_feedforward.cc monte_carlo_spec.cc half_car_simulation.cc rms_statistics.cc
-  band_limited_response.cc monte_carlo.cc simulation_report.cc)
+# Monte Carlo check: the nonlinear half car in time on random roads, pooled statistics.
+halfcar_add_module(simulation
+  SOURCES preview_feedforward.cc half_car_simulation.cc rms_statistics.cc
+          band_limited_response.cc monte_carlo_options.cc monte_carlo.cc design_simulation.cc
+  DEPENDS solver road
+  LIBRARIES Threads::Threads)

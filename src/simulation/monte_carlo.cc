@@ -4,10 +4,12 @@
 #include <chrono>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -63,6 +65,9 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
                                const MonteCarloOptions& options,
                                const MonteCarloProgressCallback& progress,
                                FirstRealization* first) {
+  if (std::string why; !options.IsValid(&why)) {
+    throw std::invalid_argument("MonteCarloOptions: " + why);
+  }
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const int R = options.realizations;

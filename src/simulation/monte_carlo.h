@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
-#include "linearization/statistical_linearization.h"
+#include "solver/statistical_linearization.h"
 #include "simulation/half_car_simulation.h"
-#include "simulation/monte_carlo_spec.h"
+#include "spec/monte_carlo_spec.h"
 #include "simulation/rms_statistics.h"
 
 namespace halfcar {

@@ -1,5 +1,6 @@
-target_sources(halfcar_lib PRIVATE design_spec.cc evaluate.cc)
-target_sources(halfcar_lib PRIVATE
-  json_pointer_design.cc evaluation_store.cc study_spec.cc design_evaluator.cc progress.cc
-  sweep.cc csv_table.cc plots.cc monte_carlo_figures.cc study_runner.cc)
-target_link_libraries(halfcar_lib PUBLIC SQLite::SQLite3)
+# Design studies: sweeps, optimization, Pareto fronts, the resumable evaluation store.
+halfcar_add_module(study
+  SOURCES evaluation_store.cc design_evaluator.cc progress.cc sweep.cc monte_carlo_figures.cc
+          study_runner.cc
+  DEPENDS report
+  LIBRARIES SQLite::SQLite3)

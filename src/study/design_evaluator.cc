@@ -5,12 +5,12 @@
 #include <cmath>
 #include <limits>
 
-#include "io/errors.h"
-#include "study/design_spec.h"
-#include "study/evaluate.h"
-#include "study/json_pointer_design.h"
+#include "base/errors.h"
+#include "report/evaluation_report.h"
+#include "spec/design_spec.h"
+#include "spec/json_pointer.h"
 
-namespace halfcar::study {
+namespace halfcar {
 
 const char* ToString(EvaluationSource source) {
   switch (source) {
@@ -61,10 +61,9 @@ DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values)
   o.key = key;
   const auto start = std::chrono::steady_clock::now();
   try {
-    const Design d = ParseDesignSpec(design, base_dir_);
-    const halfcar::Evaluation e = halfcar::Evaluate(d);
-    if (!e.converged) throw SolverError("statistical linearization did not converge");
-    o.output = EvaluationToJson(d, e, nullptr);
+    const DesignSpec d = ParseDesignSpec(design, base_dir_);
+    const EquivalentLinearSolution e = SolveEquivalentLinearization(d.design, d.linearization);
+    o.output = EvaluationToJson(d.design, d.linearization, e, nullptr);
     o.output.erase("spec");
     o.ok = true;
   } catch (const InputError& e) {
@@ -86,8 +85,8 @@ DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values)
   return o;
 }
 
-optimization::Evaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
-  optimization::Evaluation e;
+ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
+  ProblemEvaluation e;
   e.ok = outcome.ok;
   e.reason = outcome.reason;
   e.wall_time = outcome.wall_time;
@@ -108,9 +107,9 @@ optimization::Evaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) 
   return e;
 }
 
-optimization::Evaluation DesignEvaluator::Evaluate(const std::vector<double>& values, long order) {
+ProblemEvaluation DesignEvaluator::Evaluate(const std::vector<double>& values, long order) {
   const DesignOutcome outcome = EvaluateDesign(values);
-  optimization::Evaluation e = Metrics(outcome);
+  ProblemEvaluation e = Metrics(outcome);
   if (!e.ok) ++failed_;
   std::lock_guard lock(mutex_);
   EvaluationSource source = EvaluationSource::kRepeat;
@@ -132,4 +131,4 @@ std::vector<EvaluationRecord> DesignEvaluator::records() const {
   return out;
 }
 
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -15,7 +15,7 @@
 #include "optimization/problem.h"
 #include "study/evaluation_store.h"
 
-namespace halfcar::study {
+namespace halfcar {
 
 struct DesignOutcome {
   bool ok = false;
@@ -39,7 +39,7 @@ struct EvaluationRecord {
   long order = 0;                 // row position: sweep point index or call sequence
   std::vector<double> fixed;      // values of the fixed (for_each) paths
   std::vector<double> values;     // variable values
-  optimization::Evaluation evaluation;
+  ProblemEvaluation evaluation;
   EvaluationSource source = EvaluationSource::kComputed;
 };
 
@@ -60,8 +60,8 @@ class DesignEvaluator {
   // Thread-safe. Not recorded.
   DesignOutcome EvaluateDesign(const std::vector<double>& values);
   // Thread-safe; recorded with `order` (-1 = call sequence).
-  optimization::Evaluation Evaluate(const std::vector<double>& values, long order = -1);
-  optimization::Evaluation Metrics(const DesignOutcome& outcome) const;
+  ProblemEvaluation Evaluate(const std::vector<double>& values, long order = -1);
+  ProblemEvaluation Metrics(const DesignOutcome& outcome) const;
 
   const std::vector<std::string>& metric_names() const { return metric_names_; }
   const std::vector<std::string>& variable_paths() const { return variable_paths_; }
@@ -88,4 +88,4 @@ class DesignEvaluator {
   std::atomic<long> computed_{0}, from_store_{0}, repeated_{0}, failed_{0};
 };
 
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -2,10 +2,10 @@
 
 #include <sqlite3.h>
 
-#include "io/errors.h"
-#include "version.h"
+#include "base/errors.h"
+#include "base/version.h"
 
-namespace halfcar::study {
+namespace halfcar {
 
 namespace {
 
@@ -113,4 +113,4 @@ long long EvaluationStore::Count() const {
   return sqlite3_column_int64(s.get(), 0);
 }
 
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -10,7 +10,7 @@
 
 struct sqlite3;
 
-namespace halfcar::study {
+namespace halfcar {
 
 struct StoredEvaluation {
   bool ok = false;
@@ -41,4 +41,4 @@ class EvaluationStore {
   mutable std::mutex mutex_;
 };
 
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -5,19 +5,17 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/errors.h"
-#include "io/json_reader.h"
-#include "simulation/band_limited_response.h"
-#include "simulation/monte_carlo.h"
-#include "simulation/simulation_report.h"
-#include "study/csv_table.h"
-#include "study/design_spec.h"
-#include "study/evaluate.h"
-#include "study/json_pointer_design.h"
-#include "study/plots.h"
+#include "base/errors.h"
+#include "report/csv_table.h"
+#include "report/evaluation_report.h"
+#include "report/plots.h"
+#include "report/simulation_report.h"
+#include "simulation/design_simulation.h"
+#include "spec/design_spec.h"
+#include "spec/json_pointer.h"
 #include "study/progress.h"
 
-namespace halfcar::study {
+namespace halfcar {
 
 namespace {
 
@@ -32,21 +30,19 @@ nlohmann::json KeyBlock(const StudySpec& spec) {
 
 nlohmann::json Simulate(const StudySpec& spec, const nlohmann::json& design_json,
                         bool with_psd, const std::string& psd_dir) {
-  const Design design = ParseDesignSpec(design_json, spec.base_dir);
-  const EquivalentLinearSolution linear = Evaluate(design);
+  const DesignSpec design = ParseDesignSpec(design_json, spec.base_dir);
   const MonteCarloOptions& mc = spec.monte_carlo_options;
-  const HalfCarResponse band = BandLimitedHalfCarResponse(
-      design.vehicle, linear.model, linear.gains, design.control, design.road,
-      2.0 * M_PI * mc.road.cutoff_frequency);
   FirstRealization first;
-  const MonteCarloResult result = RunMonteCarlo(design, linear, mc, nullptr, with_psd ? &first : nullptr);
-  if (with_psd) WriteHistories(psd_dir, design, mc, first);
-  return {{"rms", OutputVectorToJson(result.statistics.rms)},
-          {"rms_stderr", OutputVectorToJson(result.statistics.standard_error)},
-          {"equivalent_linear", RmsToJson(linear.response)},
-          {"band_limited_linear", RmsToJson(band)},
-          {"realizations", result.statistics.realizations},
-          {"wall_time", result.wall_time}};
+  const DesignSimulation s = SimulateDesign(design.design, design.linearization, mc, nullptr,
+                                            with_psd ? &first : nullptr);
+  if (with_psd) WriteHistories(psd_dir, design.design, mc, first);
+  const RmsStatistics& statistics = s.monte_carlo.statistics;
+  return {{"rms", OutputVectorToJson(statistics.rms)},
+          {"rms_stderr", OutputVectorToJson(statistics.standard_error)},
+          {"equivalent_linear", RmsToJson(s.linear.response)},
+          {"band_limited_linear", RmsToJson(s.band_limited)},
+          {"realizations", statistics.realizations},
+          {"wall_time", s.monte_carlo.wall_time}};
 }
 
 double At(const nlohmann::json& doc, const std::string& tree, const std::string& rms_pointer) {
@@ -161,4 +157,4 @@ MonteCarloFiguresResult RunMonteCarloFigures(const StudySpec& spec, EvaluationSt
   return out;
 }
 
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "study/evaluation_store.h"
-#include "study/study_spec.h"
+#include "spec/study_spec.h"
 
-namespace halfcar::study {
+namespace halfcar {
 
 struct MonteCarloFiguresResult {
   nlohmann::json summary;  // per point: rms, standard error, linear references
@@ -25,4 +25,4 @@ struct MonteCarloFiguresResult {
 MonteCarloFiguresResult RunMonteCarloFigures(const StudySpec& spec, EvaluationStore& store,
                                              const std::string& dir, bool plots, bool progress);
 
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace halfcar::study {
+namespace halfcar {
 
 Progress::Progress(std::string label, long total, bool enabled)
     : label_(std::move(label)), total_(total), enabled_(enabled),
@@ -47,4 +47,4 @@ void Progress::Finish(long done, long failed) {
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
 }
 
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-namespace halfcar::study {
+namespace halfcar {
 
 class Progress {
  public:
@@ -28,4 +28,4 @@ class Progress {
   std::mutex mutex_;
 };
 
-}  // namespace halfcar::study
+}  // namespace halfcar

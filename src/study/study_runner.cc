@@ -7,20 +7,21 @@
 #include <limits>
 #include <map>
 
-#include "io/errors.h"
-#include "io/json_reader.h"
+#include "base/errors.h"
+#include "base/atomic_file.h"
+#include "spec/json_reader.h"
 #include "optimization/optimizer.h"
-#include "study/csv_table.h"
+#include "report/csv_table.h"
 #include "study/design_evaluator.h"
 #include "study/evaluation_store.h"
-#include "study/json_pointer_design.h"
+#include "spec/json_pointer.h"
 #include "study/monte_carlo_figures.h"
-#include "study/plots.h"
+#include "report/plots.h"
 #include "study/progress.h"
 #include "study/sweep.h"
-#include "version.h"
+#include "base/version.h"
 
-namespace halfcar::study {
+namespace halfcar {
 
 namespace {
 
@@ -33,7 +34,7 @@ struct Context {
   fs::path dir;
   DesignEvaluator& evaluator;
   EvaluationStore& store;
-  optimization::Problem problem;
+  Problem problem;
   RunResult result;
 
   std::string File(const std::string& name) const { return (dir / name).string(); }
@@ -73,24 +74,24 @@ nlohmann::json CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
       "/rms/front/tyre_deflection, /performance_index)";
   for (size_t i = 0; i < spec.objectives.size(); ++i) {
     if (!ReadMetric(probe.output, spec.objectives[i].metric)) {
-      io::Fail("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric,
+      Fail("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric,
                expected);
     }
   }
   for (size_t i = 0; i < spec.constraints.size(); ++i) {
     if (!ReadMetric(probe.output, spec.constraints[i].metric)) {
-      io::Fail("/study/constraints/" + std::to_string(i) + "/metric",
+      Fail("/study/constraints/" + std::to_string(i) + "/metric",
                spec.constraints[i].metric, expected);
     }
   }
   for (size_t i = 0; i < spec.figures.size(); ++i) {
     if (!ReadMetric(probe.output, spec.figures[i].y)) {
-      io::Fail("/study/figures/" + std::to_string(i) + "/y", spec.figures[i].y, expected);
+      Fail("/study/figures/" + std::to_string(i) + "/y", spec.figures[i].y, expected);
     }
   }
   for (size_t i = 0; spec.monte_carlo && i < spec.monte_carlo->figures.size(); ++i) {
     if (!ReadMetric(probe.output, spec.monte_carlo->figures[i].y)) {
-      io::Fail("/study/monte_carlo/figures/" + std::to_string(i) + "/y",
+      Fail("/study/monte_carlo/figures/" + std::to_string(i) + "/y",
                spec.monte_carlo->figures[i].y, expected);
     }
   }
@@ -106,7 +107,7 @@ std::vector<double> InitialValues(const StudySpec& spec) {
 std::vector<double> ToStd(const Eigen::VectorXd& x) { return {x.data(), x.data() + x.size()}; }
 
 // Scaled violation (metric - bound) / scale within `tolerance`, as the optimizers judge it.
-bool Feasible(const optimization::Problem& problem, const optimization::Evaluation& e,
+bool Feasible(const Problem& problem, const ProblemEvaluation& e,
               double tolerance = 1e-6) {
   if (!e.ok) return false;
   for (const auto& c : problem.constraints) {
@@ -121,7 +122,7 @@ bool Feasible(const optimization::Problem& problem, const optimization::Evaluati
   return true;
 }
 
-double ObjectiveValue(const optimization::Problem& problem, const optimization::Evaluation& e,
+double ObjectiveValue(const Problem& problem, const ProblemEvaluation& e,
                       size_t i = 0) {
   return e.ok ? e.metrics[problem.objectives[i].metric] : kNaN;
 }
@@ -139,7 +140,7 @@ nlohmann::json ValuesJson(const std::vector<std::string>& paths, const std::vect
   return out;
 }
 
-nlohmann::json MetricsJson(const Context& c, const optimization::Evaluation& e) {
+nlohmann::json MetricsJson(const Context& c, const ProblemEvaluation& e) {
   nlohmann::json out = nlohmann::json::object();
   auto put = [&](const std::string& metric) {
     const double v = e.metrics[MetricIndex(c.problem.metric_names, metric)];
@@ -177,7 +178,7 @@ void WriteEvaluationsCsv(Context& c) {
 // ---- sweep ---------------------------------------------------------------------------------
 
 void WriteFigure(Context& c, const SweepFigure& f,
-                 const std::map<std::vector<double>, optimization::Evaluation>& by_point) {
+                 const std::map<std::vector<double>, ProblemEvaluation>& by_point) {
   const auto& vars = c.spec.variables;
   auto index_of = [&](const std::string& path) {
     return static_cast<size_t>(
@@ -198,7 +199,7 @@ void WriteFigure(Context& c, const SweepFigure& f,
   }
   // (x, series) -> evaluation. On a grid, variables other than x and series stay at their
   // first value; listed points are taken as they are.
-  std::map<std::pair<double, double>, const optimization::Evaluation*> cell;
+  std::map<std::pair<double, double>, const ProblemEvaluation*> cell;
   for (const auto& [p, e] : by_point) {
     bool others_first = true;
     for (size_t k = 0; k < vars.size() && c.spec.grid; ++k) {
@@ -250,7 +251,7 @@ void RunSweep(Context& c, nlohmann::json& summary) {
   });
   progress.Finish(done, c.evaluator.failed());
 
-  std::map<std::vector<double>, optimization::Evaluation> by_point;
+  std::map<std::vector<double>, ProblemEvaluation> by_point;
   long best = -1;
   double best_value = kNaN;
   const auto records = c.evaluator.records();
@@ -281,20 +282,20 @@ void RunSweep(Context& c, nlohmann::json& summary) {
     summary["best"] = {{"values", ValuesJson(c.evaluator.variable_paths(), r.values)},
                        {"metrics", MetricsJson(c, r.evaluation)},
                        {"design", DesignSpecAt(c, r.values)}};
-    io::WriteFileAtomically(c.File("best_design.json"), DesignSpecAt(c, r.values).dump(2) + "\n");
+    WriteFileAtomically(c.File("best_design.json"), DesignSpecAt(c, r.values).dump(2) + "\n");
   }
 }
 
 // ---- optimize ------------------------------------------------------------------------------
 
-optimization::ProgressCallback MakeCallback(Progress& progress) {
+ProgressCallback MakeCallback(Progress& progress) {
   return [&progress](int evaluations, double best, bool feasible) {
     progress.Update(evaluations, 0,
                     std::isfinite(best) ? std::optional<double>(best) : std::nullopt, feasible);
   };
 }
 
-nlohmann::json OptimizationJson(Context& c, const optimization::OptimizationResult& r) {
+nlohmann::json OptimizationJson(Context& c, const OptimizationResult& r) {
   nlohmann::json out = {
       {"success", r.success},
       {"termination", r.termination},
@@ -313,15 +314,15 @@ nlohmann::json OptimizationJson(Context& c, const optimization::OptimizationResu
 }
 
 void RunOptimize(Context& c, nlohmann::json& summary) {
-  optimization::OptimizerOptions options = c.spec.optimizer;
-  summary["optimizer"] = {{"library", options.library},
-                          {"algorithm", options.library == "nlopt" ? options.algorithm : "ipopt"},
+  OptimizerOptions options = c.spec.optimizer;
+  summary["optimizer"] = {{"library", ToString(options.library)},
+                          {"algorithm", options.AlgorithmName()},
                           {"relative_tolerance", options.relative_tolerance},
                           {"max_evaluations", options.max_evaluations},
                           {"starts", options.starts}};
   if (!c.spec.for_each) {
     Progress progress("optimize", options.max_evaluations, c.options.progress);
-    const auto r = optimization::Optimize(c.problem, options, {}, MakeCallback(progress));
+    const auto r = Optimize(c.problem, options, {}, MakeCallback(progress));
     progress.Finish(r.evaluations, r.failed_evaluations);
     summary["result"] = OptimizationJson(c, r);
     CsvTable t;
@@ -334,7 +335,7 @@ void RunOptimize(Context& c, nlohmann::json& summary) {
             {{"convergence.csv", 1, 2, "best so far", "lines lw 2"}}, false, false, "top right", ""},
            "convergence.png");
     if (r.x.size() > 0) {
-      io::WriteFileAtomically(c.File("best_design.json"), DesignSpecAt(c, ToStd(r.x)).dump(2) + "\n");
+      WriteFileAtomically(c.File("best_design.json"), DesignSpecAt(c, ToStd(r.x)).dump(2) + "\n");
     }
     return;
   }
@@ -356,7 +357,7 @@ void RunOptimize(Context& c, nlohmann::json& summary) {
     c.evaluator.SetFixed({each.path}, {each.values[i]});
     Progress progress("optimize " + each.path + " = " + FormatNumber(each.values[i]),
                       options.max_evaluations, c.options.progress);
-    const auto r = optimization::Optimize(c.problem, options, start, MakeCallback(progress));
+    const auto r = Optimize(c.problem, options, start, MakeCallback(progress));
     progress.Finish(r.evaluations, r.failed_evaluations);
     nlohmann::json run = OptimizationJson(c, r);
     run["for_each"] = {{"path", each.path}, {"value", each.values[i]}};
@@ -374,7 +375,7 @@ void RunOptimize(Context& c, nlohmann::json& summary) {
     row.push_back(Feasible(c.problem, r.best, c.spec.optimizer.constraint_tolerance) ? "true" : "false");
     row.push_back(r.termination);
     optimum.AddRow(std::move(row));
-    if (have && Feasible(c.problem, r.best, c.spec.optimizer.constraint_tolerance)) start = optimization::ToUnit(c.problem, r.x);
+    if (have && Feasible(c.problem, r.best, c.spec.optimizer.constraint_tolerance)) start = ToUnit(c.problem, r.x);
   }
   summary["runs"] = runs;
   WriteCsv(c.File("optimum.csv"), optimum);
@@ -385,7 +386,7 @@ void RunOptimize(Context& c, nlohmann::json& summary) {
     c.Plot({"Optimum " + name + " against " + each.path, each.path, name,
             {{"optimum.csv", 1, k + 2, name, "linespoints pt 7 lw 2"}}, false,
             k < static_cast<int>(c.spec.variables.size()) &&
-                c.spec.variables[k].scale == optimization::VariableScale::kLog,
+                c.spec.variables[k].scale == VariableScale::kLog,
             "top left", ""},
            png);
   }
@@ -413,9 +414,9 @@ void RunOptimize(Context& c, nlohmann::json& summary) {
 // ---- pareto --------------------------------------------------------------------------------
 
 void RunPareto(Context& c, nlohmann::json& summary) {
-  optimization::ParetoOptions options = c.spec.pareto;
+  ParetoOptions options = c.spec.pareto;
   Progress progress("pareto", 0, c.options.progress);
-  const auto r = optimization::ComputeParetoFront(c.problem, options, MakeCallback(progress));
+  const auto r = ComputeParetoFront(c.problem, options, MakeCallback(progress));
   progress.Finish(r.evaluations_used, r.failed_evaluations);
 
   // Front sorted along the first objective.
@@ -449,7 +450,7 @@ void RunPareto(Context& c, nlohmann::json& summary) {
   for (size_t i = 0; i < c.spec.objectives.size() && static_cast<Eigen::Index>(i) < r.reference_point.size(); ++i) {
     reference[c.spec.objectives[i].metric] = r.reference_point[static_cast<Eigen::Index>(i)];
   }
-  summary["pareto"] = {{"method", options.method},
+  summary["pareto"] = {{"method", ToString(options.method)},
                        {"points_requested", options.points},
                        {"front_size", r.x.size()},
                        {"hypervolume", r.hypervolume},
@@ -458,17 +459,16 @@ void RunPareto(Context& c, nlohmann::json& summary) {
                        {"failed_evaluations", r.failed_evaluations},
                        {"wall_time", r.wall_time},
                        {"message", r.message}};
-  if (options.method != "nsga2") {
-    summary["pareto"]["optimizer"] = {
-        {"library", options.optimizer.library},
-        {"algorithm", options.optimizer.library == "nlopt" ? options.optimizer.algorithm : "ipopt"}};
+  if (options.method != ParetoMethod::kNsga2) {
+    summary["pareto"]["optimizer"] = {{"library", ToString(options.optimizer.library)},
+                                      {"algorithm", options.optimizer.AlgorithmName()}};
   }
   if (r.knee >= 0) {
     const auto x = ToStd(r.x[static_cast<size_t>(r.knee)]);
     summary["pareto"]["knee"] = {{"values", ValuesJson(c.evaluator.variable_paths(), x)},
                                  {"metrics", MetricsJson(c, r.evaluations[static_cast<size_t>(r.knee)])},
                                  {"design", DesignSpecAt(c, x)}};
-    io::WriteFileAtomically(c.File("best_design.json"), DesignSpecAt(c, x).dump(2) + "\n");
+    WriteFileAtomically(c.File("best_design.json"), DesignSpecAt(c, x).dump(2) + "\n");
   }
 
   // Front in the plane of the first two objectives, over all evaluations.
@@ -549,9 +549,9 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   summary["warnings"] = result.warnings;
   summary["study"] = spec.document;
   summary["version"] = kVersion;
-  io::WriteFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+  WriteFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
   result.summary = summary;
   return result;
 }
 
-}  // namespace halfcar::study
+}  // namespace halfcar

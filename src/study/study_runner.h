@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "study/study_spec.h"
+#include "spec/study_spec.h"
 
-namespace halfcar::study {
+namespace halfcar {
 
 struct RunOptions {
   std::string out_dir;   // created if missing
@@ -39,4 +39,4 @@ struct RunResult {
 // SolverError if that first design cannot be evaluated at all.
 RunResult RunStudy(const StudySpec& spec, const RunOptions& options);
 
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -6,7 +6,7 @@
 #include <mutex>
 #include <thread>
 
-namespace halfcar::study {
+namespace halfcar {
 
 std::vector<std::vector<double>> SweepPoints(const StudySpec& spec) {
   std::vector<std::vector<double>> points;
@@ -60,4 +60,4 @@ void ParallelFor(long count, int threads, const std::function<void(long)>& work)
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace halfcar::study
+}  // namespace halfcar

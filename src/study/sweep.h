@@ -3,9 +3,9 @@
 #include <functional>
 #include <vector>
 
-#include "study/study_spec.h"
+#include "spec/study_spec.h"
 
-namespace halfcar::study {
+namespace halfcar {
 
 // Grid: the Cartesian product of the variables' values, the last variable varying fastest.
 // Points: the i-th values of all variables together.
@@ -15,4 +15,4 @@ std::vector<std::vector<double>> SweepPoints(const StudySpec& spec);
 // first exception thrown by any call is rethrown after all threads stopped.
 void ParallelFor(long count, int threads, const std::function<void(long)>& work);
 
-}  // namespace halfcar::study
+}  // namespace halfcar

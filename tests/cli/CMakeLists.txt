@@ -1,1 +1,4 @@
 halfcar_add_test(evaluate_cli_test)
+halfcar_add_test(fit_command_test)
+halfcar_add_test(run_command_test)
+halfcar_add_test(simulate_command_test)

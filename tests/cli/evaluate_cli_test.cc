@@ -6,7 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.h"
-#include "io/json_reader.h"
+#include "support/seed_vehicle.h"
+#include "spec/json_reader.h"
 
 namespace halfcar {
 namespace {
@@ -15,9 +16,7 @@ using nlohmann::json;
 using testing::RunHalfcar;
 using testing::WriteTempFile;
 
-json SeedSpec() {
-  return io::ReadJsonFile(std::string(HALFCAR_SOURCE_DIR) + "/studies/seed_vehicle.json");
-}
+using testing::SeedSpec;
 
 TEST(EvaluateCli, WritesTheDocumentedKeysAndEchoesSpecAndVersion) {
   const std::string out = WriteTempFile("evaluate_out.json", "");
@@ -25,7 +24,7 @@ TEST(EvaluateCli, WritesTheDocumentedKeysAndEchoesSpecAndVersion) {
   const auto r = RunHalfcar("evaluate " + std::string(HALFCAR_SOURCE_DIR) +
                             "/studies/seed_vehicle.json -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const json doc = io::ReadJsonFile(out);
+  const json doc = ReadJsonFile(out);
   for (const char* axle : {"front", "rear"}) {
     for (const char* key : {"tyre_deflection", "suspension_stroke", "control_force",
                             "hysteretic_displacement"}) {

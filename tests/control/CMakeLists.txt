@@ -1,3 +1,3 @@
-halfcar_add_test(riccati_test)
 halfcar_add_test(lyapunov_test)
 halfcar_add_test(preview_lqr_test)
+halfcar_add_test(riccati_test)

@@ -4,7 +4,7 @@
 #include <Eigen/LU>
 #include <unsupported/Eigen/KroneckerProduct>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace halfcar {
 namespace {

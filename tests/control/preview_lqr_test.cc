@@ -3,7 +3,7 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
-#include "support_seed_vehicle.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {

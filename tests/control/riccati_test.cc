@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "control/preview_lqr.h"
-#include "io/errors.h"
-#include "support_seed_vehicle.h"
+#include "base/errors.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {
@@ -15,7 +15,7 @@ TEST(Care, DoubleIntegratorHasTheAnalyticSolution) {
   A << 0, 1, 0, 0;
   B << 0, 1;
   R << 1;
-  const CareSolution sol = Care(A, B, Q, R);
+  const CareSolution sol = CareBySchur(A, B, Q, R);
   Eigen::MatrixXd S(2, 2);
   S << std::sqrt(3.0), 1, 1, std::sqrt(3.0);
   EXPECT_LT((sol.S - S).norm(), 1e-13);
@@ -38,7 +38,7 @@ class HalfCarCare : public ::testing::Test {
 };
 
 TEST_F(HalfCarCare, CheapControlRegimeMeetsResidualSymmetryDefinitenessAndStability) {
-  const CareSolution sol = Care(model_.A, model_.G, Q_, R_);
+  const CareSolution sol = CareBySchur(model_.A, model_.G, Q_, R_);
   const Eigen::MatrixXd N = model_.G * R_.inverse() * model_.G.transpose();
   // Residual recomputed here, not taken from the solver.
   const Eigen::MatrixXd res =
@@ -53,12 +53,12 @@ TEST_F(HalfCarCare, CheapControlRegimeMeetsResidualSymmetryDefinitenessAndStabil
 }
 
 TEST_F(HalfCarCare, WarmStartConvergesToTheSameSolutionInFewNewtonSteps) {
-  const CareSolution cold = Care(model_.A, model_.G, Q_, R_);
+  const CareSolution cold = CareBySchur(model_.A, model_.G, Q_, R_);
   // A nearby model (as in the next fixed-point iterate).
   const LinearHalfCar next = BuildLinearHalfCar(testing::SeedDesign().vehicle, {1.4951, -0.0911},
                                                 {1.4962, -0.0874});
-  const CareSolution warm = CareWarm(next.A, next.G, Q_, R_, cold.S);
-  const CareSolution ref = Care(next.A, next.G, Q_, R_);
+  const CareSolution warm = CareByNewtonKleinman(next.A, next.G, Q_, R_, cold.S);
+  const CareSolution ref = CareBySchur(next.A, next.G, Q_, R_);
   EXPECT_FALSE(warm.used_schur());
   EXPECT_LE(warm.newton_steps, 3);
   EXPECT_LT((warm.S - ref.S).norm(), 1e-9 * ref.S.norm());
@@ -67,8 +67,8 @@ TEST_F(HalfCarCare, WarmStartConvergesToTheSameSolutionInFewNewtonSteps) {
 
 TEST_F(HalfCarCare, NonStabilizingWarmStartFallsBackToSchur) {
   const CareSolution warm =
-      CareWarm(model_.A, model_.G, Q_, R_, -1e6 * Eigen::MatrixXd::Identity(10, 10));
-  const CareSolution cold = Care(model_.A, model_.G, Q_, R_);
+      CareByNewtonKleinman(model_.A, model_.G, Q_, R_, -1e6 * Eigen::MatrixXd::Identity(10, 10));
+  const CareSolution cold = CareBySchur(model_.A, model_.G, Q_, R_);
   EXPECT_TRUE(warm.used_schur());
   EXPECT_LT((warm.S - cold.S).norm(), 1e-9 * cold.S.norm());
 }
@@ -76,7 +76,7 @@ TEST_F(HalfCarCare, NonStabilizingWarmStartFallsBackToSchur) {
 TEST_F(HalfCarCare, EigenvectorMethodMatchesSchur) {
   const std::optional<CareSolution> eig = CareByEigenvectors(model_.A, model_.G, Q_, R_);
   ASSERT_TRUE(eig.has_value());
-  const CareSolution schur = Care(model_.A, model_.G, Q_, R_);
+  const CareSolution schur = CareBySchur(model_.A, model_.G, Q_, R_);
   EXPECT_EQ(eig->method, CareMethod::kEigenvectors);
   EXPECT_LE(eig->relative_residual, 1e-13);
   EXPECT_LT((eig->S - schur.S).norm(), 1e-10 * schur.S.norm());
@@ -85,14 +85,14 @@ TEST_F(HalfCarCare, EigenvectorMethodMatchesSchur) {
 }
 
 TEST_F(HalfCarCare, ChordFromTheNeighboursClosedLoopMatchesSchur) {
-  const CareSolution cold = Care(model_.A, model_.G, Q_, R_);
+  const CareSolution cold = CareBySchur(model_.A, model_.G, Q_, R_);
   const Eigen::MatrixXd N = model_.G * R_.inverse() * model_.G.transpose();
   const ModalDecomposition modes = Diagonalize(model_.A - N * cold.S);
   const LinearHalfCar next = BuildLinearHalfCar(testing::SeedDesign().vehicle, {1.4951, -0.0911},
                                                 {1.4962, -0.0874});
-  const std::optional<CareSolution> chord = CareChord(next.A, next.G, Q_, R_, cold.S, modes);
+  const std::optional<CareSolution> chord = CareByChord(next.A, next.G, Q_, R_, cold.S, modes);
   ASSERT_TRUE(chord.has_value());
-  const CareSolution ref = Care(next.A, next.G, Q_, R_);
+  const CareSolution ref = CareBySchur(next.A, next.G, Q_, R_);
   EXPECT_EQ(chord->method, CareMethod::kChord);
   EXPECT_LE(chord->chord_steps, 4);
   EXPECT_EQ(chord->newton_steps, 0);  // close enough that the basis is never refreshed
@@ -100,20 +100,23 @@ TEST_F(HalfCarCare, ChordFromTheNeighboursClosedLoopMatchesSchur) {
   EXPECT_LT((chord->S - ref.S).norm(), 1e-10 * ref.S.norm());
 }
 
-TEST_F(HalfCarCare, ChordFromAFarStartRefreshesOrGivesUpButIsNeverWrong) {
-  const CareSolution ref = Care(model_.A, model_.G, Q_, R_);
+TEST_F(HalfCarCare, ChordFromAFarStartRefreshesItsBasisOrGivesUp) {
+  const CareSolution ref = CareBySchur(model_.A, model_.G, Q_, R_);
   // Start from S = 0 in the passive closed loop's basis: the Riccati term is far from small.
   const ModalDecomposition passive = Diagonalize(model_.A);
   const std::optional<CareSolution> chord =
-      CareChord(model_.A, model_.G, Q_, R_, Eigen::MatrixXd::Zero(10, 10), passive);
-  if (chord) {
-    EXPECT_GT(chord->newton_steps, 0);
-    EXPECT_LT((chord->S - ref.S).norm(), 1e-10 * ref.S.norm());
-  }
-  // An unstable "closed loop" basis with a non-stabilizing start cannot return a solution.
-  const std::optional<CareSolution> bad = CareChord(
+      CareByChord(model_.A, model_.G, Q_, R_, Eigen::MatrixXd::Zero(10, 10), passive);
+  // From S = 0 the frozen basis contracts too slowly, so the chord refreshes it (Newton
+  // steps) and still reaches the stabilizing solution.
+  ASSERT_TRUE(chord.has_value());
+  EXPECT_GT(chord->newton_steps, 0);
+  EXPECT_LT((chord->S - ref.S).norm(), 1e-10 * ref.S.norm());
+  EXPECT_LE(chord->relative_residual, 1e-13);
+  // An unstable "closed loop" basis with a non-stabilizing start cannot reach it: the chord
+  // must give up (the caller then falls back to Newton–Kleinman), never return a wrong S.
+  const std::optional<CareSolution> bad = CareByChord(
       model_.A, model_.G, Q_, R_, -1e6 * Eigen::MatrixXd::Identity(10, 10), passive);
-  if (bad) EXPECT_LT((bad->S - ref.S).norm(), 1e-10 * ref.S.norm());
+  EXPECT_FALSE(bad.has_value());
 }
 
 TEST(Care, UnstabilizableSystemIsReported) {
@@ -122,7 +125,7 @@ TEST(Care, UnstabilizableSystemIsReported) {
   B << 0, 1;
   R << 1;
   try {
-    Care(A, B, Q, R);
+    CareBySchur(A, B, Q, R);
     FAIL() << "expected SolverError";
   } catch (const SolverError& e) {
     EXPECT_NE(std::string(e.what()).find("no stabilizing solution"), std::string::npos)
@@ -134,7 +137,7 @@ TEST(Care, IndefiniteControlWeightIsReported) {
   Eigen::MatrixXd A = -Eigen::MatrixXd::Identity(2, 2), B(2, 1), R(1, 1);
   B << 0, 1;
   R << -1;
-  EXPECT_THROW(Care(A, B, Eigen::MatrixXd::Identity(2, 2), R), SolverError);
+  EXPECT_THROW(CareBySchur(A, B, Eigen::MatrixXd::Identity(2, 2), R), SolverError);
 }
 
 }  // namespace

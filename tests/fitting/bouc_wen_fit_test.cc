@@ -6,7 +6,7 @@
 
 #include "fitting/synthetic_loops.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 namespace {
 
 struct Case {
@@ -17,10 +17,10 @@ struct Case {
 // A spring saturating near 6 mm, probed at 4, 8 and 16 mm.
 SharedVector Truth(const Case& c, double A = 1.0) {
   SharedVector p{};
-  p[kStiffness] = 20000; p[kAlpha] = 0.45; p[kDamping] = c.damping; p[kA] = A;
+  p[fit_parameter::kStiffness] = 20000; p[fit_parameter::kAlpha] = 0.45; p[fit_parameter::kDamping] = c.damping; p[fit_parameter::kA] = A;
   const double saturation = A / std::pow(0.006, c.n);  // beta + gamma
-  p[kBeta] = 0.25 * saturation; p[kGamma] = 0.75 * saturation;
-  p[kN] = c.n; p[kForceOffset] = c.offset;
+  p[fit_parameter::kBeta] = 0.25 * saturation; p[fit_parameter::kGamma] = 0.75 * saturation;
+  p[fit_parameter::kN] = c.n; p[fit_parameter::kForceOffset] = c.offset;
   return p;
 }
 
@@ -44,14 +44,14 @@ TEST(BoucWenFit, NoiseFreeLoopsRecoverParametersAccurately) {
   for (const Case& c : kCases) {
     const SharedVector truth = Truth(c);
     FitOptions o;
-    if (c.damping == 0.0) o.fixed[kDamping] = 0.0;  // c >= 0 bound would sit on the optimum
+    if (c.damping == 0.0) o.fixed[fit_parameter::kDamping] = 0.0;  // c >= 0 bound would sit on the optimum
     const FitResult r = FitBoucWen(Loops(truth, 0.0, 1, 1500), o);
     EXPECT_TRUE(r.converged) << c.name << " " << r.termination;
     // The fit's piecewise-linear displacement misses the sinusoid's peaks between samples:
     // a force discrepancy near 1e-5 of the range, which the weakly identified shape
     // parameters (beta, gamma, n: correlations ~0.99) amplify to a few 1e-4.
-    for (int p = 0; p < kNumShared; ++p) {
-      const bool shape = p == kBeta || p == kGamma || p == kN;
+    for (int p = 0; p < fit_parameter::kNumShared; ++p) {
+      const bool shape = p == fit_parameter::kBeta || p == fit_parameter::kGamma || p == fit_parameter::kN;
       EXPECT_NEAR(r.parameters[p], truth[p], (shape ? 1e-3 : 2e-4) * std::abs(truth[p]) + 1e-4)
           << c.name << " " << ParamName(p);
     }
@@ -67,17 +67,17 @@ TEST(BoucWenFit, NoisyLoopsRecoverParametersWithinReportedUncertainty) {
       const FitResult r = FitBoucWen(Loops(truth, 0.01, seed), o);
       ASSERT_TRUE(r.covariance_available) << c.name;
       EXPECT_TRUE(r.converged) << c.name;
-      for (int p = 0; p < kNumShared; ++p) {
+      for (int p = 0; p < fit_parameter::kNumShared; ++p) {
         if (r.fixed[p]) continue;
         const double se = r.std_errors[p];
         ASSERT_TRUE(std::isfinite(se) && se > 0) << c.name << " " << ParamName(p);
         // 4 sigma: a wrong estimate or a wrong (too small) standard error fails this.
-        EXPECT_LE(std::abs(r.parameters[p] - truth[p]), 4 * se + (p == kDamping && c.damping == 0 ? 4 * se : 0))
+        EXPECT_LE(std::abs(r.parameters[p] - truth[p]), 4 * se + (p == fit_parameter::kDamping && c.damping == 0 ? 4 * se : 0))
             << c.name << " seed " << seed << " " << ParamName(p) << " = " << r.parameters[p]
             << " +- " << se << ", true " << truth[p];
       }
       // The uncertainties are informative, not vacuous: stiffness to better than 2 %.
-      EXPECT_LT(r.std_errors[kStiffness], 0.02 * truth[kStiffness]) << c.name;
+      EXPECT_LT(r.std_errors[fit_parameter::kStiffness], 0.02 * truth[fit_parameter::kStiffness]) << c.name;
       // Residual scatter recovers the injected noise (1 % of each loop's force range).
       EXPECT_NEAR(r.loop_quality[2].nrmse, 0.01, 0.0015) << c.name;
       EXPECT_TRUE(r.warnings.empty()) << c.name << ": " << r.warnings.front();
@@ -89,15 +89,15 @@ TEST(BoucWenFit, GaugeHeldByFixedAOrDefaultEquivalent) {
   const SharedVector truth = Truth(kCases[2], 1.5);
   const std::vector<LoopData> loops = Loops(truth, 0.0, 1, 1500);
   FitOptions paper;
-  paper.fixed[kA] = 1.5;
+  paper.fixed[fit_parameter::kA] = 1.5;
   const FitResult r15 = FitBoucWen(loops, paper);
   EXPECT_FALSE(r15.gauge.by_default);
-  for (int p = 0; p < kNumShared; ++p) EXPECT_NEAR(r15.parameters[p], truth[p], 1e-3 * std::abs(truth[p]) + 1e-4);
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) EXPECT_NEAR(r15.parameters[p], truth[p], 1e-3 * std::abs(truth[p]) + 1e-4);
   const FitResult r1 = FitBoucWen(loops, FitOptions{});
   EXPECT_TRUE(r1.gauge.by_default);
-  EXPECT_EQ(r1.gauge.parameter, kA);
+  EXPECT_EQ(r1.gauge.parameter, fit_parameter::kA);
   const SharedVector equivalent = RescaleHysteresis(truth, 1.0);
-  for (int p = 0; p < kNumShared; ++p) {
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) {
     EXPECT_NEAR(r1.parameters[p], equivalent[p], 1e-3 * std::abs(equivalent[p]) + 1e-4) << ParamName(p);
   }
 }
@@ -105,29 +105,29 @@ TEST(BoucWenFit, GaugeHeldByFixedAOrDefaultEquivalent) {
 TEST(BoucWenFit, FixingAlphaHoldsItAndFreesA) {
   const SharedVector truth = Truth(kCases[1]);
   FitOptions o;
-  o.fixed[kAlpha] = truth[kAlpha];
+  o.fixed[fit_parameter::kAlpha] = truth[fit_parameter::kAlpha];
   const FitResult r = FitBoucWen(Loops(truth, 0.0, 1, 1500), o);
-  EXPECT_EQ(r.gauge.parameter, kAlpha);
-  EXPECT_EQ(r.parameters[kAlpha], truth[kAlpha]);
-  EXPECT_FALSE(r.fixed[kA]);
-  EXPECT_NEAR(r.parameters[kA], 1.0, 1e-3);
-  EXPECT_NEAR(r.parameters[kStiffness], truth[kStiffness], 1e-3 * truth[kStiffness]);
+  EXPECT_EQ(r.gauge.parameter, fit_parameter::kAlpha);
+  EXPECT_EQ(r.parameters[fit_parameter::kAlpha], truth[fit_parameter::kAlpha]);
+  EXPECT_FALSE(r.fixed[fit_parameter::kA]);
+  EXPECT_NEAR(r.parameters[fit_parameter::kA], 1.0, 1e-3);
+  EXPECT_NEAR(r.parameters[fit_parameter::kStiffness], truth[fit_parameter::kStiffness], 1e-3 * truth[fit_parameter::kStiffness]);
 }
 
 TEST(BoucWenFit, PoorUserGuessIsRescuedByGridStart) {
   const SharedVector truth = Truth(kCases[0]);
   FitOptions o;
-  o.fixed[kDamping] = 0.0;
-  o.initial[kStiffness] = 500;
-  o.initial[kAlpha] = 0.99;
-  o.initial[kBeta] = 1e5;
-  o.initial[kGamma] = -9e4;
+  o.fixed[fit_parameter::kDamping] = 0.0;
+  o.initial[fit_parameter::kStiffness] = 500;
+  o.initial[fit_parameter::kAlpha] = 0.99;
+  o.initial[fit_parameter::kBeta] = 1e5;
+  o.initial[fit_parameter::kGamma] = -9e4;
   o.starts = 2;
   const FitResult r = FitBoucWen(Loops(truth, 0.0, 1, 1500), o);
   ASSERT_EQ(r.starts.size(), 2u);
   EXPECT_EQ(r.starts[0].source, "initial");
-  EXPECT_NEAR(r.parameters[kStiffness], truth[kStiffness], 1e-3 * truth[kStiffness]);
-  EXPECT_NEAR(r.parameters[kGamma], truth[kGamma], 1e-3 * truth[kGamma]);
+  EXPECT_NEAR(r.parameters[fit_parameter::kStiffness], truth[fit_parameter::kStiffness], 1e-3 * truth[fit_parameter::kStiffness]);
+  EXPECT_NEAR(r.parameters[fit_parameter::kGamma], truth[fit_parameter::kGamma], 1e-3 * truth[fit_parameter::kGamma]);
 }
 
 TEST(BoucWenFit, RobustLossResistsOutliers) {
@@ -142,10 +142,10 @@ TEST(BoucWenFit, RobustLossResistsOutliers) {
   huber.loss_scale = 5.0;
   const FitResult a = FitBoucWen(loops, plain), b = FitBoucWen(loops, huber);
   auto error = [&](const FitResult& r) {
-    return std::abs(r.parameters[kForceOffset] - truth[kForceOffset]);
+    return std::abs(r.parameters[fit_parameter::kForceOffset] - truth[fit_parameter::kForceOffset]);
   };
   EXPECT_LT(error(b), 0.25 * error(a));
-  EXPECT_NEAR(b.parameters[kStiffness], truth[kStiffness], 0.01 * truth[kStiffness]);
+  EXPECT_NEAR(b.parameters[fit_parameter::kStiffness], truth[fit_parameter::kStiffness], 0.01 * truth[fit_parameter::kStiffness]);
 }
 
 TEST(BoucWenFit, SmallAmplitudeLoopsWarnOfUnresolvedCombination) {
@@ -170,4 +170,4 @@ TEST(BoucWenFit, ModelForceOfTrueParametersMatchesData) {
 }
 
 }  // namespace
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace halfcar::fitting {
+namespace halfcar {
 namespace {
 
 TEST(FitQuality, HandComputedExample) {
@@ -23,4 +23,4 @@ TEST(FitQuality, PerfectFit) {
 }
 
 }  // namespace
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "fit_test_util.h"
+#include "support/fit_loops.h"
 #include "fitting/synthetic_loops.h"
-#include "io/errors.h"
-#include "study/design_spec.h"
+#include "base/errors.h"
+#include "spec/design_spec.h"
 
 namespace halfcar {
 namespace {
@@ -45,11 +45,11 @@ nlohmann::json FromFitAxle(double cg) {
 }
 
 TEST(FromFit, SpringComesFromTheFitResult) {
-  const fs::path dir = fitting::testing::FreshDir("from_fit_ok");
+  const fs::path dir = testing::FreshDir("from_fit_ok");
   WriteFit(dir);
   nlohmann::json spec = Spec();
   spec["vehicle"]["front"] = FromFitAxle(1.0);
-  const Design d = ParseDesignSpec(spec, dir.string());
+  const Design d = ParseDesignSpec(spec, dir.string()).design;
   EXPECT_EQ(d.vehicle.front.stiffness, 21500.0);
   EXPECT_EQ(d.vehicle.front.alpha, 0.62);
   EXPECT_EQ(d.vehicle.front.damping, 730.0);
@@ -61,20 +61,20 @@ TEST(FromFit, SpringComesFromTheFitResult) {
 }
 
 TEST(FromFit, ExplicitKeysOverrideTheFit) {
-  const fs::path dir = fitting::testing::FreshDir("from_fit_override");
+  const fs::path dir = testing::FreshDir("from_fit_override");
   WriteFit(dir);
   nlohmann::json spec = Spec();
   spec["vehicle"]["front"] = FromFitAxle(1.0);
   spec["vehicle"]["front"]["damping"] = 1500;
   spec["vehicle"]["front"]["bouc_wen"] = {{"A", 1.5}, {"beta", 1}, {"gamma", 2}, {"n", 2}};
-  const Design d = ParseDesignSpec(spec, dir.string());
+  const Design d = ParseDesignSpec(spec, dir.string()).design;
   EXPECT_EQ(d.vehicle.front.damping, 1500.0);
   EXPECT_EQ(d.vehicle.front.bouc_wen.A, 1.5);
   EXPECT_EQ(d.vehicle.front.stiffness, 21500.0);  // not overridden
 }
 
 TEST(FromFit, MissingOrMalformedFitIsInputError) {
-  const fs::path dir = fitting::testing::FreshDir("from_fit_bad");
+  const fs::path dir = testing::FreshDir("from_fit_bad");
   nlohmann::json spec = Spec();
   spec["vehicle"]["rear"] = FromFitAxle(1.5);
   try {
@@ -97,21 +97,21 @@ TEST(FromFit, MissingOrMalformedFitIsInputError) {
 
 // The whole chain: halfcar fit, then a spec using its result.
 TEST(FromFit, RealFitResultFeedsADesign) {
-  const fs::path dir = fitting::testing::FreshDir("from_fit_chain");
-  fitting::SharedVector p{};
-  p[fitting::kStiffness] = 22000; p[fitting::kAlpha] = 0.6; p[fitting::kDamping] = 400;
-  p[fitting::kA] = 1; p[fitting::kBeta] = 60; p[fitting::kGamma] = 140; p[fitting::kN] = 1;
-  fitting::SyntheticLoopSpec s;
+  const fs::path dir = testing::FreshDir("from_fit_chain");
+  SharedVector p{};
+  p[fit_parameter::kStiffness] = 22000; p[fit_parameter::kAlpha] = 0.6; p[fit_parameter::kDamping] = 400;
+  p[fit_parameter::kA] = 1; p[fit_parameter::kBeta] = 60; p[fit_parameter::kGamma] = 140; p[fit_parameter::kN] = 1;
+  SyntheticLoopSpec s;
   s.samples = 600; s.amplitude = 0.012; s.force_noise = 0.005;
-  fitting::testing::WriteCsv(fitting::SimulateLoop(p, s), dir / "loop.csv");
+  testing::WriteCsv(SimulateLoop(p, s), dir / "loop.csv");
   std::ofstream(dir / "FIT.json") << R"({"loops": [{"file": "loop.csv", "time": "time", "displacement": "stroke", "force": "load"}]})";
   fs::create_directories(dir / "results");
-  const auto r = fitting::testing::Run("fit " + (dir / "FIT.json").string() + " --no-plots -o " +
+  const auto r = testing::Run("fit " + (dir / "FIT.json").string() + " --no-plots -o " +
                                        (dir / "results" / "fit.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   nlohmann::json spec = Spec();
   spec["vehicle"]["front"] = FromFitAxle(1.0);
-  const Design d = ParseDesignSpec(spec, dir.string());
+  const Design d = ParseDesignSpec(spec, dir.string()).design;
   const nlohmann::json fit = nlohmann::json::parse(std::ifstream(dir / "results" / "fit.json"));
   EXPECT_EQ(d.vehicle.front.stiffness, fit["parameters"]["stiffness"].get<double>());
   EXPECT_EQ(d.vehicle.front.bouc_wen.gamma, fit["parameters"]["gamma"].get<double>());

@@ -4,25 +4,25 @@
 
 #include "fitting/synthetic_loops.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 namespace {
 
 TEST(InitialGuess, CandidatesAreSortedBoundedAndHonourFixedValues) {
   SharedVector p{};
-  p[kStiffness] = 20000; p[kAlpha] = 0.5; p[kDamping] = 300; p[kA] = 1;
-  p[kBeta] = 50; p[kGamma] = 150; p[kN] = 1; p[kForceOffset] = 0;
+  p[fit_parameter::kStiffness] = 20000; p[fit_parameter::kAlpha] = 0.5; p[fit_parameter::kDamping] = 300; p[fit_parameter::kA] = 1;
+  p[fit_parameter::kBeta] = 50; p[fit_parameter::kGamma] = 150; p[fit_parameter::kN] = 1; p[fit_parameter::kForceOffset] = 0;
   SyntheticLoopSpec spec;
   spec.samples = 600;
   const std::vector<LoopData> loops = {SimulateLoop(p, spec)};
   FitOptions o;
-  o.fixed[kN] = 1.0;
+  o.fixed[fit_parameter::kN] = 1.0;
   const auto c = GridInitialGuesses(loops, o, 5);
   ASSERT_EQ(c.size(), 5u);
   for (size_t i = 0; i < c.size(); ++i) {
-    EXPECT_EQ(c[i].parameters[kN], 1.0);
-    EXPECT_EQ(c[i].parameters[kA], 1.0);  // default gauge
-    EXPECT_GE(c[i].parameters[kAlpha], 0.0);
-    EXPECT_LE(c[i].parameters[kAlpha], 1.0);
+    EXPECT_EQ(c[i].parameters[fit_parameter::kN], 1.0);
+    EXPECT_EQ(c[i].parameters[fit_parameter::kA], 1.0);  // default gauge
+    EXPECT_GE(c[i].parameters[fit_parameter::kAlpha], 0.0);
+    EXPECT_LE(c[i].parameters[fit_parameter::kAlpha], 1.0);
     if (i > 0) EXPECT_LE(c[i - 1].cost, c[i].cost);
   }
   // The best candidate already explains most of the force: its cost is far below that of
@@ -33,4 +33,4 @@ TEST(InitialGuess, CandidatesAreSortedBoundedAndHonourFixedValues) {
 }
 
 }  // namespace
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 namespace {
 
 // A valid loop: 2 cycles of a sine, with an extra column the reader must ignore.
@@ -112,4 +112,4 @@ TEST(LoopData, MissingFileIsInputError) {
 }
 
 }  // namespace
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -7,15 +7,15 @@
 
 #include "fitting/synthetic_loops.h"
 
-namespace halfcar::fitting {
+namespace halfcar {
 namespace {
 
 SharedVector Spring(double n, double damping) {
   SharedVector p{};
-  p[kStiffness] = 20000; p[kAlpha] = 0.4; p[kDamping] = damping; p[kA] = 1.2;
-  p[kBeta] = 0.3 * 200 * std::pow(0.006, 1 - n);
-  p[kGamma] = 0.7 * 200 * std::pow(0.006, 1 - n);  // saturation near 6 mm
-  p[kN] = n; p[kForceOffset] = 12;
+  p[fit_parameter::kStiffness] = 20000; p[fit_parameter::kAlpha] = 0.4; p[fit_parameter::kDamping] = damping; p[fit_parameter::kA] = 1.2;
+  p[fit_parameter::kBeta] = 0.3 * 200 * std::pow(0.006, 1 - n);
+  p[fit_parameter::kGamma] = 0.7 * 200 * std::pow(0.006, 1 - n);  // saturation near 6 mm
+  p[fit_parameter::kN] = n; p[fit_parameter::kForceOffset] = 12;
   return p;
 }
 
@@ -31,7 +31,7 @@ TEST(LoopResidual, SmoothRateMatchesModelLawAwayFromZero) {
     for (double z : {-0.008, -0.001, 0.0005, 0.004}) {
       for (double v : {-0.2, 0.05, 0.3}) {
         const double expected = BoucWenRate(BoucWenOf(p), z, v);
-        const double got = SmoothBoucWenRate(p[kA], p[kBeta], p[kGamma], p[kN], z, v, 1e-22);
+        const double got = SmoothBoucWenRate(p[fit_parameter::kA], p[fit_parameter::kBeta], p[fit_parameter::kGamma], p[fit_parameter::kN], z, v, 1e-22);
         EXPECT_NEAR(got, expected, 1e-9 * std::abs(expected) + 1e-12) << n << " " << z << " " << v;
       }
     }
@@ -62,13 +62,13 @@ TEST(LoopResidual, AutodiffJacobianMatchesCentralDifferences) {
     SharedVector p = Spring(n, 300);
     const LoopData loop = Loop(p, 300);
     // Evaluate away from the data-generating point so residuals are not zero.
-    p[kStiffness] *= 1.1; p[kAlpha] *= 0.9; p[kBeta] *= 1.2; p[kGamma] *= 0.8; p[kN] += 0.05;
+    p[fit_parameter::kStiffness] *= 1.1; p[fit_parameter::kAlpha] *= 0.9; p[fit_parameter::kBeta] *= 1.2; p[fit_parameter::kGamma] *= 0.8; p[fit_parameter::kN] += 0.05;
     double z0 = 0.001;
     auto* functor = new LoopResidual(loop);
-    ceres::AutoDiffCostFunction<LoopResidual, ceres::DYNAMIC, kNumShared, 1> cost(
+    ceres::AutoDiffCostFunction<LoopResidual, ceres::DYNAMIC, fit_parameter::kNumShared, 1> cost(
         functor, functor->num_residuals());
     const int m = static_cast<int>(loop.size());
-    std::vector<double> r(m), js(m * kNumShared), jz(m);
+    std::vector<double> r(m), js(m * fit_parameter::kNumShared), jz(m);
     const double* params[2] = {p.data(), &z0};
     double* jac[2] = {js.data(), jz.data()};
     ASSERT_TRUE(cost.Evaluate(params, r.data(), jac));
@@ -78,11 +78,11 @@ TEST(LoopResidual, AutodiffJacobianMatchesCentralDifferences) {
       EXPECT_TRUE(cost.Evaluate(pp, out.data(), nullptr));
       return out;
     };
-    for (int j = 0; j <= kNumShared; ++j) {
+    for (int j = 0; j <= fit_parameter::kNumShared; ++j) {
       SharedVector plus = p, minus = p;
       double zp = z0, zm = z0;
       double h;
-      if (j < kNumShared) {
+      if (j < fit_parameter::kNumShared) {
         h = 1e-6 * std::max(std::abs(p[j]), 1e-3);
         plus[j] += h; minus[j] -= h;
       } else {
@@ -93,7 +93,7 @@ TEST(LoopResidual, AutodiffJacobianMatchesCentralDifferences) {
       double max_abs = 0, max_err = 0;
       for (int i = 0; i < m; ++i) {
         const double numeric = (rp[i] - rm[i]) / (2 * h);
-        const double exact = j < kNumShared ? js[i * kNumShared + j] : jz[i];
+        const double exact = j < fit_parameter::kNumShared ? js[i * fit_parameter::kNumShared + j] : jz[i];
         ASSERT_TRUE(std::isfinite(exact));
         max_abs = std::max(max_abs, std::abs(exact));
         max_err = std::max(max_err, std::abs(numeric - exact));
@@ -107,8 +107,8 @@ TEST(LoopResidual, DerivativesFiniteWithZExactlyZero) {
   const SharedVector p = Spring(1.3, 0);
   const LoopData loop = Loop(p, 100);
   auto* functor = new LoopResidual(loop);
-  ceres::AutoDiffCostFunction<LoopResidual, ceres::DYNAMIC, kNumShared, 1> cost(functor, 100);
-  std::vector<double> r(100), js(100 * kNumShared), jz(100);
+  ceres::AutoDiffCostFunction<LoopResidual, ceres::DYNAMIC, fit_parameter::kNumShared, 1> cost(functor, 100);
+  std::vector<double> r(100), js(100 * fit_parameter::kNumShared), jz(100);
   const double z0 = 0.0;  // the first interval starts at z = 0 exactly
   const double* params[2] = {p.data(), &z0};
   double* jac[2] = {js.data(), jz.data()};
@@ -118,4 +118,4 @@ TEST(LoopResidual, DerivativesFiniteWithZExactlyZero) {
 }
 
 }  // namespace
-}  // namespace halfcar::fitting
+}  // namespace halfcar

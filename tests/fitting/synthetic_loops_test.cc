@@ -4,15 +4,15 @@
 
 #include <gtest/gtest.h>
 
-namespace halfcar::fitting {
+namespace halfcar {
 namespace {
 
 // Closed forms of the first loading branch (z >= 0, x' > 0, z(0) = 0): dz/dx = A - s z^n
 // with s = beta + gamma:  n = 1: z = A/s (1 - exp(-s x));  n = 2: z = sqrt(A/s) tanh(sqrt(A s) x).
 SharedVector Spring(double n, double beta, double gamma) {
   SharedVector p{};
-  p[kStiffness] = 10000; p[kAlpha] = 0.0; p[kDamping] = 0; p[kA] = 1.3;
-  p[kBeta] = beta; p[kGamma] = gamma; p[kN] = n; p[kForceOffset] = 0;
+  p[fit_parameter::kStiffness] = 10000; p[fit_parameter::kAlpha] = 0.0; p[fit_parameter::kDamping] = 0; p[fit_parameter::kA] = 1.3;
+  p[fit_parameter::kBeta] = beta; p[fit_parameter::kGamma] = gamma; p[fit_parameter::kN] = n; p[fit_parameter::kForceOffset] = 0;
   return p;
 }
 
@@ -21,10 +21,10 @@ TEST(SyntheticLoops, FirstLoadingBranchMatchesClosedFormN1) {
   SyntheticLoopSpec spec;
   spec.amplitude = 0.02; spec.frequency = 1.0; spec.cycles = 1.0; spec.samples = 401;
   const LoopData loop = SimulateLoop(p, spec);
-  const double s = p[kBeta] + p[kGamma];
+  const double s = p[fit_parameter::kBeta] + p[fit_parameter::kGamma];
   for (int i = 0; i <= 100; i += 10) {  // first quarter period: x rises from 0 to X
-    const double z = p[kA] / s * (1 - std::exp(-s * loop.displacement[i]));
-    EXPECT_NEAR(loop.force[i] / p[kStiffness], z, 1e-9) << i;
+    const double z = p[fit_parameter::kA] / s * (1 - std::exp(-s * loop.displacement[i]));
+    EXPECT_NEAR(loop.force[i] / p[fit_parameter::kStiffness], z, 1e-9) << i;
   }
 }
 
@@ -33,16 +33,16 @@ TEST(SyntheticLoops, FirstLoadingBranchMatchesClosedFormN2) {
   SyntheticLoopSpec spec;
   spec.amplitude = 0.02; spec.frequency = 2.0; spec.cycles = 1.0; spec.samples = 401;
   const LoopData loop = SimulateLoop(p, spec);
-  const double s = p[kBeta] + p[kGamma];
+  const double s = p[fit_parameter::kBeta] + p[fit_parameter::kGamma];
   for (int i = 0; i <= 100; i += 10) {
-    const double z = std::sqrt(p[kA] / s) * std::tanh(std::sqrt(p[kA] * s) * loop.displacement[i]);
-    EXPECT_NEAR(loop.force[i] / p[kStiffness], z, 1e-9) << i;
+    const double z = std::sqrt(p[fit_parameter::kA] / s) * std::tanh(std::sqrt(p[fit_parameter::kA] * s) * loop.displacement[i]);
+    EXPECT_NEAR(loop.force[i] / p[fit_parameter::kStiffness], z, 1e-9) << i;
   }
 }
 
 TEST(SyntheticLoops, NoiseHasStatedSizeAndIsReproducible) {
   SharedVector p = Spring(1.0, 60, 140);
-  p[kAlpha] = 0.5;
+  p[fit_parameter::kAlpha] = 0.5;
   SyntheticLoopSpec spec;
   spec.samples = 4000;
   const LoopData clean = SimulateLoop(p, spec);
@@ -62,4 +62,4 @@ TEST(SyntheticLoops, NoiseHasStatedSizeAndIsReproducible) {
 }
 
 }  // namespace
-}  // namespace halfcar::fitting
+}  // namespace halfcar

@@ -1,2 +1,1 @@
 halfcar_add_test(gaussian_bouc_wen_test)
-halfcar_add_test(statistical_linearization_test)

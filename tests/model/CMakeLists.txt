@@ -1,2 +1,2 @@
-halfcar_add_test(half_car_model_test)
 halfcar_add_test(bouc_wen_test)
+halfcar_add_test(half_car_model_test)

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "support_seed_vehicle.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {

@@ -5,8 +5,8 @@
 
 #include "control/lyapunov.h"
 #include "control/preview_lqr.h"
-#include "io/errors.h"
-#include "support_seed_vehicle.h"
+#include "base/errors.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {

@@ -5,7 +5,7 @@
 #include "optimization/optimizer.h"
 #include "test_problems.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
 using testing::Linear;
@@ -36,7 +36,7 @@ Eigen::MatrixXd AnalyticJacobian(const Eigen::Vector2d& x) {
 Eigen::MatrixXd Jacobian(const Problem& problem, const Eigen::VectorXd& u, double step,
                          int threads = 1) {
   auto provider = MakeCentralDifferenceGradient(threads, step);
-  const Evaluation center = problem.evaluate(FromUnit(problem, u));
+  const ProblemEvaluation center = problem.evaluate(FromUnit(problem, u));
   Eigen::MatrixXd jacobian;
   EXPECT_TRUE(provider->Jacobian(problem, u, center, jacobian));
   return jacobian;
@@ -99,7 +99,7 @@ TEST(CentralDifferenceGradient, FailedNeighbourFallsBackToOneSide) {
   const auto evaluate = problem.evaluate;
   // Designs with x0 > 4.2 fail; the center sits just below.
   problem.evaluate = [evaluate](const Eigen::VectorXd& x) {
-    if (x[0] > 4.2) return Evaluation{false, "region fails", {}, 0};
+    if (x[0] > 4.2) return ProblemEvaluation{false, "region fails", {}, 0};
     return evaluate(x);
   };
   const double u0 = (4.2 - 2) / 4 - 1e-6;
@@ -113,8 +113,8 @@ TEST(CentralDifferenceGradient, FailedCenterReportsFailure) {
   const Problem problem = Smooth();
   auto provider = MakeCentralDifferenceGradient(1);
   Eigen::MatrixXd jacobian;
-  EXPECT_FALSE(provider->Jacobian(problem, Eigen::Vector2d(0.5, 0.5), Evaluation{}, jacobian));
+  EXPECT_FALSE(provider->Jacobian(problem, Eigen::Vector2d(0.5, 0.5), ProblemEvaluation{}, jacobian));
 }
 
 }  // namespace
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "io/errors.h"
+#include "base/errors.h"
 #include "test_problems.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
 using testing::ConstrainedQuadratic;
@@ -18,7 +18,7 @@ using testing::MakeProblem;
 
 OptimizerOptions Nlopt(const std::string& algorithm, int max_evaluations = 2000) {
   OptimizerOptions options;
-  options.library = "nlopt";
+  options.library = OptimizerLibrary::kNlopt;
   options.algorithm = algorithm;
   options.max_evaluations = max_evaluations;
   return options;
@@ -68,7 +68,7 @@ TEST(Optimize, MaximizeIsMinimizeOfTheNegative) {
   Problem problem = ConstrainedQuadratic();
   const auto evaluate = problem.evaluate;
   problem.evaluate = [evaluate](const Eigen::VectorXd& x) {
-    Evaluation e = evaluate(x);
+    ProblemEvaluation e = evaluate(x);
     e.metrics[0] = -e.metrics[0];
     return e;
   };
@@ -95,7 +95,7 @@ Problem LogScaled() {
 TEST(Optimize, LogScaleVariableSpanningFiveDecades) {
   for (const OptimizerOptions& options : {OptimizerOptions{}, Nlopt("LD_SLSQP"),
                                           Nlopt("LN_BOBYQA")}) {
-    SCOPED_TRACE(options.library + " " + options.algorithm);
+    SCOPED_TRACE(options.AlgorithmName());
     const OptimizationResult result = Optimize(LogScaled(), options);
     EXPECT_TRUE(result.success) << result.termination;
     EXPECT_NEAR(result.x[0] / 300, 1, 1e-3);
@@ -113,7 +113,7 @@ Problem FailingQuadratic(std::atomic<int>& failures, bool near_optimum) {
     const bool along = near_optimum ? x[0] > 1.8 && x[0] + x[1] > 1.95 : x[0] > 2.0;
     if ((x - Eigen::Vector2d(0.52, -0.87)).norm() < 0.25 || x[0] + x[1] > 2.2 || along) {
       ++failures;
-      return Evaluation{false, "no stabilizing controller", {}, 0};
+      return ProblemEvaluation{false, "no stabilizing controller", {}, 0};
     }
     return evaluate(x);
   };
@@ -130,7 +130,7 @@ TEST(Optimize, FailedEvaluationsAreCountedAndAvoided) {
   // (docs/optimization.md), so they meet the farther one.
   for (const Case& c : {Case{OptimizerOptions{}, true}, Case{Nlopt("LD_SLSQP"), true},
                         Case{Nlopt("LN_COBYLA"), false}, Case{Nlopt("LN_BOBYQA"), false}}) {
-    SCOPED_TRACE(c.options.library + " " + c.options.algorithm);
+    SCOPED_TRACE(c.options.AlgorithmName());
     std::atomic<int> failures{0};
     const OptimizationResult result = Optimize(FailingQuadratic(failures, c.near_optimum),
                                                c.options);
@@ -143,7 +143,7 @@ TEST(Optimize, FailedEvaluationsAreCountedAndAvoided) {
 
 TEST(Optimize, ThrownEvaluationIsAFailureNotACrash) {
   Problem problem = ConstrainedQuadratic();
-  problem.evaluate = [](const Eigen::VectorXd&) -> Evaluation {
+  problem.evaluate = [](const Eigen::VectorXd&) -> ProblemEvaluation {
     throw SolverError("Riccati equation has no stabilizing solution");
   };
   const OptimizationResult result = Optimize(problem, OptimizerOptions{});
@@ -227,22 +227,28 @@ TEST(CheckNloptAlgorithm, UnknownNameListsExamples) {
             std::string::npos);
 }
 
-TEST(Optimize, BadOptionsAreInputErrors) {
-  EXPECT_THROW(Optimize(ConstrainedQuadratic(), Nlopt("LD_FOO")), InputError);
+TEST(Optimize, InvalidOptionsAreRejectedNamingTheField) {
+  EXPECT_THROW(Optimize(ConstrainedQuadratic(), Nlopt("LD_FOO")), std::invalid_argument);
   OptimizerOptions options;
-  options.library = "scipy";
+  options.starts = 0;
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_EQ(why, "starts: 0 is not allowed (expected an integer in [1, 1000])");
   try {
     Optimize(ConstrainedQuadratic(), options);
     FAIL();
-  } catch (const InputError& error) {
-    EXPECT_STREQ(error.what(), "optimizer library 'scipy' is not one of: ipopt, nlopt");
+  } catch (const std::invalid_argument& error) {
+    EXPECT_STREQ(error.what(),
+                 "OptimizerOptions: starts: 0 is not allowed (expected an integer in [1, 1000])");
   }
   options = OptimizerOptions{};
-  options.starts = 0;
-  EXPECT_THROW(Optimize(ConstrainedQuadratic(), options), InputError);
+  options.relative_tolerance = 1.0;
+  EXPECT_FALSE(options.IsValid(nullptr));
+  EXPECT_TRUE(OptimizerOptions{}.IsValid(nullptr));
+  // A start point of the wrong size is a problem input error, not an option one.
   EXPECT_THROW(Optimize(ConstrainedQuadratic(), OptimizerOptions{}, Eigen::VectorXd::Zero(3)),
                InputError);
 }
 
 }  // namespace
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -7,7 +7,7 @@
 
 #include "test_problems.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
 std::vector<Eigen::VectorXd> Points(std::initializer_list<std::vector<double>> list) {
@@ -102,4 +102,4 @@ TEST(ParetoFront, KneeOfAnalyticFrontIsAtMaximumDistanceToChord) {
 }
 
 }  // namespace
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -2,12 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include "io/errors.h"
+#include "base/errors.h"
 #include "optimization/optimizer.h"
 #include "optimization/pareto_front.h"
 #include "test_problems.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
 using testing::AnalyticFrontF2;
@@ -67,21 +67,21 @@ TEST(ComputeParetoFront, EpsilonConstraintWithIpoptOnAnalyticFront) {
 TEST(ComputeParetoFront, EpsilonConstraintWithSlsqp) {
   ParetoOptions options;
   options.points = 10;
-  options.optimizer.library = "nlopt";
+  options.optimizer.library = OptimizerLibrary::kNlopt;
   options.optimizer.algorithm = "LD_SLSQP";
   ExpectAnalyticFront(ComputeParetoFront(TwoParabolas(), options), 1e-4, 1e-4, 10);
 }
 
 TEST(ComputeParetoFront, WeightedSumOnAnalyticFront) {
   ParetoOptions options;
-  options.method = "weighted_sum";
+  options.method = ParetoMethod::kWeightedSum;
   options.points = 12;
   ExpectAnalyticFront(ComputeParetoFront(TwoParabolas(), options), 1e-5, 1e-6, 12);
 }
 
 TEST(ComputeParetoFront, Nsga2OnAnalyticFrontIsReproducible) {
   ParetoOptions options;
-  options.method = "nsga2";
+  options.method = ParetoMethod::kNsga2;
   options.points = 40;
   options.generations = 150;
   options.seed = 11;
@@ -99,7 +99,7 @@ TEST(ComputeParetoFront, ConstraintsAndMaximizedObjective) {
   const auto evaluate = problem.evaluate;
   problem.metric_names = {"/f1", "/minus_f2", "/x0"};
   problem.evaluate = [evaluate](const Eigen::VectorXd& x) {
-    Evaluation e = evaluate(x);
+    ProblemEvaluation e = evaluate(x);
     e.metrics = Eigen::Vector3d(e.metrics[0], -e.metrics[1], x[0]);
     return e;
   };
@@ -108,8 +108,8 @@ TEST(ComputeParetoFront, ConstraintsAndMaximizedObjective) {
   cap.metric = 2;
   cap.max = 1.5;
   problem.constraints = {cap};
-  for (const std::string method : {"epsilon_constraint", "nsga2"}) {
-    SCOPED_TRACE(method);
+  for (const ParetoMethod method : {ParetoMethod::kEpsilonConstraint, ParetoMethod::kNsga2}) {
+    SCOPED_TRACE(ToString(method));
     ParetoOptions options;
     options.method = method;
     options.points = 12;
@@ -119,9 +119,9 @@ TEST(ComputeParetoFront, ConstraintsAndMaximizedObjective) {
     for (size_t i = 0; i < result.objectives.size(); ++i) {
       const Eigen::VectorXd& f = result.objectives[i];
       EXPECT_LE(result.evaluations[i].metrics[2], 1.5 + 1e-5);
-      EXPECT_NEAR(-f[1], AnalyticFrontF2(f[0]), method == "nsga2" ? 2e-2 : 1e-4);
+      EXPECT_NEAR(-f[1], AnalyticFrontF2(f[0]), method == ParetoMethod::kNsga2 ? 2e-2 : 1e-4);
     }
-    EXPECT_NEAR(result.objectives.back()[0], 2.25, method == "nsga2" ? 0.2 : 1e-4);
+    EXPECT_NEAR(result.objectives.back()[0], 2.25, method == ParetoMethod::kNsga2 ? 0.2 : 1e-4);
     // The reference point is stated in the objectives' own sense: below the maximized one.
     EXPECT_LT(result.reference_point[1], result.objectives.front()[1]);
   }
@@ -141,8 +141,8 @@ Problem ThreeWells() {
 }
 
 TEST(ComputeParetoFront, ThreeObjectivesStayOnTheParetoSet) {
-  for (const std::string method : {"epsilon_constraint", "weighted_sum"}) {
-    SCOPED_TRACE(method);
+  for (const ParetoMethod method : {ParetoMethod::kEpsilonConstraint, ParetoMethod::kWeightedSum}) {
+    SCOPED_TRACE(ToString(method));
     ParetoOptions options;
     options.method = method;
     options.points = 16;
@@ -160,24 +160,27 @@ TEST(ComputeParetoFront, ThreeObjectivesStayOnTheParetoSet) {
   }
 }
 
-TEST(ComputeParetoFront, BadOptionsAreInputErrors) {
+TEST(ComputeParetoFront, InvalidOptionsAndProblemsAreRejected) {
   ParetoOptions options;
-  options.method = "moead";
+  options.points = 1;
   try {
     ComputeParetoFront(TwoParabolas(), options);
     FAIL();
-  } catch (const InputError& error) {
+  } catch (const std::invalid_argument& error) {
     EXPECT_STREQ(error.what(),
-                 "Pareto method 'moead' is not one of: epsilon_constraint, weighted_sum, nsga2");
+                 "ParetoOptions: points: 1 is not allowed (expected an integer in [2, 10000])");
   }
   Problem single = TwoParabolas();
   single.objectives.pop_back();
   EXPECT_THROW(ComputeParetoFront(single, ParetoOptions{}), InputError);
   options = ParetoOptions{};
-  options.optimizer.library = "nlopt";
+  options.optimizer.library = OptimizerLibrary::kNlopt;
   options.optimizer.algorithm = "XX";
-  EXPECT_THROW(ComputeParetoFront(TwoParabolas(), options), InputError);
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_EQ(why.rfind("optimizer/algorithm: ", 0), 0u) << why;
+  EXPECT_THROW(ComputeParetoFront(TwoParabolas(), options), std::invalid_argument);
 }
 
 }  // namespace
-}  // namespace halfcar::optimization
+}  // namespace halfcar

@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "io/errors.h"
+#include "base/errors.h"
 #include "test_problems.h"
 
-namespace halfcar::optimization {
+namespace halfcar {
 namespace {
 
 using testing::Linear;
@@ -73,4 +73,4 @@ TEST(CheckProblem, NamesTheOffendingEntry) {
 }
 
 }  // namespace
-}  // namespace halfcar::optimization
+}  // namespace halfcar

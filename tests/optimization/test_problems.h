@@ -9,7 +9,7 @@
 
 #include "optimization/problem.h"
 
-namespace halfcar::optimization::testing {
+namespace halfcar::testing {
 
 inline Variable Linear(const std::string& name, double lower, double upper, double initial) {
   return Variable{name, lower, upper, initial, VariableScale::kLinear};
@@ -27,7 +27,7 @@ inline Problem MakeProblem(std::vector<Variable> variables, std::vector<std::str
   problem.metric_names = std::move(metrics);
   problem.objectives = {Objective{0, false}};
   problem.evaluate = [f](const Eigen::VectorXd& x) {
-    Evaluation evaluation;
+    ProblemEvaluation evaluation;
     evaluation.ok = true;
     evaluation.metrics = f(x);
     return evaluation;
@@ -84,4 +84,4 @@ inline double AnalyticFrontHypervolume(const Eigen::Vector2d& r) {
   return sum * h / 3;
 }
 
-}  // namespace halfcar::optimization::testing
+}  // namespace halfcar::testing

@@ -1,2 +1,2 @@
-halfcar_add_test(step_response_test)
 halfcar_add_test(half_car_response_test)
+halfcar_add_test(step_response_test)

@@ -6,7 +6,7 @@
 
 #include "control/preview_lqr.h"
 #include "response/half_car_response.h"
-#include "support_seed_vehicle.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {

@@ -1,3 +1,3 @@
-halfcar_add_test(spectral_series_test)
-halfcar_add_test(road_profile_test)
 halfcar_add_test(psd_estimate_test)
+halfcar_add_test(road_profile_test)
+halfcar_add_test(spectral_series_test)

@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 #include <Eigen/LU>
 
-#include "linearization/statistical_linearization.h"
+#include "solver/statistical_linearization.h"
 #include "simulation/monte_carlo.h"
-#include "simulation_test_util.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {

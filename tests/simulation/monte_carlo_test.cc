@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "simulation/band_limited_response.h"
-#include "simulation_test_util.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {
@@ -75,7 +75,7 @@ TEST(MonteCarlo, StrongHysteresisSeparatesZFromTheEquivalentLinearValue) {
     spec["vehicle"][axle]["bouc_wen"]["beta"] = 100;
     spec["vehicle"][axle]["bouc_wen"]["gamma"] = 100;
   }
-  const Design design = ParseDesignSpec(spec, HALFCAR_SOURCE_DIR);
+  const Design design = ParseDesignSpec(spec, HALFCAR_SOURCE_DIR).design;
   const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
   MonteCarloOptions opt;
   opt.realizations = 6;

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "linearization/statistical_linearization.h"
-#include "simulation_test_util.h"
+#include "solver/statistical_linearization.h"
+#include "support/seed_vehicle.h"
 
 namespace halfcar {
 namespace {

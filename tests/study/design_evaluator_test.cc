@@ -6,19 +6,19 @@
 
 #include <gtest/gtest.h>
 
-#include "study/design_spec.h"
-#include "study/evaluate.h"
-#include "study/json_pointer_design.h"
+#include "spec/design_spec.h"
+#include "report/evaluation_report.h"
+#include "spec/json_pointer.h"
 #include "study/sweep.h"
-#include "study_test_util.h"
+#include "support/study_builders.h"
 
-namespace halfcar::study {
+namespace halfcar {
 namespace {
 
 // Linear springs (alpha = 1), passive, I = M a b: the half car splits into two quarter cars
 // with closed-form rms (physics notes §4).
 nlohmann::json QuarterCarDesign() {
-  nlohmann::json d = testing::SeedDesign();
+  nlohmann::json d = testing::SeedSpec();
   d["vehicle"]["front"]["alpha"] = 1.0;
   d["vehicle"]["rear"]["alpha"] = 1.0;
   const double M = d["vehicle"]["sprung_mass"], a = d["vehicle"]["front"]["cg_distance"],
@@ -50,21 +50,21 @@ TEST(DesignEvaluator, MetricsMatchTheQuarterCarClosedForm) {
 }
 
 TEST(DesignEvaluator, SameAsEvaluatingTheEditedSpecDirectly) {
-  nlohmann::json design = testing::SeedDesign();
+  nlohmann::json design = testing::SeedSpec();
   DesignEvaluator evaluator(design, "", {"/control/preview_distance", "/road/speed"}, nullptr);
   evaluator.SetMetrics({"/rms/front/tyre_deflection", "/performance_index"}, {"/performance_index"});
   const auto e = evaluator.Evaluate({1.5, 25.0});
   ASSERT_TRUE(e.ok);
   design["control"]["preview_distance"] = 1.5;
   design["road"]["speed"] = 25.0;
-  const Design d = ParseDesignSpec(design, "");
-  const auto direct = halfcar::Evaluate(d);
+  const Design d = ParseDesignSpec(design, "").design;
+  const auto direct = SolveEquivalentLinearization(d);
   EXPECT_EQ(e.metrics[0], direct.response.front.tyre_deflection);
   EXPECT_EQ(e.metrics[1], direct.response.performance_index);
 }
 
 TEST(DesignEvaluator, FailuresAreOutcomesWithTheirReason) {
-  nlohmann::json design = testing::SeedDesign();
+  nlohmann::json design = testing::SeedSpec();
   DesignEvaluator evaluator(design, "", {"/vehicle/front/damping"}, nullptr);
   evaluator.SetMetrics({"/rms/front/tyre_deflection"}, {"/rms/front/tyre_deflection"});
   const auto invalid = evaluator.Evaluate({-5.0});
@@ -81,7 +81,7 @@ TEST(DesignEvaluator, FailuresAreOutcomesWithTheirReason) {
   EXPECT_EQ(stuck.failed(), 1);
 
   // A required metric the design does not produce (passive law: no performance index).
-  nlohmann::json passive = testing::SeedDesign();
+  nlohmann::json passive = testing::SeedSpec();
   passive["control"] = {{"law", "passive"}};
   DesignEvaluator no_index(passive, "", {"/vehicle/front/damping"}, nullptr);
   no_index.SetMetrics({"/performance_index"}, {"/performance_index"});
@@ -93,7 +93,7 @@ TEST(DesignEvaluator, FailuresAreOutcomesWithTheirReason) {
 TEST(DesignEvaluator, StoreServesRepeatsBitForBit) {
   const auto dir = testing::FreshDir("evaluator_store");
   EvaluationStore store((dir / "e.sqlite").string());
-  DesignEvaluator evaluator(testing::SeedDesign(), "", {"/control/preview_distance"}, &store);
+  DesignEvaluator evaluator(testing::SeedSpec(), "", {"/control/preview_distance"}, &store);
   evaluator.SetMetrics({"/rms/front/tyre_deflection", "/rms/rear/control_force"}, {});
   const auto first = evaluator.Evaluate({0.75});
   const auto again = evaluator.Evaluate({0.75});
@@ -112,7 +112,7 @@ TEST(DesignEvaluator, StoreServesRepeatsBitForBit) {
   EXPECT_EQ(records[0].source, EvaluationSource::kComputed);
   EXPECT_EQ(records[1].source, EvaluationSource::kRepeat);
   // A second evaluator (a later run) finds the records of the first.
-  DesignEvaluator later(testing::SeedDesign(), "", {"/control/preview_distance"}, &store);
+  DesignEvaluator later(testing::SeedSpec(), "", {"/control/preview_distance"}, &store);
   later.SetMetrics({"/rms/front/tyre_deflection", "/rms/rear/control_force"}, {});
   const auto stored = later.Evaluate({0.75});
   EXPECT_EQ(later.computed(), 0);
@@ -121,7 +121,7 @@ TEST(DesignEvaluator, StoreServesRepeatsBitForBit) {
 }
 
 TEST(DesignEvaluator, ParallelEvaluationEqualsSerial) {
-  const nlohmann::json design = testing::SeedDesign();
+  const nlohmann::json design = testing::SeedSpec();
   std::vector<double> distances;
   for (int i = 0; i < 24; ++i) distances.push_back(0.2 * i);
   auto run = [&](int threads) {
@@ -140,4 +140,4 @@ TEST(DesignEvaluator, ParallelEvaluationEqualsSerial) {
 }
 
 }  // namespace
-}  // namespace halfcar::study
+}  // namespace halfcar

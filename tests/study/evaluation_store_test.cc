@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
-namespace halfcar::study {
+namespace halfcar {
 namespace {
 
 namespace fs = std::filesystem;
@@ -100,4 +100,4 @@ TEST(EvaluationStore, ANonDatabaseFileIsAnInputError) {
 }
 
 }  // namespace
-}  // namespace halfcar::study
+}  // namespace halfcar

@@ -7,19 +7,19 @@
 
 #include <gtest/gtest.h>
 
-#include "io/errors.h"
-#include "io/json_reader.h"
-#include "study/design_spec.h"
-#include "study_test_util.h"
+#include "base/errors.h"
+#include "spec/json_reader.h"
+#include "spec/design_spec.h"
+#include "support/study_builders.h"
 
-namespace halfcar::study {
+namespace halfcar {
 namespace {
 
 using testing::ReadCsv;
 
 // Linear springs, passive, I = M a b: the front stroke has a closed form (physics notes §4).
 nlohmann::json QuarterCarSweep() {
-  nlohmann::json doc = testing::SeedDesign();
+  nlohmann::json doc = testing::SeedSpec();
   for (const char* axle : {"front", "rear"}) doc["vehicle"][axle]["alpha"] = 1.0;
   doc["vehicle"]["pitch_inertia"] = 730 * 1.011 * 1.803;
   doc["control"] = {{"law", "passive"}};
@@ -73,7 +73,7 @@ TEST(RunStudy, SweepFigureHoldsTheClosedFormAndRerunComputesNothing) {
 
   // Best feasible design: the constraint (stroke <= 12 mm) excludes low damping at 20 m/s;
   // the best heave acceleration among the rest, found independently here.
-  const nlohmann::json summary = io::ReadJsonFile((dir / "summary.json").string());
+  const nlohmann::json summary = ReadJsonFile((dir / "summary.json").string());
   ASSERT_TRUE(summary.contains("best"));
   EXPECT_EQ(summary["study"], QuarterCarSweep());
   EXPECT_TRUE(summary.contains("version"));
@@ -159,7 +159,7 @@ TEST(RunStudy, OptimizeFindsTheClosedFormOptimalDamping) {
 // The Monte Carlo figures: the linear column is the evaluate result, the simulation agrees
 // with it within sampling and band-limit error, and a rerun simulates nothing again.
 TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
-  nlohmann::json doc = testing::SeedDesign();
+  nlohmann::json doc = testing::SeedSpec();
   doc["name"] = "mc";
   doc["monte_carlo"] = {{"realizations", 3}, {"duration", 12}, {"transient", 2}, {"seed", 7}};
   doc["study"] = nlohmann::json::parse(R"({
@@ -189,4 +189,4 @@ TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
 }
 
 }  // namespace
-}  // namespace halfcar::study
+}  // namespace halfcar

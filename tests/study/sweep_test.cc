@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-namespace halfcar::study {
+namespace halfcar {
 namespace {
 
 StudySpec TwoVariables(bool grid) {
@@ -45,4 +45,4 @@ TEST(ParallelFor, RethrowsTheFirstError) {
 }
 
 }  // namespace
-}  // namespace halfcar::study
+}  // namespace halfcar

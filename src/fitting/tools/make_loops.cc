@@ -7,25 +7,25 @@
 #include <CLI/CLI.hpp>
 
 #include "fitting/synthetic_loops.h"
-#include "io/errors.h"
-#include "io/json_reader.h"
+#include "base/errors.h"
+#include "base/atomic_file.h"
 
 int main(int argc, char** argv) {
-  using namespace halfcar::fitting;
+  using namespace halfcar;
   CLI::App app{"Synthetic force-displacement loop of a Bouc-Wen spring (CSV on -o)"};
   SharedVector p{};
-  p[kStiffness] = 20000; p[kAlpha] = 0.5; p[kDamping] = 0; p[kA] = 1; p[kBeta] = 50;
-  p[kGamma] = 50; p[kN] = 1; p[kForceOffset] = 0;
+  p[fit_parameter::kStiffness] = 20000; p[fit_parameter::kAlpha] = 0.5; p[fit_parameter::kDamping] = 0; p[fit_parameter::kA] = 1; p[fit_parameter::kBeta] = 50;
+  p[fit_parameter::kGamma] = 50; p[fit_parameter::kN] = 1; p[fit_parameter::kForceOffset] = 0;
   SyntheticLoopSpec spec;
   std::string output;
-  app.add_option("--stiffness", p[kStiffness], "k [N/m]")->capture_default_str();
-  app.add_option("--alpha", p[kAlpha], "alpha [-]")->capture_default_str();
-  app.add_option("--damping", p[kDamping], "c [N s/m]")->capture_default_str();
-  app.add_option("--A", p[kA], "A [-]")->capture_default_str();
-  app.add_option("--beta", p[kBeta], "beta [m^-n]")->capture_default_str();
-  app.add_option("--gamma", p[kGamma], "gamma [m^-n]")->capture_default_str();
-  app.add_option("--n", p[kN], "n [-]")->capture_default_str();
-  app.add_option("--force-offset", p[kForceOffset], "F0 [N]")->capture_default_str();
+  app.add_option("--stiffness", p[fit_parameter::kStiffness], "k [N/m]")->capture_default_str();
+  app.add_option("--alpha", p[fit_parameter::kAlpha], "alpha [-]")->capture_default_str();
+  app.add_option("--damping", p[fit_parameter::kDamping], "c [N s/m]")->capture_default_str();
+  app.add_option("--A", p[fit_parameter::kA], "A [-]")->capture_default_str();
+  app.add_option("--beta", p[fit_parameter::kBeta], "beta [m^-n]")->capture_default_str();
+  app.add_option("--gamma", p[fit_parameter::kGamma], "gamma [m^-n]")->capture_default_str();
+  app.add_option("--n", p[fit_parameter::kN], "n [-]")->capture_default_str();
+  app.add_option("--force-offset", p[fit_parameter::kForceOffset], "F0 [N]")->capture_default_str();
   app.add_option("--amplitude", spec.amplitude, "X [m]")->capture_default_str();
   app.add_option("--frequency", spec.frequency, "f [Hz]")->capture_default_str();
   app.add_option("--cycles", spec.cycles, "record length in periods")->capture_default_str();
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     text += line;
   }
   try {
-    halfcar::io::WriteFileAtomically(output, text);
+    halfcar::WriteFileAtomically(output, text);
   } catch (const halfcar::InputError& e) {
     std::cerr << "halfcar_make_loops: error: " << e.what() << "\n";
     return halfcar::kExitInputError;

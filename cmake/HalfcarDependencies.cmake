@@ -1,0 +1,17 @@
+# Third-party libraries, all from Debian packages (scripts/setup.sh). Found once here so
+# that their imported targets are visible everywhere; each is linked only by the module
+# that uses it (src/<module>/CMakeLists.txt), which tests/layers checks.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(LAPACK REQUIRED)
+find_package(BLAS REQUIRED)
+find_package(SLICOT REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Pagmo REQUIRED)
+find_package(SQLite3 REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)

@@ -1,0 +1,61 @@
+# One static library per folder of src/, halfcar_<module> (exported as halfcar::<module>),
+# linking only the modules below it and the third-party libraries it uses. The table of
+# modules, their module dependencies and libraries is written to <build>/layers.json, from
+# which tests/layers checks that no source includes a header it does not link.
+
+# Warnings for every target of the project (libraries, executables, tests, benchmarks).
+function(halfcar_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(HALFCAR_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+if(HALFCAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# halfcar_add_module(<name> SOURCES <files> [DEPENDS <modules>] [LIBRARIES <targets>])
+function(halfcar_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPENDS;LIBRARIES" ${ARGN})
+  set(target halfcar_${name})
+  add_library(${target} STATIC ${M_SOURCES})
+  add_library(halfcar::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/src/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/halfcar>)
+  foreach(dep IN LISTS M_DEPENDS)
+    target_link_libraries(${target} PUBLIC halfcar_${dep})
+  endforeach()
+  target_link_libraries(${target} PUBLIC ${M_LIBRARIES})
+  halfcar_set_warnings(${target})
+  set_property(GLOBAL APPEND PROPERTY HALFCAR_MODULES ${name})
+  set_property(GLOBAL PROPERTY HALFCAR_MODULE_DEPENDS_${name} "${M_DEPENDS}")
+  set_property(GLOBAL PROPERTY HALFCAR_MODULE_LIBRARIES_${name} "${M_LIBRARIES}")
+  install(TARGETS ${target} EXPORT halfcarTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/halfcar/${name}
+          FILES_MATCHING PATTERN "*.h" PATTERN "tools" EXCLUDE)
+endfunction()
+
+# Writes <build>/layers.json: {"modules": {name: {"depends": [...], "libraries": [...]}}}.
+function(halfcar_write_layer_table)
+  get_property(modules GLOBAL PROPERTY HALFCAR_MODULES)
+  set(entries "")
+  foreach(m IN LISTS modules)
+    get_property(deps GLOBAL PROPERTY HALFCAR_MODULE_DEPENDS_${m})
+    get_property(libs GLOBAL PROPERTY HALFCAR_MODULE_LIBRARIES_${m})
+    list(TRANSFORM deps REPLACE "(.+)" "\"\\1\"")
+    list(TRANSFORM libs REPLACE "(.+)" "\"\\1\"")
+    list(JOIN deps ", " deps_text)
+    list(JOIN libs ", " libs_text)
+    list(APPEND entries "    \"${m}\": {\"depends\": [${deps_text}], \"libraries\": [${libs_text}]}")
+  endforeach()
+  list(JOIN entries ",\n" body)
+  file(WRITE ${PROJECT_BINARY_DIR}/layers.json "{\"modules\": {\n${body}\n}}\n")
+endfunction()

@@ -1,0 +1,23 @@
+#pragma once
+// Comma-separated tables for study outputs: a header row, then rows of fields; numbers in
+// the shortest text that reads back to the same double, NaN for a missing number, fields
+// with commas or quotes quoted (RFC 4180).
+#include <string>
+#include <vector>
+
+#include "base/number_text.h"
+
+namespace halfcar {
+
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  void AddRow(std::vector<std::string> row) { rows.push_back(std::move(row)); }
+  std::string ToText() const;
+};
+
+// Written atomically (no half-written file after a crash).
+void WriteCsv(const std::string& file, const CsvTable& table);
+
+}  // namespace halfcar

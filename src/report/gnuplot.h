@@ -1,0 +1,26 @@
+#pragma once
+// Running gnuplot for the PNG figures of fits and studies. A missing or failing gnuplot is
+// reported in the outcome, never thrown: the CSV or fit result it illustrates stands.
+#include <string>
+
+namespace halfcar {
+
+struct PlotOutcome {
+  bool written = false;
+  std::string message;  // why not, when not written
+};
+
+// Whether `gnuplot` is on PATH (checked on every call: PATH may change).
+bool GnuplotAvailable();
+// "pngcairo ..." when gnuplot has it (anti-aliased), else the libgd "png" terminal.
+const char* GnuplotPngTerminal();
+// 'text' for a gnuplot string literal, and for a POSIX shell word.
+std::string GnuplotQuote(const std::string& text);
+std::string ShellQuote(const std::string& text);
+
+// Runs gnuplot on `script_file` from `working_dir`; the script must draw into `partial_png`,
+// which is renamed to `png` on success so that no half-written image ever has the final name.
+PlotOutcome RunGnuplot(const std::string& script_file, const std::string& working_dir,
+                       const std::string& partial_png, const std::string& png);
+
+}  // namespace halfcar

@@ -1,0 +1,47 @@
+#include "report/loop_plot.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace halfcar {
+
+namespace fs = std::filesystem;
+
+PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model_force,
+                          const std::string& png_file, const std::string& title) {
+  if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + png_file};
+  static int counter = 0;
+  const fs::path temp_dir = fs::temp_directory_path();
+  const std::string tag = "halfcar_fit_" + std::to_string(getpid()) + "_" + std::to_string(counter++);
+  const fs::path data = temp_dir / (tag + ".dat");
+  const fs::path script = temp_dir / (tag + ".gp");
+  const std::string partial = png_file + ".partial.png";
+  {
+    std::ofstream out(data);
+    out.precision(10);
+    for (size_t i = 0; i < loop.size(); ++i) {
+      out << loop.displacement[i] * 1e3 << ' ' << loop.force[i] << ' ' << model_force[i] << '\n';
+    }
+  }
+  {
+    std::ofstream out(script);
+    out << "set terminal " << GnuplotPngTerminal() << "\n"
+        << "set output " << GnuplotQuote(partial) << "\n"
+        << "set title " << GnuplotQuote(title) << " noenhanced\n"
+        << "set xlabel 'displacement x [mm]'\nset ylabel 'force F [N]'\nset grid\n"
+        << "set key top left\n"
+        << "plot " << GnuplotQuote(data.string())
+        << " using 1:2 with points pt 7 ps 0.3 lc rgb '#7f7f7f' title 'measured', \\\n"
+        << "     '' using 1:3 with lines lw 2 lc rgb '#d62728' title 'fitted'\n";
+  }
+  const PlotOutcome outcome = RunGnuplot(script.string(), "", partial, png_file);
+  std::error_code ec;
+  fs::remove(data, ec);
+  fs::remove(script, ec);
+  return outcome;
+}
+
+}  // namespace halfcar

@@ -1,0 +1,65 @@
+#include "report/plots.h"
+
+#include "report/gnuplot.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace halfcar {
+
+namespace fs = std::filesystem;
+
+std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file) {
+  std::string s;
+  s += "set terminal " + std::string(GnuplotPngTerminal()) + "\n";
+  s += "set output " + GnuplotQuote(png_file) + "\n";
+  s += "set datafile separator ','\n";
+  s += "set datafile missing 'NaN'\n";
+  s += "set title " + GnuplotQuote(plot.title) + " noenhanced\n";
+  s += "set xlabel " + GnuplotQuote(plot.x_label) + " noenhanced\n";
+  s += "set ylabel " + GnuplotQuote(plot.y_label) + " noenhanced\n";
+  s += "set grid\nset key " + plot.key + " noenhanced\n";
+  if (plot.log_x) s += "set logscale x\n";
+  if (plot.log_y) s += "set logscale y\n";
+  s += plot.settings;
+  if (!plot.settings.empty() && plot.settings.back() != '\n') s += "\n";
+  s += "plot ";
+  for (size_t i = 0; i < plot.curves.size(); ++i) {
+    const PlotCurve& c = plot.curves[i];
+    if (i) s += ", \\\n     ";
+    // Data files are referenced by name relative to the script's directory.
+    s += GnuplotQuote(fs::path(c.data_file).filename().string()) + " skip 1 using " +
+         std::to_string(c.x_column) + ":" + std::to_string(c.y_column) +
+         (c.error_column > 0 ? ":" + std::to_string(c.error_column) : std::string()) + " with " + c.style +
+         " title " + GnuplotQuote(c.title);
+  }
+  s += "\n";
+  return s;
+}
+
+PlotOutcome WritePlot(const PlotSpec& plot, const std::string& png_file) {
+  const fs::path png(png_file);
+  const fs::path dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
+  // The kept script draws the final name; gnuplot runs a copy that draws a temporary one.
+  const fs::path script = fs::path(png_file).replace_extension(".gp");
+  {
+    std::ofstream out(script);
+    out << GnuplotScript(plot, png.filename().string());
+    if (!out) return {false, "cannot write " + script.string()};
+  }
+  if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + png_file};
+  const fs::path partial = dir / (png.stem().string() + ".partial.png");
+  const fs::path partial_script = dir / (png.stem().string() + ".partial.gp");
+  {
+    std::ofstream out(partial_script);
+    out << GnuplotScript(plot, partial.filename().string());
+  }
+  const PlotOutcome outcome =
+      RunGnuplot(partial_script.filename().string(), dir.string(), partial.string(), png_file);
+  std::error_code ec;
+  fs::remove(partial_script, ec);
+  return outcome;
+}
+
+}  // namespace halfcar

@@ -1,0 +1,37 @@
+#pragma once
+// PNG plots of study results drawn by gnuplot from the CSV files the study writes. The
+// gnuplot script is kept next to the PNG (<stem>.gp) so a figure can be restyled by hand.
+// A missing or failing gnuplot is reported in the outcome, never thrown: the CSV stands.
+#include <string>
+#include <vector>
+
+#include "report/gnuplot.h"
+
+namespace halfcar {
+
+struct PlotCurve {
+  std::string data_file;  // CSV with a header row (read with ',' separator, header skipped)
+  int x_column = 1;       // 1-based
+  int y_column = 2;
+  std::string title;
+  std::string style = "linespoints";  // gnuplot `with` clause, e.g. "points pt 7"
+  int error_column = 0;   // > 0: x:y:error (for `yerrorbars`)
+};
+
+struct PlotSpec {
+  std::string title, x_label, y_label;
+  std::vector<PlotCurve> curves;
+  bool log_x = false, log_y = false;
+  std::string key = "top right";  // gnuplot `set key` position
+  std::string settings;           // extra gnuplot commands before `plot` (e.g. a range)
+};
+
+using PlotOutcome = PlotOutcome;
+
+// The gnuplot script that draws `plot` into `png_file`.
+std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file);
+
+// Writes <png_file without .png>.gp and runs gnuplot on it; the PNG appears atomically.
+PlotOutcome WritePlot(const PlotSpec& plot, const std::string& png_file);
+
+}  // namespace halfcar

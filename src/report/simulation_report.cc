@@ -1,0 +1,124 @@
+#include "report/simulation_report.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "base/atomic_file.h"
+#include "road/psd_estimate.h"
+#include "report/evaluation_report.h"
+#include "base/version.h"
+
+namespace halfcar {
+
+nlohmann::json OutputVectorToJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  namespace o = output;
+  HalfCarResponse r;
+  r.front = {v(o::kFrontTyreDeflection), v(o::kFrontStroke), v(o::kFrontControlForce),
+             v(o::kFrontHysteretic), v(o::kFrontStrokeVelocity)};
+  r.rear = {v(o::kRearTyreDeflection), v(o::kRearStroke), v(o::kRearControlForce),
+            v(o::kRearHysteretic), v(o::kRearStrokeVelocity)};
+  r.heave_acceleration = v(o::kHeaveAcceleration);
+  r.pitch_acceleration = v(o::kPitchAcceleration);
+  return RmsToJson(r);
+}
+
+namespace {
+// Leafwise [lo, hi] of two trees of the same shape.
+nlohmann::json ZipIntervals(const nlohmann::json& lo, const nlohmann::json& hi) {
+  if (!lo.is_object()) return nlohmann::json::array({lo, hi});
+  nlohmann::json out = nlohmann::json::object();
+  for (auto it = lo.begin(); it != lo.end(); ++it) out[it.key()] = ZipIntervals(*it, hi[it.key()]);
+  return out;
+}
+}  // namespace
+
+nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions& linearization,
+                                const MonteCarloOptions& options,
+                                const DesignSimulation& simulation, const nlohmann::json& spec) {
+  const EquivalentLinearSolution& linear = simulation.linear;
+  const HalfCarResponse& band_limited = simulation.band_limited;
+  const MonteCarloResult& result = simulation.monte_carlo;
+  const RmsStatistics& s = result.statistics;
+  nlohmann::json out;
+  out["rms"] = OutputVectorToJson(s.rms);
+  out["rms_stderr"] = OutputVectorToJson(s.standard_error);
+  out["rms_ci95"] = ZipIntervals(OutputVectorToJson(s.lower), OutputVectorToJson(s.upper));
+  out["equivalent_linear"] = EvaluationToJson(design, linearization, linear, spec);
+  nlohmann::json band = {{"cutoff_frequency", options.road.cutoff_frequency},
+                         {"rms", RmsToJson(band_limited)}};
+  if (linear.gains.active) band["performance_index"] = band_limited.performance_index;
+  out["band_limited_linear"] = band;
+  out["monte_carlo"] = {
+      {"duration", options.duration},
+      {"time_step", options.time_step},
+      {"transient", options.transient},
+      {"frequencies", options.road.frequencies},
+      {"cutoff_frequency", options.road.cutoff_frequency},
+      {"jitter", options.road.jitter},
+      {"actuator", ToString(options.actuator)},
+      {"threads", result.threads},
+      {"road_sampling", ToString(result.sampling)},
+      {"wall_time", result.wall_time},
+      {"simulated_seconds_per_wall_second",
+       result.wall_time > 0 ? result.simulated_time / result.wall_time : 0.0}};
+  out["realizations"] = s.realizations;
+  out["seed"] = options.seed;
+  out["spec"] = spec;
+  out["version"] = kVersion;
+  return out;
+}
+
+int WriteHistories(const std::string& dir, const Design& design, const MonteCarloOptions& options,
+                   const FirstRealization& first) {
+  namespace fs = std::filesystem;
+  namespace o = output;
+  const TimeHistory& h = first.history;
+  {
+    std::ostringstream csv;
+    csv.precision(9);
+    csv << "time_s,road_front_m,road_rear_m,road_velocity_front_m_per_s,"
+           "road_velocity_rear_m_per_s,feedforward_front_N,feedforward_rear_N,"
+           "demanded_force_front_N,demanded_force_rear_N,"
+           "front_tyre_deflection_m,rear_tyre_deflection_m,front_suspension_stroke_m,"
+           "rear_suspension_stroke_m,front_hysteretic_displacement_m,"
+           "rear_hysteretic_displacement_m,front_stroke_velocity_m_per_s,"
+           "rear_stroke_velocity_m_per_s,front_control_force_N,rear_control_force_N,"
+           "heave_acceleration_m_per_s2,pitch_acceleration_rad_per_s2\n";
+    for (Eigen::Index n = 0; n < h.time.size(); ++n) {
+      csv << h.time(n) << ',' << first.road_front(n) << ',' << first.road_rear(n);
+      for (int c = 0; c < input::kCount; ++c) csv << ',' << first.inputs(2 * n, c);
+      csv << ',' << h.demanded_force(n, 0) << ',' << h.demanded_force(n, 1);
+      for (int c = 0; c < o::kCount; ++c) csv << ',' << h.outputs(n, c);
+      csv << '\n';
+    }
+    WriteFileAtomically((fs::path(dir) / "first_realization.csv").string(), csv.str());
+  }
+  // Segments: the largest power of two giving at least 8 half-overlapping segments.
+  const Eigen::Index samples = first.road_front.size();
+  int segment = 8;
+  while (2 * segment * 4.5 <= samples) segment *= 2;
+  const double dt = options.time_step;
+  const PsdEstimate disp = WelchPsd(first.road_front, dt, segment);
+  Eigen::VectorXd velocity(samples);
+  for (Eigen::Index n = 0; n < samples; ++n) velocity(n) = first.inputs(2 * n, input::kFrontRoadVelocity);
+  const PsdEstimate vel = WelchPsd(velocity, dt, segment);
+  const double cv = design.road.roughness * design.road.speed;
+  const double wc = 2.0 * M_PI * options.road.cutoff_frequency;
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "frequency_hz,frequency_rad_per_s,displacement_psd_m2_per_rad_per_s,"
+         "displacement_target_m2_per_rad_per_s,velocity_psd_m2_per_s2_per_rad_per_s,"
+         "velocity_target_m2_per_s2_per_rad_per_s\n";
+  for (Eigen::Index b = 1; b < disp.frequency.size(); ++b) {
+    const double w = disp.frequency(b);
+    const bool in_band = w <= wc;
+    csv << w / (2.0 * M_PI) << ',' << w << ',' << disp.psd(b) << ','
+        << (in_band ? 2.0 * cv / (w * w) : 0.0) << ',' << vel.psd(b) << ','
+        << (in_band ? 2.0 * cv : 0.0) << '\n';
+  }
+  WriteFileAtomically((fs::path(dir) / "road_psd.csv").string(), csv.str());
+  return segment;
+}
+
+}  // namespace halfcar

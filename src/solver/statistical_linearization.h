@@ -1,0 +1,61 @@
+#pragma once
+// The statistical-linearization fixed point (paper §2-3, physics notes §3): the Bouc–Wen
+// springs are replaced by dz/dt = C v + K z whose coefficients depend on the response
+// statistics, which depend on the controller designed on the linear model:
+//   (C_f, K_f, C_r, K_r) -> A -> CARE -> closed-loop response -> (v, z) statistics -> (C, K).
+// Solved by Anderson acceleration (or plain relaxation) with the Riccati equation warm-started
+// from the previous iterate: chord steps in the modal basis of the previous closed loop
+// (which the response computation has already decomposed), Newton–Kleinman if they stall.
+#include <string>
+#include <vector>
+
+#include "control/preview_lqr.h"
+#include "response/half_car_response.h"
+#include "model/design.h"
+
+namespace halfcar {
+
+// Settings of the fixed point (the optional `linearization` block of a spec; field names are
+// its keys).
+struct LinearizationOptions {
+  enum class Method { kAnderson, kDamped };
+  Method method = Method::kAnderson;  // Anderson mixing needs ~4x fewer iterations
+  double tolerance = 1e-10;           // relative change of (C_f, K_f, C_r, K_r), in [1e-15, 1e-2]
+  int max_iterations = 200;           // in [1, 100000]
+  double damping = 0.5;               // in (0, 1]: relaxation of the damped iteration, and of
+                                      // the fallback step after a rejected Anderson proposal
+  double anderson_mixing = 1.0;       // in (0, 1]: relaxation inside Anderson's update
+  int anderson_depth = 4;             // in [1, 10]: previous residuals Anderson mixes
+
+  // On failure *why names the field ("damping: 0 is not allowed (expected ...)").
+  bool IsValid(std::string* why) const;
+};
+
+const char* ToString(LinearizationOptions::Method method);
+
+struct EquivalentLinearSolution {
+  bool converged = false;
+  int iterations = 0;             // fixed-point map evaluations
+  double residual = 0;            // final max relative change of (C_f, K_f, C_r, K_r)
+  std::vector<double> residual_history;
+  // How the Riccati equation was solved, one count per iteration (control/riccati.h): the
+  // cold start by eigenvectors (or Schur), the rest by chord steps in the previous closed
+  // loop's modes, with Newton–Kleinman and Schur as fallbacks.
+  int riccati_eigenvector_solves = 0;
+  int riccati_schur_solves = 0;
+  int riccati_chord_solves = 0;
+  int riccati_newton_solves = 0;
+  LinearizedHysteresis front, rear;
+  LinearHalfCar model;            // equivalent linear model at (front, rear)
+  PreviewLqrGains gains;          // controller designed on it
+  HalfCarResponse response;       // response of that closed loop
+};
+
+// Runs the fixed point for `design`. Throws SolverError (with the iteration and the last
+// residual) when it does not converge within options.max_iterations, when the Riccati
+// equation has no stabilizing solution, or when the closed loop is unstable; throws
+// std::invalid_argument when !options.IsValid().
+EquivalentLinearSolution SolveEquivalentLinearization(const Design& design,
+                                                      const LinearizationOptions& options = {});
+
+}  // namespace halfcar

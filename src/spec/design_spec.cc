@@ -1,0 +1,137 @@
+#include "spec/design_spec.h"
+
+#include <filesystem>
+
+namespace halfcar {
+
+namespace {
+
+
+BoucWenParameters ReadBoucWen(ObjectReader r) {
+  BoucWenParameters p;
+  p.A = r.Number("A", NumberRule::Positive());
+  p.beta = r.Number("beta", NumberRule::Any());
+  p.gamma = r.Number("gamma", NumberRule::Any());
+  p.n = r.Number("n", NumberRule::AtLeast(1.0));
+  r.Finish();
+  // The law saturates (bounded z) only if beta + gamma > 0; gamma < |beta| breaks the
+  // Gaussian closure's physical meaning but is still a valid law, so only require
+  // beta + gamma >= 0 (no unbounded softening).
+  if (p.beta + p.gamma < 0) {
+    Fail(r.path(), {{"beta", p.beta}, {"gamma", p.gamma}},
+             "beta + gamma >= 0 (a law whose hysteretic force grows without bound)");
+  }
+  return p;
+}
+
+// The spring of a fit result (`halfcar fit`): its `suspension` and `bouc_wen` blocks.
+void ReadSpringFromFit(ObjectReader& r, const std::string& base_dir, AxleParameters* a) {
+  namespace fs = std::filesystem;
+  const std::string name = r.String("from_fit");
+  const fs::path given(name);
+  const fs::path file = given.is_absolute() || base_dir.empty() ? given : fs::path(base_dir) / given;
+  if (name.empty() || !fs::is_regular_file(file)) {
+    Fail(r.PathOf("from_fit"), name,
+             "a fit result file (halfcar fit -o) relative to the spec; " + file.string() +
+                 " does not exist");
+  }
+  const nlohmann::json fit = ReadJsonFile(file.string());
+  const std::string where = file.string() + "#";
+  ObjectReader root(fit, where);
+  ObjectReader suspension = root.Object("suspension");
+  a->stiffness = suspension.Number("stiffness", NumberRule::Positive());
+  a->alpha = suspension.Number("alpha", NumberRule::Closed(0.0, 1.0));
+  a->damping = suspension.Number("damping", NumberRule::NonNegative());
+  suspension.Finish();
+  a->bouc_wen = ReadBoucWen(root.Object("bouc_wen"));
+}
+
+// With "from_fit", stiffness, alpha, damping and bouc_wen come from the fit result; any of
+// them given next to it overrides the fit's value (e.g. a different damper with the
+// measured spring).
+AxleParameters ReadAxle(ObjectReader r, const std::string& base_dir) {
+  AxleParameters a;
+  a.cg_distance = r.Number("cg_distance", NumberRule::Positive());
+  a.unsprung_mass = r.Number("unsprung_mass", NumberRule::Positive());
+  a.tyre_stiffness = r.Number("tyre_stiffness", NumberRule::Positive());
+  const bool from_fit = r.Has("from_fit");
+  if (from_fit) ReadSpringFromFit(r, base_dir, &a);
+  if (!from_fit || r.Has("damping")) a.damping = r.Number("damping", NumberRule::NonNegative());
+  if (!from_fit || r.Has("stiffness")) a.stiffness = r.Number("stiffness", NumberRule::Positive());
+  if (!from_fit || r.Has("alpha")) a.alpha = r.Number("alpha", NumberRule::Closed(0.0, 1.0));
+  if (!from_fit || r.Has("bouc_wen")) a.bouc_wen = ReadBoucWen(r.Object("bouc_wen"));
+  r.Finish();
+  return a;
+}
+
+AxleWeights ReadWeights(ObjectReader r) {
+  AxleWeights w;
+  w.tyre_deflection = r.Number("tyre_deflection", NumberRule::NonNegative());
+  w.suspension_stroke = r.Number("suspension_stroke", NumberRule::NonNegative());
+  w.control_force = r.Number("control_force", NumberRule::Positive());
+  r.Finish();
+  return w;
+}
+
+}  // namespace
+
+DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
+  DesignSpec spec;
+  Design& d = spec.design;
+  {
+    ObjectReader v = root.Object("vehicle");
+    d.vehicle.sprung_mass = v.Number("sprung_mass", NumberRule::Positive());
+    d.vehicle.pitch_inertia = v.Number("pitch_inertia", NumberRule::Positive());
+    d.vehicle.front = ReadAxle(v.Object("front"), base_dir);
+    d.vehicle.rear = ReadAxle(v.Object("rear"), base_dir);
+    v.Finish();
+  }
+  {
+    ObjectReader r = root.Object("road");
+    d.road.roughness = r.Number("roughness", NumberRule::Positive());
+    d.road.speed = r.Number("speed", NumberRule::Positive());
+    r.Finish();
+  }
+  {
+    ObjectReader c = root.Object("control");
+    const std::string law = c.Choice("law", {"passive", "preview_lqr"});
+    d.control.law = law == "passive" ? ControlLaw::kPassive : ControlLaw::kPreviewLqr;
+    // Preview and weights are validated whenever present, so that switching a spec to
+    // passive needs no other edit; they are required only by preview_lqr.
+    d.control.preview_distance = c.NumberOr("preview_distance", 0.0, NumberRule::NonNegative());
+    d.control.wheelbase_preview = c.BooleanOr("wheelbase_preview", true);
+    if (d.control.law == ControlLaw::kPreviewLqr || c.Has("weights")) {
+      ObjectReader w = c.Object("weights");
+      d.control.front = ReadWeights(w.Object("front"));
+      d.control.rear = ReadWeights(w.Object("rear"));
+      w.Finish();
+    }
+    c.Finish();
+  }
+  if (root.Has("linearization")) {
+    ObjectReader l = root.Object("linearization");
+    LinearizationOptions& o = spec.linearization;
+    const std::string method = l.ChoiceOr("method", "anderson", {"anderson", "damped"});
+    o.method = method == "anderson" ? LinearizationOptions::Method::kAnderson
+                                    : LinearizationOptions::Method::kDamped;
+    o.tolerance = l.NumberOr("tolerance", o.tolerance);
+    o.max_iterations = l.IntegerOr("max_iterations", o.max_iterations);
+    o.damping = l.NumberOr("damping", o.damping);
+    o.anderson_mixing = l.NumberOr("anderson_mixing", o.anderson_mixing);
+    o.anderson_depth = l.IntegerOr("anderson_depth", o.anderson_depth);
+    l.Finish();
+    if (std::string why; !o.IsValid(&why)) l.Reject(why);
+  }
+  return spec;
+}
+
+DesignSpec ParseDesignSpec(const nlohmann::json& spec, const std::string& base_dir,
+                           const std::vector<std::string>& also_allowed) {
+  ObjectReader root(spec, "");
+  DesignSpec d = ReadDesignSpec(root, base_dir);
+  for (const auto& key : also_allowed) root.Find(key);
+  root.Finish();
+  return d;
+}
+
+}  // namespace halfcar

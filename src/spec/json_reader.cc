@@ -1,0 +1,215 @@
+#include "spec/json_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace halfcar {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+std::string TypeName(const nlohmann::json& v) {
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_object()) return "an object";
+  if (v.is_array()) return "an array";
+  return "null";
+}
+
+}  // namespace
+
+std::string PointerToken(std::string_view key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+std::string Render(const nlohmann::json& value) {
+  if (value.is_number_float() && !std::isfinite(value.get<double>())) {
+    const double x = value.get<double>();
+    return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
+  }
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+void Fail(const std::string& path, const nlohmann::json& value, const std::string& expected) {
+  throw InputError((path.empty() ? std::string("/") : path) + ": " + Render(value) +
+                   " is not allowed (expected " + expected + ")");
+}
+
+double CheckNumber(const nlohmann::json& value, const std::string& path, const NumberRule& rule) {
+  if (!value.is_number()) Fail(path, value, rule.Describe() + ", found " + TypeName(value));
+  const double x = value.get<double>();
+  if (!rule.Admits(x)) Fail(path, value, rule.Describe());
+  return x;
+}
+
+ObjectReader::ObjectReader(const nlohmann::json& object, std::string path)
+    : object_(object), path_(std::move(path)) {
+  if (!object_.is_object()) Fail(path_, object_, "an object, found " + TypeName(object_));
+}
+
+bool ObjectReader::Has(std::string_view key) const { return object_.contains(key); }
+
+const nlohmann::json* ObjectReader::Find(std::string_view key) {
+  auto it = object_.find(key);
+  if (it == object_.end()) return nullptr;
+  consumed_.emplace(key);
+  return &*it;
+}
+
+const nlohmann::json& ObjectReader::Require(std::string_view key) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) {
+    throw InputError(PathOf(key) + ": missing (required in " +
+                     (path_.empty() ? std::string("the document") : path_) + ")");
+  }
+  return *v;
+}
+
+const nlohmann::json& ObjectReader::Value(std::string_view key) { return Require(key); }
+
+double ObjectReader::Number(std::string_view key, const NumberRule& rule) {
+  return CheckNumber(Require(key), PathOf(key), rule);
+}
+
+double ObjectReader::NumberOr(std::string_view key, double fallback, const NumberRule& rule) {
+  const nlohmann::json* v = Find(key);
+  return v == nullptr ? fallback : CheckNumber(*v, PathOf(key), rule);
+}
+
+int ObjectReader::Integer(std::string_view key, const NumberRule& rule) {
+  NumberRule r = rule;
+  r.integer = true;
+  return static_cast<int>(CheckNumber(Require(key), PathOf(key), r));
+}
+
+int ObjectReader::IntegerOr(std::string_view key, int fallback, const NumberRule& rule) {
+  if (!Has(key)) return fallback;
+  return Integer(key, rule);
+}
+
+double ObjectReader::NumberOr(std::string_view key, double fallback) {
+  return NumberOr(key, fallback, NumberRule::Any());
+}
+
+int ObjectReader::IntegerOr(std::string_view key, int fallback) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return fallback;
+  const double x = CheckNumber(*v, PathOf(key), NumberRule::Count(-kInfinity, kInfinity));
+  return static_cast<int>(std::clamp(x, double(std::numeric_limits<int>::min()),
+                                     double(std::numeric_limits<int>::max())));
+}
+
+bool ObjectReader::Boolean(std::string_view key) {
+  const nlohmann::json& v = Require(key);
+  if (!v.is_boolean()) Fail(PathOf(key), v, "true or false, found " + TypeName(v));
+  return v.get<bool>();
+}
+
+bool ObjectReader::BooleanOr(std::string_view key, bool fallback) {
+  return Has(key) ? Boolean(key) : fallback;
+}
+
+std::string ObjectReader::String(std::string_view key) {
+  const nlohmann::json& v = Require(key);
+  if (!v.is_string()) Fail(PathOf(key), v, "a string, found " + TypeName(v));
+  return v.get<std::string>();
+}
+
+std::string ObjectReader::StringOr(std::string_view key, std::string fallback) {
+  return Has(key) ? String(key) : fallback;
+}
+
+std::string ObjectReader::Choice(std::string_view key, const std::vector<std::string>& allowed) {
+  const std::string value = String(key);
+  for (const auto& a : allowed) {
+    if (a == value) return value;
+  }
+  std::string list;
+  for (size_t i = 0; i < allowed.size(); ++i) {
+    list += (i ? ", " : "") + std::string("\"") + allowed[i] + "\"";
+  }
+  Fail(PathOf(key), value, "one of " + list);
+}
+
+std::string ObjectReader::ChoiceOr(std::string_view key, std::string fallback,
+                                   const std::vector<std::string>& allowed) {
+  return Has(key) ? Choice(key, allowed) : fallback;
+}
+
+ObjectReader ObjectReader::Object(std::string_view key) {
+  return ObjectReader(Require(key), PathOf(key));
+}
+
+void ObjectReader::Finish() const {
+  for (auto it = object_.begin(); it != object_.end(); ++it) {
+    if (!consumed_.contains(it.key())) {
+      throw InputError(PathOf(it.key()) + ": unknown key (not part of the spec; check spelling)");
+    }
+  }
+}
+
+void ObjectReader::Reject(const std::string& why) const {
+  const size_t colon = why.find(": ");
+  if (colon == std::string::npos) throw InputError((path_.empty() ? "/" : path_) + ": " + why);
+  const std::string key = why.substr(0, colon);
+  std::string rest = why.substr(colon + 2);
+  std::string path = path_;
+  const nlohmann::json* value = &object_;
+  size_t start = 0;
+  while (start <= key.size()) {
+    const size_t slash = std::min(key.find('/', start), key.size());
+    const std::string token = key.substr(start, slash - start);
+    path += "/" + PointerToken(token);
+    if (value != nullptr && value->is_object() && value->contains(token)) {
+      value = &(*value)[token];
+    } else if (value != nullptr && value->is_array() && !token.empty() &&
+               token.find_first_not_of("0123456789") == std::string::npos &&
+               std::stoul(token) < value->size()) {
+      value = &(*value)[std::stoul(token)];
+    } else {
+      value = nullptr;
+    }
+    start = slash + 1;
+  }
+  const std::string marker = " is not allowed";
+  const size_t end = rest.find(marker);
+  if (value != nullptr && end != std::string::npos) rest = Render(*value) + rest.substr(end);
+  throw InputError(path + ": " + rest);
+}
+
+nlohmann::json ReadJsonFile(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file + ": cannot open file (missing or unreadable)");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    throw InputError(file + ": malformed JSON: " + what);
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range.406 for 1e999: JSON numbers here must be finite doubles.
+    std::string what = e.what();
+    auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    throw InputError(file + ": malformed JSON: " + what + " (numbers must be finite)");
+  }
+}
+
+}  // namespace halfcar

@@ -1,0 +1,393 @@
+#include "spec/study_spec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "spec/json_reader.h"
+#include "spec/design_spec.h"
+#include "spec/json_pointer.h"
+
+namespace halfcar {
+
+namespace {
+
+
+const std::vector<std::string> kDesignBlocks = {"vehicle", "road", "control", "linearization"};
+
+const nlohmann::json& ArrayAt(ObjectReader& r, std::string_view key, bool allow_empty = false) {
+  const nlohmann::json& v = r.Value(key);
+  if (!v.is_array() || (!allow_empty && v.empty())) {
+    Fail(r.PathOf(key), v, allow_empty ? "an array" : "a non-empty array");
+  }
+  return v;
+}
+
+std::vector<double> NumberArray(ObjectReader& r, std::string_view key) {
+  const nlohmann::json& v = ArrayAt(r, key);
+  std::vector<double> out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    out.push_back(CheckNumber(v[i], r.PathOf(key) + "/" + std::to_string(i), NumberRule::Any()));
+  }
+  return out;
+}
+
+void CheckMetricSyntax(ObjectReader& r, const std::string& metric) {
+  if (metric.empty() || metric.front() != '/') {
+    Fail(r.PathOf("metric"), metric,
+             "a JSON Pointer into the evaluate output (e.g. /rms/body/heave_acceleration)");
+  }
+}
+
+// A variable value must give a design the design reader accepts.
+void CheckDesignAccepts(const StudySpec& spec, const std::string& pointer, double value,
+                        const std::string& where) {
+  const nlohmann::json design = ApplyVariables(spec.design, {pointer}, {value});
+  try {
+    ParseDesignSpec(design, spec.base_dir);
+  } catch (const InputError& e) {
+    Fail(where, value, std::string("a value the design accepts at ") + pointer + " (" +
+                               e.what() + ")");
+  }
+}
+
+StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
+  StudyVariable v;
+  v.path = r.String("path");
+  const std::string problem = CheckVariablePointer(spec.design, v.path);
+  if (!problem.empty()) Fail(r.PathOf("path"), v.path, problem);
+  // An unknown key (a typo in the pointer) is rejected by the design reader.
+  const auto current = ReadMetric(spec.design, v.path);
+  {
+    const nlohmann::json probe =
+        ApplyVariables(spec.design, {v.path}, {current.value_or(0.0)});
+    try {
+      ParseDesignSpec(probe, spec.base_dir);
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      if (message.find("unknown key") != std::string::npos) {
+        Fail(r.PathOf("path"), v.path,
+                 "a pointer to a numeric field of the design (" + message + ")");
+      }
+    }
+  }
+  if (spec.kind == StudyKind::kSweep) {
+    v.values = NumberArray(r, "values");
+    for (size_t i = 0; i < v.values.size(); ++i) {
+      CheckDesignAccepts(spec, v.path, v.values[i], r.PathOf("values") + "/" + std::to_string(i));
+    }
+  } else {
+    const std::string scale = r.ChoiceOr("scale", "linear", {"linear", "log"});
+    v.scale = scale == "log" ? VariableScale::kLog
+                             : VariableScale::kLinear;
+    const NumberRule rule = v.scale == VariableScale::kLog ? NumberRule::Positive()
+                                                                          : NumberRule::Any();
+    v.lower = r.Number("lower", rule);
+    v.upper = r.Number("upper", rule);
+    if (!(v.lower < v.upper)) {
+      Fail(r.path(), {{"lower", v.lower}, {"upper", v.upper}}, "lower < upper");
+    }
+    const double middle = v.scale == VariableScale::kLog
+                              ? std::sqrt(v.lower * v.upper)
+                              : 0.5 * (v.lower + v.upper);
+    const double fallback = current && *current >= v.lower && *current <= v.upper ? *current : middle;
+    v.initial = r.NumberOr("initial", fallback, NumberRule::Closed(v.lower, v.upper));
+    CheckDesignAccepts(spec, v.path, v.lower, r.PathOf("lower"));
+    CheckDesignAccepts(spec, v.path, v.upper, r.PathOf("upper"));
+  }
+  r.Finish();
+  return v;
+}
+
+OptimizerOptions ReadOptimizer(ObjectReader r) {
+  OptimizerOptions o;
+  o.library = r.ChoiceOr("library", "ipopt", {"ipopt", "nlopt"}) == "ipopt"
+                  ? OptimizerLibrary::kIpopt
+                  : OptimizerLibrary::kNlopt;
+  if (o.library == OptimizerLibrary::kNlopt) o.algorithm = r.StringOr("algorithm", o.algorithm);
+  o.relative_tolerance = r.NumberOr("relative_tolerance", o.relative_tolerance);
+  o.constraint_tolerance = r.NumberOr("constraint_tolerance", o.constraint_tolerance);
+  o.max_evaluations = r.IntegerOr("max_evaluations", o.max_evaluations);
+  o.max_time = r.NumberOr("max_time", o.max_time);
+  o.starts = r.IntegerOr("starts", o.starts);
+  const int seed = r.IntegerOr("seed", 1);
+  o.seed = seed < 0 ? ~0u : static_cast<unsigned>(seed);
+  o.verbose = r.BooleanOr("verbose", o.verbose);
+  r.Finish();
+  if (std::string why; !o.IsValid(&why)) r.Reject(why);
+  return o;
+}
+
+ParetoOptions ReadPareto(ObjectReader r) {
+  ParetoOptions p;
+  const std::string method =
+      r.ChoiceOr("method", "epsilon_constraint", {"epsilon_constraint", "weighted_sum", "nsga2"});
+  p.method = method == "epsilon_constraint" ? ParetoMethod::kEpsilonConstraint
+             : method == "weighted_sum"     ? ParetoMethod::kWeightedSum
+                                            : ParetoMethod::kNsga2;
+  p.points = r.IntegerOr("points", p.points);
+  const int seed = r.IntegerOr("seed", 1);
+  p.seed = seed < 0 ? ~0u : static_cast<unsigned>(seed);
+  p.generations = r.IntegerOr("generations", p.generations);
+  r.Finish();
+  if (std::string why; !p.IsValid(&why) && why.rfind("optimizer/", 0) != 0) r.Reject(why);
+  return p;
+}
+
+bool IsVariable(const StudySpec& spec, const std::string& path) {
+  return std::any_of(spec.variables.begin(), spec.variables.end(),
+                     [&](const StudyVariable& v) { return v.path == path; });
+}
+
+SweepFigure ReadFigure(ObjectReader r, const StudySpec& spec) {
+  SweepFigure f;
+  f.name = r.String("name");
+  if (f.name.empty() || f.name.find_first_of("/\\ ") != std::string::npos) {
+    Fail(r.PathOf("name"), f.name, "a file name stem without spaces or slashes");
+  }
+  f.title = r.StringOr("title", f.name);
+  f.x = r.String("x");
+  if (!IsVariable(spec, f.x)) Fail(r.PathOf("x"), f.x, "the path of one of the study's variables");
+  f.series = r.StringOr("series", "");
+  if (!f.series.empty() && (!IsVariable(spec, f.series) || f.series == f.x)) {
+    Fail(r.PathOf("series"), f.series, "the path of another of the study's variables");
+  }
+  if (r.Has("series_values")) {
+    if (f.series.empty()) Fail(r.PathOf("series_values"), r.Value("series_values"), "no series_values without a series");
+    f.series_values = NumberArray(r, "series_values");
+    const auto& all = std::find_if(spec.variables.begin(), spec.variables.end(),
+                                   [&](const StudyVariable& v) { return v.path == f.series; })
+                          ->values;
+    for (size_t i = 0; i < f.series_values.size(); ++i) {
+      if (std::find(all.begin(), all.end(), f.series_values[i]) == all.end()) {
+        Fail(r.PathOf("series_values") + "/" + std::to_string(i), f.series_values[i],
+                 "one of the values of the study variable " + f.series);
+      }
+    }
+  }
+  f.y = r.String("y");
+  if (f.y.empty() || f.y.front() != '/') {
+    Fail(r.PathOf("y"), f.y, "a JSON Pointer into the evaluate output");
+  }
+  f.x_label = r.StringOr("x_label", f.x);
+  f.y_label = r.StringOr("y_label", f.y);
+  f.series_label = r.StringOr("series_label", f.series);
+  f.y_scale = r.NumberOr("y_scale", 1.0, NumberRule::Positive());
+  r.Finish();
+  return f;
+}
+
+}  // namespace
+
+const char* ToString(StudyKind kind) {
+  switch (kind) {
+    case StudyKind::kSweep: return "sweep";
+    case StudyKind::kOptimize: return "optimize";
+    case StudyKind::kPareto: return "pareto";
+  }
+  return "?";
+}
+
+StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base_dir) {
+  namespace fs = std::filesystem;
+  StudySpec spec;
+  spec.document = document;
+  spec.base_dir = base_dir;
+  ObjectReader root(document, "");
+  spec.name = root.String("name");
+  if (spec.name.empty() || spec.name.find_first_of("/\\") != std::string::npos) {
+    Fail("/name", spec.name, "a non-empty name without slashes (it names the output folder)");
+  }
+  root.Find("description");
+
+  // Design: the base spec's blocks, overridden key by key (JSON merge patch, RFC 7386) by
+  // the study's own blocks.
+  nlohmann::json design = nlohmann::json::object();
+  if (root.Has("base")) {
+    const std::string base = root.String("base");
+    const fs::path file = fs::path(base).is_absolute() ? fs::path(base) : fs::path(base_dir) / base;
+    if (!fs::is_regular_file(file)) {
+      Fail("/base", base, "a design spec file relative to the study; " + file.string() +
+                                  " does not exist");
+    }
+    const nlohmann::json base_spec = ReadJsonFile(file.string());
+    if (!base_spec.is_object()) Fail("/base", base, "a file holding a JSON object");
+    for (const auto& block : kDesignBlocks) {
+      if (base_spec.contains(block)) design[block] = base_spec[block];
+    }
+  }
+  for (const auto& block : kDesignBlocks) {
+    if (const nlohmann::json* own = root.Find(block)) {
+      if (!design.contains(block)) design[block] = nlohmann::json::object();
+      design[block].merge_patch(*own);
+    }
+  }
+  spec.monte_carlo_options = ReadMonteCarloBlock(root);
+  spec.monte_carlo_block = document.contains("monte_carlo") ? document["monte_carlo"] : nlohmann::json::object();
+  spec.design = design;
+  ParseDesignSpec(spec.design, base_dir);  // the design itself must be valid
+
+  ObjectReader s = root.Object("study");
+  const std::string kind = s.Choice("kind", {"sweep", "optimize", "pareto"});
+  spec.kind = kind == "sweep" ? StudyKind::kSweep
+              : kind == "optimize" ? StudyKind::kOptimize : StudyKind::kPareto;
+  spec.threads = s.IntegerOr("threads", spec.threads, NumberRule::Count(1, 256));
+
+  {
+    const nlohmann::json& vars = ArrayAt(s, "variables");
+    for (size_t i = 0; i < vars.size(); ++i) {
+      const std::string where = s.PathOf("variables") + "/" + std::to_string(i);
+      StudyVariable v = ReadVariable(ObjectReader(vars[i], where), spec);
+      if (IsVariable(spec, v.path)) Fail(where + "/path", v.path, "a path not already varied");
+      spec.variables.push_back(std::move(v));
+    }
+  }
+  if (spec.kind == StudyKind::kSweep) {
+    spec.grid = s.ChoiceOr("mode", "grid", {"grid", "points"}) == "grid";
+    if (!spec.grid) {
+      for (size_t i = 1; i < spec.variables.size(); ++i) {
+        if (spec.variables[i].values.size() != spec.variables[0].values.size()) {
+          Fail(s.PathOf("variables") + "/" + std::to_string(i) + "/values",
+                   spec.variables[i].values.size(),
+                   "as many values as /study/variables/0/values (" +
+                       std::to_string(spec.variables[0].values.size()) + ") in mode \"points\"");
+        }
+      }
+    }
+  }
+
+  if (const nlohmann::json* objectives = s.Find("objectives")) {
+    const std::string path = s.PathOf("objectives");
+    if (!objectives->is_array()) Fail(path, *objectives, "an array");
+    for (size_t i = 0; i < objectives->size(); ++i) {
+      ObjectReader o((*objectives)[i], path + "/" + std::to_string(i));
+      StudyObjective objective;
+      objective.metric = o.String("metric");
+      CheckMetricSyntax(o, objective.metric);
+      objective.maximize = o.ChoiceOr("sense", "min", {"min", "max"}) == "max";
+      o.Finish();
+      spec.objectives.push_back(objective);
+    }
+  }
+  const size_t need_min = spec.kind == StudyKind::kOptimize ? 1 : spec.kind == StudyKind::kPareto ? 2 : 0;
+  const size_t need_max = spec.kind == StudyKind::kOptimize ? 1 : spec.kind == StudyKind::kPareto ? 3 : 1000;
+  if (spec.objectives.size() < need_min || spec.objectives.size() > need_max) {
+    Fail(s.PathOf("objectives"), spec.objectives.size(),
+             spec.kind == StudyKind::kOptimize ? "exactly one objective for kind \"optimize\""
+                                               : "two or three objectives for kind \"pareto\"");
+  }
+
+  if (const nlohmann::json* constraints = s.Find("constraints")) {
+    const std::string path = s.PathOf("constraints");
+    if (!constraints->is_array()) Fail(path, *constraints, "an array");
+    for (size_t i = 0; i < constraints->size(); ++i) {
+      ObjectReader c((*constraints)[i], path + "/" + std::to_string(i));
+      StudyConstraint constraint;
+      constraint.metric = c.String("metric");
+      CheckMetricSyntax(c, constraint.metric);
+      if (c.Has("min")) constraint.min = c.Number("min", NumberRule::Any());
+      if (c.Has("max")) constraint.max = c.Number("max", NumberRule::Any());
+      if (c.Has("scale")) constraint.scale = c.Number("scale", NumberRule::Positive());
+      if (!constraint.min && !constraint.max) {
+        Fail(c.path(), (*constraints)[i], "a constraint with \"min\", \"max\" or both");
+      }
+      if (constraint.min && constraint.max && !(*constraint.min <= *constraint.max)) {
+        Fail(c.path(), {{"min", *constraint.min}, {"max", *constraint.max}}, "min <= max");
+      }
+      c.Finish();
+      spec.constraints.push_back(constraint);
+    }
+  }
+
+  if (spec.kind != StudyKind::kSweep) {
+    if (s.Has("optimizer")) spec.optimizer = ReadOptimizer(s.Object("optimizer"));
+  }
+  if (spec.kind == StudyKind::kPareto) {
+    if (s.Has("pareto")) spec.pareto = ReadPareto(s.Object("pareto"));
+    spec.pareto.optimizer = spec.optimizer;
+  }
+  if (spec.kind == StudyKind::kOptimize && s.Has("for_each")) {
+    ObjectReader f = s.Object("for_each");
+    ForEach each;
+    each.path = f.String("path");
+    const std::string problem = CheckVariablePointer(spec.design, each.path);
+    if (!problem.empty()) Fail(f.PathOf("path"), each.path, problem);
+    if (IsVariable(spec, each.path)) Fail(f.PathOf("path"), each.path, "a path that is not also a variable");
+    each.values = NumberArray(f, "values");
+    for (size_t i = 0; i < each.values.size(); ++i) {
+      CheckDesignAccepts(spec, each.path, each.values[i], f.PathOf("values") + "/" + std::to_string(i));
+    }
+    f.Finish();
+    spec.for_each = each;
+  }
+  if (spec.kind == StudyKind::kSweep && s.Has("figures")) {
+    const nlohmann::json& figures = ArrayAt(s, "figures");
+    for (size_t i = 0; i < figures.size(); ++i) {
+      const std::string where = s.PathOf("figures") + "/" + std::to_string(i);
+      spec.figures.push_back(ReadFigure(ObjectReader(figures[i], where), spec));
+      for (size_t j = 0; j + 1 < spec.figures.size(); ++j) {
+        if (spec.figures[j].name == spec.figures.back().name) {
+          Fail(where + "/name", spec.figures.back().name, "a name no other figure has");
+        }
+      }
+    }
+  }
+  if (spec.kind == StudyKind::kSweep && s.Has("monte_carlo")) {
+    ObjectReader m = s.Object("monte_carlo");
+    MonteCarloFigures mc;
+    for (const char* key : {"x", "series"}) {
+      const std::string path = m.String(key);
+      const std::string problem = CheckVariablePointer(spec.design, path);
+      if (!problem.empty()) Fail(m.PathOf(key), path, problem);
+      (std::string(key) == "x" ? mc.x : mc.series) = path;
+    }
+    if (mc.x == mc.series) Fail(m.PathOf("series"), mc.series, "a path other than x");
+    mc.x_values = NumberArray(m, "x_values");
+    mc.series_values = NumberArray(m, "series_values");
+    for (size_t i = 0; i < mc.x_values.size(); ++i) {
+      CheckDesignAccepts(spec, mc.x, mc.x_values[i], m.PathOf("x_values") + "/" + std::to_string(i));
+    }
+    for (size_t i = 0; i < mc.series_values.size(); ++i) {
+      CheckDesignAccepts(spec, mc.series, mc.series_values[i],
+                         m.PathOf("series_values") + "/" + std::to_string(i));
+    }
+    const nlohmann::json& figures = ArrayAt(m, "figures");
+    for (size_t i = 0; i < figures.size(); ++i) {
+      ObjectReader f(figures[i], m.PathOf("figures") + "/" + std::to_string(i));
+      SweepFigure fig;
+      fig.name = f.String("name");
+      fig.title = f.StringOr("title", fig.name);
+      fig.y = f.String("y");
+      if (fig.y.rfind("/rms/", 0) != 0) {
+        Fail(f.PathOf("y"), fig.y, "a JSON Pointer into the rms tree (e.g. /rms/front/suspension_stroke)");
+      }
+      fig.x_label = f.StringOr("x_label", mc.x);
+      fig.y_label = f.StringOr("y_label", fig.y);
+      fig.series_label = f.StringOr("series_label", mc.series);
+      fig.y_scale = f.NumberOr("y_scale", 1.0, NumberRule::Positive());
+      f.Finish();
+      mc.figures.push_back(fig);
+    }
+    mc.psd_figure = m.StringOr("psd_figure", "");
+    m.Finish();
+    spec.monte_carlo = mc;
+  }
+  s.Finish();
+  root.Finish();
+  return spec;
+}
+
+StudySpec LoadStudySpec(const std::string& file) {
+  const nlohmann::json document = ReadJsonFile(file);
+  return ParseStudySpec(document, std::filesystem::path(file).parent_path().string());
+}
+
+std::vector<Variable> ToOptimizationVariables(const StudySpec& spec) {
+  std::vector<Variable> out;
+  for (const auto& v : spec.variables) {
+    out.push_back({v.path, v.lower, v.upper, v.initial, v.scale});
+  }
+  return out;
+}
+
+}  // namespace halfcar

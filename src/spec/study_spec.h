@@ -1,0 +1,96 @@
+#pragma once
+// A design study (`halfcar run STUDY.json`): a design (the `vehicle`, `road`, `control` and
+// optional `linearization` blocks, inline or merged over a `base` spec) and a `study` block
+// saying what to vary, what to measure and how to search. Schema and examples: docs/studies.md.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "optimization/optimizer.h"
+#include "optimization/problem.h"
+#include "spec/monte_carlo_spec.h"
+
+namespace halfcar {
+
+enum class StudyKind { kSweep, kOptimize, kPareto };
+const char* ToString(StudyKind kind);
+
+struct StudyVariable {
+  std::string path;            // JSON Pointer into the design
+  std::vector<double> values;  // sweep
+  double lower = 0, upper = 1, initial = 0.5;  // optimize / pareto, physical units
+  VariableScale scale = VariableScale::kLinear;
+};
+
+struct StudyObjective {
+  std::string metric;  // JSON Pointer into the evaluate output
+  bool maximize = false;
+};
+
+struct StudyConstraint {
+  std::string metric;
+  std::optional<double> min, max;
+  std::optional<double> scale;  // typical magnitude of the metric (default |bound|)
+};
+
+// One plot of a sweep: metric `y` against variable `x`, one curve per value of variable
+// `series` (all of its values unless `series_values` picks some).
+struct SweepFigure {
+  std::string name;  // file stem of <name>.csv / .gp / .png
+  std::string title;
+  std::string x, series, y;
+  std::vector<double> series_values;
+  std::string x_label, y_label, series_label;
+  double y_scale = 1;  // plotted value = metric * y_scale (e.g. 1e3 for mm)
+};
+
+// optimize: one optimization per value of `path` (e.g. the best controller per speed).
+struct ForEach {
+  std::string path;
+  std::vector<double> values;
+};
+
+// sweep: Monte Carlo simulation (the top-level `monte_carlo` block's settings) against the
+// equivalent-linear rms at every (x, series) pair, one figure per metric; optionally the
+// simulated road PSD against its target (paper Fig. 9).
+struct MonteCarloFigures {
+  std::string x, series;
+  std::vector<double> x_values, series_values;
+  std::vector<SweepFigure> figures;  // name, title, y, labels, y_scale (x/series unused)
+  std::string psd_figure;            // file stem of the road PSD figure (empty: none)
+};
+
+struct StudySpec {
+  std::string name;
+  StudyKind kind = StudyKind::kSweep;
+  nlohmann::json document;   // the study file as given (echoed in summary.json)
+  nlohmann::json design;     // merged design blocks (vehicle, road, control[, linearization])
+  std::string base_dir;      // relative file references in the design resolve against this
+  bool grid = true;          // sweep: full grid of the variables' values, else listed points
+  std::vector<StudyVariable> variables;
+  std::vector<StudyObjective> objectives;
+  std::vector<StudyConstraint> constraints;
+  OptimizerOptions optimizer;
+  ParetoOptions pareto;
+  std::optional<ForEach> for_each;
+  std::vector<SweepFigure> figures;
+  std::optional<MonteCarloFigures> monte_carlo;
+  MonteCarloOptions monte_carlo_options;  // the top-level `monte_carlo` block
+  nlohmann::json monte_carlo_block;       // as given (part of the store key), {} if absent
+  int threads = 2;           // parallel design evaluations in sweeps
+};
+
+// Validates and reads a study document. `base_dir` is the study file's directory (`base`
+// and relative files in the design resolve against it). Every error is an InputError naming
+// the JSON path (/study/variables/0/path, ...), the value and what is allowed. Metric
+// pointers are only checked for syntax here; the runner checks that they resolve to numbers
+// in the evaluate output.
+StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base_dir);
+StudySpec LoadStudySpec(const std::string& file);
+
+// The variables as the optimizers see them (metrics and evaluate are filled by the runner).
+std::vector<Variable> ToOptimizationVariables(const StudySpec& spec);
+
+}  // namespace halfcar

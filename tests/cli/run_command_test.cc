@@ -1,0 +1,174 @@
+// `halfcar run` end to end: exit codes and messages for bad studies, and resuming a killed run.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "spec/json_reader.h"
+#include "study/evaluation_store.h"
+#include "support/study_builders.h"
+
+namespace halfcar {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code;
+  std::string err;
+};
+
+Outcome RunCli(const std::string& args, const fs::path& dir) {
+  const std::string err = (dir / "stderr.txt").string();
+  const std::string command = std::string(HALFCAR_BINARY) + " run " + args + " >/dev/null 2>" + err;
+  const int status = std::system(command.c_str());
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+fs::path Write(const fs::path& dir, const std::string& name, const nlohmann::json& doc) {
+  const fs::path file = dir / name;
+  std::ofstream(file) << doc.dump(2);
+  return file;
+}
+
+const nlohmann::json kOptimize = nlohmann::json::parse(R"({
+  "kind": "optimize",
+  "variables": [{"path": "/control/preview_distance", "lower": 0, "upper": 3}],
+  "objectives": [{"metric": "/rms/body/heave_acceleration"}],
+  "optimizer": {"library": "nlopt", "algorithm": "LN_COBYLA", "max_evaluations": 5}})");
+
+TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
+  const fs::path dir = testing::FreshDir("cli_bad");
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    std::string expected_start;
+  };
+  const std::vector<Case> cases = {
+      {[](auto& s) { s["variables"][0]["path"] = "/control/nothing/here"; },
+       "halfcar run: error: /study/variables/0/path: \"/control/nothing/here\" is not allowed"},
+      {[](auto& s) { s["variables"][0]["path"] = "/control/law"; },
+       "halfcar run: error: /study/variables/0/path: \"/control/law\" is not allowed"},
+      {[](auto& s) { s["variables"][0]["lower"] = 5; }, "halfcar run: error: /study/variables/0: "},
+      {[](auto& s) { s["optimizer"]["algorithm"] = "LN_COBYLAX"; },
+       "halfcar run: error: /study/optimizer/algorithm: \"LN_COBYLAX\" is not allowed"},
+      {[](auto& s) { s["objectives"][0]["metric"] = "/rms/body/heave"; },
+       "halfcar run: error: /study/objectives/0/metric: \"/rms/body/heave\" is not allowed"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    nlohmann::json study = kOptimize;
+    cases[i].edit(study);
+    const fs::path file = Write(dir, "bad" + std::to_string(i) + ".json", testing::StudyWith(study));
+    const fs::path out = dir / ("out" + std::to_string(i));
+    const Outcome o = RunCli(file.string() + " --quiet -o " + out.string(), dir);
+    EXPECT_EQ(o.exit_code, 2) << i << ": " << o.err;
+    EXPECT_EQ(o.err.rfind(cases[i].expected_start, 0), 0u) << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
+  }
+  const Outcome missing = RunCli((dir / "nope.json").string(), dir);
+  EXPECT_EQ(missing.exit_code, 2);
+}
+
+using Table = testing::CsvRows;
+
+using testing::ReadCsv;
+
+// Same rows, same variables, same status; the response metrics (/rms, /performance_index)
+// equal to within the fixed point's tolerance. (A fresh computation of the same design is
+// not bit-reproducible across processes: the last digits of the fixed point vary, ~1e-12.)
+void ExpectSameResults(const Table& a, const Table& b) {
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a[0], b[0]);
+  const auto& header = a[0];
+  for (size_t r = 1; r < a.size(); ++r) {
+    ASSERT_EQ(a[r].size(), b[r].size()) << r;
+    for (size_t k = 0; k < header.size(); ++k) {
+      const std::string& h = header[k];
+      if (h == "evaluation" || h == "/road/speed" || h == "/control/preview_distance" || h == "status") {
+        EXPECT_EQ(a[r][k], b[r][k]) << "row " << r << " " << h;
+      } else if (h.rfind("/rms/", 0) == 0 || h == "/performance_index") {
+        const double x = std::stod(a[r][k]), y = std::stod(b[r][k]);
+        EXPECT_NEAR(x, y, 1e-9 * std::abs(y)) << "row " << r << " " << h;
+      }
+    }
+  }
+}
+
+TEST(RunCommand, AKilledRunResumesWithoutRepeatingStoredEvaluations) {
+  const fs::path dir = testing::FreshDir("cli_resume");
+  std::vector<double> speeds, distances;
+  for (int i = 0; i < 40; ++i) speeds.push_back(5 + 0.5 * i);
+  for (int i = 0; i < 50; ++i) distances.push_back(0.05 * i);
+  const long total = static_cast<long>(speeds.size() * distances.size());
+  nlohmann::json study = {
+      {"kind", "sweep"},
+      {"threads", 1},
+      {"variables", {{{"path", "/road/speed"}, {"values", speeds}},
+                     {{"path", "/control/preview_distance"}, {"values", distances}}}}};
+  const fs::path file = Write(dir, "long.json", testing::StudyWith(study, "long"));
+  const fs::path out = dir / "killed";
+  const fs::path store_file = out / "evaluations.sqlite";
+
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string study_arg = file.string(), out_arg = out.string();
+    execl(HALFCAR_BINARY, HALFCAR_BINARY, "run", study_arg.c_str(), "-o", out_arg.c_str(),
+          "--quiet", "--no-plots", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  long stored = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!fs::exists(store_file)) continue;
+    stored = EvaluationStore(store_file.string()).Count();
+    if (stored >= total / 5) break;
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it was killed; make it longer";
+  stored = EvaluationStore(store_file.string()).Count();
+  ASSERT_GT(stored, 0);
+  ASSERT_LT(stored, total);
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+
+  const Outcome resumed = RunCli(file.string() + " --quiet --no-plots -o " + out.string(), dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const nlohmann::json summary = ReadJsonFile((out / "summary.json").string());
+  EXPECT_EQ(summary["evaluations"]["requested"].get<long>(), total);
+  EXPECT_EQ(summary["evaluations"]["computed"].get<long>(), total - stored);
+  EXPECT_EQ(summary["evaluations"]["from_store"].get<long>(), stored);
+  EXPECT_EQ(summary["evaluations"]["store"]["records_before"].get<long>(), stored);
+  EXPECT_EQ(EvaluationStore(store_file.string()).Count(), total);
+
+  const fs::path clean = dir / "uninterrupted";
+  ASSERT_EQ(RunCli(file.string() + " --quiet --no-plots -o " + clean.string(), dir).exit_code, 0);
+  const Table a = ReadCsv(out / "evaluations.csv"), b = ReadCsv(clean / "evaluations.csv");
+  ASSERT_EQ(a.size(), static_cast<size_t>(total + 1));
+  ExpectSameResults(a, b);
+  // A second resume computes nothing and reproduces the table bit for bit (rows from the
+  // store are returned exactly), apart from the source column.
+  ASSERT_EQ(RunCli(file.string() + " --quiet --no-plots -o " + out.string(), dir).exit_code, 0);
+  EXPECT_EQ(ReadJsonFile((out / "summary.json").string())["evaluations"]["computed"], 0);
+  Table again = ReadCsv(out / "evaluations.csv");
+  Table before = a;
+  for (auto* t : {&again, &before}) {
+    for (auto& row : *t) row.resize(row.size() - 1);
+  }
+  EXPECT_EQ(again, before);
+}
+
+}  // namespace
+}  // namespace halfcar

@@ -1,0 +1,3 @@
+halfcar_add_test(csv_table_test)
+halfcar_add_test(loop_plot_test)
+halfcar_add_test(plots_test)

@@ -1,0 +1,58 @@
+#include "report/loop_plot.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace halfcar {
+namespace {
+
+namespace fs = std::filesystem;
+
+LoopData Tiny() {
+  LoopData l;
+  for (int i = 0; i < 30; ++i) {
+    l.time.push_back(i * 0.1);
+    l.displacement.push_back(0.01 * std::sin(i * 0.5));
+    l.force.push_back(100 * std::sin(i * 0.5 + 0.3));
+  }
+  return l;
+}
+
+TEST(LoopPlot, WritesPngOrExplainsWhyNot) {
+  const fs::path dir = fs::temp_directory_path() / "halfcar_loop_plot_test";
+  fs::create_directories(dir);
+  const LoopData l = Tiny();
+  const std::string png = (dir / "loop.png").string();
+  fs::remove(png);
+  const PlotOutcome o = WriteLoopPlot(l, l.force, png, "it's a test");
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    EXPECT_FALSE(o.written);
+    EXPECT_NE(o.message.find("gnuplot"), std::string::npos);
+    GTEST_SKIP() << "gnuplot not installed";
+  }
+  ASSERT_TRUE(o.written) << o.message;
+  std::ifstream in(png, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(png + ".partial.png"));
+}
+
+TEST(LoopPlot, MissingGnuplotIsAWarningNotACrash) {
+  const char* old_path = std::getenv("PATH");
+  const std::string saved = old_path ? old_path : "";
+  setenv("PATH", "/nonexistent", 1);
+  const LoopData l = Tiny();
+  const PlotOutcome o = WriteLoopPlot(l, l.force, (fs::temp_directory_path() / "never.png").string(), "x");
+  setenv("PATH", saved.c_str(), 1);
+  EXPECT_FALSE(o.written);
+  EXPECT_NE(o.message.find("gnuplot not found"), std::string::npos) << o.message;
+}
+
+}  // namespace
+}  // namespace halfcar

@@ -1,0 +1,52 @@
+#include "report/plots.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "support/study_builders.h"
+
+namespace halfcar {
+namespace {
+
+PlotSpec Example() {
+  return {"Fig. X: it's a title", "speed V [m/s]", "rms [mm]",
+          {{"data.csv", 1, 2, "P_d = 0", "lines"}, {"data.csv", 1, 3, "P_d = 2", "lines"}},
+          false, true, "top left"};
+}
+
+TEST(GnuplotScript, ReadsTheCsvAndQuotes) {
+  const std::string s = GnuplotScript(Example(), "out.png");
+  EXPECT_NE(s.find("set datafile separator ','"), std::string::npos);
+  EXPECT_NE(s.find("set output 'out.png'"), std::string::npos);
+  EXPECT_NE(s.find("'Fig. X: it''s a title'"), std::string::npos);
+  EXPECT_NE(s.find("'data.csv' skip 1 using 1:3 with lines title 'P_d = 2'"), std::string::npos);
+  EXPECT_NE(s.find("set logscale y"), std::string::npos);
+}
+
+TEST(WritePlot, WritesAPngOrSaysWhyNot) {
+  const auto dir = testing::FreshDir("plots");
+  {
+    std::ofstream out(dir / "data.csv");
+    out << "x,a,b\n1,2,3\n2,3,NaN\n3,5,4\n";
+  }
+  const std::string png = (dir / "fig.png").string();
+  const PlotOutcome outcome = WritePlot(Example(), png);
+  EXPECT_TRUE(std::filesystem::exists(dir / "fig.gp"));
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    EXPECT_FALSE(outcome.written);
+    EXPECT_NE(outcome.message.find("gnuplot"), std::string::npos);
+    GTEST_SKIP() << "gnuplot not installed";
+  }
+  ASSERT_TRUE(outcome.written) << outcome.message;
+  std::ifstream in(png, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  EXPECT_FALSE(std::filesystem::exists(dir / "fig.partial.png"));
+}
+
+}  // namespace
+}  // namespace halfcar

@@ -1,0 +1,1 @@
+halfcar_add_test(statistical_linearization_test)

@@ -1,0 +1,139 @@
+#include "solver/statistical_linearization.h"
+
+#include <gtest/gtest.h>
+
+#include "control/riccati.h"
+#include "base/errors.h"
+#include "support/seed_vehicle.h"
+
+namespace halfcar {
+namespace {
+
+TEST(StatisticalLinearization, SeedVehicleWholeChainMatchesReferenceFigures) {
+  // physics notes §4 (independently computed): n = 1, V = 20, P_d = 2, wheelbase preview.
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(testing::SeedDesign());
+  ASSERT_TRUE(s.converged);
+  const HalfCarResponse& r = s.response;
+  auto near5 = [](double value, double ref) { EXPECT_NEAR(value, ref, 0.6e-4 * std::abs(ref)); };
+  near5(r.front.tyre_deflection * 1e3, 4.2210);
+  near5(r.rear.tyre_deflection * 1e3, 3.9314);
+  near5(r.front.suspension_stroke * 1e3, 7.9984);
+  near5(r.rear.suspension_stroke * 1e3, 5.9854);
+  near5(r.front.control_force, 251.32);
+  near5(r.rear.control_force, 175.54);
+  near5(r.heave_acceleration, 0.93152);
+  near5(s.front.C, 1.49522);
+  near5(s.front.K, -0.091048);
+}
+
+TEST(StatisticalLinearization, SolutionIsAFixedPointOfTheLinearizationMap) {
+  const Design d = testing::SeedDesign();
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  const LinearizedHysteresis f = LinearizeBoucWen(d.vehicle.front.bouc_wen, s.response.front_stroke);
+  const LinearizedHysteresis r = LinearizeBoucWen(d.vehicle.rear.bouc_wen, s.response.rear_stroke);
+  EXPECT_NEAR(f.C, s.front.C, 1e-10 * std::abs(s.front.C));
+  EXPECT_NEAR(f.K, s.front.K, 1e-10 * std::abs(s.front.K));
+  EXPECT_NEAR(r.C, s.rear.C, 1e-10 * std::abs(s.rear.C));
+  EXPECT_NEAR(r.K, s.rear.K, 1e-10 * std::abs(s.rear.K));
+}
+
+TEST(StatisticalLinearization, AndersonBeatsDampedIterationToTheSameFixedPoint) {
+  Design d = testing::SeedDesign();
+  const EquivalentLinearSolution anderson = SolveEquivalentLinearization(d);
+  LinearizationOptions damped_options;
+  damped_options.method = LinearizationOptions::Method::kDamped;
+  const EquivalentLinearSolution damped = SolveEquivalentLinearization(d, damped_options);
+  ASSERT_TRUE(anderson.converged && damped.converged);
+  EXPECT_LE(2 * anderson.iterations, damped.iterations)
+      << anderson.iterations << " vs " << damped.iterations;
+  EXPECT_NEAR(anderson.front.K, damped.front.K, 1e-9 * std::abs(damped.front.K));
+  EXPECT_NEAR(anderson.rear.C, damped.rear.C, 1e-9);
+  // One cold Riccati solve, every later one warm from the previous iterate, and the cheap
+  // routes (eigenvectors cold, chord warm) suffice on this well-conditioned design.
+  EXPECT_EQ(anderson.riccati_eigenvector_solves, 1);
+  EXPECT_EQ(anderson.riccati_schur_solves, 0);
+  EXPECT_EQ(anderson.riccati_chord_solves, anderson.iterations - 1);
+}
+
+TEST(StatisticalLinearization, FastRiccatiRoutesAgreeWithSchurAtTheFixedPoint) {
+  Design d = testing::SeedDesign();
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  ASSERT_TRUE(s.converged);
+  // The final controller (chord steps in the loop) against an independent cold Schur solve
+  // on the final equivalent model.
+  const CareSolution schur =
+      CareBySchur(s.model.A, s.model.G, LqrStateWeight(d.control), LqrControlWeight(d.control));
+  EXPECT_LT((s.gains.S - schur.S).norm(), 1e-10 * schur.S.norm());
+  // Relaxing Anderson's update changes the path, not the fixed point.
+  LinearizationOptions relaxed_options;
+  relaxed_options.anderson_mixing = 0.5;
+  const EquivalentLinearSolution relaxed = SolveEquivalentLinearization(d, relaxed_options);
+  ASSERT_TRUE(relaxed.converged);
+  EXPECT_NEAR(relaxed.front.K, s.front.K, 1e-9 * std::abs(s.front.K));
+  EXPECT_NEAR(relaxed.rear.C, s.rear.C, 1e-9 * std::abs(s.rear.C));
+  EXPECT_LT(s.iterations, relaxed.iterations);
+}
+
+TEST(StatisticalLinearization, StrongHysteresisAndGeneralExponentsConverge) {
+  for (double n : {1.0, 1.5, 2.0, 3.0}) {
+    Design d = testing::SeedDesign();
+    for (AxleParameters* a : {&d.vehicle.front, &d.vehicle.rear}) {
+      a->alpha = 0.05;
+      a->bouc_wen = {1.0, 30.0, 60.0, n};  // z saturates near 1 cm for n = 1
+    }
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+    EXPECT_TRUE(s.converged) << "n " << n;
+    EXPECT_LT(s.iterations, 30) << "n " << n;
+    EXPECT_LT(s.front.K, 0.0);
+  }
+}
+
+TEST(StatisticalLinearization, LongPreviewAtLowSpeedStaysAccurate) {
+  Design d = testing::SeedDesign();
+  d.road.speed = 5.0;
+  d.control.preview_distance = 10.0;
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  ASSERT_TRUE(s.converged);
+  // Cross-check the converged closed loop with the frequency-domain route.
+  const HalfCarResponse freq = ComputeHalfCarResponse(d.vehicle, s.model, s.gains, d.control,
+                                                      d.road, GramianMethod::kFrequencyDomain);
+  EXPECT_NEAR(s.response.front.tyre_deflection, freq.front.tyre_deflection,
+              1e-7 * freq.front.tyre_deflection);
+  EXPECT_NEAR(s.response.rear.control_force, freq.rear.control_force,
+              1e-7 * freq.rear.control_force);
+  EXPECT_NEAR(s.response.heave_acceleration, freq.heave_acceleration,
+              1e-7 * freq.heave_acceleration);
+}
+
+TEST(StatisticalLinearization, NonConvergenceIsReportedWithIterationAndResidual) {
+  Design d = testing::SeedDesign();
+  LinearizationOptions options;
+  options.max_iterations = 2;
+  try {
+    SolveEquivalentLinearization(d, options);
+    FAIL() << "expected SolverError";
+  } catch (const SolverError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("did not converge: 2 iterations"), std::string::npos) << what;
+    EXPECT_NE(what.find("last relative change"), std::string::npos) << what;
+  }
+}
+
+TEST(StatisticalLinearization, PassiveAndPlainLqrAreSpecialCases) {
+  Design d = testing::SeedDesign();
+  d.control.law = ControlLaw::kPassive;
+  const EquivalentLinearSolution passive = SolveEquivalentLinearization(d);
+  EXPECT_TRUE(passive.converged);
+  EXPECT_EQ(passive.response.front.control_force, 0.0);
+  d = testing::SeedDesign();
+  d.control.preview_distance = 0;
+  d.control.wheelbase_preview = false;
+  const EquivalentLinearSolution lqr = SolveEquivalentLinearization(d);
+  EXPECT_FALSE(lqr.gains.rear_previewed);
+  // Plain LQR is worse than preview LQR in its own index.
+  const EquivalentLinearSolution preview = SolveEquivalentLinearization(testing::SeedDesign());
+  EXPECT_GT(lqr.response.performance_index, preview.response.performance_index);
+}
+
+}  // namespace
+}  // namespace halfcar
