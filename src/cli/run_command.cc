@@ -43,7 +43,7 @@ Command RegisterRunCommand(CLI::App& parent) {
             const RunResult r = RunStudy(spec, run);
             for (const auto& w : r.warnings) std::cerr << "halfcar run: warning: " << w << "\n";
             const std::string dir =
-                options->out_dir.empty() ? "results/" + spec.name : options->out_dir;
+                options->out_dir.empty() ? DefaultOutputDirectory(spec) : options->out_dir;
             std::cout << "halfcar run: " << spec.name << ": " << r.evaluations
                       << " evaluations (" << r.computed << " computed, " << r.from_store
                       << " from the store, " << r.repeated << " repeated, " << r.failed

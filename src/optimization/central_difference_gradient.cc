@@ -1,6 +1,5 @@
 // MakeCentralDifferenceGradient (optimizer.h): finite differences in unit coordinates.
 #include <algorithm>
-#include <atomic>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -45,8 +44,7 @@ class CentralDifferenceGradient final : public GradientProvider {
         points.push_back(FromUnit(problem, point));
       }
     }
-    std::vector<ProblemEvaluation> results(points.size());
-    EvaluateAll(problem, points, results);
+    const std::vector<ProblemEvaluation> results = EvaluateBatch(problem, points, threads_);
 
     jacobian.resize(center.metrics.size(), n);
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -74,29 +72,6 @@ class CentralDifferenceGradient final : public GradientProvider {
   }
 
  private:
-  void EvaluateAll(const Problem& problem, const std::vector<Eigen::VectorXd>& points,
-                   std::vector<ProblemEvaluation>& results) const {
-    const int workers = std::min<int>(threads_, static_cast<int>(points.size()));
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-      for (size_t k = next++; k < points.size(); k = next++) {
-        try {
-          results[k] = problem.evaluate(points[k]);
-        } catch (const std::exception& error) {
-          results[k] = ProblemEvaluation{};
-          results[k].reason = error.what();
-        }
-      }
-    };
-    if (workers <= 1) {
-      work();
-      return;
-    }
-    std::vector<std::thread> pool;
-    for (int t = 0; t < workers; ++t) pool.emplace_back(work);
-    for (std::thread& thread : pool) thread.join();
-  }
-
   int threads_;
   double step_;
 };

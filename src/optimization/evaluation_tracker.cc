@@ -59,6 +59,10 @@ ProblemEvaluation SafeEvaluate(const Problem& problem, const Eigen::VectorXd& x)
     evaluation.wall_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
+  return CheckedEvaluation(problem, std::move(evaluation));
+}
+
+ProblemEvaluation CheckedEvaluation(const Problem& problem, ProblemEvaluation evaluation) {
   if (!evaluation.ok) {
     if (evaluation.reason.empty()) evaluation.reason = "evaluation failed";
     return evaluation;
@@ -108,6 +112,24 @@ EvaluationTracker::EvaluationTracker(const Problem& problem, const OptimizerOpti
       return refused;
     }
     return Record(x, SafeEvaluate(problem_, x));
+  };
+  // A batch (the points of a finite-difference gradient) is evaluated together but recorded
+  // in the order of its points, so that counts, best design and history do not depend on
+  // which evaluation finished first.
+  counted_problem_.evaluate_batch = [this](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Eigen::VectorXd> allowed;
+    for (const Eigen::VectorXd& x : xs) {
+      if (reserved_++ >= budget_) break;
+      allowed.push_back(x);
+    }
+    std::vector<ProblemEvaluation> results = EvaluateBatch(problem_, allowed);
+    for (size_t i = 0; i < results.size(); ++i) {
+      results[i] = Record(allowed[i], CheckedEvaluation(problem_, std::move(results[i])));
+    }
+    ProblemEvaluation refused;
+    refused.reason = "evaluation budget spent";
+    results.resize(xs.size(), refused);
+    return results;
   };
 }
 

@@ -36,6 +36,8 @@ Eigen::VectorXd MinimizeSenseObjectives(const Problem& problem, const Eigen::Vec
 // problem.evaluate made total: an exception, a wrong metric count or a non-finite objective
 // or constrained metric becomes a failed ProblemEvaluation with its reason.
 ProblemEvaluation SafeEvaluate(const Problem& problem, const Eigen::VectorXd& x);
+// The checks of SafeEvaluate on an evaluation already made.
+ProblemEvaluation CheckedEvaluation(const Problem& problem, ProblemEvaluation evaluation);
 
 // The scaled objective value returned for a failed design by backends that cannot be told
 // about failures (NLopt, pagmo): well above anything seen so far, but finite.

@@ -56,6 +56,16 @@ std::string OptimizerOptions::AlgorithmName() const {
   return library == OptimizerLibrary::kIpopt ? "ipopt" : algorithm;
 }
 
+bool IsFeasible(const Problem& problem, const ProblemEvaluation& evaluation,
+                double constraint_tolerance) {
+  if (!evaluation.ok) return false;
+  for (const Constraint& c : problem.constraints) {
+    if (!std::isfinite(evaluation.metrics[c.metric])) return false;
+  }
+  return internal::MaxViolation(internal::MakeInequalities(problem), evaluation.metrics) <=
+         constraint_tolerance;
+}
+
 std::string CheckNloptAlgorithm(const std::string& name) {
   internal::NloptAlgorithmChoice choice;
   std::string error;

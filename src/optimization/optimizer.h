@@ -52,6 +52,12 @@ struct OptimizerOptions {
   std::string AlgorithmName() const;
 };
 
+// Whether an evaluation counts as feasible, as the optimizers judge it: it succeeded, every
+// constrained metric is finite and every scaled violation (metric - bound) / scale is at most
+// `constraint_tolerance`.
+bool IsFeasible(const Problem& problem, const ProblemEvaluation& evaluation,
+                double constraint_tolerance);
+
 // Checks an NLopt algorithm name ("LN_COBYLA", "GN_ISRES", ...); empty string if valid,
 // else the message listing what is allowed.
 std::string CheckNloptAlgorithm(const std::string& name);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "base/errors.h"
+#include "base/parallel_for.h"
 
 namespace halfcar {
 namespace {
@@ -113,6 +114,22 @@ std::string CheckProblem(const Problem& problem) {
   }
   if (!problem.evaluate) return "the problem has no evaluate function";
   return "";
+}
+
+std::vector<ProblemEvaluation> EvaluateBatch(const Problem& problem,
+                                             const std::vector<Eigen::VectorXd>& xs,
+                                             int threads) {
+  if (problem.evaluate_batch) return problem.evaluate_batch(xs);
+  std::vector<ProblemEvaluation> results(xs.size());
+  ParallelFor(static_cast<long>(xs.size()), threads, [&](long k) {
+    try {
+      results[k] = problem.evaluate(xs[k]);
+    } catch (const std::exception& error) {
+      results[k] = ProblemEvaluation{};
+      results[k].reason = error.what();
+    }
+  });
+  return results;
 }
 
 }  // namespace halfcar

@@ -52,7 +52,19 @@ struct Problem {
   // Evaluates the design at physical variable values x (thread-safe; may be called in
   // parallel for finite differences).
   std::function<ProblemEvaluation(const Eigen::VectorXd& x)> evaluate;
+  // Optional: evaluates several designs at once (in parallel, or spread over processes) and
+  // returns their evaluations in the order of `xs`. Results must not depend on how the work
+  // is spread. When unset, EvaluateBatch calls `evaluate` on a pool of threads.
+  std::function<std::vector<ProblemEvaluation>(const std::vector<Eigen::VectorXd>& xs)>
+      evaluate_batch;
 };
+
+// The evaluations of `xs` in their order: problem.evaluate_batch if set, else
+// problem.evaluate on `threads` threads (0 = all cores). An exception thrown by an evaluation
+// becomes a failed ProblemEvaluation carrying its message.
+std::vector<ProblemEvaluation> EvaluateBatch(const Problem& problem,
+                                             const std::vector<Eigen::VectorXd>& xs,
+                                             int threads = 0);
 
 // Maps physical values to the optimizer's internal coordinates in [0, 1] per variable
 // (log10 for log-scaled variables) and back.

@@ -69,31 +69,31 @@ nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions
   return out;
 }
 
-int WriteHistories(const std::string& dir, const Design& design, const MonteCarloOptions& options,
-                   const FirstRealization& first) {
-  namespace fs = std::filesystem;
+void WriteFirstRealizationCsv(const std::string& file, const FirstRealization& first) {
   namespace o = output;
   const TimeHistory& h = first.history;
-  {
-    std::ostringstream csv;
-    csv.precision(9);
-    csv << "time_s,road_front_m,road_rear_m,road_velocity_front_m_per_s,"
-           "road_velocity_rear_m_per_s,feedforward_front_N,feedforward_rear_N,"
-           "demanded_force_front_N,demanded_force_rear_N,"
-           "front_tyre_deflection_m,rear_tyre_deflection_m,front_suspension_stroke_m,"
-           "rear_suspension_stroke_m,front_hysteretic_displacement_m,"
-           "rear_hysteretic_displacement_m,front_stroke_velocity_m_per_s,"
-           "rear_stroke_velocity_m_per_s,front_control_force_N,rear_control_force_N,"
-           "heave_acceleration_m_per_s2,pitch_acceleration_rad_per_s2\n";
-    for (Eigen::Index n = 0; n < h.time.size(); ++n) {
-      csv << h.time(n) << ',' << first.road_front(n) << ',' << first.road_rear(n);
-      for (int c = 0; c < input::kCount; ++c) csv << ',' << first.inputs(2 * n, c);
-      csv << ',' << h.demanded_force(n, 0) << ',' << h.demanded_force(n, 1);
-      for (int c = 0; c < o::kCount; ++c) csv << ',' << h.outputs(n, c);
-      csv << '\n';
-    }
-    WriteFileAtomically((fs::path(dir) / "first_realization.csv").string(), csv.str());
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "time_s,road_front_m,road_rear_m,road_velocity_front_m_per_s,"
+         "road_velocity_rear_m_per_s,feedforward_front_N,feedforward_rear_N,"
+         "demanded_force_front_N,demanded_force_rear_N,"
+         "front_tyre_deflection_m,rear_tyre_deflection_m,front_suspension_stroke_m,"
+         "rear_suspension_stroke_m,front_hysteretic_displacement_m,"
+         "rear_hysteretic_displacement_m,front_stroke_velocity_m_per_s,"
+         "rear_stroke_velocity_m_per_s,front_control_force_N,rear_control_force_N,"
+         "heave_acceleration_m_per_s2,pitch_acceleration_rad_per_s2\n";
+  for (Eigen::Index n = 0; n < h.time.size(); ++n) {
+    csv << h.time(n) << ',' << first.road_front(n) << ',' << first.road_rear(n);
+    for (int c = 0; c < input::kCount; ++c) csv << ',' << first.inputs(2 * n, c);
+    csv << ',' << h.demanded_force(n, 0) << ',' << h.demanded_force(n, 1);
+    for (int c = 0; c < o::kCount; ++c) csv << ',' << h.outputs(n, c);
+    csv << '\n';
   }
+  WriteFileAtomically(file, csv.str());
+}
+
+int WriteRoadPsdCsv(const std::string& file, const Design& design,
+                    const MonteCarloOptions& options, const FirstRealization& first) {
   // Segments: the largest power of two giving at least 8 half-overlapping segments.
   const Eigen::Index samples = first.road_front.size();
   int segment = 8;
@@ -117,8 +117,15 @@ int WriteHistories(const std::string& dir, const Design& design, const MonteCarl
         << (in_band ? 2.0 * cv / (w * w) : 0.0) << ',' << vel.psd(b) << ','
         << (in_band ? 2.0 * cv : 0.0) << '\n';
   }
-  WriteFileAtomically((fs::path(dir) / "road_psd.csv").string(), csv.str());
+  WriteFileAtomically(file, csv.str());
   return segment;
+}
+
+int WriteHistories(const std::string& dir, const Design& design, const MonteCarloOptions& options,
+                   const FirstRealization& first) {
+  namespace fs = std::filesystem;
+  WriteFirstRealizationCsv((fs::path(dir) / "first_realization.csv").string(), first);
+  return WriteRoadPsdCsv((fs::path(dir) / "road_psd.csv").string(), design, options, first);
 }
 
 }  // namespace halfcar

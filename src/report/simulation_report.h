@@ -17,9 +17,16 @@ nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions
                                 const MonteCarloOptions& options,
                                 const DesignSimulation& simulation, const nlohmann::json& spec);
 
-// Writes DIR/first_realization.csv (time histories of realization 0) and DIR/road_psd.csv
-// (Welch estimate of the front road displacement and velocity PSD next to the target), each
-// atomically. Returns the Welch segment length used.
+// The time histories of realization 0 (road, inputs, demanded force, outputs), one row per
+// time step; written atomically.
+void WriteFirstRealizationCsv(const std::string& file, const FirstRealization& first);
+
+// Welch estimate of realization 0's front road displacement and velocity PSD next to the
+// target (paper Fig. 9); written atomically. Returns the Welch segment length used.
+int WriteRoadPsdCsv(const std::string& file, const Design& design,
+                    const MonteCarloOptions& options, const FirstRealization& first);
+
+// Writes DIR/first_realization.csv and DIR/road_psd.csv (the two above).
 int WriteHistories(const std::string& dir, const Design& design, const MonteCarloOptions& options,
                    const FirstRealization& first);
 

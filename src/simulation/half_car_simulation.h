@@ -17,7 +17,7 @@
 #include "model/half_car_model.h"
 #include "response/half_car_response.h"
 #include "road/road_profile.h"
-#include "spec/monte_carlo_spec.h"
+#include "simulation/monte_carlo_options.h"
 #include "simulation/preview_feedforward.h"
 
 namespace halfcar {

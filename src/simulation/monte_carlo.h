@@ -10,7 +10,7 @@
 
 #include "solver/statistical_linearization.h"
 #include "simulation/half_car_simulation.h"
-#include "spec/monte_carlo_spec.h"
+#include "simulation/monte_carlo_options.h"
 #include "simulation/rms_statistics.h"
 
 namespace halfcar {

@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "base/errors.h"
+#include "base/parallel_for.h"
 #include "report/evaluation_report.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
@@ -109,17 +111,57 @@ ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
 
 ProblemEvaluation DesignEvaluator::Evaluate(const std::vector<double>& values, long order) {
   const DesignOutcome outcome = EvaluateDesign(values);
+  std::lock_guard lock(mutex_);
+  return RecordLocked(outcome, values, order >= 0 ? order : sequence_++);
+}
+
+std::vector<ProblemEvaluation> DesignEvaluator::EvaluateBatch(
+    const std::vector<std::vector<double>>& points, int threads, long first_order,
+    const std::function<void(long)>& done) {
+  long base = first_order;
+  if (base < 0) {
+    std::lock_guard lock(mutex_);
+    base = sequence_;
+    sequence_ += static_cast<long>(points.size());
+  }
+  // Each distinct design is computed once, by the first point that names it.
+  std::vector<size_t> first_of(points.size());
+  std::vector<size_t> unique;
+  {
+    std::map<std::string, size_t> seen;
+    for (size_t i = 0; i < points.size(); ++i) {
+      const auto [it, inserted] =
+          seen.emplace(CanonicalDesignText(DesignAt(points[i])), unique.size());
+      if (inserted) unique.push_back(i);
+      first_of[i] = it->second;
+    }
+  }
+  std::vector<DesignOutcome> outcomes(unique.size());
+  std::atomic<long> finished{0};
+  ParallelFor(static_cast<long>(unique.size()), threads, [&](long k) {
+    outcomes[static_cast<size_t>(k)] = EvaluateDesign(points[unique[static_cast<size_t>(k)]]);
+    if (done) done(++finished);
+  });
+  std::vector<ProblemEvaluation> results;
+  results.reserve(points.size());
+  std::lock_guard lock(mutex_);
+  for (size_t i = 0; i < points.size(); ++i) {
+    results.push_back(RecordLocked(outcomes[first_of[i]], points[i], base + static_cast<long>(i)));
+  }
+  return results;
+}
+
+ProblemEvaluation DesignEvaluator::RecordLocked(const DesignOutcome& outcome,
+                                                const std::vector<double>& values, long order) {
   ProblemEvaluation e = Metrics(outcome);
   if (!e.ok) ++failed_;
-  std::lock_guard lock(mutex_);
   EvaluationSource source = EvaluationSource::kRepeat;
   if (recorded_.insert(outcome.key).second) {
     source = computed_here_.count(outcome.key) ? EvaluationSource::kComputed : EvaluationSource::kStore;
   }
   if (source == EvaluationSource::kStore) ++from_store_;
   if (source == EvaluationSource::kRepeat) ++repeated_;
-  const long sequence = sequence_++;
-  records_.push_back({order >= 0 ? order : sequence, fixed_values_, values, e, source});
+  records_.push_back({order, fixed_values_, values, e, source});
   return e;
 }
 

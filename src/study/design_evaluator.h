@@ -4,6 +4,7 @@
 // outcome. Failures (invalid design, no stabilizing controller, linearization not converged)
 // are outcomes with a reason, never exceptions.
 #include <atomic>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -61,6 +62,14 @@ class DesignEvaluator {
   DesignOutcome EvaluateDesign(const std::vector<double>& values);
   // Thread-safe; recorded with `order` (-1 = call sequence).
   ProblemEvaluation Evaluate(const std::vector<double>& values, long order = -1);
+  // Evaluates the designs of `points` on `threads` threads (each distinct design once) and
+  // records them in the order of `points`, with orders first_order, first_order + 1, ...
+  // (first_order -1: the next numbers of the call sequence). The records and counts do not
+  // depend on the thread count or on which evaluation finishes first. `done` (optional) is
+  // called with the number of designs computed so far.
+  std::vector<ProblemEvaluation> EvaluateBatch(const std::vector<std::vector<double>>& points,
+                                               int threads, long first_order = -1,
+                                               const std::function<void(long)>& done = nullptr);
   ProblemEvaluation Metrics(const DesignOutcome& outcome) const;
 
   const std::vector<std::string>& metric_names() const { return metric_names_; }
@@ -85,6 +94,10 @@ class DesignEvaluator {
   std::vector<EvaluationRecord> records_;
   long sequence_ = 0;
   std::set<std::string> computed_here_, recorded_;
+
+  // Records an outcome under the lock held by the caller.
+  ProblemEvaluation RecordLocked(const DesignOutcome& outcome, const std::vector<double>& values,
+                                 long order);
   std::atomic<long> computed_{0}, from_store_{0}, repeated_{0}, failed_{0};
 };
 

@@ -38,6 +38,13 @@ void Progress::Update(long done, long failed, std::optional<double> best, bool f
   std::fprintf(stderr, "%s\n", line.c_str());
 }
 
+std::function<void(int, double, bool)> Progress::OptimizerCallback() {
+  return [this](int evaluations, double best, bool feasible) {
+    Update(evaluations, 0, std::isfinite(best) ? std::optional<double>(best) : std::nullopt,
+           feasible);
+  };
+}
+
 void Progress::Finish(long done, long failed) {
   if (!enabled_) return;
   std::lock_guard lock(mutex_);

@@ -18,7 +18,7 @@
 namespace halfcar {
 
 struct RunOptions {
-  std::string out_dir;   // created if missing
+  std::string out_dir;   // created if missing; empty: DefaultOutputDirectory
   bool plots = true;     // run gnuplot
   bool progress = true;  // progress lines on stderr
   int threads = 0;       // parallel sweep evaluations; 0 = the study's `threads`
@@ -33,6 +33,9 @@ struct RunResult {
   long failed = 0;
   std::vector<std::string> warnings;  // e.g. plots that could not be drawn
 };
+
+// The output directory when RunOptions::out_dir is empty: results/<study name>.
+std::string DefaultOutputDirectory(const StudySpec& spec);
 
 // Throws InputError for metric pointers that do not resolve to numbers in the evaluate
 // output of the study's first design (naming /study/objectives/0/metric, ...), and

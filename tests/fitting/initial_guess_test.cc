@@ -23,7 +23,9 @@ TEST(InitialGuess, CandidatesAreSortedBoundedAndHonourFixedValues) {
     EXPECT_EQ(c[i].parameters[fit_parameter::kA], 1.0);  // default gauge
     EXPECT_GE(c[i].parameters[fit_parameter::kAlpha], 0.0);
     EXPECT_LE(c[i].parameters[fit_parameter::kAlpha], 1.0);
-    if (i > 0) EXPECT_LE(c[i - 1].cost, c[i].cost);
+    if (i > 0) {
+      EXPECT_LE(c[i - 1].cost, c[i].cost);
+    }
   }
   // The best candidate already explains most of the force: its cost is far below that of
   // a zero force model.

@@ -44,7 +44,7 @@ Eigen::MatrixXd Jacobian(const Problem& problem, const Eigen::VectorXd& u, doubl
 
 TEST(CentralDifferenceGradient, MatchesAnalyticJacobianInsideAndAtBounds) {
   const Problem problem = Smooth();
-  for (const Eigen::Vector2d u : {Eigen::Vector2d(0.3, 0.6), Eigen::Vector2d(0.0, 1.0),
+  for (const Eigen::Vector2d& u : {Eigen::Vector2d(0.3, 0.6), Eigen::Vector2d(0.0, 1.0),
                                   Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.999999, 0.5)}) {
     const Eigen::MatrixXd expected = AnalyticJacobian(FromUnit(problem, u));
     const Eigen::MatrixXd actual = Jacobian(problem, u, 1e-5);
@@ -77,7 +77,7 @@ TEST(CentralDifferenceGradient, MatchesRichardsonExtrapolatedReference) {
 
 TEST(CentralDifferenceGradient, ErrorScalesAsStepSquaredInsideAndAtBound) {
   const Problem problem = Smooth();
-  for (const Eigen::Vector2d u : {Eigen::Vector2d(0.4, 0.55), Eigen::Vector2d(0.0, 1.0)}) {
+  for (const Eigen::Vector2d& u : {Eigen::Vector2d(0.4, 0.55), Eigen::Vector2d(0.0, 1.0)}) {
     const Eigen::MatrixXd expected = AnalyticJacobian(FromUnit(problem, u));
     const double e1 = (Jacobian(problem, u, 1e-3) - expected).norm();
     const double e2 = (Jacobian(problem, u, 5e-4) - expected).norm();

@@ -25,7 +25,9 @@ void ExpectAnalyticFront(const ParetoResult& result, double tolerance, double co
     const Eigen::VectorXd& f = result.objectives[i];
     EXPECT_NEAR(f[1], AnalyticFrontF2(std::max(f[0], 0.0)), tolerance) << "point " << i;
     EXPECT_NEAR(result.x[i][1], 0, std::sqrt(tolerance));
-    if (i > 0) EXPECT_GT(f[0], result.objectives[i - 1][0]);  // sorted, non-dominated
+    if (i > 0) {
+      EXPECT_GT(f[0], result.objectives[i - 1][0]);  // sorted, non-dominated
+    }
     lowest = std::min(lowest, f[0]);
     highest = std::max(highest, f[0]);
   }

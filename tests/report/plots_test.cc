@@ -14,7 +14,7 @@ namespace {
 PlotSpec Example() {
   return {"Fig. X: it's a title", "speed V [m/s]", "rms [mm]",
           {{"data.csv", 1, 2, "P_d = 0", "lines"}, {"data.csv", 1, 3, "P_d = 2", "lines"}},
-          false, true, "top left"};
+          false, true, "top left", ""};
 }
 
 TEST(GnuplotScript, ReadsTheCsvAndQuotes) {

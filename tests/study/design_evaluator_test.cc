@@ -9,6 +9,7 @@
 #include "spec/design_spec.h"
 #include "report/evaluation_report.h"
 #include "spec/json_pointer.h"
+#include "base/parallel_for.h"
 #include "study/sweep.h"
 #include "support/study_builders.h"
 

@@ -29,20 +29,5 @@ TEST(SweepPoints, PointsZipTheLists) {
   EXPECT_EQ(p, expected);
 }
 
-TEST(ParallelFor, VisitsEveryIndexOnce) {
-  std::vector<std::atomic<int>> hits(1000);
-  ParallelFor(1000, 3, [&](long i) { ++hits[static_cast<size_t>(i)]; });
-  for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
-  ParallelFor(0, 2, [&](long) { FAIL(); });
-}
-
-TEST(ParallelFor, RethrowsTheFirstError) {
-  EXPECT_THROW(ParallelFor(100, 2,
-                           [](long i) {
-                             if (i == 17) throw std::runtime_error("boom");
-                           }),
-               std::runtime_error);
-}
-
 }  // namespace
 }  // namespace halfcar

@@ -1,0 +1,93 @@
+#include "study/study_problem.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "base/errors.h"
+#include "spec/json_pointer.h"
+#include "spec/json_reader.h"
+#include "study/sweep.h"
+
+namespace halfcar {
+
+namespace {
+
+// The evaluate output of the first design resolves every metric the study names.
+nlohmann::json CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
+                            const std::vector<double>& first) {
+  const DesignOutcome probe = evaluator.EvaluateDesign(first);
+  if (!probe.ok) {
+    throw SolverError("the study's first design cannot be evaluated, so its metrics cannot be "
+                      "checked: " + probe.reason);
+  }
+  const std::string expected =
+      "a JSON Pointer to a number in the evaluate output (e.g. /rms/body/heave_acceleration, "
+      "/rms/front/tyre_deflection, /performance_index)";
+  auto check = [&](const std::string& path, const std::string& metric) {
+    if (!ReadMetric(probe.output, metric)) Fail(path, metric, expected);
+  };
+  for (size_t i = 0; i < spec.objectives.size(); ++i) {
+    check("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric);
+  }
+  for (size_t i = 0; i < spec.constraints.size(); ++i) {
+    check("/study/constraints/" + std::to_string(i) + "/metric", spec.constraints[i].metric);
+  }
+  for (size_t i = 0; i < spec.figures.size(); ++i) {
+    check("/study/figures/" + std::to_string(i) + "/y", spec.figures[i].y);
+  }
+  for (size_t i = 0; spec.monte_carlo && i < spec.monte_carlo->figures.size(); ++i) {
+    check("/study/monte_carlo/figures/" + std::to_string(i) + "/y",
+          spec.monte_carlo->figures[i].y);
+  }
+  return probe.output;
+}
+
+std::vector<double> ToStd(const Eigen::VectorXd& x) { return {x.data(), x.data() + x.size()}; }
+
+}  // namespace
+
+int StudyProblem::MetricIndex(const std::string& metric) const {
+  return static_cast<int>(std::find(metrics.begin(), metrics.end(), metric) - metrics.begin());
+}
+
+double StudyProblem::Metric(const ProblemEvaluation& evaluation, const std::string& metric) const {
+  return evaluation.ok ? evaluation.metrics[MetricIndex(metric)]
+                       : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<double> FirstDesignValues(const StudySpec& spec) {
+  if (spec.kind == StudyKind::kSweep) return SweepPoints(spec).front();
+  std::vector<double> v;
+  for (const auto& variable : spec.variables) v.push_back(variable.initial);
+  return v;
+}
+
+StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator, int threads) {
+  StudyProblem s;
+  s.first_output = CheckMetrics(spec, evaluator, FirstDesignValues(spec));
+  s.metrics = NumericLeaves(s.first_output, {"/spec", "/version"});
+  std::vector<std::string> required;
+  for (const auto& o : spec.objectives) required.push_back(o.metric);
+  for (const auto& k : spec.constraints) required.push_back(k.metric);
+  for (const auto& m : required) {
+    if (std::find(s.metrics.begin(), s.metrics.end(), m) == s.metrics.end()) s.metrics.push_back(m);
+  }
+  evaluator.SetMetrics(s.metrics, required);
+
+  Problem& p = s.problem;
+  p.variables = ToOptimizationVariables(spec);
+  p.metric_names = s.metrics;
+  for (const auto& o : spec.objectives) p.objectives.push_back({s.MetricIndex(o.metric), o.maximize});
+  for (const auto& k : spec.constraints) {
+    p.constraints.push_back({s.MetricIndex(k.metric), k.min, k.max, k.scale});
+  }
+  p.evaluate = [&evaluator](const Eigen::VectorXd& x) { return evaluator.Evaluate(ToStd(x)); };
+  p.evaluate_batch = [&evaluator, threads](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<std::vector<double>> points;
+    for (const Eigen::VectorXd& x : xs) points.push_back(ToStd(x));
+    return evaluator.EvaluateBatch(points, threads);
+  };
+  return s;
+}
+
+}  // namespace halfcar

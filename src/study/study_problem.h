@@ -1,0 +1,35 @@
+#pragma once
+// What the runner of every study kind shares: the optimization problem over the study's
+// variables and metrics, evaluated through the study's DesignEvaluator (store, records).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "optimization/problem.h"
+#include "spec/study_spec.h"
+#include "study/design_evaluator.h"
+
+namespace halfcar {
+
+struct StudyProblem {
+  Problem problem;                   // evaluate and evaluate_batch record every design
+  std::vector<std::string> metrics;  // every number of the evaluate output, by JSON Pointer
+  nlohmann::json first_output;       // the evaluate output of the study's first design
+
+  // Index of `metric` in `metrics` (and in ProblemEvaluation::metrics).
+  int MetricIndex(const std::string& metric) const;
+  // The metric's value in an evaluation (NaN for a failed one).
+  double Metric(const ProblemEvaluation& evaluation, const std::string& metric) const;
+};
+
+// Evaluates the study's first design (sweep: the first point; otherwise the variables'
+// initial values) and checks that every metric the study names is a number in its output:
+// InputError naming /study/objectives/0/metric, ... if not, SolverError if the first design
+// cannot be evaluated at all. Batches of designs are evaluated on `threads` threads.
+StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator, int threads);
+
+// The design values where the study starts: the first sweep point, or the initial values.
+std::vector<double> FirstDesignValues(const StudySpec& spec);
+
+}  // namespace halfcar

@@ -1,0 +1,448 @@
+#include "study/study_writer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "base/atomic_file.h"
+#include "report/csv_table.h"
+#include "report/simulation_report.h"
+#include "spec/json_pointer.h"
+
+namespace halfcar {
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// "/control/preview_distance" -> "control_preview_distance" (for file names).
+std::string Stem(const std::string& pointer) {
+  std::string out;
+  for (char c : pointer) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    if (keep) out += c;
+    else if (!out.empty() && out.back() != '_') out += '_';
+  }
+  while (!out.empty() && out.front() == '_') out.erase(out.begin());
+  return out.empty() ? "variable" : out;
+}
+
+std::vector<double> ToStd(const Eigen::VectorXd& x) { return {x.data(), x.data() + x.size()}; }
+
+// The value at `rms_pointer` (/rms/...) of the same path below `tree` of a Monte Carlo result.
+double At(const nlohmann::json& result, const std::string& tree, const std::string& rms_pointer) {
+  const auto v = ReadMetric(result, "/" + tree + rms_pointer.substr(4));
+  return v ? *v : kNaN;
+}
+
+}  // namespace
+
+StudyWriter::StudyWriter(const StudySpec& spec, const StudyProblem& problem,
+                         const DesignEvaluator& evaluator, fs::path dir, bool plots)
+    : spec_(spec), problem_(problem), evaluator_(evaluator), dir_(std::move(dir)), plots_(plots) {}
+
+void StudyWriter::Plot(const PlotSpec& plot, const std::string& png) {
+  if (!plots_) return;
+  const PlotOutcome outcome = WritePlot(plot, File(png));
+  if (!outcome.written) warnings_.push_back(outcome.message);
+}
+
+bool StudyWriter::RoadPsdMissing() const {
+  return spec_.monte_carlo && !spec_.monte_carlo->psd_figure.empty() &&
+         !fs::exists(dir_ / (spec_.monte_carlo->psd_figure + ".csv"));
+}
+
+// A complete spec `halfcar evaluate` accepts.
+nlohmann::json StudyWriter::DesignSpecAt(const std::vector<double>& values) const {
+  nlohmann::json spec = evaluator_.DesignAt(values);
+  spec["name"] = spec_.name;
+  return spec;
+}
+
+nlohmann::json StudyWriter::ValuesJson(const std::vector<double>& values) const {
+  nlohmann::json out = nlohmann::json::object();
+  const auto& paths = evaluator_.variable_paths();
+  for (size_t i = 0; i < paths.size(); ++i) out[paths[i]] = values[i];
+  return out;
+}
+
+nlohmann::json StudyWriter::MetricsJson(const ProblemEvaluation& e) const {
+  nlohmann::json out = nlohmann::json::object();
+  auto put = [&](const std::string& metric) {
+    const double v = e.metrics[problem_.MetricIndex(metric)];
+    out[metric] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
+  for (const auto& o : spec_.objectives) put(o.metric);
+  for (const auto& k : spec_.constraints) put(k.metric);
+  return out;
+}
+
+void StudyWriter::WriteEvaluations() {
+  const auto records = evaluator_.records();
+  CsvTable t;
+  t.header.push_back("evaluation");
+  for (const auto& p : evaluator_.fixed_paths()) t.header.push_back(p);
+  for (const auto& p : evaluator_.variable_paths()) t.header.push_back(p);
+  for (const auto& m : evaluator_.metric_names()) t.header.push_back(m);
+  for (const char* h : {"status", "reason", "wall_time", "source"}) t.header.push_back(h);
+  for (const auto& r : records) {
+    std::vector<std::string> row{std::to_string(r.order)};
+    for (double v : r.fixed) row.push_back(FormatNumber(v));
+    for (double v : r.values) row.push_back(FormatNumber(v));
+    for (Eigen::Index i = 0; i < r.evaluation.metrics.size(); ++i) {
+      row.push_back(FormatNumber(r.evaluation.metrics[i]));
+    }
+    row.push_back(r.evaluation.ok ? "ok" : "failed");
+    row.push_back(r.evaluation.reason);
+    row.push_back(FormatNumber(r.evaluation.wall_time));
+    row.push_back(ToString(r.source));
+    t.AddRow(std::move(row));
+  }
+  WriteCsv(File("evaluations.csv"), t);
+}
+
+// ---- sweep ---------------------------------------------------------------------------------
+
+void StudyWriter::WriteSweepFigure(const SweepFigure& f,
+                                   const std::vector<EvaluationRecord>& records) {
+  const auto& vars = spec_.variables;
+  auto index_of = [&](const std::string& path) {
+    return static_cast<size_t>(
+        std::find_if(vars.begin(), vars.end(), [&](const StudyVariable& v) { return v.path == path; }) -
+        vars.begin());
+  };
+  const size_t xi = index_of(f.x);
+  const size_t si = f.series.empty() ? vars.size() : index_of(f.series);
+  std::vector<double> series = f.series_values;
+  if (series.empty() && si < vars.size()) series = vars[si].values;
+  if (series.empty()) series = {kNaN};
+  const int y = problem_.MetricIndex(f.y);
+
+  CsvTable t;
+  t.header.push_back(f.x);
+  for (double s : series) {
+    t.header.push_back(si < vars.size() ? f.y + " @ " + f.series + "=" + FormatNumber(s) : f.y);
+  }
+  // (x, series) -> evaluation. On a grid, variables other than x and series stay at their
+  // first value; listed points are taken as they are.
+  std::map<std::pair<double, double>, const ProblemEvaluation*> cell;
+  for (const EvaluationRecord& r : records) {
+    const std::vector<double>& p = r.values;
+    bool others_first = true;
+    for (size_t k = 0; k < vars.size() && spec_.grid; ++k) {
+      if (k != xi && k != si && p[k] != vars[k].values.front()) others_first = false;
+    }
+    if (others_first) cell[{p[xi], si < vars.size() ? p[si] : 0.0}] = &r.evaluation;
+  }
+  std::vector<double> xs;
+  for (double x : vars[xi].values) {
+    if (std::find(xs.begin(), xs.end(), x) == xs.end()) xs.push_back(x);
+  }
+  if (!spec_.grid) std::sort(xs.begin(), xs.end());
+  for (double x : xs) {
+    std::vector<std::string> row{FormatNumber(x)};
+    for (double s : series) {
+      double value = kNaN;
+      const auto it = cell.find({x, si < vars.size() ? s : 0.0});
+      if (it != cell.end() && it->second->ok) value = it->second->metrics[y] * f.y_scale;
+      row.push_back(FormatNumber(value));
+    }
+    t.AddRow(std::move(row));
+  }
+  WriteCsv(File(f.name + ".csv"), t);
+
+  PlotSpec plot;
+  plot.title = f.title;
+  plot.x_label = f.x_label;
+  plot.y_label = f.y_label;
+  for (size_t k = 0; k < series.size(); ++k) {
+    PlotCurve curve;
+    curve.data_file = f.name + ".csv";
+    curve.x_column = 1;
+    curve.y_column = static_cast<int>(k) + 2;
+    curve.title = si < vars.size() ? f.series_label + " = " + FormatNumber(series[k]) : f.y_label;
+    curve.style = "linespoints pt 7 ps 0.6 lw 2";
+    plot.curves.push_back(curve);
+  }
+  Plot(plot, f.name + ".png");
+}
+
+nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_points) {
+  const MonteCarloFigures& mc = *spec_.monte_carlo;
+  const size_t nx = mc.x_values.size();
+  auto result = [&](size_t s, size_t i) -> const nlohmann::json& {
+    return mc_points.points[s * nx + i].result;
+  };
+  for (const auto& f : mc.figures) {
+    CsvTable t;
+    t.header.push_back(mc.x);
+    for (double sv : mc.series_values) {
+      const std::string tag = " @ " + mc.series + "=" + FormatNumber(sv);
+      for (const char* what : {"equivalent_linear", "band_limited_linear", "monte_carlo", "monte_carlo_stderr"}) {
+        t.header.push_back(f.y + " " + what + tag);
+      }
+    }
+    for (size_t i = 0; i < nx; ++i) {
+      std::vector<std::string> row{FormatNumber(mc.x_values[i])};
+      for (size_t s = 0; s < mc.series_values.size(); ++s) {
+        for (const char* tree : {"equivalent_linear", "band_limited_linear", "rms", "rms_stderr"}) {
+          row.push_back(FormatNumber(At(result(s, i), tree, f.y) * f.y_scale));
+        }
+      }
+      t.AddRow(std::move(row));
+    }
+    WriteCsv(File(f.name + ".csv"), t);
+    if (!plots_) continue;
+    CsvTable two_se = t;  // error bars of +-2 standard errors (~95 %)
+    for (auto& row : two_se.rows) {
+      for (size_t k = 4; k < row.size(); k += 4) row[k] = FormatNumber(2 * std::stod(row[k]));
+    }
+    WriteCsv(File(f.name + "_2se.csv"), two_se);
+    PlotSpec plot{f.title, f.x_label, f.y_label, {}, false, false, "top left", ""};
+    const char* dashes[] = {"dt 1", "dt 2", "dt 3", "dt 4"};
+    for (size_t s = 0; s < mc.series_values.size(); ++s) {
+      const int base = 2 + 4 * static_cast<int>(s);
+      const std::string label = f.series_label + " = " + FormatNumber(mc.series_values[s]);
+      const std::string color = s == 0 ? "'#1f77b4'" : s == 1 ? "'#d62728'" : "'#2ca02c'";
+      plot.curves.push_back({f.name + ".csv", 1, base, "equivalent linearization, " + label,
+                             std::string("lines lw 2 ") + dashes[s % 4] + " lc rgb " + color});
+      plot.curves.push_back({f.name + ".csv", 1, base + 1, "band-limited linear (100 Hz), " + label,
+                             std::string("lines lw 1 dt 3 lc rgb ") + color});
+      // Simulated rms with +- 2 standard errors.
+      PlotCurve sim{f.name + "_2se.csv", 1, base + 2, "Monte Carlo (+-2 s.e.), " + label,
+                    std::string("yerrorbars pt ") + (s == 0 ? "7" : "3") + " ps 1.3 lc rgb " + color,
+                    base + 3};
+      plot.curves.push_back(sim);
+    }
+    Plot(plot, f.name + ".png");
+  }
+  if (mc_points.first && !mc.psd_figure.empty()) {
+    WriteRoadPsdCsv(File(mc.psd_figure + ".csv"), mc_points.first_design,
+                    spec_.monte_carlo_options, *mc_points.first);
+  }
+  if (!mc.psd_figure.empty() && fs::exists(dir_ / (mc.psd_figure + ".csv"))) {
+    const std::string csv = mc.psd_figure + ".csv";
+    PlotSpec plot{"Fig. 9: simulated and target PSD of the road profile (front wheel)",
+                  "frequency [Hz]", "road displacement PSD [m^2/(rad/s)], one-sided",
+                  {{csv, 1, 3, "simulated (Welch)", "lines lw 1 lc rgb '#1f77b4'"},
+                   {csv, 1, 4, "target 2 c V / omega^2", "lines lw 2 dt 2 lc rgb '#d62728'"}},
+                  true, true, "top right", "set xrange [0.1:100]"};
+    Plot(plot, mc.psd_figure + ".png");
+  }
+  nlohmann::json points = nlohmann::json::array();
+  for (const MonteCarloPoint& p : mc_points.points) {
+    points.push_back({{mc.x, p.x}, {mc.series, p.series}, {"result", p.result}});
+  }
+  return {{"settings", spec_.monte_carlo_block},
+          {"simulations", mc_points.points.size()},
+          {"computed", mc_points.computed},
+          {"from_store", mc_points.from_store},
+          {"points", points}};
+}
+
+nlohmann::json StudyWriter::WriteSweep(const SweepStudyResult& r) {
+  for (const auto& f : spec_.figures) WriteSweepFigure(f, r.records);
+  nlohmann::json summary;
+  summary["sweep"] = {{"points", r.points.size()}, {"mode", spec_.grid ? "grid" : "points"}};
+  nlohmann::json figures = nlohmann::json::array();
+  for (const auto& f : spec_.figures) {
+    figures.push_back({{"name", f.name}, {"title", f.title}, {"csv", f.name + ".csv"},
+                       {"png", f.name + ".png"}});
+  }
+  summary["figures"] = figures;
+  if (r.monte_carlo) summary["monte_carlo"] = WriteMonteCarloFigures(*r.monte_carlo);
+  if (r.best >= 0) {
+    const EvaluationRecord& best = r.records[static_cast<size_t>(r.best)];
+    summary["best"] = {{"values", ValuesJson(best.values)},
+                       {"metrics", MetricsJson(best.evaluation)},
+                       {"design", DesignSpecAt(best.values)}};
+    WriteFileAtomically(File("best_design.json"), DesignSpecAt(best.values).dump(2) + "\n");
+  }
+  return summary;
+}
+
+// ---- optimize ------------------------------------------------------------------------------
+
+nlohmann::json StudyWriter::OptimizationJson(const OptimizationResult& r) const {
+  nlohmann::json out = {
+      {"success", r.success},
+      {"termination", r.termination},
+      {"message", r.message},
+      {"evaluations", r.evaluations},
+      {"failed_evaluations", r.failed_evaluations},
+      {"wall_time", r.wall_time}};
+  if (r.x.size() == static_cast<Eigen::Index>(spec_.variables.size())) {
+    const auto x = ToStd(r.x);
+    out["best"] = {
+        {"values", ValuesJson(x)},
+        {"metrics", MetricsJson(r.best)},
+        {"feasible", IsFeasible(problem_.problem, r.best, spec_.optimizer.constraint_tolerance)},
+        {"design", DesignSpecAt(x)}};
+  }
+  return out;
+}
+
+nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
+  const OptimizerOptions& options = spec_.optimizer;
+  nlohmann::json summary;
+  summary["optimizer"] = {{"library", ToString(options.library)},
+                          {"algorithm", options.AlgorithmName()},
+                          {"relative_tolerance", options.relative_tolerance},
+                          {"max_evaluations", options.max_evaluations},
+                          {"starts", options.starts}};
+  const std::string& objective = spec_.objectives[0].metric;
+  if (!spec_.for_each) {
+    const OptimizationResult& r = result.runs.front();
+    summary["result"] = OptimizationJson(r);
+    CsvTable t;
+    t.header = {"evaluation", "best_objective"};
+    for (size_t i = 0; i < r.best_history.size(); ++i) {
+      t.AddRow({std::to_string(i + 1), FormatNumber(r.best_history[i])});
+    }
+    WriteCsv(File("convergence.csv"), t);
+    Plot({"Convergence: " + spec_.name, "evaluation", "best feasible " + objective,
+          {{"convergence.csv", 1, 2, "best so far", "lines lw 2"}}, false, false, "top right", ""},
+         "convergence.png");
+    if (r.x.size() > 0) {
+      WriteFileAtomically(File("best_design.json"), DesignSpecAt(ToStd(r.x)).dump(2) + "\n");
+    }
+    return summary;
+  }
+
+  const ForEach& each = *spec_.for_each;
+  nlohmann::json runs = nlohmann::json::array();
+  CsvTable optimum;
+  optimum.header.push_back(each.path);
+  for (const auto& v : spec_.variables) optimum.header.push_back(v.path);
+  for (const auto& o : spec_.objectives) optimum.header.push_back(o.metric);
+  for (const auto& k : spec_.constraints) optimum.header.push_back(k.metric);
+  optimum.header.push_back("feasible");
+  optimum.header.push_back("termination");
+  for (size_t i = 0; i < result.runs.size(); ++i) {
+    const OptimizationResult& r = result.runs[i];
+    nlohmann::json run = OptimizationJson(r);
+    run["for_each"] = {{"path", each.path}, {"value", result.for_each_values[i]}};
+    runs.push_back(run);
+    std::vector<std::string> row{FormatNumber(result.for_each_values[i])};
+    const bool have = r.x.size() == static_cast<Eigen::Index>(spec_.variables.size());
+    for (size_t k = 0; k < spec_.variables.size(); ++k) {
+      row.push_back(FormatNumber(have ? r.x[static_cast<Eigen::Index>(k)] : kNaN));
+    }
+    for (const auto& o : spec_.objectives) row.push_back(FormatNumber(problem_.Metric(r.best, o.metric)));
+    for (const auto& k : spec_.constraints) row.push_back(FormatNumber(problem_.Metric(r.best, k.metric)));
+    row.push_back(IsFeasible(problem_.problem, r.best, spec_.optimizer.constraint_tolerance) ? "true"
+                                                                                              : "false");
+    row.push_back(r.termination);
+    optimum.AddRow(std::move(row));
+  }
+  summary["runs"] = runs;
+  WriteCsv(File("optimum.csv"), optimum);
+  const int columns = static_cast<int>(spec_.variables.size() + spec_.objectives.size());
+  for (int k = 0; k < columns; ++k) {
+    const std::string name = optimum.header[static_cast<size_t>(k) + 1];
+    const bool log_y = k < static_cast<int>(spec_.variables.size()) &&
+                       spec_.variables[static_cast<size_t>(k)].scale == VariableScale::kLog;
+    Plot({"Optimum " + name + " against " + each.path, each.path, name,
+          {{"optimum.csv", 1, k + 2, name, "linespoints pt 7 lw 2"}}, false, log_y, "top left", ""},
+         "optimum_" + Stem(name) + ".png");
+  }
+  CsvTable t;
+  t.header.push_back("evaluation");
+  size_t longest = 0;
+  for (size_t i = 0; i < result.runs.size(); ++i) {
+    t.header.push_back(each.path + "=" + FormatNumber(result.for_each_values[i]));
+    longest = std::max(longest, result.runs[i].best_history.size());
+  }
+  for (size_t e = 0; e < longest; ++e) {
+    std::vector<std::string> row{std::to_string(e + 1)};
+    for (const auto& r : result.runs) {
+      row.push_back(FormatNumber(e < r.best_history.size() ? r.best_history[e] : kNaN));
+    }
+    t.AddRow(std::move(row));
+  }
+  WriteCsv(File("convergence.csv"), t);
+  PlotSpec plot{"Convergence: " + spec_.name, "evaluation", "best feasible " + objective,
+                {}, false, false, "top right", ""};
+  for (size_t i = 0; i < result.runs.size(); ++i) {
+    plot.curves.push_back({"convergence.csv", 1, static_cast<int>(i) + 2, t.header[i + 1], "lines lw 2"});
+  }
+  Plot(plot, "convergence.png");
+  return summary;
+}
+
+// ---- pareto --------------------------------------------------------------------------------
+
+nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
+  const ParetoOptions& options = spec_.pareto;
+  // Front sorted along the first objective.
+  const std::string& first = spec_.objectives[0].metric;
+  std::vector<size_t> order(r.x.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return problem_.Metric(r.evaluations[a], first) < problem_.Metric(r.evaluations[b], first);
+  });
+  auto row_of = [&](size_t i) {
+    std::vector<std::string> row;
+    for (Eigen::Index k = 0; k < r.x[i].size(); ++k) row.push_back(FormatNumber(r.x[i][k]));
+    for (const auto& o : spec_.objectives) row.push_back(FormatNumber(problem_.Metric(r.evaluations[i], o.metric)));
+    for (const auto& k : spec_.constraints) row.push_back(FormatNumber(problem_.Metric(r.evaluations[i], k.metric)));
+    return row;
+  };
+  CsvTable front, knee;
+  for (const auto& v : spec_.variables) front.header.push_back(v.path);
+  for (const auto& o : spec_.objectives) front.header.push_back(o.metric);
+  for (const auto& k : spec_.constraints) front.header.push_back(k.metric);
+  knee.header = front.header;
+  for (size_t i : order) front.AddRow(row_of(i));
+  if (r.knee >= 0) knee.AddRow(row_of(static_cast<size_t>(r.knee)));
+  WriteCsv(File("pareto.csv"), front);
+  WriteCsv(File("pareto_knee.csv"), knee);
+
+  nlohmann::json reference = nlohmann::json::object();
+  for (size_t i = 0; i < spec_.objectives.size() && static_cast<Eigen::Index>(i) < r.reference_point.size(); ++i) {
+    reference[spec_.objectives[i].metric] = r.reference_point[static_cast<Eigen::Index>(i)];
+  }
+  nlohmann::json pareto = {{"method", ToString(options.method)},
+                           {"points_requested", options.points},
+                           {"front_size", r.x.size()},
+                           {"hypervolume", r.hypervolume},
+                           {"reference_point", reference},
+                           {"evaluations_used", r.evaluations_used},
+                           {"failed_evaluations", r.failed_evaluations},
+                           {"wall_time", r.wall_time},
+                           {"message", r.message}};
+  if (options.method != ParetoMethod::kNsga2) {
+    pareto["optimizer"] = {{"library", ToString(options.optimizer.library)},
+                           {"algorithm", options.optimizer.AlgorithmName()}};
+  }
+  if (r.knee >= 0) {
+    const auto x = ToStd(r.x[static_cast<size_t>(r.knee)]);
+    pareto["knee"] = {{"values", ValuesJson(x)},
+                      {"metrics", MetricsJson(r.evaluations[static_cast<size_t>(r.knee)])},
+                      {"design", DesignSpecAt(x)}};
+    WriteFileAtomically(File("best_design.json"), DesignSpecAt(x).dump(2) + "\n");
+  }
+
+  // Front in the plane of the first two objectives, over all evaluations.
+  const int nv = static_cast<int>(spec_.variables.size());
+  const int nf = static_cast<int>(evaluator_.fixed_paths().size());
+  const int o0 = problem_.MetricIndex(spec_.objectives[0].metric);
+  const int o1 = problem_.MetricIndex(spec_.objectives[1].metric);
+  PlotSpec plot{"Pareto front: " + spec_.name, spec_.objectives[0].metric,
+                spec_.objectives[1].metric, {}, false, false, "top right", ""};
+  WriteEvaluations();  // the plot reads it
+  plot.curves.push_back({"evaluations.csv", 2 + nf + nv + o0, 2 + nf + nv + o1, "all evaluations",
+                         "points pt 7 ps 0.3 lc rgb '#b0b0b0'"});
+  plot.curves.push_back({"pareto.csv", nv + 1, nv + 2, "non-dominated", "linespoints pt 7 ps 0.8 lw 2 lc rgb '#1f77b4'"});
+  plot.curves.push_back({"pareto_knee.csv", nv + 1, nv + 2, "knee", "points pt 9 ps 2.5 lc rgb '#d62728'"});
+  Plot(plot, "pareto.png");
+  return {{"pareto", pareto}};
+}
+
+void StudyWriter::WriteSummary(const nlohmann::json& summary) {
+  WriteFileAtomically(File("summary.json"), summary.dump(2) + "\n");
+}
+
+}  // namespace halfcar

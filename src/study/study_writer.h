@@ -1,0 +1,62 @@
+#pragma once
+// Everything a study run leaves in its output directory, from the runners' results: CSV
+// tables, gnuplot figures, best_design.json and the parts of summary.json. Every file is
+// written atomically; a figure gnuplot cannot draw becomes a warning, its CSV stands.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "optimization/optimizer.h"
+#include "report/plots.h"
+#include "spec/study_spec.h"
+#include "study/design_evaluator.h"
+#include "study/optimize_study.h"
+#include "study/study_problem.h"
+#include "study/sweep_study.h"
+
+namespace halfcar {
+
+class StudyWriter {
+ public:
+  StudyWriter(const StudySpec& spec, const StudyProblem& problem,
+              const DesignEvaluator& evaluator, std::filesystem::path dir, bool plots);
+
+  // evaluations.csv: one row per evaluation, every metric, status, reason, wall time, source.
+  void WriteEvaluations();
+  // The figures, Monte Carlo figures and best design of a sweep; returns its summary entries
+  // (sweep, figures, monte_carlo, best).
+  nlohmann::json WriteSweep(const SweepStudyResult& result);
+  // convergence.csv/.png, best_design.json, and with for_each optimum.csv and its plots;
+  // returns the summary entries (optimizer, result or runs).
+  nlohmann::json WriteOptimize(const OptimizeStudyResult& result);
+  // pareto.csv, pareto_knee.csv, pareto.png (the first two objectives),
+  // best_design.json (the knee); returns the summary entry (pareto).
+  nlohmann::json WritePareto(const ParetoResult& result);
+  // summary.json.
+  void WriteSummary(const nlohmann::json& summary);
+
+  // Whether the sweep's road PSD figure still has to be made (it is kept across resumes).
+  bool RoadPsdMissing() const;
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  std::string File(const std::string& name) const { return (dir_ / name).string(); }
+  void Plot(const PlotSpec& plot, const std::string& png);
+  nlohmann::json DesignSpecAt(const std::vector<double>& values) const;
+  nlohmann::json ValuesJson(const std::vector<double>& values) const;
+  nlohmann::json MetricsJson(const ProblemEvaluation& evaluation) const;
+  nlohmann::json OptimizationJson(const OptimizationResult& result) const;
+  void WriteSweepFigure(const SweepFigure& figure, const std::vector<EvaluationRecord>& records);
+  nlohmann::json WriteMonteCarloFigures(const MonteCarloPoints& points);
+
+  const StudySpec& spec_;
+  const StudyProblem& problem_;
+  const DesignEvaluator& evaluator_;
+  std::filesystem::path dir_;
+  bool plots_;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace halfcar

@@ -1,0 +1,1 @@
+halfcar_add_test(parallel_for_test)
