@@ -10,6 +10,7 @@ packages=(
   coinor-libipopt-dev libnlopt-cxx-dev libceres-dev libpagmo-dev
   libsqlite3-dev gnuplot-nox
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-jsonschema
 )
 
 missing=()

@@ -17,7 +17,7 @@ function(halfcar_add_test name)
 endfunction()
 
 foreach(module base numerics model linearization control response solver road simulation
-               optimization fitting spec report study cli)
+               optimization fitting spec report study cli schema)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
