@@ -9,7 +9,9 @@ namespace halfcar {
 
 namespace {
 
+// Whole bounds in full ("[2, 10000000]", "2147483647"), others in six digits.
 std::string FormatBound(double x) {
+  if (x == std::floor(x) && std::abs(x) < 1e15) return std::to_string(static_cast<long long>(x));
   std::ostringstream s;
   s << x;
   return s.str();

@@ -107,11 +107,9 @@ double ObjectReader::NumberOr(std::string_view key, double fallback) {
 }
 
 int ObjectReader::IntegerOr(std::string_view key, int fallback) {
-  const nlohmann::json* v = Find(key);
-  if (v == nullptr) return fallback;
-  const double x = CheckNumber(*v, PathOf(key), NumberRule::Count(-kInfinity, kInfinity));
-  return static_cast<int>(std::clamp(x, double(std::numeric_limits<int>::min()),
-                                     double(std::numeric_limits<int>::max())));
+  if (!Has(key)) return fallback;
+  return Integer(key, NumberRule::Count(std::numeric_limits<int>::min(),
+                                        std::numeric_limits<int>::max()));
 }
 
 bool ObjectReader::Boolean(std::string_view key) {
@@ -174,13 +172,13 @@ void ObjectReader::Reject(const std::string& why) const {
   while (start <= key.size()) {
     const size_t slash = std::min(key.find('/', start), key.size());
     const std::string token = key.substr(start, slash - start);
-    path += "/" + PointerToken(token);
+    path.append("/").append(PointerToken(token));
+    const bool index = !token.empty() && token.size() < 10 &&
+                       token.find_first_not_of("0123456789") == std::string::npos;
     if (value != nullptr && value->is_object() && value->contains(token)) {
-      value = &(*value)[token];
-    } else if (value != nullptr && value->is_array() && !token.empty() &&
-               token.find_first_not_of("0123456789") == std::string::npos &&
-               std::stoul(token) < value->size()) {
-      value = &(*value)[std::stoul(token)];
+      value = &value->at(token);
+    } else if (value != nullptr && value->is_array() && index && std::stoul(token) < value->size()) {
+      value = &value->at(std::stoul(token));
     } else {
       value = nullptr;
     }

@@ -39,7 +39,7 @@ class ObjectReader {
   int Integer(std::string_view key, const NumberRule& rule);
   int IntegerOr(std::string_view key, int fallback, const NumberRule& rule);
   // Type-only reads for settings whose ranges an Options::IsValid checks: any finite number,
-  // any integer (clamped into int, so that IsValid sees an out-of-range value as one).
+  // any integer that fits an int.
   double NumberOr(std::string_view key, double fallback);
   int IntegerOr(std::string_view key, int fallback);
   bool Boolean(std::string_view key);
