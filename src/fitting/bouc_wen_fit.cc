@@ -1,11 +1,17 @@
 #include "fitting/bouc_wen_fit.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
@@ -142,6 +148,304 @@ std::string Termination(const ceres::Solver::Summary& summary) {
   return ceres::TerminationTypeToString(summary.termination_type);
 }
 
+// Ceres records the start point as iteration 0.
+int Iterations(const ceres::Solver::Summary& summary) {
+  return static_cast<int>(summary.iterations.size()) - 1;
+}
+
+// A point to start a local solve from, named for the start reports.
+struct StartPoint {
+  std::string source;  // "initial" or "grid <rank>"
+  SharedVector parameters{};
+};
+
+// The user's guess (completed from the best grid point) first, then the best grid
+// candidates: options.starts points in all, at least one.
+std::vector<StartPoint> ChooseStarts(const std::vector<LoopData>& loops, const FitOptions& options) {
+  const int starts = std::max(1, options.starts);
+  const std::vector<InitialCandidate> grid = GridInitialGuesses(loops, options, starts);
+  std::vector<StartPoint> points;
+  bool has_user_guess = false;
+  for (const auto& v : options.initial) has_user_guess = has_user_guess || v.has_value();
+  if (has_user_guess) {
+    SharedVector p = grid.empty() ? SharedVector{} : grid.front().parameters;
+    if (grid.empty()) {
+      for (int i = 0; i < fit_parameter::kNumShared; ++i) p[i] = std::isfinite(options.lower[i]) ? options.lower[i] : 0.0;
+    }
+    for (int i = 0; i < fit_parameter::kNumShared; ++i) if (options.initial[i]) p[i] = *options.initial[i];
+    points.push_back({"initial", p});
+  }
+  for (size_t g = 0; g < grid.size() && static_cast<int>(points.size()) < starts; ++g) {
+    points.push_back({"grid " + std::to_string(g + 1), grid[g].parameters});
+  }
+  if (points.empty()) throw SolverError("fit: the grid initializer found no finite start");
+  return points;
+}
+
+ceres::Solver::Options SolverOptions(const FitOptions& options) {
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = 1e-12;
+  solver_options.parameter_tolerance = 1e-12;
+  solver_options.gradient_tolerance = 1e-14;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  return solver_options;
+}
+
+// One start solved: the local solve (problem, parameters, summary) and its report.
+struct StartSolve {
+  std::unique_ptr<LocalSolve> solve;
+  StartReport report;
+  bool usable = false;  // Ceres did not fail and the cost is finite
+};
+
+StartSolve SolveStart(const std::vector<LoopData>& loops, const FitOptions& options,
+                      const Gauge& gauge, const StartPoint& start) {
+  StartSolve out;
+  out.solve = BuildProblem(loops, options, gauge, ImposeStart(options, gauge, start.parameters));
+  const ceres::Solver::Summary& summary = out.solve->summary;
+  ceres::Solve(SolverOptions(options), out.solve->problem.get(), &out.solve->summary);
+  out.report = {start.source, summary.initial_cost, summary.final_cost, Iterations(summary),
+                Termination(summary)};
+  out.usable = summary.termination_type != ceres::FAILURE && std::isfinite(summary.final_cost);
+  return out;
+}
+
+// The best solve in physical units.
+struct Solution {
+  SharedVector parameters{};
+  std::vector<double> initial_z;  // [m] per loop
+};
+
+Solution PhysicalSolution(const LocalSolve& s, const FitOptions& options, const Gauge& gauge) {
+  Solution out;
+  for (int j = 0; j < fit_parameter::kNumShared; ++j) out.parameters[j] = s.shared[j] * s.scale[j];
+  for (int j : FixedIndices(options, gauge)) {
+    out.parameters[j] = j == gauge.parameter ? gauge.value : *options.fixed[j];  // exact
+  }
+  for (size_t l = 0; l < s.initial_z.size(); ++l) out.initial_z.push_back(s.initial_z[l] * s.z0_scale[l]);
+  if (options.fixed_initial_z) out.initial_z.assign(s.initial_z.size(), *options.fixed_initial_z);
+  return out;
+}
+
+struct Conditioning {
+  double reciprocal = 0.0;          // sqrt(smallest / largest eigenvalue of the Gram matrix)
+  Eigen::VectorXd weakest;          // eigenvector of the smallest eigenvalue
+  std::vector<int> insensitive;     // columns that vanish
+};
+
+// From the column-normalized Jacobian `Jq` of the estimated columns (eigenvalues of its Gram
+// matrix), so that units and scales do not enter.
+Conditioning ConditioningOf(const Eigen::MatrixXd& Jq) {
+  Conditioning out;
+  Eigen::VectorXd norms = Jq.colwise().norm().transpose();
+  for (int j = 0; j < static_cast<int>(Jq.cols()); ++j) {
+    if (!(norms[j] > 0)) {
+      out.insensitive.push_back(j);
+      norms[j] = 1.0;
+    }
+  }
+  const Eigen::MatrixXd gram = (Jq * norms.cwiseInverse().asDiagonal()).transpose() *
+                               (Jq * norms.cwiseInverse().asDiagonal());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gram);
+  const double lmax = eig.eigenvalues().maxCoeff();
+  const double lmin = std::max(eig.eigenvalues().minCoeff(), 0.0);
+  out.reciprocal = lmax > 0 ? std::sqrt(lmin / lmax) : 0.0;
+  out.weakest = eig.eigenvectors().col(0);
+  return out;
+}
+
+// Ceres' covariance of the scaled parameters for unit residual variance, over all columns
+// (shared parameters, then each loop's initial z; zero where a block is not estimated).
+// Empty when the Jacobian is rank deficient at the solution.
+std::optional<Eigen::MatrixXd> ScaledCovariance(const LocalSolve& s, bool shared_free,
+                                                bool initial_z_free) {
+  ceres::Covariance::Options cov_options;
+  cov_options.algorithm_type = ceres::DENSE_SVD;
+  cov_options.min_reciprocal_condition_number = 1e-14;
+  ceres::Covariance covariance(cov_options);
+  std::vector<const double*> blocks;
+  if (shared_free) blocks.push_back(s.shared.data());
+  if (initial_z_free) for (const double& z : s.initial_z) blocks.push_back(&z);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (size_t a = 0; a < blocks.size(); ++a) {
+    for (size_t b = a; b < blocks.size(); ++b) pairs.emplace_back(blocks[a], blocks[b]);
+  }
+  if (!covariance.Compute(pairs, s.problem.get())) return std::nullopt;
+  const int dim = fit_parameter::kNumShared + static_cast<int>(s.initial_z.size());
+  Eigen::MatrixXd full = Eigen::MatrixXd::Zero(dim, dim);
+  auto offset = [&](const double* block) {
+    return block == s.shared.data() ? 0 : fit_parameter::kNumShared + static_cast<int>(block - s.initial_z.data());
+  };
+  auto size = [&](const double* block) { return block == s.shared.data() ? fit_parameter::kNumShared : 1; };
+  for (const auto& [a, b] : pairs) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> block(size(a), size(b));
+    covariance.GetCovarianceBlock(a, b, block.data());
+    full.block(offset(a), offset(b), size(a), size(b)) = block;
+    full.block(offset(b), offset(a), size(b), size(a)) = block.transpose();
+  }
+  return full;
+}
+
+// What the data say about the estimated parameters at the best solve.
+struct Uncertainty {
+  std::array<bool, fit_parameter::kNumShared> fixed{};
+  std::vector<std::string> estimated_names;  // free shared parameters, then free initial z
+  double residual_sigma = kNaN;
+  SharedVector std_errors{};                 // NaN where fixed or unavailable
+  std::vector<double> initial_z_std_error;
+  Eigen::MatrixXd correlation;               // in the order of estimated_names
+  bool covariance_available = false;
+  double reciprocal_condition = 0.0;
+  Eigen::VectorXd weakest;                   // weakest direction, in the order of estimated_names
+  std::vector<std::string> insensitive;      // estimated parameters the force does not depend on
+};
+
+Uncertainty EstimateUncertainty(const LocalSolve& s, const std::vector<LoopData>& loops,
+                                const FitOptions& options, const Gauge& gauge) {
+  Uncertainty u;
+  const bool initial_z_fixed = options.fixed_initial_z.has_value();
+  // Estimated columns: free shared parameters, then free initial z.
+  const std::vector<int> fixed = FixedIndices(options, gauge);
+  std::vector<int> columns;
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) {
+    u.fixed[p] = std::find(fixed.begin(), fixed.end(), p) != fixed.end();
+    if (!u.fixed[p]) {
+      columns.push_back(p);
+      u.estimated_names.push_back(ParamName(p));
+    }
+  }
+  if (!initial_z_fixed) {
+    for (size_t l = 0; l < loops.size(); ++l) {
+      columns.push_back(fit_parameter::kNumShared + static_cast<int>(l));
+      u.estimated_names.push_back("initial_z[" + std::to_string(l) + "]");
+    }
+  }
+  size_t samples = 0;
+  for (const auto& loop : loops) samples += loop.force.size();
+  const double dof = static_cast<double>(samples) - static_cast<double>(columns.size());
+  // From the (robustified) cost, so outliers a robust loss discounts do not inflate it.
+  u.residual_sigma = dof > 0 ? std::sqrt(2.0 * s.summary.final_cost / dof) : kNaN;
+
+  const int q = static_cast<int>(columns.size());
+  u.std_errors.fill(kNaN);
+  u.initial_z_std_error.assign(loops.size(), kNaN);
+  if (q == 0) return u;
+  const Eigen::MatrixXd J = FullJacobian(s, loops);
+  Eigen::MatrixXd Jq(J.rows(), q);
+  for (int j = 0; j < q; ++j) Jq.col(j) = J.col(columns[static_cast<size_t>(j)]);
+  const Conditioning conditioning = ConditioningOf(Jq);
+  u.reciprocal_condition = conditioning.reciprocal;
+  u.weakest = conditioning.weakest;
+  for (int j : conditioning.insensitive) u.insensitive.push_back(u.estimated_names[static_cast<size_t>(j)]);
+
+  const std::optional<Eigen::MatrixXd> full =
+      ScaledCovariance(s, static_cast<int>(fixed.size()) < fit_parameter::kNumShared, !initial_z_fixed);
+  if (!full) return u;
+  // Back to physical units, cov_p = diag(scale) cov_theta diag(scale), scaled by the
+  // residual variance (the residuals are unweighted).
+  const double variance = u.residual_sigma * u.residual_sigma;
+  auto column_scale = [&](int c) {
+    return c < fit_parameter::kNumShared ? s.scale[c] : s.z0_scale[static_cast<size_t>(c - fit_parameter::kNumShared)];
+  };
+  Eigen::MatrixXd cov(q, q);
+  for (int i = 0; i < q; ++i) {
+    for (int j = 0; j < q; ++j) {
+      const int ci = columns[static_cast<size_t>(i)], cj = columns[static_cast<size_t>(j)];
+      cov(i, j) = variance * (*full)(ci, cj) * column_scale(ci) * column_scale(cj);
+    }
+  }
+  u.correlation.resize(q, q);
+  for (int i = 0; i < q; ++i)
+    for (int j = 0; j < q; ++j) u.correlation(i, j) = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
+  for (int i = 0; i < q; ++i) {
+    const int c = columns[static_cast<size_t>(i)];
+    if (c < fit_parameter::kNumShared) u.std_errors[c] = std::sqrt(cov(i, i));
+    else u.initial_z_std_error[static_cast<size_t>(c - fit_parameter::kNumShared)] = std::sqrt(cov(i, i));
+  }
+  u.covariance_available = true;
+  return u;
+}
+
+// Unresolved: a nearly singular Jacobian, or a spring parameter known to no better than half
+// its value. The combination named is the Jacobian's weakest direction.
+std::optional<std::string> IllConditionedWarning(const SharedVector& parameters, const Uncertainty& u) {
+  std::string poorly;
+  for (int p : {fit_parameter::kStiffness, fit_parameter::kAlpha, fit_parameter::kA, fit_parameter::kBeta, fit_parameter::kGamma, fit_parameter::kN}) {
+    if (!u.fixed[p] && std::isfinite(u.std_errors[p]) &&
+        u.std_errors[p] > 0.5 * std::abs(parameters[p])) {
+      poorly += (poorly.empty() ? "" : ", ") + ParamName(p);
+    }
+  }
+  if (u.reciprocal_condition < kIllConditioned || !poorly.empty()) {
+    std::ostringstream combo;
+    combo.precision(2);
+    bool first = true;
+    for (int j = 0; j < static_cast<int>(u.weakest.size()); ++j) {
+      if (std::abs(u.weakest[j]) < 0.2) continue;
+      combo << (first ? (u.weakest[j] < 0 ? "-" : "") : (u.weakest[j] < 0 ? " - " : " + "))
+            << std::abs(u.weakest[j]) << " " << u.estimated_names[static_cast<size_t>(j)];
+      first = false;
+    }
+    std::ostringstream text;
+    text.precision(3);
+    text << "ill-conditioned: the data do not resolve the combination " << combo.str()
+         << " (each parameter's change scaled by its force sensitivity; reciprocal condition "
+         << u.reciprocal_condition << ")";
+    if (!poorly.empty()) text << "; standard error above 50 % of the value: " << poorly;
+    text << "; fix one of these parameters or add loops of larger amplitude";
+    return text.str();
+  }
+  return std::nullopt;
+}
+
+// Fit quality per loop and overall, and the warnings: the solver's, then what the data do
+// not resolve, then the fitted law's.
+struct Diagnostics {
+  std::vector<std::vector<double>> model_force;
+  std::vector<FitQuality> loop_quality;
+  FitQuality overall;
+  std::vector<std::string> warnings;
+};
+
+Diagnostics Diagnose(const std::vector<LoopData>& loops, const Solution& solution,
+                     const ceres::Solver::Summary& summary, const FitOptions& options,
+                     const Uncertainty& u) {
+  Diagnostics d;
+  std::vector<double> all_measured, all_model;
+  for (size_t l = 0; l < loops.size(); ++l) {
+    d.model_force.push_back(ModelForce(loops[l], solution.parameters, solution.initial_z[l]));
+    d.loop_quality.push_back(ComputeFitQuality(loops[l].force, d.model_force.back()));
+    all_measured.insert(all_measured.end(), loops[l].force.begin(), loops[l].force.end());
+    all_model.insert(all_model.end(), d.model_force.back().begin(), d.model_force.back().end());
+  }
+  d.overall = ComputeFitQuality(all_measured, all_model);
+
+  if (summary.termination_type == ceres::NO_CONVERGENCE) {
+    d.warnings.push_back("the solver stopped at its iteration limit (" +
+                         std::to_string(options.max_iterations) + ") before converging");
+  }
+  for (const std::string& name : u.insensitive) {
+    d.warnings.push_back("the data do not depend on " + name + " at all: fix it");
+  }
+  if (!u.estimated_names.empty()) {
+    if (!u.covariance_available) {
+      d.warnings.push_back(
+          "covariance not available: the Jacobian is rank deficient at the solution (some "
+          "parameter combination is unresolved); fix a parameter");
+    }
+    if (auto warning = IllConditionedWarning(solution.parameters, u)) d.warnings.push_back(*warning);
+  }
+  const BoucWenParameters law = BoucWenOf(solution.parameters);
+  if (law.beta + law.gamma < 0) {
+    d.warnings.push_back(
+        "beta + gamma < 0: the fitted law does not saturate; a design spec will reject it");
+  }
+  return d;
+}
+
 }  // namespace
 
 std::vector<double> ModelForce(const LoopData& loop, const SharedVector& p, double initial_z) {
@@ -158,47 +462,15 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
   const Gauge gauge = ChooseGauge(options);
   const auto clock_start = std::chrono::steady_clock::now();
 
-  // Starting points: the user's guess (completed from the best grid point) first, then the
-  // best grid candidates.
-  const int starts = std::max(1, options.starts);
-  const std::vector<InitialCandidate> grid = GridInitialGuesses(loops, options, starts);
-  std::vector<std::pair<std::string, SharedVector>> start_points;
-  bool has_user_guess = false;
-  for (const auto& v : options.initial) has_user_guess = has_user_guess || v.has_value();
-  if (has_user_guess) {
-    SharedVector p = grid.empty() ? SharedVector{} : grid.front().parameters;
-    if (grid.empty()) {
-      for (int i = 0; i < fit_parameter::kNumShared; ++i) p[i] = std::isfinite(options.lower[i]) ? options.lower[i] : 0.0;
-    }
-    for (int i = 0; i < fit_parameter::kNumShared; ++i) if (options.initial[i]) p[i] = *options.initial[i];
-    start_points.emplace_back("initial", p);
-  }
-  for (size_t g = 0; g < grid.size() && static_cast<int>(start_points.size()) < starts; ++g) {
-    start_points.emplace_back("grid " + std::to_string(g + 1), grid[g].parameters);
-  }
-  if (start_points.empty()) throw SolverError("fit: the grid initializer found no finite start");
-
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = 1e-12;
-  solver_options.parameter_tolerance = 1e-12;
-  solver_options.gradient_tolerance = 1e-14;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-
   FitResult result;
   std::unique_ptr<LocalSolve> best;
-  for (const auto& [source, point] : start_points) {
-    auto s = BuildProblem(loops, options, gauge, ImposeStart(options, gauge, point));
-    ceres::Solve(solver_options, s->problem.get(), &s->summary);
-    StartReport report{source, s->summary.initial_cost, s->summary.final_cost,
-                       static_cast<int>(s->summary.iterations.size()) - 1, Termination(s->summary)};
-    result.starts.push_back(report);
-    result.total_iterations += std::max(report.iterations, 0);
-    const bool usable = s->summary.termination_type != ceres::FAILURE &&
-                        std::isfinite(s->summary.final_cost);
-    if (usable && (!best || s->summary.final_cost < best->summary.final_cost)) best = std::move(s);
+  for (const StartPoint& start : ChooseStarts(loops, options)) {
+    StartSolve solved = SolveStart(loops, options, gauge, start);
+    result.starts.push_back(solved.report);
+    result.total_iterations += std::max(solved.report.iterations, 0);
+    if (solved.usable && (!best || solved.solve->summary.final_cost < best->summary.final_cost)) {
+      best = std::move(solved.solve);
+    }
   }
   result.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
@@ -208,163 +480,30 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
   }
 
   const LocalSolve& s = *best;
-  for (int j = 0; j < fit_parameter::kNumShared; ++j) result.parameters[j] = s.shared[j] * s.scale[j];
-  for (int j : FixedIndices(options, gauge)) {
-    result.parameters[j] = j == gauge.parameter ? gauge.value : *options.fixed[j];  // exact
-  }
+  Solution solution = PhysicalSolution(s, options, gauge);
+  Uncertainty u = EstimateUncertainty(s, loops, options, gauge);
+  Diagnostics d = Diagnose(loops, solution, s.summary, options, u);
+
+  result.parameters = solution.parameters;
   result.gauge = gauge;
-  for (size_t l = 0; l < loops.size(); ++l) result.initial_z.push_back(s.initial_z[l] * s.z0_scale[l]);
-  if (options.fixed_initial_z) result.initial_z.assign(loops.size(), *options.fixed_initial_z);
+  result.initial_z = std::move(solution.initial_z);
   result.initial_z_fixed = options.fixed_initial_z.has_value();
   result.brief_report = s.summary.BriefReport();
   result.termination = Termination(s.summary);
   result.converged = s.summary.termination_type == ceres::CONVERGENCE;
-  result.iterations = static_cast<int>(s.summary.iterations.size()) - 1;
-  if (s.summary.termination_type == ceres::NO_CONVERGENCE) {
-    result.warnings.push_back("the solver stopped at its iteration limit (" +
-                              std::to_string(options.max_iterations) + ") before converging");
-  }
-
-  // Fit quality.
-  std::vector<double> all_measured, all_model;
-  for (size_t l = 0; l < loops.size(); ++l) {
-    result.model_force.push_back(ModelForce(loops[l], result.parameters, result.initial_z[l]));
-    result.loop_quality.push_back(ComputeFitQuality(loops[l].force, result.model_force.back()));
-    all_measured.insert(all_measured.end(), loops[l].force.begin(), loops[l].force.end());
-    all_model.insert(all_model.end(), result.model_force.back().begin(), result.model_force.back().end());
-  }
-  result.overall = ComputeFitQuality(all_measured, all_model);
-
-  // Estimated columns: free shared parameters, then free initial z.
-  const std::vector<int> fixed = FixedIndices(options, gauge);
-  std::vector<int> columns;
-  for (int p = 0; p < fit_parameter::kNumShared; ++p) {
-    result.fixed[p] = std::find(fixed.begin(), fixed.end(), p) != fixed.end();
-    if (!result.fixed[p]) {
-      columns.push_back(p);
-      result.estimated_names.push_back(ParamName(p));
-    }
-  }
-  if (!result.initial_z_fixed) {
-    for (size_t l = 0; l < loops.size(); ++l) {
-      columns.push_back(fit_parameter::kNumShared + static_cast<int>(l));
-      result.estimated_names.push_back("initial_z[" + std::to_string(l) + "]");
-    }
-  }
-  const double dof = static_cast<double>(all_measured.size()) - static_cast<double>(columns.size());
-  // From the (robustified) cost, so outliers a robust loss discounts do not inflate it.
-  result.residual_sigma = dof > 0 ? std::sqrt(2.0 * s.summary.final_cost / dof) : kNaN;
-
-  // Conditioning from the column-normalized Jacobian (eigenvalues of its Gram matrix).
-  const int q = static_cast<int>(columns.size());
-  result.std_errors.fill(kNaN);
-  result.initial_z_std_error.assign(loops.size(), kNaN);
-  if (q > 0) {
-    const Eigen::MatrixXd J = FullJacobian(s, loops);
-    Eigen::MatrixXd Jq(J.rows(), q);
-    for (int j = 0; j < q; ++j) Jq.col(j) = J.col(columns[static_cast<size_t>(j)]);
-    Eigen::VectorXd norms = Jq.colwise().norm().transpose();
-    for (int j = 0; j < q; ++j) {
-      if (!(norms[j] > 0)) {
-        result.warnings.push_back("the data do not depend on " + result.estimated_names[static_cast<size_t>(j)] +
-                                  " at all: fix it");
-        norms[j] = 1.0;
-      }
-    }
-    const Eigen::MatrixXd gram = (Jq * norms.cwiseInverse().asDiagonal()).transpose() *
-                                 (Jq * norms.cwiseInverse().asDiagonal());
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gram);
-    const double lmax = eig.eigenvalues().maxCoeff();
-    const double lmin = std::max(eig.eigenvalues().minCoeff(), 0.0);
-    result.reciprocal_condition = lmax > 0 ? std::sqrt(lmin / lmax) : 0.0;
-    const Eigen::VectorXd weakest = eig.eigenvectors().col(0);
-
-    // Covariance by Ceres, scaled by the residual variance (the residuals are unweighted).
-    ceres::Covariance::Options cov_options;
-    cov_options.algorithm_type = ceres::DENSE_SVD;
-    cov_options.min_reciprocal_condition_number = 1e-14;
-    ceres::Covariance covariance(cov_options);
-    std::vector<const double*> blocks;
-    if (static_cast<int>(fixed.size()) < fit_parameter::kNumShared) blocks.push_back(s.shared.data());
-    if (!result.initial_z_fixed) for (const double& z : s.initial_z) blocks.push_back(&z);
-    std::vector<std::pair<const double*, const double*>> pairs;
-    for (size_t a = 0; a < blocks.size(); ++a) {
-      for (size_t b = a; b < blocks.size(); ++b) pairs.emplace_back(blocks[a], blocks[b]);
-    }
-    if (covariance.Compute(pairs, s.problem.get())) {
-      // Assemble the ambient covariance of all columns, then select the estimated ones.
-      const int dim = fit_parameter::kNumShared + static_cast<int>(loops.size());
-      Eigen::MatrixXd full = Eigen::MatrixXd::Zero(dim, dim);
-      auto offset = [&](const double* block) {
-        return block == s.shared.data() ? 0 : fit_parameter::kNumShared + static_cast<int>(block - s.initial_z.data());
-      };
-      auto size = [&](const double* block) { return block == s.shared.data() ? fit_parameter::kNumShared : 1; };
-      for (const auto& [a, b] : pairs) {
-        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> block(size(a), size(b));
-        covariance.GetCovarianceBlock(a, b, block.data());
-        full.block(offset(a), offset(b), size(a), size(b)) = block;
-        full.block(offset(b), offset(a), size(b), size(a)) = block.transpose();
-      }
-      // Back to physical units: cov_p = diag(scale) cov_theta diag(scale).
-      const double variance = result.residual_sigma * result.residual_sigma;
-      auto column_scale = [&](int c) {
-        return c < fit_parameter::kNumShared ? s.scale[c] : s.z0_scale[static_cast<size_t>(c - fit_parameter::kNumShared)];
-      };
-      Eigen::MatrixXd cov(q, q);
-      for (int i = 0; i < q; ++i) {
-        for (int j = 0; j < q; ++j) {
-          const int ci = columns[static_cast<size_t>(i)], cj = columns[static_cast<size_t>(j)];
-          cov(i, j) = variance * full(ci, cj) * column_scale(ci) * column_scale(cj);
-        }
-      }
-      result.correlation.resize(q, q);
-      for (int i = 0; i < q; ++i)
-        for (int j = 0; j < q; ++j) result.correlation(i, j) = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
-      for (int i = 0; i < q; ++i) {
-        const int c = columns[static_cast<size_t>(i)];
-        if (c < fit_parameter::kNumShared) result.std_errors[c] = std::sqrt(cov(i, i));
-        else result.initial_z_std_error[static_cast<size_t>(c - fit_parameter::kNumShared)] = std::sqrt(cov(i, i));
-      }
-      result.covariance_available = true;
-    } else {
-      result.warnings.push_back(
-          "covariance not available: the Jacobian is rank deficient at the solution (some "
-          "parameter combination is unresolved); fix a parameter");
-    }
-    // Unresolved: a nearly singular Jacobian, or a spring parameter known to no better than
-    // half its value. The combination named is the Jacobian's weakest direction.
-    std::string poorly;
-    for (int p : {fit_parameter::kStiffness, fit_parameter::kAlpha, fit_parameter::kA, fit_parameter::kBeta, fit_parameter::kGamma, fit_parameter::kN}) {
-      if (!result.fixed[p] && std::isfinite(result.std_errors[p]) &&
-          result.std_errors[p] > 0.5 * std::abs(result.parameters[p])) {
-        poorly += (poorly.empty() ? "" : ", ") + ParamName(p);
-      }
-    }
-    if (result.reciprocal_condition < kIllConditioned || !poorly.empty()) {
-      std::ostringstream combo;
-      combo.precision(2);
-      bool first = true;
-      for (int j = 0; j < q; ++j) {
-        if (std::abs(weakest[j]) < 0.2) continue;
-        combo << (first ? (weakest[j] < 0 ? "-" : "") : (weakest[j] < 0 ? " - " : " + "))
-              << std::abs(weakest[j]) << " " << result.estimated_names[static_cast<size_t>(j)];
-        first = false;
-      }
-      std::ostringstream text;
-      text.precision(3);
-      text << "ill-conditioned: the data do not resolve the combination " << combo.str()
-           << " (each parameter's change scaled by its force sensitivity; reciprocal condition "
-           << result.reciprocal_condition << ")";
-      if (!poorly.empty()) text << "; standard error above 50 % of the value: " << poorly;
-      text << "; fix one of these parameters or add loops of larger amplitude";
-      result.warnings.push_back(text.str());
-    }
-  }
-  const BoucWenParameters law = BoucWenOf(result.parameters);
-  if (law.beta + law.gamma < 0) {
-    result.warnings.push_back(
-        "beta + gamma < 0: the fitted law does not saturate; a design spec will reject it");
-  }
+  result.iterations = Iterations(s.summary);
+  result.fixed = u.fixed;
+  result.estimated_names = std::move(u.estimated_names);
+  result.residual_sigma = u.residual_sigma;
+  result.std_errors = u.std_errors;
+  result.initial_z_std_error = std::move(u.initial_z_std_error);
+  result.correlation = std::move(u.correlation);
+  result.covariance_available = u.covariance_available;
+  result.reciprocal_condition = u.reciprocal_condition;
+  result.model_force = std::move(d.model_force);
+  result.loop_quality = std::move(d.loop_quality);
+  result.overall = d.overall;
+  result.warnings = std::move(d.warnings);
   return result;
 }
 

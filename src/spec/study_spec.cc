@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "spec/json_reader.h"
 #include "spec/design_spec.h"
@@ -134,8 +138,8 @@ ParetoOptions ReadPareto(ObjectReader r) {
   return p;
 }
 
-bool IsVariable(const StudySpec& spec, const std::string& path) {
-  return std::any_of(spec.variables.begin(), spec.variables.end(),
+bool IsVariable(const std::vector<StudyVariable>& variables, const std::string& path) {
+  return std::any_of(variables.begin(), variables.end(),
                      [&](const StudyVariable& v) { return v.path == path; });
 }
 
@@ -147,9 +151,9 @@ SweepFigure ReadFigure(ObjectReader r, const StudySpec& spec) {
   }
   f.title = r.StringOr("title", f.name);
   f.x = r.String("x");
-  if (!IsVariable(spec, f.x)) Fail(r.PathOf("x"), f.x, "the path of one of the study's variables");
+  if (!IsVariable(spec.variables, f.x)) Fail(r.PathOf("x"), f.x, "the path of one of the study's variables");
   f.series = r.StringOr("series", "");
-  if (!f.series.empty() && (!IsVariable(spec, f.series) || f.series == f.x)) {
+  if (!f.series.empty() && (!IsVariable(spec.variables, f.series) || f.series == f.x)) {
     Fail(r.PathOf("series"), f.series, "the path of another of the study's variables");
   }
   if (r.Has("series_values")) {
@@ -177,31 +181,19 @@ SweepFigure ReadFigure(ObjectReader r, const StudySpec& spec) {
   return f;
 }
 
-}  // namespace
-
-const char* ToString(StudyKind kind) {
-  switch (kind) {
-    case StudyKind::kSweep: return "sweep";
-    case StudyKind::kOptimize: return "optimize";
-    case StudyKind::kPareto: return "pareto";
+std::string ReadName(ObjectReader& root) {
+  const std::string name = root.String("name");
+  if (name.empty() || name.find_first_of("/\\") != std::string::npos) {
+    Fail("/name", name, "a non-empty name without slashes (it names the output folder)");
   }
-  return "?";
+  return name;
 }
 
-StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base_dir) {
+// The base spec's blocks, overridden key by key (JSON merge patch, RFC 7386) by the study's
+// own blocks. Validated by the caller, after the top-level monte_carlo block (whose errors
+// come first).
+nlohmann::json MergeDesign(ObjectReader& root, const std::string& base_dir) {
   namespace fs = std::filesystem;
-  StudySpec spec;
-  spec.document = document;
-  spec.base_dir = base_dir;
-  ObjectReader root(document, "");
-  spec.name = root.String("name");
-  if (spec.name.empty() || spec.name.find_first_of("/\\") != std::string::npos) {
-    Fail("/name", spec.name, "a non-empty name without slashes (it names the output folder)");
-  }
-  root.Find("description");
-
-  // Design: the base spec's blocks, overridden key by key (JSON merge patch, RFC 7386) by
-  // the study's own blocks.
   nlohmann::json design = nlohmann::json::object();
   if (root.Has("base")) {
     const std::string base = root.String("base");
@@ -222,40 +214,52 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
       design[block].merge_patch(*own);
     }
   }
-  spec.monte_carlo_options = ReadMonteCarloBlock(root);
-  spec.monte_carlo_block = document.contains("monte_carlo") ? document["monte_carlo"] : nlohmann::json::object();
-  spec.design = design;
-  ParseDesignSpec(spec.design, base_dir);  // the design itself must be valid
+  return design;
+}
 
-  ObjectReader s = root.Object("study");
+StudyKind ReadKind(ObjectReader& s) {
   const std::string kind = s.Choice("kind", {"sweep", "optimize", "pareto"});
-  spec.kind = kind == "sweep" ? StudyKind::kSweep
-              : kind == "optimize" ? StudyKind::kOptimize : StudyKind::kPareto;
-  spec.threads = s.IntegerOr("threads", spec.threads, NumberRule::Count(1, 256));
+  return kind == "sweep" ? StudyKind::kSweep
+         : kind == "optimize" ? StudyKind::kOptimize : StudyKind::kPareto;
+}
 
-  {
-    const nlohmann::json& vars = ArrayAt(s, "variables");
-    for (size_t i = 0; i < vars.size(); ++i) {
-      const std::string where = s.PathOf("variables") + "/" + std::to_string(i);
-      StudyVariable v = ReadVariable(ObjectReader(vars[i], where), spec);
-      if (IsVariable(spec, v.path)) Fail(where + "/path", v.path, "a path not already varied");
-      spec.variables.push_back(std::move(v));
-    }
+int ReadThreads(ObjectReader& s, int fallback) {
+  return s.IntegerOr("threads", fallback, NumberRule::Count(1, 256));
+}
+
+// Reads against spec.design, spec.base_dir and spec.kind.
+std::vector<StudyVariable> ReadVariables(ObjectReader& s, const StudySpec& spec) {
+  std::vector<StudyVariable> variables;
+  const nlohmann::json& vars = ArrayAt(s, "variables");
+  for (size_t i = 0; i < vars.size(); ++i) {
+    const std::string where = s.PathOf("variables") + "/" + std::to_string(i);
+    StudyVariable v = ReadVariable(ObjectReader(vars[i], where), spec);
+    if (IsVariable(variables, v.path)) Fail(where + "/path", v.path, "a path not already varied");
+    variables.push_back(std::move(v));
   }
-  if (spec.kind == StudyKind::kSweep) {
-    spec.grid = s.ChoiceOr("mode", "grid", {"grid", "points"}) == "grid";
-    if (!spec.grid) {
-      for (size_t i = 1; i < spec.variables.size(); ++i) {
-        if (spec.variables[i].values.size() != spec.variables[0].values.size()) {
-          Fail(s.PathOf("variables") + "/" + std::to_string(i) + "/values",
-                   spec.variables[i].values.size(),
-                   "as many values as /study/variables/0/values (" +
-                       std::to_string(spec.variables[0].values.size()) + ") in mode \"points\"");
-        }
+  return variables;
+}
+
+// Sweep mode: true for the full grid of the variables' values, false for listed points
+// (the i-th values of all variables), which needs equally many values per variable.
+bool ReadSweepGrid(ObjectReader& s, const std::vector<StudyVariable>& variables) {
+  const bool grid = s.ChoiceOr("mode", "grid", {"grid", "points"}) == "grid";
+  if (!grid) {
+    for (size_t i = 1; i < variables.size(); ++i) {
+      if (variables[i].values.size() != variables[0].values.size()) {
+        Fail(s.PathOf("variables") + "/" + std::to_string(i) + "/values",
+                 variables[i].values.size(),
+                 "as many values as /study/variables/0/values (" +
+                     std::to_string(variables[0].values.size()) + ") in mode \"points\"");
       }
     }
   }
+  return grid;
+}
 
+// As many objectives as `kind` needs: one to optimize, two or three for a Pareto front.
+std::vector<StudyObjective> ReadObjectives(ObjectReader& s, StudyKind kind) {
+  std::vector<StudyObjective> out;
   if (const nlohmann::json* objectives = s.Find("objectives")) {
     const std::string path = s.PathOf("objectives");
     if (!objectives->is_array()) Fail(path, *objectives, "an array");
@@ -266,17 +270,21 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
       CheckMetricSyntax(o, objective.metric);
       objective.maximize = o.ChoiceOr("sense", "min", {"min", "max"}) == "max";
       o.Finish();
-      spec.objectives.push_back(objective);
+      out.push_back(objective);
     }
   }
-  const size_t need_min = spec.kind == StudyKind::kOptimize ? 1 : spec.kind == StudyKind::kPareto ? 2 : 0;
-  const size_t need_max = spec.kind == StudyKind::kOptimize ? 1 : spec.kind == StudyKind::kPareto ? 3 : 1000;
-  if (spec.objectives.size() < need_min || spec.objectives.size() > need_max) {
-    Fail(s.PathOf("objectives"), spec.objectives.size(),
-             spec.kind == StudyKind::kOptimize ? "exactly one objective for kind \"optimize\""
-                                               : "two or three objectives for kind \"pareto\"");
+  const size_t need_min = kind == StudyKind::kOptimize ? 1 : kind == StudyKind::kPareto ? 2 : 0;
+  const size_t need_max = kind == StudyKind::kOptimize ? 1 : kind == StudyKind::kPareto ? 3 : 1000;
+  if (out.size() < need_min || out.size() > need_max) {
+    Fail(s.PathOf("objectives"), out.size(),
+             kind == StudyKind::kOptimize ? "exactly one objective for kind \"optimize\""
+                                          : "two or three objectives for kind \"pareto\"");
   }
+  return out;
+}
 
+std::vector<StudyConstraint> ReadConstraints(ObjectReader& s) {
+  std::vector<StudyConstraint> out;
   if (const nlohmann::json* constraints = s.Find("constraints")) {
     const std::string path = s.PathOf("constraints");
     if (!constraints->is_array()) Fail(path, *constraints, "an array");
@@ -295,82 +303,152 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
         Fail(c.path(), {{"min", *constraint.min}, {"max", *constraint.max}}, "min <= max");
       }
       c.Finish();
-      spec.constraints.push_back(constraint);
+      out.push_back(constraint);
     }
   }
+  return out;
+}
 
-  if (spec.kind != StudyKind::kSweep) {
-    if (s.Has("optimizer")) spec.optimizer = ReadOptimizer(s.Object("optimizer"));
+struct SearchOptions {
+  OptimizerOptions optimizer;
+  ParetoOptions pareto;
+};
+
+// optimize and pareto: the optimizer settings; pareto also the front's, which carry a copy
+// of the optimizer's.
+SearchOptions ReadSearch(ObjectReader& s, StudyKind kind) {
+  SearchOptions out;
+  if (kind != StudyKind::kSweep) {
+    if (s.Has("optimizer")) out.optimizer = ReadOptimizer(s.Object("optimizer"));
   }
-  if (spec.kind == StudyKind::kPareto) {
-    if (s.Has("pareto")) spec.pareto = ReadPareto(s.Object("pareto"));
-    spec.pareto.optimizer = spec.optimizer;
+  if (kind == StudyKind::kPareto) {
+    if (s.Has("pareto")) out.pareto = ReadPareto(s.Object("pareto"));
+    out.pareto.optimizer = out.optimizer;
   }
-  if (spec.kind == StudyKind::kOptimize && s.Has("for_each")) {
-    ObjectReader f = s.Object("for_each");
-    ForEach each;
-    each.path = f.String("path");
-    const std::string problem = CheckVariablePointer(spec.design, each.path);
-    if (!problem.empty()) Fail(f.PathOf("path"), each.path, problem);
-    if (IsVariable(spec, each.path)) Fail(f.PathOf("path"), each.path, "a path that is not also a variable");
-    each.values = NumberArray(f, "values");
-    for (size_t i = 0; i < each.values.size(); ++i) {
-      CheckDesignAccepts(spec, each.path, each.values[i], f.PathOf("values") + "/" + std::to_string(i));
-    }
-    f.Finish();
-    spec.for_each = each;
+  return out;
+}
+
+// optimize: the optional for_each block.
+std::optional<ForEach> ReadForEach(ObjectReader& s, const StudySpec& spec) {
+  if (!s.Has("for_each")) return std::nullopt;
+  ObjectReader f = s.Object("for_each");
+  ForEach each;
+  each.path = f.String("path");
+  const std::string problem = CheckVariablePointer(spec.design, each.path);
+  if (!problem.empty()) Fail(f.PathOf("path"), each.path, problem);
+  if (IsVariable(spec.variables, each.path)) Fail(f.PathOf("path"), each.path, "a path that is not also a variable");
+  each.values = NumberArray(f, "values");
+  for (size_t i = 0; i < each.values.size(); ++i) {
+    CheckDesignAccepts(spec, each.path, each.values[i], f.PathOf("values") + "/" + std::to_string(i));
   }
-  if (spec.kind == StudyKind::kSweep && s.Has("figures")) {
-    const nlohmann::json& figures = ArrayAt(s, "figures");
-    for (size_t i = 0; i < figures.size(); ++i) {
-      const std::string where = s.PathOf("figures") + "/" + std::to_string(i);
-      spec.figures.push_back(ReadFigure(ObjectReader(figures[i], where), spec));
-      for (size_t j = 0; j + 1 < spec.figures.size(); ++j) {
-        if (spec.figures[j].name == spec.figures.back().name) {
-          Fail(where + "/name", spec.figures.back().name, "a name no other figure has");
-        }
+  f.Finish();
+  return each;
+}
+
+// sweep: the optional figures, with distinct names.
+std::vector<SweepFigure> ReadFigures(ObjectReader& s, const StudySpec& spec) {
+  std::vector<SweepFigure> out;
+  if (!s.Has("figures")) return out;
+  const nlohmann::json& figures = ArrayAt(s, "figures");
+  for (size_t i = 0; i < figures.size(); ++i) {
+    const std::string where = s.PathOf("figures") + "/" + std::to_string(i);
+    out.push_back(ReadFigure(ObjectReader(figures[i], where), spec));
+    for (size_t j = 0; j + 1 < out.size(); ++j) {
+      if (out[j].name == out.back().name) {
+        Fail(where + "/name", out.back().name, "a name no other figure has");
       }
     }
   }
-  if (spec.kind == StudyKind::kSweep && s.Has("monte_carlo")) {
-    ObjectReader m = s.Object("monte_carlo");
-    MonteCarloFigures mc;
-    for (const char* key : {"x", "series"}) {
-      const std::string path = m.String(key);
-      const std::string problem = CheckVariablePointer(spec.design, path);
-      if (!problem.empty()) Fail(m.PathOf(key), path, problem);
-      (std::string(key) == "x" ? mc.x : mc.series) = path;
-    }
-    if (mc.x == mc.series) Fail(m.PathOf("series"), mc.series, "a path other than x");
-    mc.x_values = NumberArray(m, "x_values");
-    mc.series_values = NumberArray(m, "series_values");
-    for (size_t i = 0; i < mc.x_values.size(); ++i) {
-      CheckDesignAccepts(spec, mc.x, mc.x_values[i], m.PathOf("x_values") + "/" + std::to_string(i));
-    }
-    for (size_t i = 0; i < mc.series_values.size(); ++i) {
-      CheckDesignAccepts(spec, mc.series, mc.series_values[i],
-                         m.PathOf("series_values") + "/" + std::to_string(i));
-    }
-    const nlohmann::json& figures = ArrayAt(m, "figures");
-    for (size_t i = 0; i < figures.size(); ++i) {
-      ObjectReader f(figures[i], m.PathOf("figures") + "/" + std::to_string(i));
-      SweepFigure fig;
-      fig.name = f.String("name");
-      fig.title = f.StringOr("title", fig.name);
-      fig.y = f.String("y");
-      if (fig.y.rfind("/rms/", 0) != 0) {
-        Fail(f.PathOf("y"), fig.y, "a JSON Pointer into the rms tree (e.g. /rms/front/suspension_stroke)");
-      }
-      fig.x_label = f.StringOr("x_label", mc.x);
-      fig.y_label = f.StringOr("y_label", fig.y);
-      fig.series_label = f.StringOr("series_label", mc.series);
-      fig.y_scale = f.NumberOr("y_scale", 1.0, NumberRule::Positive());
-      f.Finish();
-      mc.figures.push_back(fig);
-    }
-    mc.psd_figure = m.StringOr("psd_figure", "");
-    m.Finish();
-    spec.monte_carlo = mc;
+  return out;
+}
+
+// One figure of the study's monte_carlo block (x and series are the block's).
+SweepFigure ReadMonteCarloFigure(ObjectReader f, const MonteCarloFigures& mc) {
+  SweepFigure fig;
+  fig.name = f.String("name");
+  fig.title = f.StringOr("title", fig.name);
+  fig.y = f.String("y");
+  if (fig.y.rfind("/rms/", 0) != 0) {
+    Fail(f.PathOf("y"), fig.y, "a JSON Pointer into the rms tree (e.g. /rms/front/suspension_stroke)");
+  }
+  fig.x_label = f.StringOr("x_label", mc.x);
+  fig.y_label = f.StringOr("y_label", fig.y);
+  fig.series_label = f.StringOr("series_label", mc.series);
+  fig.y_scale = f.NumberOr("y_scale", 1.0, NumberRule::Positive());
+  f.Finish();
+  return fig;
+}
+
+// sweep: the optional monte_carlo block of the study (its figures, not the simulation
+// settings, which are the top-level monte_carlo block).
+std::optional<MonteCarloFigures> ReadMonteCarloFigures(ObjectReader& s, const StudySpec& spec) {
+  if (!s.Has("monte_carlo")) return std::nullopt;
+  ObjectReader m = s.Object("monte_carlo");
+  MonteCarloFigures mc;
+  for (const char* key : {"x", "series"}) {
+    const std::string path = m.String(key);
+    const std::string problem = CheckVariablePointer(spec.design, path);
+    if (!problem.empty()) Fail(m.PathOf(key), path, problem);
+    (std::string(key) == "x" ? mc.x : mc.series) = path;
+  }
+  if (mc.x == mc.series) Fail(m.PathOf("series"), mc.series, "a path other than x");
+  mc.x_values = NumberArray(m, "x_values");
+  mc.series_values = NumberArray(m, "series_values");
+  for (size_t i = 0; i < mc.x_values.size(); ++i) {
+    CheckDesignAccepts(spec, mc.x, mc.x_values[i], m.PathOf("x_values") + "/" + std::to_string(i));
+  }
+  for (size_t i = 0; i < mc.series_values.size(); ++i) {
+    CheckDesignAccepts(spec, mc.series, mc.series_values[i],
+                       m.PathOf("series_values") + "/" + std::to_string(i));
+  }
+  const nlohmann::json& figures = ArrayAt(m, "figures");
+  for (size_t i = 0; i < figures.size(); ++i) {
+    mc.figures.push_back(
+        ReadMonteCarloFigure(ObjectReader(figures[i], m.PathOf("figures") + "/" + std::to_string(i)), mc));
+  }
+  mc.psd_figure = m.StringOr("psd_figure", "");
+  m.Finish();
+  return mc;
+}
+
+}  // namespace
+
+const char* ToString(StudyKind kind) {
+  switch (kind) {
+    case StudyKind::kSweep: return "sweep";
+    case StudyKind::kOptimize: return "optimize";
+    case StudyKind::kPareto: return "pareto";
+  }
+  return "?";
+}
+
+StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base_dir) {
+  StudySpec spec;
+  spec.document = document;
+  spec.base_dir = base_dir;
+  ObjectReader root(document, "");
+  spec.name = ReadName(root);
+  root.Find("description");
+  spec.design = MergeDesign(root, base_dir);
+  spec.monte_carlo_options = ReadMonteCarloBlock(root);
+  spec.monte_carlo_block = document.contains("monte_carlo") ? document["monte_carlo"] : nlohmann::json::object();
+  ParseDesignSpec(spec.design, base_dir);  // the design itself must be valid
+
+  // The readers below see the parts read before them (design, kind, variables) in `spec`.
+  ObjectReader s = root.Object("study");
+  spec.kind = ReadKind(s);
+  spec.threads = ReadThreads(s, spec.threads);
+  spec.variables = ReadVariables(s, spec);
+  if (spec.kind == StudyKind::kSweep) spec.grid = ReadSweepGrid(s, spec.variables);
+  spec.objectives = ReadObjectives(s, spec.kind);
+  spec.constraints = ReadConstraints(s);
+  const SearchOptions search = ReadSearch(s, spec.kind);
+  spec.optimizer = search.optimizer;
+  spec.pareto = search.pareto;
+  if (spec.kind == StudyKind::kOptimize) spec.for_each = ReadForEach(s, spec);
+  if (spec.kind == StudyKind::kSweep) {
+    spec.figures = ReadFigures(s, spec);
+    spec.monte_carlo = ReadMonteCarloFigures(s, spec);
   }
   s.Finish();
   root.Finish();
