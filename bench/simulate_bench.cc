@@ -30,9 +30,12 @@ const Setup& Shared() {
 
 void BM_Realization100s(benchmark::State& state) {
   const Setup& s = Shared();
+  // As a Monte Carlo worker runs them: one workspace reused across realizations.
+  RealizationWorkspace workspace;
   int i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(RunRealization(s.design, s.linear, s.options, i++));
+    benchmark::DoNotOptimize(RunRealization(s.design, s.linear, s.options, i++, nullptr,
+                                            SeriesSampling::kAuto, nullptr, &workspace));
   }
   state.counters["sim_s_per_s"] =
       benchmark::Counter(s.options.duration * state.iterations(), benchmark::Counter::kIsRate);
@@ -44,12 +47,14 @@ void BM_InputsOnly100s(benchmark::State& state) {
   const NonlinearHalfCar model(s.design.vehicle);
   const PreviewFeedforward ff(s.linear.gains, model.road_matrix());
   const double delay = s.design.vehicle.wheelbase() / s.design.road.speed;
+  RealizationWorkspace workspace;
   int i = 0;
   for (auto _ : state) {
     std::mt19937_64 rng = RealizationGenerator(1, i++);
     const RoadProfile road(s.design.road, s.options.road, rng);
-    benchmark::DoNotOptimize(
-        BuildRealizationInputs(road, ff, delay, s.options.time_step, s.options.steps()));
+    BuildRealizationInputs(road, ff, delay, s.options.time_step, s.options.steps(),
+                           SeriesSampling::kAuto, workspace.sampling, workspace.inputs);
+    benchmark::DoNotOptimize(workspace.inputs.samples.data());
   }
 }
 BENCHMARK(BM_InputsOnly100s)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -69,6 +74,19 @@ void BM_IntegrationOnly100s(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_IntegrationOnly100s)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The whole Monte Carlo run on one thread: 8 realizations of 100 s, pooled.
+void BM_MonteCarlo8x100sOneThread(benchmark::State& state) {
+  const Setup& s = Shared();
+  MonteCarloOptions options = s.options;
+  options.realizations = 8;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RunMonteCarlo(s.design, s.linear, options).statistics.rms(0));
+  }
+  state.counters["sim_s_per_s"] = benchmark::Counter(
+      options.duration * options.realizations * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MonteCarlo8x100sOneThread)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

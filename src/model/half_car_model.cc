@@ -92,10 +92,8 @@ StateVector NonlinearHalfCar::Rate(const StateVector& x, const Eigen::Vector2d& 
 
 Eigen::Vector2d BodyAccelerations(const VehicleParameters& vehicle, double front_body_acc,
                                   double rear_body_acc) {
-  const double a = vehicle.front.cg_distance, b = vehicle.rear.cg_distance;
-  const double L = a + b;
-  // y2 = yc + a theta, y4 = yc - b theta.
-  return {(b * front_body_acc + a * rear_body_acc) / L, (front_body_acc - rear_body_acc) / L};
+  return {HeaveFromAxles(vehicle, front_body_acc, rear_body_acc),
+          PitchFromAxles(vehicle, front_body_acc, rear_body_acc)};
 }
 
 }  // namespace halfcar

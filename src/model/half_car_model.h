@@ -73,8 +73,22 @@ class NonlinearHalfCar {
   InputMatrix G_, D_;
 };
 
+// Heave at the centre of gravity and pitch (positive nose up) from the body motion above the
+// front and rear axles (y2 = yc + a theta, y4 = yc - b theta). One definition for numbers
+// (the simulation's accelerations) and for rows of the closed-loop matrices (the linear
+// model's output map), so both compute bit for bit the same.
+template <typename T>
+auto HeaveFromAxles(const VehicleParameters& vehicle, const T& front, const T& rear) {
+  const double a = vehicle.front.cg_distance, b = vehicle.rear.cg_distance;
+  return (b * front + a * rear) / (a + b);
+}
+template <typename T>
+auto PitchFromAxles(const VehicleParameters& vehicle, const T& front, const T& rear) {
+  return (front - rear) / vehicle.wheelbase();
+}
+
 // Body accelerations from the state derivative: heave at the centre of gravity [m/s^2]
-// and pitch [rad/s^2] (positive nose up, i.e. front body rises).
+// and pitch [rad/s^2].
 Eigen::Vector2d BodyAccelerations(const VehicleParameters& vehicle, double front_body_acc,
                                   double rear_body_acc);
 

@@ -12,29 +12,19 @@ void HalfCarOutputMatrices(const VehicleParameters& vehicle, const PreviewLqrGai
   using namespace state;
   Ox = Eigen::MatrixXd::Zero(o::kCount, kSize);
   Or = Eigen::MatrixXd::Zero(o::kCount, kSize);
-  Ox(o::kFrontTyreDeflection, kFrontTyreDeflection) = 1;
-  Ox(o::kRearTyreDeflection, kRearTyreDeflection) = 1;
-  Ox(o::kFrontStroke, kFrontStroke) = 1;
-  Ox(o::kRearStroke, kRearStroke) = 1;
-  Ox(o::kFrontHysteretic, kFrontHysteretic) = 1;
-  Ox(o::kRearHysteretic, kRearHysteretic) = 1;
-  Ox(o::kFrontStrokeVelocity, kFrontBodyVelocity) = 1;
-  Ox(o::kFrontStrokeVelocity, kFrontWheelVelocity) = -1;
-  Ox(o::kRearStrokeVelocity, kRearBodyVelocity) = 1;
-  Ox(o::kRearStrokeVelocity, kRearWheelVelocity) = -1;
+  for (const StateOutputTerm& t : kStateOutputTerms) Ox(t.output, t.state) += t.coefficient;
   // u = -K x - R^-1 G' r.
   Ox.middleRows(o::kFrontControlForce, 2) = -gains.feedback;
   Or.middleRows(o::kFrontControlForce, 2) = -gains.preview_input;
   // Body accelerations: rows of x' = Ac x - N r (the road enters only tyre rows).
-  const double a = vehicle.front.cg_distance, b = vehicle.rear.cg_distance, L = a + b;
-  const auto front_acc_x = gains.Ac.row(kFrontBodyVelocity);
-  const auto rear_acc_x = gains.Ac.row(kRearBodyVelocity);
-  const auto front_acc_r = -gains.N.row(kFrontBodyVelocity);
-  const auto rear_acc_r = -gains.N.row(kRearBodyVelocity);
-  Ox.row(o::kHeaveAcceleration) = (b * front_acc_x + a * rear_acc_x) / L;
-  Or.row(o::kHeaveAcceleration) = (b * front_acc_r + a * rear_acc_r) / L;
-  Ox.row(o::kPitchAcceleration) = (front_acc_x - rear_acc_x) / L;
-  Or.row(o::kPitchAcceleration) = (front_acc_r - rear_acc_r) / L;
+  const Eigen::RowVectorXd front_acc_x = gains.Ac.row(kFrontBodyVelocity);
+  const Eigen::RowVectorXd rear_acc_x = gains.Ac.row(kRearBodyVelocity);
+  const Eigen::RowVectorXd front_acc_r = -gains.N.row(kFrontBodyVelocity);
+  const Eigen::RowVectorXd rear_acc_r = -gains.N.row(kRearBodyVelocity);
+  Ox.row(o::kHeaveAcceleration) = HeaveFromAxles(vehicle, front_acc_x, rear_acc_x);
+  Or.row(o::kHeaveAcceleration) = HeaveFromAxles(vehicle, front_acc_r, rear_acc_r);
+  Ox.row(o::kPitchAcceleration) = PitchFromAxles(vehicle, front_acc_x, rear_acc_x);
+  Or.row(o::kPitchAcceleration) = PitchFromAxles(vehicle, front_acc_r, rear_acc_r);
 }
 
 std::vector<RoadStepHit> HalfCarRoadHits(const LinearHalfCar& model,

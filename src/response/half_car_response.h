@@ -31,6 +31,28 @@ inline constexpr int kPitchAcceleration = 11;   // [rad/s^2]
 inline constexpr int kCount = 12;
 }  // namespace output
 
+// The outputs linear in the state alone (tyre deflections, strokes, hysteretic displacements,
+// stroke velocities) as terms output += coefficient * x[state]; the control forces and body
+// accelerations depend on the controller and on the state's rates. The linear output map and
+// the simulation's outputs both read this table.
+struct StateOutputTerm {
+  int output;
+  int state;
+  double coefficient;
+};
+inline constexpr StateOutputTerm kStateOutputTerms[] = {
+    {output::kFrontTyreDeflection, state::kFrontTyreDeflection, 1},
+    {output::kRearTyreDeflection, state::kRearTyreDeflection, 1},
+    {output::kFrontStroke, state::kFrontStroke, 1},
+    {output::kRearStroke, state::kRearStroke, 1},
+    {output::kFrontHysteretic, state::kFrontHysteretic, 1},
+    {output::kRearHysteretic, state::kRearHysteretic, 1},
+    {output::kFrontStrokeVelocity, state::kFrontBodyVelocity, 1},
+    {output::kFrontStrokeVelocity, state::kFrontWheelVelocity, -1},
+    {output::kRearStrokeVelocity, state::kRearBodyVelocity, 1},
+    {output::kRearStrokeVelocity, state::kRearWheelVelocity, -1},
+};
+
 struct AxleRms {
   double tyre_deflection = 0;          // [m]
   double suspension_stroke = 0;        // [m]

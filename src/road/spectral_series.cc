@@ -2,12 +2,18 @@
 
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
 #include <unsupported/Eigen/FFT>
 
 namespace halfcar {
+
+struct SpectralSamplingWorkspace::Buffers {
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> spectrum, signal;
+};
 
 namespace {
 
@@ -94,11 +100,12 @@ Eigen::MatrixXd SamplePhasor(const SpectralSeries& s, double t0, double h, Eigen
   return y;
 }
 
-Eigen::MatrixXd SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count) {
+void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
+               SpectralSamplingWorkspace& workspace, Eigen::MatrixXd& y) {
   const long m = FftSize(s, h);
   const Eigen::Index n = s.size(), channels = s.coefficient.cols();
-  Eigen::MatrixXd y = Eigen::MatrixXd::Zero(count, channels);
-  if (count == 0 || n == 0) return y;
+  y.setZero(count, channels);
+  if (count == 0 || n == 0) return;
   const double max_offset = s.offset.cwiseAbs().maxCoeff();
   // Blocks with |delta| * half length <= 1 keep the Taylor series short (<= 15 terms).
   Eigen::Index block = count;
@@ -108,9 +115,12 @@ Eigen::MatrixXd SampleFft(const SpectralSeries& s, double t0, double h, Eigen::I
       block = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(max_block));
     }
   }
-  Eigen::FFT<double> fft;
+  Eigen::FFT<double>& fft = workspace.buffers().fft;
   fft.SetFlag(Eigen::FFT<double>::Unscaled);
-  std::vector<cd> spectrum(m), signal(m);
+  std::vector<cd>& spectrum = workspace.buffers().spectrum;
+  std::vector<cd>& signal = workspace.buffers().signal;
+  spectrum.resize(static_cast<size_t>(m));
+  signal.resize(static_cast<size_t>(m));
   // Coefficients at t0: X e^{i w' t0}.
   Eigen::MatrixXcd base(n, channels);
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -190,7 +200,6 @@ Eigen::MatrixXd SampleFft(const SpectralSeries& s, double t0, double h, Eigen::I
       }
     }
   }
-  return y;
 }
 
 }  // namespace
@@ -214,20 +223,38 @@ SeriesSampling ChooseSampling(const SpectralSeries& series, double h) {
   return FftSamplingApplies(series, h) ? SeriesSampling::kFft : SeriesSampling::kPhasor;
 }
 
-Eigen::MatrixXd SampleSpectralSeries(const SpectralSeries& series, double t0, double h,
-                                     Eigen::Index count, SeriesSampling method) {
+SpectralSamplingWorkspace::SpectralSamplingWorkspace() : buffers_(std::make_unique<Buffers>()) {}
+SpectralSamplingWorkspace::~SpectralSamplingWorkspace() = default;
+SpectralSamplingWorkspace::SpectralSamplingWorkspace(SpectralSamplingWorkspace&&) noexcept = default;
+SpectralSamplingWorkspace& SpectralSamplingWorkspace::operator=(SpectralSamplingWorkspace&&) noexcept =
+    default;
+
+void SampleSpectralSeries(const SpectralSeries& series, double t0, double h, Eigen::Index count,
+                          SeriesSampling method, SpectralSamplingWorkspace& workspace,
+                          Eigen::MatrixXd& out) {
   if (method == SeriesSampling::kAuto) method = ChooseSampling(series, h);
   switch (method) {
     case SeriesSampling::kFft:
       if (!FftSamplingApplies(series, h)) {
         throw std::invalid_argument("FFT sampling needs 4 pi / (dw h) to be an integer >= 4 N");
       }
-      return SampleFft(series, t0, h, count);
+      SampleFft(series, t0, h, count, workspace, out);
+      return;
     case SeriesSampling::kPhasor:
-      return SamplePhasor(series, t0, h, count);
+      out = SamplePhasor(series, t0, h, count);
+      return;
     default:
-      return SampleDirect(series, t0, h, count);
+      out = SampleDirect(series, t0, h, count);
+      return;
   }
+}
+
+Eigen::MatrixXd SampleSpectralSeries(const SpectralSeries& series, double t0, double h,
+                                     Eigen::Index count, SeriesSampling method) {
+  SpectralSamplingWorkspace workspace;
+  Eigen::MatrixXd out;
+  SampleSpectralSeries(series, t0, h, count, method, workspace, out);
+  return out;
 }
 
 }  // namespace halfcar

@@ -15,9 +15,11 @@
 // inverse FFT, two real channels packed into one complex transform.
 // Phasor route (any grid): e^{i w'_k t_j} advanced by one complex multiply per frequency and
 // sample, re-synchronized with exact cos/sin every 256 samples to stop round-off drift.
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
+
 
 namespace halfcar {
 
@@ -42,8 +44,31 @@ bool FftSamplingApplies(const SpectralSeries& series, double h);
 // The route kAuto picks for `series` at spacing h: kFft when it applies, else kPhasor.
 SeriesSampling ChooseSampling(const SpectralSeries& series, double h);
 
-// Samples y_c(t0 + j h), j = 0..count-1: count x channels. Throws std::invalid_argument for
-// kFft when FftSamplingApplies is false.
+// What the FFT route keeps between calls on one thread: the FFT plans and the spectrum and
+// signal buffers. A Monte Carlo worker samples a record of the same size per realization;
+// reusing these (and the output matrix) spares the allocator a few MB per realization.
+class SpectralSamplingWorkspace {
+ public:
+  SpectralSamplingWorkspace();
+  ~SpectralSamplingWorkspace();
+  SpectralSamplingWorkspace(SpectralSamplingWorkspace&&) noexcept;
+  SpectralSamplingWorkspace& operator=(SpectralSamplingWorkspace&&) noexcept;
+
+  struct Buffers;  // FFT plans, spectrum and signal (spectral_series.cc)
+  Buffers& buffers() { return *buffers_; }
+
+ private:
+  std::unique_ptr<Buffers> buffers_;
+};
+
+// Samples y_c(t0 + j h), j = 0..count-1, into `out` (count x channels, reusing its storage
+// when the size is unchanged). Throws std::invalid_argument for kFft when FftSamplingApplies
+// is false.
+void SampleSpectralSeries(const SpectralSeries& series, double t0, double h, Eigen::Index count,
+                          SeriesSampling method, SpectralSamplingWorkspace& workspace,
+                          Eigen::MatrixXd& out);
+
+// The same into a new matrix, with a workspace of its own.
 Eigen::MatrixXd SampleSpectralSeries(const SpectralSeries& series, double t0, double h,
                                      Eigen::Index count,
                                      SeriesSampling method = SeriesSampling::kAuto);

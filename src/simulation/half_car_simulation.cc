@@ -7,10 +7,9 @@
 
 namespace halfcar {
 
-RealizationInputs BuildRealizationInputs(const RoadProfile& road,
-                                         const PreviewFeedforward& feedforward,
-                                         double wheelbase_delay, double dt, int steps,
-                                         SeriesSampling method) {
+void BuildRealizationInputs(const RoadProfile& road, const PreviewFeedforward& feedforward,
+                            double wheelbase_delay, double dt, int steps, SeriesSampling method,
+                            SpectralSamplingWorkspace& workspace, RealizationInputs& out) {
   const Eigen::Index n = road.frequency().size();
   Eigen::MatrixXcd coef(n, input::kCount);
   coef.col(input::kFrontRoadVelocity) = road.VelocityCoefficients(0.0);
@@ -28,11 +27,19 @@ RealizationInputs BuildRealizationInputs(const RoadProfile& road,
   }
   const SpectralSeries series = road.Series(coef);
   const double h = 0.5 * dt;
-  RealizationInputs out;
   out.time_step = dt;
   out.sampling = method == SeriesSampling::kAuto ? ChooseSampling(series, h) : method;
-  out.samples = SampleSpectralSeries(series, 0.0, h, 2 * static_cast<Eigen::Index>(steps) + 1,
-                                     out.sampling);
+  SampleSpectralSeries(series, 0.0, h, 2 * static_cast<Eigen::Index>(steps) + 1, out.sampling,
+                       workspace, out.samples);
+}
+
+RealizationInputs BuildRealizationInputs(const RoadProfile& road,
+                                         const PreviewFeedforward& feedforward,
+                                         double wheelbase_delay, double dt, int steps,
+                                         SeriesSampling method) {
+  SpectralSamplingWorkspace workspace;
+  RealizationInputs out;
+  BuildRealizationInputs(road, feedforward, wheelbase_delay, dt, steps, method, workspace, out);
   return out;
 }
 
@@ -84,14 +91,8 @@ RealizationResult SimulateRealization(const NonlinearHalfCar& model,
     }
     if (n >= settings.transient_steps || history) {
       namespace out = output;
-      o(out::kFrontTyreDeflection) = x(kFrontTyreDeflection);
-      o(out::kRearTyreDeflection) = x(kRearTyreDeflection);
-      o(out::kFrontStroke) = x(kFrontStroke);
-      o(out::kRearStroke) = x(kRearStroke);
-      o(out::kFrontHysteretic) = x(kFrontHysteretic);
-      o(out::kRearHysteretic) = x(kRearHysteretic);
-      o(out::kFrontStrokeVelocity) = x(kFrontBodyVelocity) - x(kFrontWheelVelocity);
-      o(out::kRearStrokeVelocity) = x(kRearBodyVelocity) - x(kRearWheelVelocity);
+      o.setZero();
+      for (const StateOutputTerm& t : kStateOutputTerms) o(t.output) += t.coefficient * x(t.state);
       o(out::kFrontControlForce) = u(0);
       o(out::kRearControlForce) = u(1);
       const Eigen::Vector2d acc =

@@ -38,8 +38,12 @@ struct RealizationInputs {
   SeriesSampling sampling = SeriesSampling::kAuto;  // route used to sample the series
 };
 
-// Samples road velocities and preview feedforward of `road` for `steps` steps of `dt`.
-// `wheelbase_delay` [s] = (a + b) / V.
+// Samples road velocities and preview feedforward of `road` for `steps` steps of `dt` into
+// `inputs`, reusing its storage and the workspace's buffers. `wheelbase_delay` [s] = (a + b) / V.
+void BuildRealizationInputs(const RoadProfile& road, const PreviewFeedforward& feedforward,
+                            double wheelbase_delay, double dt, int steps, SeriesSampling method,
+                            SpectralSamplingWorkspace& workspace, RealizationInputs& inputs);
+// The same into new storage.
 RealizationInputs BuildRealizationInputs(const RoadProfile& road,
                                          const PreviewFeedforward& feedforward,
                                          double wheelbase_delay, double dt, int steps,

@@ -11,40 +11,23 @@
 
 #include "base/errors.h"
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 namespace halfcar {
-
-namespace {
-// Each realization allocates a few tens of MB of sample buffers. glibc serves blocks this large
-// with mmap and unmaps them on free, so every realization paid ~1e4 page faults (a third of
-// its run time); keeping them in the heap makes the memory reusable across realizations.
-void KeepLargeBuffersInHeap() {
-#if defined(__GLIBC__)
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  });
-#endif
-}
-}  // namespace
 
 RealizationResult RunRealization(const Design& design, const EquivalentLinearSolution& linear,
                                  const MonteCarloOptions& options, int index,
                                  FirstRealization* first, SeriesSampling method,
-                                 SeriesSampling* used) {
-  KeepLargeBuffersInHeap();
+                                 SeriesSampling* used, RealizationWorkspace* workspace) {
+  RealizationWorkspace local;
+  RealizationWorkspace& w = workspace ? *workspace : local;
   std::mt19937_64 rng = RealizationGenerator(options.seed, static_cast<std::uint64_t>(index));
   const RoadProfile road(design.road, options.road, rng);
   const NonlinearHalfCar model(design.vehicle);
   const PreviewFeedforward feedforward(linear.gains, model.road_matrix());
   const double delay = design.vehicle.wheelbase() / design.road.speed;
   const int steps = options.steps();
-  const RealizationInputs inputs =
-      BuildRealizationInputs(road, feedforward, delay, options.time_step, steps, method);
+  BuildRealizationInputs(road, feedforward, delay, options.time_step, steps, method, w.sampling,
+                         w.inputs);
+  const RealizationInputs& inputs = w.inputs;
   if (used) *used = inputs.sampling;
   const SimulationSettings settings{steps, options.transient_steps(), options.actuator};
   if (first == nullptr) return SimulateRealization(model, linear.gains.feedback, inputs, settings);
@@ -86,12 +69,13 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   SeriesSampling sampling = SeriesSampling::kAuto;
 
   auto worker = [&]() {
+    RealizationWorkspace workspace;
     for (;;) {
       const int i = next.fetch_add(1);
       if (i >= R || failed.load()) return;
       try {
         per[i] = RunRealization(design, linear, options, i, i == 0 ? first : nullptr,
-                                SeriesSampling::kAuto, i == 0 ? &sampling : nullptr);
+                                SeriesSampling::kAuto, i == 0 ? &sampling : nullptr, &workspace);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

@@ -46,11 +46,21 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
                                const MonteCarloProgressCallback& progress = nullptr,
                                FirstRealization* first = nullptr);
 
-// One realization (what each worker runs): road, inputs, integration.
+// What a worker keeps from one realization to the next: the sampled inputs' storage and the
+// road sampling's FFT plans and buffers (a few MB that would otherwise be allocated and
+// page-faulted in afresh for every realization).
+struct RealizationWorkspace {
+  SpectralSamplingWorkspace sampling;
+  RealizationInputs inputs;
+};
+
+// One realization (what each worker runs): road, inputs, integration. `workspace` (optional)
+// is reused; the result does not depend on it.
 RealizationResult RunRealization(const Design& design, const EquivalentLinearSolution& linear,
                                  const MonteCarloOptions& options, int index,
                                  FirstRealization* first = nullptr,
                                  SeriesSampling method = SeriesSampling::kAuto,
-                                 SeriesSampling* used = nullptr);
+                                 SeriesSampling* used = nullptr,
+                                 RealizationWorkspace* workspace = nullptr);
 
 }  // namespace halfcar
