@@ -23,6 +23,13 @@ std::string TypeName(const nlohmann::json& v) {
   return "null";
 }
 
+// An integral double as int, clamped into int's range (a cast of an out-of-range value is
+// undefined), so that an Options::IsValid sees a huge value as an out-of-range one.
+int ClampToInt(double x) {
+  return static_cast<int>(std::clamp(x, double(std::numeric_limits<int>::min()),
+                                     double(std::numeric_limits<int>::max())));
+}
+
 }  // namespace
 
 std::string PointerToken(std::string_view key) {
@@ -94,7 +101,7 @@ double ObjectReader::NumberOr(std::string_view key, double fallback, const Numbe
 int ObjectReader::Integer(std::string_view key, const NumberRule& rule) {
   NumberRule r = rule;
   r.integer = true;
-  return static_cast<int>(CheckNumber(Require(key), PathOf(key), r));
+  return ClampToInt(CheckNumber(Require(key), PathOf(key), r));
 }
 
 int ObjectReader::IntegerOr(std::string_view key, int fallback, const NumberRule& rule) {
@@ -109,9 +116,7 @@ double ObjectReader::NumberOr(std::string_view key, double fallback) {
 int ObjectReader::IntegerOr(std::string_view key, int fallback) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) return fallback;
-  const double x = CheckNumber(*v, PathOf(key), NumberRule::Count(-kInfinity, kInfinity));
-  return static_cast<int>(std::clamp(x, double(std::numeric_limits<int>::min()),
-                                     double(std::numeric_limits<int>::max())));
+  return ClampToInt(CheckNumber(*v, PathOf(key), NumberRule::Count(-kInfinity, kInfinity)));
 }
 
 bool ObjectReader::Boolean(std::string_view key) {
@@ -193,10 +198,17 @@ void ObjectReader::Reject(const std::string& why) const {
 }
 
 nlohmann::json ReadJsonFile(const std::string& file) {
+  // A directory opens as a stream but fails on the first read, inside the parser.
+  std::error_code ignored;
+  if (std::filesystem::is_directory(file, ignored)) {
+    throw InputError(file + ": cannot open file (a directory, not a JSON file)");
+  }
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open file (missing or unreadable)");
   try {
     return nlohmann::json::parse(in);
+  } catch (const std::ios_base::failure& e) {
+    throw InputError(file + ": cannot read file (" + e.what() + ")");
   } catch (const nlohmann::json::parse_error& e) {
     std::string what = e.what();
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."

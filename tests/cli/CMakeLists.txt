@@ -1,4 +1,5 @@
 halfcar_add_test(evaluate_cli_test)
 halfcar_add_test(fit_command_test)
+halfcar_add_test(from_fit_cli_test)
 halfcar_add_test(run_command_test)
 halfcar_add_test(simulate_command_test)

@@ -1,5 +1,6 @@
 #pragma once
 // Runs the halfcar executable in a child shell and captures exit code, stdout and stderr.
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -24,10 +25,17 @@ inline std::string ReadWholeFile(const std::string& path) {
   return s.str();
 }
 
+// A name part no other call in any test process uses: the pid tells processes apart, the
+// counter calls within one (also from several threads).
+inline std::string UniqueTag() {
+  static std::atomic<unsigned long> counter{0};
+  return std::to_string(::getpid()) + "_" + std::to_string(counter++);
+}
+
 inline CliResult RunHalfcar(const std::string& args) {
   const auto dir = std::filesystem::temp_directory_path() / "halfcar_cli_test";
   std::filesystem::create_directories(dir);
-  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(std::rand());
+  const std::string tag = UniqueTag();
   const std::string out = (dir / ("out_" + tag)).string(), err = (dir / ("err_" + tag)).string();
   const std::string cmd =
       std::string(HALFCAR_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";

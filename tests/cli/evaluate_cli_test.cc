@@ -162,6 +162,15 @@ TEST(EvaluateCli, MissingFileIsNamed) {
                    "or unreadable)\n");
 }
 
+// A directory in place of the spec is bad input (exit 2), not an internal error (exit 1).
+TEST(EvaluateCli, DirectoryInPlaceOfTheSpecIsNamed) {
+  const std::string dir = std::string(HALFCAR_SOURCE_DIR) + "/studies";
+  const auto r = RunHalfcar("evaluate " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "halfcar evaluate: error: " + dir +
+                       ": cannot open file (a directory, not a JSON file)\n");
+}
+
 TEST(EvaluateCli, SolverFailureExitsWithCode3AndSaysWhatFailed) {
   json spec = SeedSpec();
   spec["linearization"] = {{"max_iterations", 2}};

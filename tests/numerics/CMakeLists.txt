@@ -1,1 +1,2 @@
+halfcar_add_test(anderson_test)
 halfcar_add_test(modal_decomposition_test)

@@ -1,5 +1,7 @@
 #include "numerics/modal_decomposition.h"
 
+#include <random>
+
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
@@ -11,9 +13,20 @@
 namespace halfcar {
 namespace {
 
+// Entries uniform in [-1, 1] from a seeded engine (not Eigen's Random, which draws from the
+// process-wide std::rand).
+Eigen::MatrixXd RandomMatrix(Eigen::Index rows, Eigen::Index cols, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd R(rows, cols);
+  for (Eigen::Index j = 0; j < cols; ++j) {
+    for (Eigen::Index i = 0; i < rows; ++i) R(i, j) = u(rng);
+  }
+  return R;
+}
+
 // A stable matrix with real modes and complex pairs, non-normal: Q diag-blocks Q^-1.
 Eigen::MatrixXd StableTestMatrix(int n, unsigned seed) {
-  std::srand(seed);
+  std::mt19937 rng(seed);
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
   int k = 0;
   for (; k + 1 < n; k += 2) {  // pairs -a +- ib
@@ -23,7 +36,7 @@ Eigen::MatrixXd StableTestMatrix(int n, unsigned seed) {
     D(k + 1, k) = -b;
   }
   if (k < n) D(k, k) = -0.1;  // one slow real mode
-  const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n) + 0.3 * Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n) + 0.3 * RandomMatrix(n, n, rng);
   return P * D * P.inverse();
 }
 
@@ -65,7 +78,8 @@ TEST(Diagonalize, DefectiveMatrixIsReportedNotReturned) {
 // (Bartels–Stewart on the real Schur form) computes independently.
 void ExpectModalLyapMatchesSchur(const Eigen::MatrixXd& A, bool real_form) {
   const Eigen::Index n = A.rows();
-  Eigen::MatrixXd C = Eigen::MatrixXd::Random(n, n);
+  std::mt19937 rng(static_cast<unsigned>(n));
+  Eigen::MatrixXd C = RandomMatrix(n, n, rng);
   C = (C * C.transpose()).eval();
   ModalDecomposition m = Diagonalize(A);
   if (!real_form) m.T.resize(0, 0);  // forces the complex route

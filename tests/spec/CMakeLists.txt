@@ -1,4 +1,5 @@
 halfcar_add_test(fit_spec_test)
 halfcar_add_test(json_pointer_test)
+halfcar_add_test(json_reader_test)
 halfcar_add_test(monte_carlo_spec_test)
 halfcar_add_test(study_spec_test)

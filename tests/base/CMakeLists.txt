@@ -1,0 +1,1 @@
+halfcar_add_test(number_rule_test)
