@@ -1,1 +1,2 @@
 halfcar_add_test(parallel_for_test)
+halfcar_add_test(number_rule_test)
