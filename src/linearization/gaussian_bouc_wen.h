@@ -3,7 +3,7 @@
 // stroke velocity v and hysteretic displacement z:
 //   dz/dt = g(v, z) ~ C v + K z,   C = E[dg/dv],  K = E[dg/dz]
 // (Atalik–Utku; minimizes the mean square error for Gaussian (v, z)). Closed forms are the
-// paper's eqs. (13)-(18) with two corrections (physics notes §2): the first term of g3 is
+// paper's eqs. (13)-(18) with two corrections (docs/method.md §2): the first term of g3 is
 // divided by n, and l = atan2(sqrt(1 - rho^2), rho) so that rho < 0 works.
 #include "model/bouc_wen.h"
 #include "model/half_car_model.h"

@@ -1,5 +1,5 @@
 #pragma once
-// State-space model of the half car with hysteretic suspension springs (physics notes §1).
+// State-space model of the half car with hysteretic suspension springs (docs/method.md §1).
 //
 // State x (10), the paper's ordering:
 //   0 front tyre deflection  y1 - hf      5 rear suspension stroke  y4 - y3

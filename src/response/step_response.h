@@ -1,6 +1,6 @@
 #pragma once
 // Integral-square response of the preview-controlled linear system to a unit road step
-// (physics notes §3). By the Thompson–Davis equivalence, for a road whose velocity is white
+// (docs/method.md §4). By the Thompson–Davis equivalence, for a road whose velocity is white
 // with two-sided PSD c V, E[o o'] = 2 pi c V * integral_0^inf o(t) o(t)' dt with o the
 // response to a unit step in road height.
 //

@@ -1,6 +1,6 @@
 #pragma once
 // One realization of the random road by the spectral representation (paper eq. 41 with the
-// time restored, physics notes §5; Shinozuka and Jan):
+// time restored, docs/method.md §7; Shinozuka and Jan):
 //   h(t) = sqrt(2) sum_k sqrt(S_h(w_k) dw) cos(w'_k t + phi_k),  S_h = 2 c V / w^2 (one-sided),
 //   w_k = (k - 1/2) dw, dw = 2 pi f_c / N, w'_k = w_k + delta_k,
 // phi_k uniform in [0, 2 pi), delta_k uniform in [-jitter dw / 2, jitter dw / 2] (the jitter

@@ -12,7 +12,10 @@ namespace halfcar {
 
 struct SpectralSamplingWorkspace::Buffers {
   Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> spectrum, signal;
+  std::vector<std::complex<double>> spectrum, signal;  // M-point transform
+  Eigen::MatrixXcd base, centred, coef;                  // N x channels coefficients
+  Eigen::MatrixXd bessel;                                // (order + 1) x N
+  Eigen::VectorXd x, power, tau, previous;
 };
 
 namespace {
@@ -122,11 +125,18 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
   spectrum.resize(static_cast<size_t>(m));
   signal.resize(static_cast<size_t>(m));
   // Coefficients at t0: X e^{i w' t0}.
-  Eigen::MatrixXcd base(n, channels);
+  SpectralSamplingWorkspace::Buffers& buffers = workspace.buffers();
+  Eigen::MatrixXcd& base = buffers.base;
+  base.resize(n, channels);
   for (Eigen::Index k = 0; k < n; ++k) {
     base.row(k) = s.coefficient.row(k) * std::polar(1.0, s.frequency(k) * t0);
   }
-  Eigen::VectorXd power(block), tau(block), previous(block);  // T_q, tau, T_{q-1}
+  Eigen::VectorXd& power = buffers.power;  // T_q
+  Eigen::VectorXd& tau = buffers.tau;
+  Eigen::VectorXd& previous = buffers.previous;  // T_{q-1}
+  power.resize(block);
+  tau.resize(block);
+  previous.resize(block);
   for (Eigen::Index start = 0; start < count; start += block) {
     const Eigen::Index len = std::min(block, count - start);
     const double centre = static_cast<double>(start) + 0.5 * static_cast<double>(len - 1);
@@ -138,8 +148,10 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
     for (double term = x_max; term > 1e-12 && order < 40; term *= 0.5 * x_max / (order + 2)) {
       ++order;
     }
-    Eigen::MatrixXcd centred(n, channels);  // coefficients at the block centre
-    Eigen::VectorXd x(n);
+    Eigen::MatrixXcd& centred = buffers.centred;  // coefficients at the block centre
+    Eigen::VectorXd& x = buffers.x;
+    centred.resize(n, channels);
+    x.resize(n);
     for (Eigen::Index k = 0; k < n; ++k) {
       centred.row(k) = base.row(k) * std::polar(1.0, s.offset(k) * centre * h);
       x(k) = s.offset(k) * half * h;
@@ -149,8 +161,10 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
       power(j) = 1.0;  // T_0
       previous(j) = 0.0;
     }
-    Eigen::MatrixXcd coef(n, channels);
-    Eigen::MatrixXd bessel(order + 1, n);
+    Eigen::MatrixXcd& coef = buffers.coef;
+    Eigen::MatrixXd& bessel = buffers.bessel;
+    coef.resize(n, channels);
+    bessel.resize(order + 1, n);
     for (Eigen::Index k = 0; k < n; ++k) BesselSequence(std::abs(x(k)), order, bessel.col(k).data());
     for (int q = 0; q <= order; ++q) {
       // Order q of e^{i x tau} = sum_q eps_q i^q J_q(x) T_q(tau), J_q(-x) = (-1)^q J_q(x).

@@ -1,5 +1,5 @@
 #pragma once
-// Equivalent-linear reference for a band-limited road (physics notes §5): the simulated road
+// Equivalent-linear reference for a band-limited road (docs/method.md §7): the simulated road
 // has no velocity content above the cut-off, which the white-noise theory keeps; tyre
 // deflection comes out a few per cent lower for that reason alone. This is the covariance of
 // the outputs of the linear closed loop for road velocity with two-sided PSD c V on

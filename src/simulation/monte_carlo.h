@@ -1,5 +1,5 @@
 #pragma once
-// Monte Carlo validation of an equivalent-linear design (paper §4.2, physics notes §5):
+// Monte Carlo validation of an equivalent-linear design (paper §4.2, docs/method.md §7):
 // R independent road realizations, each integrated through the nonlinear half car with the
 // gains of the converged equivalent-linear model, pooled into rms estimates with their
 // sampling uncertainty. Realization i draws its road from seed_seq{seed, i} and results are

@@ -1,5 +1,5 @@
 #pragma once
-// Frequency response of the preview part of the control (physics notes §3). With the road
+// Frequency response of the preview part of the control (docs/method.md §3). With the road
 // velocity under wheel i known over [t, t + T_i],
 //   r(t) = sum_i integral_0^{T_i} e^{Ac' s} S d_i w_i'(t + s) ds,    u_ff = -R^-1 G' r,
 // and for w_i'(t) = e^{i w t}:

@@ -1,5 +1,5 @@
 #pragma once
-// The statistical-linearization fixed point (paper §2-3, physics notes §3): the Bouc–Wen
+// The statistical-linearization fixed point (docs/method.md §5): the Bouc–Wen
 // springs are replaced by dz/dt = C v + K z whose coefficients depend on the response
 // statistics, which depend on the controller designed on the linear model:
 //   (C_f, K_f, C_r, K_r) -> A -> CARE -> closed-loop response -> (v, z) statistics -> (C, K).

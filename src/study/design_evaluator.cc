@@ -40,7 +40,12 @@ void DesignEvaluator::SetFixed(std::vector<std::string> paths, std::vector<doubl
 }
 
 nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values) const {
-  return ApplyVariables(ApplyVariables(design_, fixed_paths_, fixed_values_), variable_paths_,
+  return DesignAt(values, fixed_values_);
+}
+
+nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values,
+                                         const std::vector<double>& fixed_values) const {
+  return ApplyVariables(ApplyVariables(design_, fixed_paths_, fixed_values), variable_paths_,
                         values);
 }
 

@@ -57,6 +57,9 @@ class DesignEvaluator {
 
   // The complete design document at these variable values.
   nlohmann::json DesignAt(const std::vector<double>& values) const;
+  // The same with other values of the fixed paths (e.g. an earlier for_each value).
+  nlohmann::json DesignAt(const std::vector<double>& values,
+                          const std::vector<double>& fixed_values) const;
 
   // Thread-safe. Not recorded.
   DesignOutcome EvaluateDesign(const std::vector<double>& values);

@@ -54,9 +54,9 @@ bool StudyWriter::RoadPsdMissing() const {
          !fs::exists(dir_ / (spec_.monte_carlo->psd_figure + ".csv"));
 }
 
-// A complete spec `halfcar evaluate` accepts.
-nlohmann::json StudyWriter::DesignSpecAt(const std::vector<double>& values) const {
-  nlohmann::json spec = evaluator_.DesignAt(values);
+nlohmann::json StudyWriter::DesignSpecAt(const std::vector<double>& values,
+                                         const std::vector<double>* fixed) const {
+  nlohmann::json spec = fixed ? evaluator_.DesignAt(values, *fixed) : evaluator_.DesignAt(values);
   spec["name"] = spec_.name;
   return spec;
 }
@@ -265,7 +265,8 @@ nlohmann::json StudyWriter::WriteSweep(const SweepStudyResult& r) {
 
 // ---- optimize ------------------------------------------------------------------------------
 
-nlohmann::json StudyWriter::OptimizationJson(const OptimizationResult& r) const {
+nlohmann::json StudyWriter::OptimizationJson(const OptimizationResult& r,
+                                             const std::vector<double>* fixed) const {
   nlohmann::json out = {
       {"success", r.success},
       {"termination", r.termination},
@@ -279,7 +280,7 @@ nlohmann::json StudyWriter::OptimizationJson(const OptimizationResult& r) const 
         {"values", ValuesJson(x)},
         {"metrics", MetricsJson(r.best)},
         {"feasible", IsFeasible(problem_.problem, r.best, spec_.optimizer.constraint_tolerance)},
-        {"design", DesignSpecAt(x)}};
+        {"design", DesignSpecAt(x, fixed)}};
   }
   return out;
 }
@@ -322,7 +323,8 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
   optimum.header.push_back("termination");
   for (size_t i = 0; i < result.runs.size(); ++i) {
     const OptimizationResult& r = result.runs[i];
-    nlohmann::json run = OptimizationJson(r);
+    const std::vector<double> fixed{result.for_each_values[i]};
+    nlohmann::json run = OptimizationJson(r, &fixed);
     run["for_each"] = {{"path", each.path}, {"value", result.for_each_values[i]}};
     runs.push_back(run);
     std::vector<std::string> row{FormatNumber(result.for_each_values[i])};

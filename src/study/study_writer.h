@@ -44,10 +44,14 @@ class StudyWriter {
  private:
   std::string File(const std::string& name) const { return (dir_ / name).string(); }
   void Plot(const PlotSpec& plot, const std::string& png);
-  nlohmann::json DesignSpecAt(const std::vector<double>& values) const;
+  // A complete spec `halfcar evaluate` accepts, at these variable values and (for_each
+  // studies) this for_each value.
+  nlohmann::json DesignSpecAt(const std::vector<double>& values,
+                              const std::vector<double>* fixed = nullptr) const;
   nlohmann::json ValuesJson(const std::vector<double>& values) const;
   nlohmann::json MetricsJson(const ProblemEvaluation& evaluation) const;
-  nlohmann::json OptimizationJson(const OptimizationResult& result) const;
+  nlohmann::json OptimizationJson(const OptimizationResult& result,
+                                  const std::vector<double>* fixed = nullptr) const;
   void WriteSweepFigure(const SweepFigure& figure, const std::vector<EvaluationRecord>& records);
   nlohmann::json WriteMonteCarloFigures(const MonteCarloPoints& points);
 

@@ -133,7 +133,7 @@ TEST(GaussianBoucWen, MonteCarloSamplingAgreesForNonIntegerExponent) {
 }
 
 TEST(GaussianBoucWen, PaperUnitExponentFormulaFromTheNotes) {
-  // physics notes §2.7: C = A - sqrt(2/pi)(gamma E[vz]/s_v + beta s_z),
+  // docs/method.md §2: C = A - sqrt(2/pi)(gamma E[vz]/s_v + beta s_z),
   //                     K = -sqrt(2/pi)(gamma s_v + beta E[vz]/s_z).
   const BoucWenParameters p{1.5, 0.5, 0.5, 1.0};
   const double sv = 0.2275, sz = 0.01195, rho = 0.31;

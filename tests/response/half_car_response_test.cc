@@ -8,7 +8,7 @@
 namespace halfcar {
 namespace {
 
-// physics notes §4: alpha = 1, passive, I = M a b decouples the half car into two quarter
+// docs/method.md §6: alpha = 1, passive, I = M a b decouples the half car into two quarter
 // cars with sprung mass ms = M b / (a + b) (front) whose white-noise responses are known.
 TEST(HalfCarResponse, DecoupledLinearPassiveCaseMatchesQuarterCarClosedForms) {
   Design d = testing::SeedDesign();

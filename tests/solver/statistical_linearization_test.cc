@@ -10,7 +10,7 @@ namespace halfcar {
 namespace {
 
 TEST(StatisticalLinearization, SeedVehicleWholeChainMatchesReferenceFigures) {
-  // physics notes §4 (independently computed): n = 1, V = 20, P_d = 2, wheelbase preview.
+  // docs/method.md §6 (independently computed): n = 1, V = 20, P_d = 2, wheelbase preview.
   const EquivalentLinearSolution s = SolveEquivalentLinearization(testing::SeedDesign());
   ASSERT_TRUE(s.converged);
   const HalfCarResponse& r = s.response;

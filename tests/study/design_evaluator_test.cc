@@ -17,7 +17,7 @@ namespace halfcar {
 namespace {
 
 // Linear springs (alpha = 1), passive, I = M a b: the half car splits into two quarter cars
-// with closed-form rms (physics notes §4).
+// with closed-form rms (docs/method.md §6).
 nlohmann::json QuarterCarDesign() {
   nlohmann::json d = testing::SeedSpec();
   d["vehicle"]["front"]["alpha"] = 1.0;

@@ -17,7 +17,7 @@ namespace {
 
 using testing::ReadCsv;
 
-// Linear springs, passive, I = M a b: the front stroke has a closed form (physics notes §4).
+// Linear springs, passive, I = M a b: the front stroke has a closed form (docs/method.md §6).
 nlohmann::json QuarterCarSweep() {
   nlohmann::json doc = testing::SeedSpec();
   for (const char* axle : {"front", "rear"}) doc["vehicle"][axle]["alpha"] = 1.0;
@@ -123,7 +123,7 @@ TEST(RunStudy, MetricPointersAreCheckedAgainstTheEvaluateOutput) {
 }
 
 // One variable with a known optimum: the quarter car's mean-square tyre deflection is
-// q/(2 cs) [A + B cs^2] (physics notes §4), minimal at cs* = sqrt(A / B).
+// q/(2 cs) [A + B cs^2] (docs/method.md §6), minimal at cs* = sqrt(A / B).
 TEST(RunStudy, OptimizeFindsTheClosedFormOptimalDamping) {
   const double ms = 730 * 1.803 / (1.011 + 1.803), mu = 40, M = ms + mu, kt = 175500, ks = 19960;
   const double A = mu + ks * ks * M * M * M / (kt * kt * ms * ms) - 2 * ks * mu * M / (kt * ms);
@@ -156,6 +156,43 @@ TEST(RunStudy, OptimizeFindsTheClosedFormOptimalDamping) {
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(options.out_dir) / "convergence.csv"));
 }
 
+// for_each: one optimization per speed, each reported with its own speed. The quarter car's
+// optimal damping does not depend on the speed (q scales the objective), so every run must
+// find the same cs*, and each run's best design must carry its for_each value.
+TEST(RunStudy, ForEachReportsEveryRunWithItsOwnValue) {
+  const double ms = 730 * 1.803 / (1.011 + 1.803), mu = 40, M = ms + mu, kt = 175500, ks = 19960;
+  const double A = mu + ks * ks * M * M * M / (kt * kt * ms * ms) - 2 * ks * mu * M / (kt * ms);
+  const double B = M * M / (kt * ms * ms);
+  const double c_star = std::sqrt(A / B);
+  nlohmann::json doc = QuarterCarSweep();
+  doc["name"] = "for_each";
+  doc["study"] = nlohmann::json::parse(R"({
+    "kind": "optimize",
+    "variables": [{"path": "/vehicle/front/damping", "lower": 300, "upper": 6000, "initial": 1000,
+                   "scale": "log"}],
+    "objectives": [{"metric": "/rms/front/tyre_deflection"}],
+    "for_each": {"path": "/road/speed", "values": [10, 25]},
+    "optimizer": {"library": "nlopt", "algorithm": "LN_BOBYQA", "relative_tolerance": 1e-10}})");
+  RunOptions options;
+  options.out_dir = testing::FreshDir("runner_for_each").string();
+  options.plots = false;
+  options.progress = false;
+  const RunResult r = RunStudy(ParseStudySpec(doc, ""), options);
+  const auto& runs = r.summary["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const double speed = i == 0 ? 10 : 25;
+    EXPECT_EQ(runs[i]["for_each"]["value"].get<double>(), speed);
+    EXPECT_EQ(runs[i]["best"]["design"]["road"]["speed"].get<double>(), speed) << i;
+    EXPECT_NEAR(runs[i]["best"]["values"]["/vehicle/front/damping"].get<double>(), c_star,
+                2e-3 * c_star);
+  }
+  const auto optimum = ReadCsv(std::filesystem::path(options.out_dir) / "optimum.csv");
+  ASSERT_EQ(optimum.size(), 3u);
+  EXPECT_EQ(optimum[1][0], "10");
+  EXPECT_EQ(optimum[2][0], "25");
+}
+
 // The Monte Carlo figures: the linear column is the evaluate result, the simulation agrees
 // with it within sampling and band-limit error, and a rerun simulates nothing again.
 TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
@@ -177,7 +214,7 @@ TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
   const auto rows = ReadCsv(std::filesystem::path(options.out_dir) / "stroke_mc.csv");
   ASSERT_EQ(rows.size(), 2u);
   ASSERT_EQ(rows[1].size(), 5u);
-  // Seed vehicle at 20 m/s, P_d = 2 m: 7.9984 mm (physics notes §4).
+  // Seed vehicle at 20 m/s, P_d = 2 m: 7.9984 mm (docs/method.md §6).
   EXPECT_NEAR(std::stod(rows[1][1]), 7.9984e-3, 1e-7);
   const double simulated = std::stod(rows[1][3]), error = std::stod(rows[1][4]);
   EXPECT_GT(error, 0);
