@@ -1,7 +1,24 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the whole test suite.
+# Sets up, builds and runs the whole test suite, twice:
+#   1. build/           Release, warnings as errors: every test (C++, scripts, schema, install);
+#   2. build-sanitize/  Debug (-O1) with AddressSanitizer + UndefinedBehaviorSanitizer and
+#                       Eigen's assertions: every test but those labelled `long`.
+# HALFCAR_SANITIZE_TESTS=0 skips the second pass (a quick local run).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$root/scripts/build.sh"
-cd "$root/build"
-ctest --output-on-failure --parallel "$(nproc)" --timeout 1200
+jobs="$(nproc)"
+"$root/scripts/setup.sh"
+
+cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release -DHALFCAR_WERROR=ON >/dev/null
+cmake --build "$root/build" --parallel "$jobs"
+(cd "$root/build" && ctest --output-on-failure --parallel "$jobs" --timeout 1200)
+
+if [ "${HALFCAR_SANITIZE_TESTS:-1}" != 0 ]; then
+  cmake -S "$root" -B "$root/build-sanitize" -DCMAKE_BUILD_TYPE=Debug \
+        "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DHALFCAR_SANITIZE=ON -DHALFCAR_WERROR=ON \
+        -DHALFCAR_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build "$root/build-sanitize" --parallel "$jobs"
+  (cd "$root/build-sanitize" &&
+   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+   ctest --output-on-failure --parallel "$jobs" --timeout 1200 --label-exclude long)
+fi

@@ -64,6 +64,9 @@ struct BadInput {
   const char* expected;                         // exact one-line message after the prefix
 };
 
+// ctest lists each case by its name, not by the bytes of the struct.
+void PrintTo(const BadInput& input, std::ostream* os) { *os << input.name; }
+
 json With(const std::string& pointer, const json& value) {
   json spec = SeedSpec();
   spec[json::json_pointer(pointer)] = value;
