@@ -8,6 +8,7 @@
 #include "numerics/modal_decomposition.h"
 #include "response/half_car_response.h"
 #include "response/step_response.h"
+#include "solver/sensitivity.h"
 #include "solver/statistical_linearization.h"
 #include "support/seed_vehicle.h"
 
@@ -33,6 +34,41 @@ void BM_EvaluateSeedVehicle(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "anderson" : "damped");
 }
 BENCHMARK(BM_EvaluateSeedVehicle)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Value plus the exact gradient with respect to 10 parameters (the design fields a
+// study typically varies), against BM_EvaluateSeedVehicle/0 in the same run.
+void BM_EvaluateWithGradient10(benchmark::State& state) {
+  const Design d = SeedDesign();
+  using F = DesignField;
+  const std::vector<DesignParameter> parameters = {
+      {F::kDamping, 0},          {F::kDamping, 1},
+      {F::kStiffness, 0},        {F::kStiffness, 1},
+      {F::kWeightTyreDeflection, 0}, {F::kWeightTyreDeflection, 1},
+      {F::kWeightSuspensionStroke, 0}, {F::kWeightSuspensionStroke, 1},
+      {F::kPreviewDistance, 0},  {F::kSpeed, 0}};
+  for (auto _ : state) {
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+    benchmark::DoNotOptimize(ComputeDesignSensitivity(d, s, parameters).rms(0, 0));
+  }
+}
+BENCHMARK(BM_EvaluateWithGradient10)->Unit(benchmark::kMicrosecond);
+
+// The sensitivity pass alone, at the converged solution.
+void BM_Sensitivity10(benchmark::State& state) {
+  const Design d = SeedDesign();
+  using F = DesignField;
+  const std::vector<DesignParameter> parameters = {
+      {F::kDamping, 0},          {F::kDamping, 1},
+      {F::kStiffness, 0},        {F::kStiffness, 1},
+      {F::kWeightTyreDeflection, 0}, {F::kWeightTyreDeflection, 1},
+      {F::kWeightSuspensionStroke, 0}, {F::kWeightSuspensionStroke, 1},
+      {F::kPreviewDistance, 0},  {F::kSpeed, 0}};
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ComputeDesignSensitivity(d, s, parameters).rms(0, 0));
+  }
+}
+BENCHMARK(BM_Sensitivity10)->Unit(benchmark::kMicrosecond);
 
 void BM_EvaluateLongPreviewLowSpeed(benchmark::State& state) {
   Design d = SeedDesign();

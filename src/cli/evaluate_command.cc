@@ -1,10 +1,13 @@
-// halfcar evaluate SPEC [-o FILE]
+// halfcar evaluate SPEC [-o FILE] [--gradient PTR ...]
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "cli/command.h"
 #include "report/evaluation_report.h"
 #include "report/result_writer.h"
+#include "solver/sensitivity.h"
+#include "spec/design_pointer.h"
 #include "spec/design_spec.h"
 #include "spec/json_reader.h"
 
@@ -14,6 +17,7 @@ namespace {
 struct EvaluateOptions {
   std::string spec_file;
   std::string output_file;
+  std::vector<std::string> gradient;
 };
 }  // namespace
 
@@ -28,15 +32,27 @@ Command RegisterEvaluateCommand(CLI::App& parent) {
       ->required();
   app->add_option("-o,--output", options->output_file,
                   "write the result here instead of stdout (written atomically)");
+  app->add_option("--gradient", options->gradient,
+                  "exact derivatives of every output with respect to this spec field, a JSON "
+                  "Pointer such as /vehicle/front/damping (repeatable; \"all\": every "
+                  "continuous field); adds \"gradient\": {output: {field: value}}")
+      ->allow_extra_args(false);
   return {app, [options]() {
             const nlohmann::json spec = ReadJsonFile(options->spec_file);
             const std::string base =
                 std::filesystem::path(options->spec_file).parent_path().string();
             // Blocks used by other commands may sit in the same file.
             const DesignSpec design = ParseDesignSpec(spec, base, {"monte_carlo", "name"});
+            const std::vector<DesignParameter> parameters =
+                ResolveGradientPointers(options->gradient, design.design, "--gradient");
             const EquivalentLinearSolution solution =
                 SolveEquivalentLinearization(design.design, design.linearization);
-            WriteJsonResult(EvaluationToJson(design.design, design.linearization, solution, spec),
+            std::optional<DesignSensitivity> sensitivity;
+            if (!parameters.empty()) {
+              sensitivity = ComputeDesignSensitivity(design.design, solution, parameters);
+            }
+            WriteJsonResult(EvaluationToJson(design.design, design.linearization, solution, spec,
+                                             sensitivity ? &*sensitivity : nullptr),
                             options->output_file);
             return 0;
           }};

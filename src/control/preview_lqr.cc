@@ -72,4 +72,47 @@ PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParame
   return g;
 }
 
+PreviewLqrTangent DifferentiatePreviewLqr(const LinearHalfCar& model,
+                                          const LinearHalfCarTangent& dmodel,
+                                          const VehicleParameters& vehicle,
+                                          const VehicleParameters& dvehicle,
+                                          const ControlParameters& control,
+                                          const ControlParameters& dcontrol, double speed,
+                                          double dspeed, const PreviewLqrGains& gains,
+                                          const ModalDecomposition& closed_loop) {
+  const int n = state::kSize;
+  PreviewLqrTangent t;
+  const double L = vehicle.wheelbase();
+  const double dL = dvehicle.front.cg_distance + dvehicle.rear.cg_distance;
+  // d(L / V) = dL / V - L dV / V^2.
+  const double d_wheelbase_time = dL / speed - L * dspeed / (speed * speed);
+  if (!gains.active) {
+    t.dS = Eigen::MatrixXd::Zero(n, n);
+    t.dfeedback = Eigen::MatrixXd::Zero(2, n);
+    t.dpreview_input = Eigen::MatrixXd::Zero(2, n);
+    t.dN = Eigen::MatrixXd::Zero(n, n);
+    t.dAc = dmodel.dA;
+    t.drear_horizon = d_wheelbase_time;
+    return t;
+  }
+  const Eigen::MatrixXd dQ = LqrStateWeight(dcontrol);
+  const Eigen::Vector2d rho(control.front.control_force, control.rear.control_force);
+  const Eigen::Vector2d drho(dcontrol.front.control_force, dcontrol.rear.control_force);
+  // P = R^-1 G' row by row (R diagonal): dP = R^-1 dG' - R^-1 dR R^-1 G'.
+  t.dpreview_input = dmodel.dG.transpose();
+  for (int i = 0; i < 2; ++i) {
+    t.dpreview_input.row(i) =
+        (t.dpreview_input.row(i) - drho(i) * gains.preview_input.row(i)) / rho(i);
+  }
+  // N = G P: dN = dG P + G dP.
+  t.dN = dmodel.dG * gains.preview_input + model.G * t.dpreview_input;
+  t.dS = CareSensitivity(closed_loop, gains.S, dmodel.dA, t.dN, dQ);
+  t.dfeedback = t.dpreview_input * gains.S + gains.preview_input * t.dS;
+  t.dAc = dmodel.dA - dmodel.dG * gains.feedback - model.G * t.dfeedback;
+  t.dfront_horizon =
+      dcontrol.preview_distance / speed - control.preview_distance * dspeed / (speed * speed);
+  t.drear_horizon = t.dfront_horizon + d_wheelbase_time;
+  return t;
+}
+
 }  // namespace halfcar

@@ -42,4 +42,22 @@ PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParame
                                  const CareOptions& care_options = {},
                                  const ModalDecomposition* warm_closed_loop = nullptr);
 
+// The first-order change of the controller along a change of the design: the model's
+// matrices (dmodel), the vehicle's wheelbase (dvehicle), the LQR weights and preview distance
+// (dcontrol holds their derivatives), the speed (dspeed). `closed_loop` is the modal
+// decomposition of gains.Ac. The CARE's change is CareSensitivity; the horizons
+// T1 = P_d / V and T2 = T1 + (a + b) / V change with P_d, V and the cg distances.
+struct PreviewLqrTangent {
+  Eigen::MatrixXd dS, dfeedback, dpreview_input, dAc, dN;
+  double dfront_horizon = 0, drear_horizon = 0;
+};
+PreviewLqrTangent DifferentiatePreviewLqr(const LinearHalfCar& model,
+                                          const LinearHalfCarTangent& dmodel,
+                                          const VehicleParameters& vehicle,
+                                          const VehicleParameters& dvehicle,
+                                          const ControlParameters& control,
+                                          const ControlParameters& dcontrol, double speed,
+                                          double dspeed, const PreviewLqrGains& gains,
+                                          const ModalDecomposition& closed_loop);
+
 }  // namespace halfcar

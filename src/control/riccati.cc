@@ -358,6 +358,18 @@ std::optional<CareSolution> CareByEigenvectors(const Eigen::Ref<const MatrixXd>&
                         : CareByEigenvectorsImpl<Eigen::Dynamic>(A, B, Q, R, options);
 }
 
+Eigen::MatrixXd CareSensitivity(const ModalDecomposition& closed_loop,
+                                const Eigen::Ref<const Eigen::MatrixXd>& S,
+                                const Eigen::Ref<const Eigen::MatrixXd>& dA,
+                                const Eigen::Ref<const Eigen::MatrixXd>& dN,
+                                const Eigen::Ref<const Eigen::MatrixXd>& dQ) {
+  const MatrixXd SdA = S * dA;
+  MatrixXd C = SdA.transpose() + SdA - S * dN * S + dQ;
+  C = 0.5 * (C + C.transpose()).eval();
+  const MatrixXd dS = ModalLyap(closed_loop, C);
+  return 0.5 * (dS + dS.transpose());
+}
+
 LqrSolution Lqr(const Eigen::Ref<const MatrixXd>& A, const Eigen::Ref<const MatrixXd>& B,
                 const Eigen::Ref<const MatrixXd>& Q, const Eigen::Ref<const MatrixXd>& R) {
   CareSolution care = CareBySchur(A, B, Q, R);

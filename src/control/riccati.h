@@ -105,6 +105,17 @@ double CareRelativeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A,
                             const Eigen::Ref<const Eigen::MatrixXd>& Q,
                             const Eigen::Ref<const Eigen::MatrixXd>& S);
 
+// The change dS of the stabilizing solution S along a change (dA, dN, dQ) of the data
+// (N = B R^-1 B'): differentiating the CARE gives the Lyapunov equation
+//   Ac' dS + dS Ac + dA' S + S dA - S dN S + dQ = 0,   Ac = A - N S,
+// solved in the modal basis of Ac (`closed_loop`, which the fixed point already has): one
+// ModalLyap, a few small products.
+Eigen::MatrixXd CareSensitivity(const ModalDecomposition& closed_loop,
+                                const Eigen::Ref<const Eigen::MatrixXd>& S,
+                                const Eigen::Ref<const Eigen::MatrixXd>& dA,
+                                const Eigen::Ref<const Eigen::MatrixXd>& dN,
+                                const Eigen::Ref<const Eigen::MatrixXd>& dQ);
+
 // MATLAB's [K, S, E] = lqr(A, B, Q, R): u = -K x minimizes integral x'Qx + u'Ru.
 struct LqrSolution {
   Eigen::MatrixXd K;   // m x n, R^-1 B' S

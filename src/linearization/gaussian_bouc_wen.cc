@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/special_functions/beta.hpp>
+#include <boost/math/special_functions/digamma.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 
 namespace halfcar {
@@ -47,6 +49,75 @@ LinearizedHysteresis LinearizeBoucWen(const BoucWenParameters& p,
   out.C = p.A - p.gamma * g1 - p.beta * g2;
   out.K = -p.gamma * g3 - p.beta * g4;
   return out;
+}
+
+LinearizationJacobian LinearizeBoucWenJacobian(const BoucWenParameters& p,
+                                               const GaussianStrokeStatistics& s) {
+  const double n = p.n;
+  const double sv = s.velocity_std;
+  const double sz = s.z_std;
+  const double rho = std::clamp(s.correlation, -1.0, 1.0);
+  const double ln2 = std::log(2.0);
+  const double two_n2 = std::pow(2.0, 0.5 * n);
+  const double gamma_a = boost::math::tgamma(0.5 * (n + 2.0)) * two_n2 / M_PI;
+  const double gamma_b = boost::math::tgamma(0.5 * (n + 1.0)) * two_n2 / std::sqrt(M_PI);
+  // d ln(gamma_a) / dn and d ln(gamma_b) / dn.
+  const double dlog_a = 0.5 * boost::math::digamma(0.5 * (n + 2.0)) + 0.5 * ln2;
+  const double dlog_b = 0.5 * boost::math::digamma(0.5 * (n + 1.0)) + 0.5 * ln2;
+  const double Fs = BoucWenSineIntegral(n, rho);
+  const double one_minus = std::max(1.0 - rho * rho, 0.0);
+  const double dFs_drho = 2.0 * std::pow(one_minus, 0.5 * (n - 1.0));
+  // dF_s/dn = 2 integral_l^{pi/2} sin^n(t) ln(sin t) dt, l = acos(rho).
+  double dFs_dn = 0.0;
+  if (std::abs(rho) > 0.0) {
+    const double l = std::acos(rho);
+    auto f = [n](double t) {
+      const double st = std::sin(t);
+      return st > 0.0 ? std::pow(st, n) * std::log(st) : 0.0;
+    };
+    // The integrand is analytic on [l, pi/2] (it only flattens to theta ln theta as l -> 0):
+    // a fixed 30-point Gauss rule is exact to round-off without adaptive refinement.
+    dFs_dn = 2.0 * boost::math::quadrature::gauss<double, 30>::integrate(f, l, 0.5 * M_PI);
+  }
+  const double sz_n = std::pow(sz, n), sz_n1 = std::pow(sz, n - 1.0);
+  // (n - 1) sz^(n - 2), zero for n = 1 whatever sz.
+  const double dsz_n1 = n == 1.0 ? 0.0 : (n - 1.0) * std::pow(sz, n - 2.0);
+  const double ln_sz = sz > 0.0 ? std::log(sz) : 0.0;  // only multiplies terms that vanish at 0
+  const double H = (2.0 / n) * std::pow(one_minus, 0.5 * (n + 1.0)) + rho * Fs;
+
+  const double g1 = sz_n * gamma_a * Fs;
+  const double g2 = sz_n * gamma_b;
+  const double g3 = n * sv * sz_n1 * gamma_a * H;
+  const double g4 = n * rho * sv * sz_n1 * gamma_b;
+
+  // d g / d(sigma_v, sigma_z, rho).
+  const double g1_sz = n * sz_n1 * gamma_a * Fs, g1_rho = sz_n * gamma_a * dFs_drho;
+  const double g2_sz = n * sz_n1 * gamma_b;
+  const double g3_sv = n * sz_n1 * gamma_a * H, g3_sz = n * sv * dsz_n1 * gamma_a * H;
+  const double dH_drho = -(n + 1.0) / n * 2.0 * rho * std::pow(one_minus, 0.5 * (n - 1.0)) + Fs +
+                         rho * dFs_drho;
+  const double g3_rho = n * sv * sz_n1 * gamma_a * dH_drho;
+  const double g4_sv = n * rho * sz_n1 * gamma_b, g4_sz = n * rho * sv * dsz_n1 * gamma_b;
+  const double g4_rho = n * sv * sz_n1 * gamma_b;
+  // d g / dn.
+  const double dH_dn = -(2.0 / (n * n)) * std::pow(one_minus, 0.5 * (n + 1.0)) +
+                       (one_minus > 0.0 ? (1.0 / n) * std::pow(one_minus, 0.5 * (n + 1.0)) *
+                                              std::log(one_minus)
+                                        : 0.0) +
+                       rho * dFs_dn;
+  const double g1_n = g1 * (ln_sz + dlog_a) + sz_n * gamma_a * dFs_dn;
+  const double g2_n = g2 * (ln_sz + dlog_b);
+  const double g3_n = g3 * (1.0 / n + ln_sz + dlog_a) + n * sv * sz_n1 * gamma_a * dH_dn;
+  const double g4_n = g4 * (1.0 / n + ln_sz + dlog_b);
+
+  LinearizationJacobian J;
+  // C = A - gamma g1 - beta g2;  K = -gamma g3 - beta g4.
+  J.statistics << 0.0, -p.gamma * g1_sz - p.beta * g2_sz, -p.gamma * g1_rho,
+      -p.gamma * g3_sv - p.beta * g4_sv, -p.gamma * g3_sz - p.beta * g4_sz,
+      -p.gamma * g3_rho - p.beta * g4_rho;
+  J.law << 1.0, -g2, -g1, -p.gamma * g1_n - p.beta * g2_n,  //
+      0.0, -g4, -g3, -p.gamma * g3_n - p.beta * g4_n;
+  return J;
 }
 
 }  // namespace halfcar

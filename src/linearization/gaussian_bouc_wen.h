@@ -5,6 +5,8 @@
 // (Atalik–Utku; minimizes the mean square error for Gaussian (v, z)). Closed forms are the
 // paper's eqs. (13)-(18) with two corrections (docs/method.md §2): the first term of g3 is
 // divided by n, and l = atan2(sqrt(1 - rho^2), rho) so that rho < 0 works.
+#include <Eigen/Core>
+
 #include "model/bouc_wen.h"
 #include "model/half_car_model.h"
 
@@ -19,6 +21,16 @@ struct GaussianStrokeStatistics {
 // Equivalent (C, K) for any n >= 1. sigma_z = 0 is allowed (the limit).
 LinearizedHysteresis LinearizeBoucWen(const BoucWenParameters& p,
                                       const GaussianStrokeStatistics& s);
+
+// Partial derivatives of (C, K) = LinearizeBoucWen(p, s), in closed form for any n >= 1
+// (the n-derivative of F_s is the integral 2 * integral_l^{pi/2} sin^n ln(sin) d theta, by
+// Gauss–Legendre quadrature).
+struct LinearizationJacobian {
+  Eigen::Matrix<double, 2, 3> statistics;  // rows C, K; columns sigma_v, sigma_z, rho
+  Eigen::Matrix<double, 2, 4> law;         // rows C, K; columns A, beta, gamma, n
+};
+LinearizationJacobian LinearizeBoucWenJacobian(const BoucWenParameters& p,
+                                               const GaussianStrokeStatistics& s);
 
 // F_s = 2 * integral_l^{pi/2} sin^n(theta) d theta with l = atan2(sqrt(1 - rho^2), rho),
 // via the regularized incomplete beta function: F_s = sgn(rho) B((n+1)/2, 1/2) I_{rho^2}(1/2, (n+1)/2).

@@ -1,5 +1,5 @@
 # The half car: parameters, Bouc–Wen law, state-space models, the plain Design structs.
 halfcar_add_module(model
-  SOURCES bouc_wen.cc half_car_model.cc control_parameters.cc
-  DEPENDS base
+  SOURCES bouc_wen.cc half_car_model.cc control_parameters.cc design_parameter.cc
+  DEPENDS numerics
   LIBRARIES Eigen3::Eigen)

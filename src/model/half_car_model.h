@@ -51,6 +51,18 @@ LinearHalfCar BuildLinearHalfCar(const VehicleParameters& vehicle,
                                  const LinearizedHysteresis& front,
                                  const LinearizedHysteresis& rear);
 
+// d(A, G) along a change of the parameters: `dvehicle` holds the derivative of every field
+// of `vehicle` along the direction (zero for those that do not change), dfront / drear those
+// of the equivalent coefficients. D does not depend on the parameters.
+struct LinearHalfCarTangent {
+  StateMatrix dA = StateMatrix::Zero();
+  InputMatrix dG = InputMatrix::Zero();
+};
+LinearHalfCarTangent BuildLinearHalfCarTangent(const VehicleParameters& vehicle,
+                                               const VehicleParameters& dvehicle,
+                                               const LinearizedHysteresis& dfront,
+                                               const LinearizedHysteresis& drear);
+
 // The full nonlinear model (Bouc–Wen law for z), for time integration. The mechanical rows
 // are linear and built once; only the two hysteretic rows are evaluated pointwise.
 class NonlinearHalfCar {

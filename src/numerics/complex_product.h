@@ -27,4 +27,35 @@ Eigen::Matrix<std::complex<double>, N, N> ComplexProduct(
   }
 }
 
+// A complex matrix times a real one (and a real one times a complex one): two real products.
+template <int N>
+Eigen::Matrix<std::complex<double>, N, N> ComplexRealProduct(
+    const Eigen::Matrix<std::complex<double>, N, N>& A, const Eigen::Matrix<double, N, N>& B) {
+  if constexpr (N == Eigen::Dynamic) {
+    return A * B.template cast<std::complex<double>>();
+  } else {
+    using Real = Eigen::Matrix<double, N, N>;
+    const Real Ar = A.real(), Ai = A.imag();
+    Eigen::Matrix<std::complex<double>, N, N> C;
+    C.real() = Ar.lazyProduct(B);
+    C.imag() = Ai.lazyProduct(B);
+    return C;
+  }
+}
+
+template <int N>
+Eigen::Matrix<std::complex<double>, N, N> RealComplexProduct(
+    const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<std::complex<double>, N, N>& B) {
+  if constexpr (N == Eigen::Dynamic) {
+    return A.template cast<std::complex<double>>() * B;
+  } else {
+    using Real = Eigen::Matrix<double, N, N>;
+    const Real Br = B.real(), Bi = B.imag();
+    Eigen::Matrix<std::complex<double>, N, N> C;
+    C.real() = A.lazyProduct(Br);
+    C.imag() = A.lazyProduct(Bi);
+    return C;
+  }
+}
+
 }  // namespace halfcar

@@ -1,4 +1,5 @@
-// MakeCentralDifferenceGradient (optimizer.h): finite differences in unit coordinates.
+// MakeCentralDifferenceGradient (optimizer.h): finite differences in unit coordinates; and
+// MakeSuppliedGradient: the problem's own Jacobian through the chain rule.
 #include <algorithm>
 #include <stdexcept>
 #include <thread>
@@ -76,10 +77,35 @@ class CentralDifferenceGradient final : public GradientProvider {
   double step_;
 };
 
+class SuppliedGradient final : public GradientProvider {
+ public:
+  bool Jacobian(const Problem& problem, const Eigen::VectorXd& u, const ProblemEvaluation& center,
+                Eigen::MatrixXd& jacobian) override {
+    const Eigen::Index n = static_cast<Eigen::Index>(problem.variables.size());
+    if (!center.ok || center.jacobian.rows() != center.metrics.size() ||
+        center.jacobian.cols() != n) {
+      return false;
+    }
+    for (const Objective& o : problem.objectives) {
+      if (!center.jacobian.row(o.metric).allFinite()) return false;
+    }
+    for (const Constraint& c : problem.constraints) {
+      if (!center.jacobian.row(c.metric).allFinite()) return false;
+    }
+    // d metric / du = d metric / dx * dx / du.
+    jacobian = center.jacobian * UnitScale(problem, FromUnit(problem, u)).asDiagonal();
+    return true;
+  }
+};
+
 }  // namespace
 
 std::unique_ptr<GradientProvider> MakeCentralDifferenceGradient(int threads, double step) {
   return std::make_unique<CentralDifferenceGradient>(threads, step);
+}
+
+std::unique_ptr<GradientProvider> MakeSuppliedGradient() {
+  return std::make_unique<SuppliedGradient>();
 }
 
 }  // namespace halfcar

@@ -52,6 +52,17 @@ bool OptimizerOptions::IsValid(std::string* why) const {
          CheckSetting("seed", seed, NumberRule::Count(0, 2147483647), why);
 }
 
+const char* ToString(GradientMethod method) {
+  return method == GradientMethod::kExact ? "exact" : "finite_difference";
+}
+
+bool OptimizerOptions::UsesGradient() const {
+  if (library == OptimizerLibrary::kIpopt) return true;
+  internal::NloptAlgorithmChoice choice;
+  std::string error;
+  return internal::ParseNloptAlgorithm(algorithm, choice, error) && choice.uses_gradient;
+}
+
 std::string OptimizerOptions::AlgorithmName() const {
   return library == OptimizerLibrary::kIpopt ? "ipopt" : algorithm;
 }
@@ -105,7 +116,10 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
   }
 
   const auto inequalities = internal::MakeInequalities(problem);
-  std::unique_ptr<GradientProvider> gradient = MakeCentralDifferenceGradient();
+  std::unique_ptr<GradientProvider> gradient =
+      options.gradient == GradientMethod::kExact && problem.supplies_jacobian
+          ? MakeSuppliedGradient()
+          : MakeCentralDifferenceGradient();
   OptimizationResult best;
   bool have_best = false;
   int evaluations = 0, failed = 0;

@@ -29,10 +29,23 @@ class GradientProvider {
 std::unique_ptr<GradientProvider> MakeCentralDifferenceGradient(int threads = 0,
                                                                 double step = 1e-5);
 
+// The Jacobian the problem supplied with the center evaluation, in unit coordinates (chain
+// rule through UnitScale). Fails when the evaluation carries none or its needed rows are
+// not finite.
+std::unique_ptr<GradientProvider> MakeSuppliedGradient();
+
 enum class OptimizerLibrary { kIpopt, kNlopt };
 const char* ToString(OptimizerLibrary library);  // "ipopt", "nlopt"
 
 // Settings of one optimization (the `optimizer` block of a study; field names are its keys).
+// How gradient-based algorithms get the metrics' derivatives.
+enum class GradientMethod {
+  kExact,             // the problem's own Jacobian (Problem::supplies_jacobian); a problem
+                      // without one is differentiated by central differences
+  kFiniteDifference,  // central differences in unit coordinates, 2 evaluations per variable
+};
+const char* ToString(GradientMethod method);  // "exact", "finite_difference"
+
 struct OptimizerOptions {
   OptimizerLibrary library = OptimizerLibrary::kIpopt;
   std::string algorithm = "LD_SLSQP"; // NLopt algorithm name (ignored by Ipopt)
@@ -44,8 +57,12 @@ struct OptimizerOptions {
   double max_time = 0;                // [s] >= 0, 0 = no limit
   int starts = 1;                     // in [1, 1000]; > 1: extra starts uniform in the unit box
   unsigned seed = 1;                  // for the extra starts and stochastic algorithms
+  GradientMethod gradient = GradientMethod::kExact;
   bool verbose = false;
 
+  // Whether the algorithm uses derivatives (Ipopt, NLopt's LD_/GD_ algorithms and wrappers
+  // around them); derivative-free ones never ask for a gradient.
+  bool UsesGradient() const;
   // On failure *why names the field ("starts: 0 is not allowed (expected ...)").
   bool IsValid(std::string* why) const;
   // "ipopt" or the NLopt algorithm name, as reports show it.

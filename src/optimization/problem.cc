@@ -116,6 +116,17 @@ std::string CheckProblem(const Problem& problem) {
   return "";
 }
 
+Eigen::VectorXd UnitScale(const Problem& problem, const Eigen::VectorXd& x) {
+  CheckSize(problem, x, "point");
+  Eigen::VectorXd scale(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const Variable& v = problem.variables[static_cast<size_t>(i)];
+    scale[i] = v.scale == VariableScale::kLog ? x[i] * std::log(10.0) * std::log10(v.upper / v.lower)
+                                              : v.upper - v.lower;
+  }
+  return scale;
+}
+
 std::vector<ProblemEvaluation> EvaluateBatch(const Problem& problem,
                                              const std::vector<Eigen::VectorXd>& xs,
                                              int threads) {

@@ -29,6 +29,9 @@ struct ProblemEvaluation {
   std::string reason;            // why it failed (empty when ok)
   Eigen::VectorXd metrics;       // all metrics, indexed like Problem::metric_names
   double wall_time = 0;          // [s]
+  // d metrics / d variables in physical units (metrics x variables), when the problem
+  // supplies exact derivatives (Problem::supplies_jacobian); NaN rows for metrics without one.
+  Eigen::MatrixXd jacobian;
 };
 
 struct Objective {
@@ -57,6 +60,9 @@ struct Problem {
   // is spread. When unset, EvaluateBatch calls `evaluate` on a pool of threads.
   std::function<std::vector<ProblemEvaluation>(const std::vector<Eigen::VectorXd>& xs)>
       evaluate_batch;
+  // Whether every evaluation carries its Jacobian (exact derivatives of the objectives' and
+  // constraints' metrics at least); the optimizers then need no finite differences.
+  bool supplies_jacobian = false;
 };
 
 // The evaluations of `xs` in their order: problem.evaluate_batch if set, else
@@ -70,6 +76,10 @@ std::vector<ProblemEvaluation> EvaluateBatch(const Problem& problem,
 // (log10 for log-scaled variables) and back.
 Eigen::VectorXd ToUnit(const Problem& problem, const Eigen::VectorXd& x);
 Eigen::VectorXd FromUnit(const Problem& problem, const Eigen::VectorXd& u);
+
+// dx/du of FromUnit at physical point x: per variable (upper - lower) on a linear scale,
+// x ln(10) log10(upper / lower) on a log scale.
+Eigen::VectorXd UnitScale(const Problem& problem, const Eigen::VectorXd& x);
 
 // Empty if the problem is well formed (bounds ordered, log bounds positive, initial inside,
 // metric indices valid, constraint min <= max, evaluate set), else a one-line message naming

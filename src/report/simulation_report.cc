@@ -11,18 +11,6 @@
 
 namespace halfcar {
 
-nlohmann::json OutputVectorToJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  namespace o = output;
-  HalfCarResponse r;
-  r.front = {v(o::kFrontTyreDeflection), v(o::kFrontStroke), v(o::kFrontControlForce),
-             v(o::kFrontHysteretic), v(o::kFrontStrokeVelocity)};
-  r.rear = {v(o::kRearTyreDeflection), v(o::kRearStroke), v(o::kRearControlForce),
-            v(o::kRearHysteretic), v(o::kRearStrokeVelocity)};
-  r.heave_acceleration = v(o::kHeaveAcceleration);
-  r.pitch_acceleration = v(o::kPitchAcceleration);
-  return RmsToJson(r);
-}
-
 namespace {
 // Leafwise [lo, hi] of two trees of the same shape.
 nlohmann::json ZipIntervals(const nlohmann::json& lo, const nlohmann::json& hi) {
@@ -41,9 +29,9 @@ nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions
   const MonteCarloResult& result = simulation.monte_carlo;
   const RmsStatistics& s = result.statistics;
   nlohmann::json out;
-  out["rms"] = OutputVectorToJson(s.rms);
-  out["rms_stderr"] = OutputVectorToJson(s.standard_error);
-  out["rms_ci95"] = ZipIntervals(OutputVectorToJson(s.lower), OutputVectorToJson(s.upper));
+  out["rms"] = OutputTreeToJson(s.rms);
+  out["rms_stderr"] = OutputTreeToJson(s.standard_error);
+  out["rms_ci95"] = ZipIntervals(OutputTreeToJson(s.lower), OutputTreeToJson(s.upper));
   out["equivalent_linear"] = EvaluationToJson(design, linearization, linear, spec);
   nlohmann::json band = {{"cutoff_frequency", options.road.cutoff_frequency},
                          {"rms", RmsToJson(band_limited)}};

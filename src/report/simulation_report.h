@@ -4,12 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "report/evaluation_report.h"
 #include "simulation/design_simulation.h"
 
 namespace halfcar {
-
-// rms-shaped tree (as in `evaluate`) from a vector in output:: ordering.
-nlohmann::json OutputVectorToJson(const Eigen::Ref<const Eigen::VectorXd>& values);
 
 // The simulate document: rms, rms_stderr, rms_ci95, equivalent_linear (the evaluate result),
 // band_limited_linear, monte_carlo (settings and run facts), realizations, seed, spec, version.

@@ -27,6 +27,32 @@ void HalfCarOutputMatrices(const VehicleParameters& vehicle, const PreviewLqrGai
   Or.row(o::kPitchAcceleration) = PitchFromAxles(vehicle, front_acc_r, rear_acc_r);
 }
 
+void HalfCarOutputMatricesTangent(const VehicleParameters& vehicle,
+                                  const VehicleParameters& dvehicle, const PreviewLqrGains& gains,
+                                  const PreviewLqrTangent& dgains, Eigen::MatrixXd& dOx,
+                                  Eigen::MatrixXd& dOr) {
+  namespace o = output;
+  using namespace state;
+  dOx = Eigen::MatrixXd::Zero(o::kCount, kSize);
+  dOr = Eigen::MatrixXd::Zero(o::kCount, kSize);
+  dOx.middleRows(o::kFrontControlForce, 2) = -dgains.dfeedback;
+  dOr.middleRows(o::kFrontControlForce, 2) = -dgains.dpreview_input;
+  // heave = (b f + a r) / L, pitch = (f - r) / L with f, r the body-acceleration rows above
+  // the axles and L = a + b.
+  const double a = vehicle.front.cg_distance, b = vehicle.rear.cg_distance, L = a + b;
+  const double da = dvehicle.front.cg_distance, db = dvehicle.rear.cg_distance, dL = da + db;
+  auto rows = [&](const Eigen::RowVectorXd& f, const Eigen::RowVectorXd& r,
+                  const Eigen::RowVectorXd& df, const Eigen::RowVectorXd& dr, Eigen::MatrixXd& out) {
+    out.row(o::kHeaveAcceleration) =
+        (db * f + b * df + da * r + a * dr) / L - (b * f + a * r) * (dL / (L * L));
+    out.row(o::kPitchAcceleration) = (df - dr) / L - (f - r) * (dL / (L * L));
+  };
+  rows(gains.Ac.row(kFrontBodyVelocity), gains.Ac.row(kRearBodyVelocity),
+       dgains.dAc.row(kFrontBodyVelocity), dgains.dAc.row(kRearBodyVelocity), dOx);
+  rows(-gains.N.row(kFrontBodyVelocity), -gains.N.row(kRearBodyVelocity),
+       -dgains.dN.row(kFrontBodyVelocity), -dgains.dN.row(kRearBodyVelocity), dOr);
+}
+
 std::vector<RoadStepHit> HalfCarRoadHits(const LinearHalfCar& model,
                                          const PreviewLqrGains& gains) {
   std::vector<RoadStepHit> hits(2);

@@ -74,6 +74,12 @@ struct HalfCarResponse {
 void HalfCarOutputMatrices(const VehicleParameters& vehicle, const PreviewLqrGains& gains,
                            Eigen::MatrixXd& Ox, Eigen::MatrixXd& Or);
 
+// The change of (Ox, Or) along a change of the controller (dgains) and of the cg distances.
+void HalfCarOutputMatricesTangent(const VehicleParameters& vehicle,
+                                  const VehicleParameters& dvehicle, const PreviewLqrGains& gains,
+                                  const PreviewLqrTangent& dgains, Eigen::MatrixXd& dOx,
+                                  Eigen::MatrixXd& dOr);
+
 // Road-step hits of the front and rear wheel for `gains` (times, jumps, preview flags).
 std::vector<RoadStepHit> HalfCarRoadHits(const LinearHalfCar& model, const PreviewLqrGains& gains);
 

@@ -152,6 +152,7 @@ EquivalentLinearSolution SolveEquivalentLinearization(const Design& d,
       HalfCarOutputMatrices(d.vehicle, sol.gains, Ox, Or);
       sol.response = HalfCarResponseFromGramian(v.response->Gramian(Ox, Or), d.control, d.road,
                                                 sol.gains.active);
+      sol.closed_loop = v.response->modes();
       return sol;
     }
     last_good_x = x;

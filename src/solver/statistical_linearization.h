@@ -49,6 +49,7 @@ struct EquivalentLinearSolution {
   LinearHalfCar model;            // equivalent linear model at (front, rear)
   PreviewLqrGains gains;          // controller designed on it
   HalfCarResponse response;       // response of that closed loop
+  ModalDecomposition closed_loop; // modes of gains.Ac (the sensitivities work in them)
 };
 
 // Runs the fixed point for `design`. Throws SolverError (with the iteration and the last

@@ -116,6 +116,9 @@ OptimizerOptions ReadOptimizer(ObjectReader r) {
   o.starts = r.IntegerOr("starts", o.starts);
   const int seed = r.IntegerOr("seed", 1);
   o.seed = seed < 0 ? ~0u : static_cast<unsigned>(seed);
+  o.gradient = r.ChoiceOr("gradient", "exact", {"exact", "finite_difference"}) == "exact"
+                   ? GradientMethod::kExact
+                   : GradientMethod::kFiniteDifference;
   o.verbose = r.BooleanOr("verbose", o.verbose);
   r.Finish();
   if (std::string why; !o.IsValid(&why)) r.Reject(why);

@@ -9,10 +9,22 @@
 #include "base/errors.h"
 #include "base/parallel_for.h"
 #include "report/evaluation_report.h"
+#include "solver/sensitivity.h"
+#include "spec/design_pointer.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
 
 namespace halfcar {
+
+namespace {
+
+std::string GradientKey(const std::vector<DesignParameter>& parameters) {
+  std::string key;
+  for (const DesignParameter& p : parameters) key += (key.empty() ? "" : ",") + PointerOf(p);
+  return key;
+}
+
+}  // namespace
 
 const char* ToString(EvaluationSource source) {
   switch (source) {
@@ -34,6 +46,10 @@ void DesignEvaluator::SetMetrics(std::vector<std::string> metric_names,
   required_ = std::move(required);
 }
 
+void DesignEvaluator::SetGradient(std::vector<DesignParameter> parameters) {
+  gradient_ = std::move(parameters);
+}
+
 void DesignEvaluator::SetFixed(std::vector<std::string> paths, std::vector<double> values) {
   fixed_paths_ = std::move(paths);
   fixed_values_ = std::move(values);
@@ -51,7 +67,10 @@ nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values,
 
 DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values) {
   const nlohmann::json design = DesignAt(values);
-  const std::string key = CanonicalDesignText(design);
+  // A record with gradients answers more than one without: they are different records.
+  const std::string key =
+      (gradient_.empty() ? "" : "gradient " + GradientKey(gradient_) + " ") +
+      CanonicalDesignText(design);
   if (store_) {
     if (auto stored = store_->Find(key)) {
       DesignOutcome o;
@@ -70,7 +89,12 @@ DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values)
   try {
     const DesignSpec d = ParseDesignSpec(design, base_dir_);
     const EquivalentLinearSolution e = SolveEquivalentLinearization(d.design, d.linearization);
-    o.output = EvaluationToJson(d.design, d.linearization, e, nullptr);
+    if (gradient_.empty()) {
+      o.output = EvaluationToJson(d.design, d.linearization, e, nullptr);
+    } else {
+      const DesignSensitivity s = ComputeDesignSensitivity(d.design, e, gradient_);
+      o.output = EvaluationToJson(d.design, d.linearization, e, nullptr, &s);
+    }
     o.output.erase("spec");
     o.ok = true;
   } catch (const InputError& e) {
@@ -102,6 +126,20 @@ ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
   if (!outcome.ok) return e;
   for (size_t i = 0; i < metric_names_.size(); ++i) {
     if (auto v = ReadMetric(outcome.output, metric_names_[i])) e.metrics[i] = *v;
+  }
+  if (!gradient_.empty()) {
+    const nlohmann::json* g = outcome.output.contains("gradient") ? &outcome.output["gradient"] : nullptr;
+    e.jacobian = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(metric_names_.size()),
+                                           static_cast<Eigen::Index>(gradient_.size()),
+                                           std::numeric_limits<double>::quiet_NaN());
+    for (size_t i = 0; g && i < metric_names_.size(); ++i) {
+      const auto row = g->find(metric_names_[i]);
+      if (row == g->end()) continue;
+      for (size_t k = 0; k < gradient_.size(); ++k) {
+        const auto v = row->find(PointerOf(gradient_[k]));
+        if (v != row->end() && v->is_number()) e.jacobian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = v->get<double>();
+      }
+    }
   }
   for (const auto& metric : required_) {
     const auto v = ReadMetric(outcome.output, metric);

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "model/design_parameter.h"
 #include "optimization/problem.h"
 #include "study/evaluation_store.h"
 
@@ -52,6 +53,12 @@ class DesignEvaluator {
                   std::vector<std::string> variable_paths, EvaluationStore* store);
 
   void SetMetrics(std::vector<std::string> metric_names, std::vector<std::string> required);
+  // Exact derivatives of every output with respect to the variables (which must all name
+  // continuous design fields, in this order): each evaluation then also carries its
+  // "gradient" block and ProblemEvaluation::jacobian. Records computed with and without
+  // gradients are kept apart in the store. Not thread-safe.
+  void SetGradient(std::vector<DesignParameter> parameters);
+  bool gradient() const { return !gradient_.empty(); }
   // Values applied before the variables (the for_each path); not thread-safe.
   void SetFixed(std::vector<std::string> paths, std::vector<double> values);
 
@@ -91,6 +98,7 @@ class DesignEvaluator {
   std::vector<std::string> variable_paths_;
   EvaluationStore* store_;
   std::vector<std::string> metric_names_, required_;
+  std::vector<DesignParameter> gradient_;
   std::vector<std::string> fixed_paths_;
   std::vector<double> fixed_values_;
   mutable std::mutex mutex_;

@@ -22,8 +22,8 @@ nlohmann::json Simulate(const StudySpec& spec, const DesignSpec& design, FirstRe
   const DesignSimulation s = SimulateDesign(design.design, design.linearization,
                                             spec.monte_carlo_options, nullptr, first);
   const RmsStatistics& statistics = s.monte_carlo.statistics;
-  return {{"rms", OutputVectorToJson(statistics.rms)},
-          {"rms_stderr", OutputVectorToJson(statistics.standard_error)},
+  return {{"rms", OutputTreeToJson(statistics.rms)},
+          {"rms_stderr", OutputTreeToJson(statistics.standard_error)},
           {"equivalent_linear", RmsToJson(s.linear.response)},
           {"band_limited_linear", RmsToJson(s.band_limited)},
           {"realizations", statistics.realizations},

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "base/errors.h"
+#include "report/evaluation_report.h"
+#include "spec/design_pointer.h"
 #include "spec/json_pointer.h"
 #include "spec/json_reader.h"
 #include "study/sweep.h"
@@ -44,7 +47,49 @@ nlohmann::json CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
 
 std::vector<double> ToStd(const Eigen::VectorXd& x) { return {x.data(), x.data() + x.size()}; }
 
+bool Controlled(const StudySpec& spec) {
+  const nlohmann::json* law = spec.design.contains("control") ? &spec.design["control"] : nullptr;
+  return law && law->value("law", "") == "preview_lqr";
+}
+
+// The design fields the variables name, for exact gradients; InputError naming the variable
+// (or the metric) that has no exact derivative.
+std::vector<DesignParameter> GradientParameters(const StudySpec& spec) {
+  const std::string hint = " (or \"gradient\": \"finite_difference\" in /study/optimizer)";
+  std::vector<DesignParameter> parameters;
+  for (size_t i = 0; i < spec.variables.size(); ++i) {
+    const std::optional<DesignParameter> p = DesignParameterAt(spec.variables[i].path);
+    if (!p) {
+      Fail("/study/variables/" + std::to_string(i) + "/path", spec.variables[i].path,
+           "a continuous design field for exact gradients" + hint);
+    }
+    parameters.push_back(*p);
+  }
+  const std::vector<std::string> outputs = DifferentiableOutputs(Controlled(spec));
+  auto check = [&](const std::string& path, const std::string& metric) {
+    if (std::find(outputs.begin(), outputs.end(), metric) == outputs.end()) {
+      Fail(path, metric, "a metric with an exact derivative: the rms tree, /performance_index "
+                         "or /linearization/<axle>/C_eq, K_eq" + hint);
+    }
+  };
+  for (size_t i = 0; i < spec.objectives.size(); ++i) {
+    check("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric);
+  }
+  for (size_t i = 0; i < spec.constraints.size(); ++i) {
+    check("/study/constraints/" + std::to_string(i) + "/metric", spec.constraints[i].metric);
+  }
+  return parameters;
+}
+
 }  // namespace
+
+bool UsesExactGradient(const StudySpec& spec) {
+  const bool gradient_based =
+      (spec.kind == StudyKind::kOptimize && spec.optimizer.UsesGradient()) ||
+      (spec.kind == StudyKind::kPareto && spec.pareto.method != ParetoMethod::kNsga2 &&
+       spec.pareto.optimizer.UsesGradient());
+  return gradient_based && spec.optimizer.gradient == GradientMethod::kExact;
+}
 
 int StudyProblem::MetricIndex(const std::string& metric) const {
   return static_cast<int>(std::find(metrics.begin(), metrics.end(), metric) - metrics.begin());
@@ -64,8 +109,10 @@ std::vector<double> FirstDesignValues(const StudySpec& spec) {
 
 StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator, int threads) {
   StudyProblem s;
+  const bool exact = UsesExactGradient(spec);
+  if (exact) evaluator.SetGradient(GradientParameters(spec));
   s.first_output = CheckMetrics(spec, evaluator, FirstDesignValues(spec));
-  s.metrics = NumericLeaves(s.first_output, {"/spec", "/version"});
+  s.metrics = NumericLeaves(s.first_output, {"/spec", "/version", "/gradient"});
   std::vector<std::string> required;
   for (const auto& o : spec.objectives) required.push_back(o.metric);
   for (const auto& k : spec.constraints) required.push_back(k.metric);
@@ -81,6 +128,7 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
   for (const auto& k : spec.constraints) {
     p.constraints.push_back({s.MetricIndex(k.metric), k.min, k.max, k.scale});
   }
+  p.supplies_jacobian = exact;
   p.evaluate = [&evaluator](const Eigen::VectorXd& x) { return evaluator.Evaluate(ToStd(x)); };
   p.evaluate_batch = [&evaluator, threads](const std::vector<Eigen::VectorXd>& xs) {
     std::vector<std::vector<double>> points;

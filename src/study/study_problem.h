@@ -29,6 +29,10 @@ struct StudyProblem {
 // cannot be evaluated at all. Batches of designs are evaluated on `threads` threads.
 StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator, int threads);
 
+// Whether the study's optimizer gets exact gradients: a gradient-based optimize or Pareto
+// study (Ipopt, NLopt LD_/GD_) whose optimizer block does not ask for finite differences.
+bool UsesExactGradient(const StudySpec& spec);
+
 // The design values where the study starts: the first sweep point, or the initial values.
 std::vector<double> FirstDesignValues(const StudySpec& spec);
 

@@ -290,6 +290,9 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
   nlohmann::json summary;
   summary["optimizer"] = {{"library", ToString(options.library)},
                           {"algorithm", options.AlgorithmName()},
+                          {"gradient", !options.UsesGradient() ? "none"
+                                       : UsesExactGradient(spec_) ? "exact"
+                                                                  : "finite_difference"},
                           {"relative_tolerance", options.relative_tolerance},
                           {"max_evaluations", options.max_evaluations},
                           {"starts", options.starts}};
@@ -417,7 +420,10 @@ nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
                            {"message", r.message}};
   if (options.method != ParetoMethod::kNsga2) {
     pareto["optimizer"] = {{"library", ToString(options.optimizer.library)},
-                           {"algorithm", options.optimizer.AlgorithmName()}};
+                           {"algorithm", options.optimizer.AlgorithmName()},
+                           {"gradient", !options.optimizer.UsesGradient() ? "none"
+                                        : UsesExactGradient(spec_)       ? "exact"
+                                                                         : "finite_difference"}};
   }
   if (r.knee >= 0) {
     const auto x = ToStd(r.x[static_cast<size_t>(r.knee)]);

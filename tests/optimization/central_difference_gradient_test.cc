@@ -99,7 +99,7 @@ TEST(CentralDifferenceGradient, FailedNeighbourFallsBackToOneSide) {
   const auto evaluate = problem.evaluate;
   // Designs with x0 > 4.2 fail; the center sits just below.
   problem.evaluate = [evaluate](const Eigen::VectorXd& x) {
-    if (x[0] > 4.2) return ProblemEvaluation{false, "region fails", {}, 0};
+    if (x[0] > 4.2) return ProblemEvaluation{false, "region fails", {}, 0, {}};
     return evaluate(x);
   };
   const double u0 = (4.2 - 2) / 4 - 1e-6;

@@ -113,7 +113,7 @@ Problem FailingQuadratic(std::atomic<int>& failures, bool near_optimum) {
     const bool along = near_optimum ? x[0] > 1.8 && x[0] + x[1] > 1.95 : x[0] > 2.0;
     if ((x - Eigen::Vector2d(0.52, -0.87)).norm() < 0.25 || x[0] + x[1] > 2.2 || along) {
       ++failures;
-      return ProblemEvaluation{false, "no stabilizing controller", {}, 0};
+      return ProblemEvaluation{false, "no stabilizing controller", {}, 0, {}};
     }
     return evaluate(x);
   };

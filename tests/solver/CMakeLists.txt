@@ -1,1 +1,2 @@
 halfcar_add_test(statistical_linearization_test)
+halfcar_add_test(sensitivity_test)

@@ -156,6 +156,66 @@ TEST(RunStudy, OptimizeFindsTheClosedFormOptimalDamping) {
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(options.out_dir) / "convergence.csv"));
 }
 
+// Exact gradients: Ipopt reaches the same closed-form optimum as with central differences,
+// in fewer evaluations (a gradient counts as one evaluation instead of 2 per variable).
+TEST(RunStudy, ExactGradientsReachTheOptimumInFewerEvaluations) {
+  const double ms = 730 * 1.803 / (1.011 + 1.803), mu = 40, M = ms + mu, kt = 175500, ks = 19960;
+  const double A = mu + ks * ks * M * M * M / (kt * kt * ms * ms) - 2 * ks * mu * M / (kt * ms);
+  const double B = M * M / (kt * ms * ms);
+  const double c_star = std::sqrt(A / B);
+  nlohmann::json doc = QuarterCarSweep();
+  doc["name"] = "gradients";
+  doc["study"] = nlohmann::json::parse(R"({
+    "kind": "optimize",
+    "variables": [{"path": "/vehicle/front/damping", "lower": 300, "upper": 6000, "initial": 1000,
+                   "scale": "log"}],
+    "objectives": [{"metric": "/rms/front/tyre_deflection"}],
+    "optimizer": {"library": "ipopt", "relative_tolerance": 1e-10}})");
+  long evaluations[2];
+  double optimum[2];
+  for (int route = 0; route < 2; ++route) {
+    doc["study"]["optimizer"]["gradient"] = route == 0 ? "exact" : "finite_difference";
+    RunOptions options;
+    options.out_dir = testing::FreshDir(route == 0 ? "runner_exact" : "runner_fd").string();
+    options.plots = false;
+    options.progress = false;
+    const RunResult r = RunStudy(ParseStudySpec(doc, ""), options);
+    ASSERT_TRUE(r.summary["result"]["success"].get<bool>()) << r.summary["result"].dump();
+    EXPECT_EQ(r.summary["optimizer"]["gradient"], route == 0 ? "exact" : "finite_difference");
+    evaluations[route] = r.evaluations;
+    optimum[route] = r.summary["result"]["best"]["values"]["/vehicle/front/damping"];
+  }
+  EXPECT_NEAR(optimum[0], c_star, 2e-3 * c_star);
+  EXPECT_NEAR(optimum[1], c_star, 2e-3 * c_star);
+  EXPECT_LT(evaluations[0], evaluations[1]);
+}
+
+// A metric without an exact derivative cannot drive an exact-gradient optimizer.
+TEST(RunStudy, ExactGradientsNeedDifferentiableMetricsAndVariables) {
+  nlohmann::json doc = QuarterCarSweep();
+  doc["study"] = nlohmann::json::parse(R"({
+    "kind": "optimize",
+    "variables": [{"path": "/vehicle/front/damping", "lower": 300, "upper": 6000, "initial": 1000}],
+    "objectives": [{"metric": "/controller/spectral_abscissa"}],
+    "optimizer": {"library": "ipopt"}})");
+  RunOptions options;
+  options.out_dir = testing::FreshDir("runner_exact_bad").string();
+  options.plots = false;
+  options.progress = false;
+  try {
+    RunStudy(ParseStudySpec(doc, ""), options);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/study/objectives/0/metric: \"/controller/spectral_abscissa\" "
+                                          "is not allowed (expected a metric with an exact derivative",
+                                          0),
+              0u)
+        << e.what();
+  }
+  doc["study"]["optimizer"]["gradient"] = "finite_difference";
+  EXPECT_NO_THROW(RunStudy(ParseStudySpec(doc, ""), options));
+}
+
 // for_each: one optimization per speed, each reported with its own speed. The quarter car's
 // optimal damping does not depend on the speed (q scales the objective), so every run must
 // find the same cs*, and each run's best design must carry its for_each value.

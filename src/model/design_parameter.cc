@@ -1,0 +1,117 @@
+#include "model/design_parameter.h"
+
+namespace halfcar {
+
+namespace {
+
+AxleParameters& AxleOf(Design& d, int axle) { return axle == 0 ? d.vehicle.front : d.vehicle.rear; }
+AxleWeights& WeightsOf(Design& d, int axle) { return axle == 0 ? d.control.front : d.control.rear; }
+
+}  // namespace
+
+Design ZeroDesignTangent() {
+  Design d;
+  for (AxleParameters* a : {&d.vehicle.front, &d.vehicle.rear}) {
+    *a = AxleParameters{};
+    a->cg_distance = a->unsprung_mass = a->tyre_stiffness = a->damping = a->stiffness = 0;
+    a->alpha = 0;
+    a->bouc_wen = {0, 0, 0, 0};
+  }
+  d.vehicle.sprung_mass = d.vehicle.pitch_inertia = 0;
+  d.road = {0, 0};
+  d.control.preview_distance = 0;
+  d.control.front = d.control.rear = {0, 0, 0};
+  return d;
+}
+
+bool DesignParameter::per_axle() const {
+  switch (field) {
+    case DesignField::kSprungMass:
+    case DesignField::kPitchInertia:
+    case DesignField::kRoughness:
+    case DesignField::kSpeed:
+    case DesignField::kPreviewDistance:
+      return false;
+    default:
+      return true;
+  }
+}
+
+double& ValueOf(Design& d, DesignParameter p) {
+  switch (p.field) {
+    case DesignField::kSprungMass: return d.vehicle.sprung_mass;
+    case DesignField::kPitchInertia: return d.vehicle.pitch_inertia;
+    case DesignField::kCgDistance: return AxleOf(d, p.axle).cg_distance;
+    case DesignField::kUnsprungMass: return AxleOf(d, p.axle).unsprung_mass;
+    case DesignField::kTyreStiffness: return AxleOf(d, p.axle).tyre_stiffness;
+    case DesignField::kDamping: return AxleOf(d, p.axle).damping;
+    case DesignField::kStiffness: return AxleOf(d, p.axle).stiffness;
+    case DesignField::kAlpha: return AxleOf(d, p.axle).alpha;
+    case DesignField::kBoucWenA: return AxleOf(d, p.axle).bouc_wen.A;
+    case DesignField::kBoucWenBeta: return AxleOf(d, p.axle).bouc_wen.beta;
+    case DesignField::kBoucWenGamma: return AxleOf(d, p.axle).bouc_wen.gamma;
+    case DesignField::kBoucWenN: return AxleOf(d, p.axle).bouc_wen.n;
+    case DesignField::kRoughness: return d.road.roughness;
+    case DesignField::kSpeed: return d.road.speed;
+    case DesignField::kPreviewDistance: return d.control.preview_distance;
+    case DesignField::kWeightTyreDeflection: return WeightsOf(d, p.axle).tyre_deflection;
+    case DesignField::kWeightSuspensionStroke: return WeightsOf(d, p.axle).suspension_stroke;
+    case DesignField::kWeightControlForce: return WeightsOf(d, p.axle).control_force;
+  }
+  return d.vehicle.sprung_mass;
+}
+
+double ValueOf(const Design& d, DesignParameter p) { return ValueOf(const_cast<Design&>(d), p); }
+
+Design UnitDesignTangent(DesignParameter p) {
+  Design d = ZeroDesignTangent();
+  ValueOf(d, p) = 1.0;
+  return d;
+}
+
+std::vector<DesignParameter> AllDesignParameters() {
+  using F = DesignField;
+  std::vector<DesignParameter> all = {{F::kSprungMass, 0}, {F::kPitchInertia, 0}};
+  for (int axle = 0; axle < 2; ++axle) {
+    for (F f : {F::kCgDistance, F::kUnsprungMass, F::kTyreStiffness, F::kDamping, F::kStiffness,
+                F::kAlpha, F::kBoucWenA, F::kBoucWenBeta, F::kBoucWenGamma, F::kBoucWenN}) {
+      all.push_back({f, axle});
+    }
+  }
+  all.push_back({F::kRoughness, 0});
+  all.push_back({F::kSpeed, 0});
+  all.push_back({F::kPreviewDistance, 0});
+  for (int axle = 0; axle < 2; ++axle) {
+    for (F f : {F::kWeightTyreDeflection, F::kWeightSuspensionStroke, F::kWeightControlForce}) {
+      all.push_back({f, axle});
+    }
+  }
+  return all;
+}
+
+std::string Describe(DesignParameter p) {
+  const std::string axle = p.axle == 0 ? "front " : "rear ";
+  switch (p.field) {
+    case DesignField::kSprungMass: return "sprung mass";
+    case DesignField::kPitchInertia: return "pitch inertia";
+    case DesignField::kCgDistance: return axle + "cg distance";
+    case DesignField::kUnsprungMass: return axle + "unsprung mass";
+    case DesignField::kTyreStiffness: return axle + "tyre stiffness";
+    case DesignField::kDamping: return axle + "damping";
+    case DesignField::kStiffness: return axle + "stiffness";
+    case DesignField::kAlpha: return axle + "alpha";
+    case DesignField::kBoucWenA: return axle + "Bouc-Wen A";
+    case DesignField::kBoucWenBeta: return axle + "Bouc-Wen beta";
+    case DesignField::kBoucWenGamma: return axle + "Bouc-Wen gamma";
+    case DesignField::kBoucWenN: return axle + "Bouc-Wen n";
+    case DesignField::kRoughness: return "road roughness";
+    case DesignField::kSpeed: return "road speed";
+    case DesignField::kPreviewDistance: return "preview distance";
+    case DesignField::kWeightTyreDeflection: return axle + "tyre deflection weight";
+    case DesignField::kWeightSuspensionStroke: return axle + "suspension stroke weight";
+    case DesignField::kWeightControlForce: return axle + "control force weight";
+  }
+  return "?";
+}
+
+}  // namespace halfcar
