@@ -2,6 +2,8 @@
 # Sets up, builds and runs the whole test suite, twice:
 #   1. build/           Release, warnings as errors: every test (C++, scripts, schema, install);
 #   2. build-sanitize/  Debug (-O1) with AddressSanitizer + UndefinedBehaviorSanitizer and
+#                       (warnings there are not errors: GCC 12 reports false positives of
+#                       -Wmaybe-uninitialized under the sanitizers)
 #                       Eigen's assertions: every test but those labelled `long`.
 # HALFCAR_SANITIZE_TESTS=0 skips the second pass (a quick local run).
 set -euo pipefail
@@ -15,7 +17,7 @@ cmake --build "$root/build" --parallel "$jobs"
 
 if [ "${HALFCAR_SANITIZE_TESTS:-1}" != 0 ]; then
   cmake -S "$root" -B "$root/build-sanitize" -DCMAKE_BUILD_TYPE=Debug \
-        "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DHALFCAR_SANITIZE=ON -DHALFCAR_WERROR=ON \
+        "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DHALFCAR_SANITIZE=ON -DHALFCAR_WERROR=OFF \
         -DHALFCAR_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build "$root/build-sanitize" --parallel "$jobs"
   (cd "$root/build-sanitize" &&
