@@ -2,9 +2,9 @@
 # Sets up, builds and runs the whole test suite, twice:
 #   1. build/           Release, warnings as errors: every test (C++, scripts, schema, install);
 #   2. build-sanitize/  Debug (-O1) with AddressSanitizer + UndefinedBehaviorSanitizer and
-#                       (warnings there are not errors: GCC 12 reports false positives of
-#                       -Wmaybe-uninitialized under the sanitizers)
-#                       Eigen's assertions: every test but those labelled `long`.
+#                       Eigen's assertions: every test but those labelled `long` (warnings
+#                       are not errors there: GCC 12 reports false positives of
+#                       -Wmaybe-uninitialized under the sanitizers).
 # HALFCAR_SANITIZE_TESTS=0 skips the second pass (a quick local run).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
