@@ -9,6 +9,11 @@ function(halfcar_set_warnings target)
   if(HALFCAR_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # GCC 12 reports -Wrestrict inside libstdc++'s std::string operator+ depending on what it
+  # inlines (GCC bug 105329), so a warning-free tree can fail on another run of the optimiser.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
 endfunction()
 
 if(HALFCAR_SANITIZE)

@@ -40,9 +40,10 @@ bool FitOptions::IsValid(std::string* why) const {
       return false;
     }
     if (!(upper[p] > lower[p])) {
-      return Invalid(why, NotAllowed("bounds/" + name,
-                                     "[" + FormatNumber(lower[p]) + ", " + FormatNumber(upper[p]) + "]",
-                                     "lower < upper"));
+      // Appended, not "[" + ...: GCC 12 reports a false -Wrestrict for the operator+ chain.
+      std::string range = "[";
+      range.append(FormatNumber(lower[p])).append(", ").append(FormatNumber(upper[p])).append("]");
+      return Invalid(why, NotAllowed("bounds/" + name, range, "lower < upper"));
     }
     if (initial[p] &&
         !CheckSetting("initial/" + name, *initial[p], NumberRule::Closed(lower[p], upper[p]), why)) {

@@ -82,6 +82,7 @@ struct TangentImpl final : StepResponseTangent::Impl {
   // Per direction, the Gramians' change in the modal frame with the basis change absorbed:
   // dPxx = Re(V Txx V^H), dPxr = Re(V Txr conj(U)), dPrr = Re(U' Trr conj(U)).
   std::vector<Mat> Txx, Txr, Trr;
+  bool state_only = false;
 
   static Mat Product(const Mat& A, const Mat& B) { return ComplexProduct<N>(A, B); }
 
@@ -99,12 +100,14 @@ struct TangentImpl final : StepResponseTangent::Impl {
       const double c = w[static_cast<Eigen::Index>(k)];
       if (c == 0.0) continue;
       xx += c * Txx[k];
+      if (state_only) continue;
       xr += c * Txr[k];
       rr += c * Trr[k];
     }
     const Mat Uc = U.conjugate();
     StepResponseGramians g;
     g.Pxx = SymmetricReal(Product(V, Product(xx, Mat(V.adjoint()))));
+    if (state_only) return g;
     g.Pxr = Product(V, Product(xr, Uc)).real();
     g.Prr = SymmetricReal(Product(Mat(U.transpose()), Product(rr, Uc)));
     return g;
@@ -112,7 +115,8 @@ struct TangentImpl final : StepResponseTangent::Impl {
 
   void Build(const PreviewClosedLoop& loop, const ModalDecomposition& modes,
              const std::vector<RoadStepHit>& hits_in,
-             const std::vector<ClosedLoopTangent>& directions) {
+             const std::vector<ClosedLoopTangent>& directions, bool state_only_in) {
+    state_only = state_only_in;
     const Eigen::Index n = loop.Ac.rows();
     const std::size_t P = directions.size();
     // Hits in time order; the directions' hit times permuted alike.
@@ -220,8 +224,10 @@ struct TangentImpl final : StepResponseTangent::Impl {
       const Mat XWffCWfb = XWff + CWfb;
       Mxx += Product(X, WffXh) + CWfbXh + CWfbXh.adjoint();
       Mxx.array() += (c * c.adjoint()).array() * Wff.array();
-      Mxr.array() += XWffCWfb.array().rowwise() * pb.adjoint().array();
-      Mrr.array() += (pb * pb.adjoint()).array() * Wff.array();
+      if (!state_only) {
+        Mxr.array() += XWffCWfb.array().rowwise() * pb.adjoint().array();
+        Mrr.array() += (pb * pb.adjoint()).array() * Wff.array();
+      }
 
       for (std::size_t p = 0; p < P; ++p) {
         const Eigen::Matrix<cd, N, 1>& dlp = dl[p];
@@ -262,11 +268,13 @@ struct TangentImpl final : StepResponseTangent::Impl {
         dxx += T1 + T1.adjoint() + Product(XdWff, Xh) + T2 + T2.adjoint();
         dxx.array() += (dc * c.adjoint() + c * dc.adjoint()).array() * Wff.array() +
                        (c * c.adjoint()).array() * dWff.array();
-        const Mat dXWffCWfb = Product(dX, Wff) + XdWff + dCWfb;
-        dMxr[p].array() += dXWffCWfb.array().rowwise() * pb.adjoint().array() +
-                           XWffCWfb.array().rowwise() * dpb.adjoint().array();
-        dMrr[p].array() += (dpb * pb.adjoint() + pb * dpb.adjoint()).array() * Wff.array() +
-                           (pb * pb.adjoint()).array() * dWff.array();
+        if (!state_only) {
+          const Mat dXWffCWfb = Product(dX, Wff) + XdWff + dCWfb;
+          dMxr[p].array() += dXWffCWfb.array().rowwise() * pb.adjoint().array() +
+                             XWffCWfb.array().rowwise() * dpb.adjoint().array();
+          dMrr[p].array() += (dpb * pb.adjoint() + pb * dpb.adjoint()).array() * Wff.array() +
+                             (pb * pb.adjoint()).array() * dWff.array();
+        }
         dq[p] = de.cwiseProduct(c) + e.cwiseProduct(dc) + dX.rowwise().sum();
         dt_a[p] = dt_b;
       }
@@ -289,8 +297,10 @@ struct TangentImpl final : StepResponseTangent::Impl {
 
     const Mat Vh = V.adjoint(), Uc = U.conjugate();
     value.Pxx = SymmetricReal(Product(V, Product(Mxx, Vh)));
-    value.Pxr = Product(V, Product(Mxr, Uc)).real();
-    value.Prr = SymmetricReal(Product(Ut, Product(Mrr, Uc)));
+    if (!state_only) {
+      value.Pxr = Product(V, Product(Mxr, Uc)).real();
+      value.Prr = SymmetricReal(Product(Ut, Product(Mrr, Uc)));
+    }
     // Absorb the basis change: dPxx = Re(V (C Mxx + dMxx + Mxx C^H) V^H), and alike with
     // dU = -C U for the r Gramians.
     Txx.resize(P);
@@ -299,6 +309,7 @@ struct TangentImpl final : StepResponseTangent::Impl {
     for (std::size_t p = 0; p < P; ++p) {
       const Mat CMxx = Product(C[p], Mxx);
       Txx[p] = CMxx + CMxx.adjoint() + dMxx[p];
+      if (state_only) continue;
       Txr[p] = Product(C[p], Mxr) + dMxr[p] - Product(Mxr, Mat(C[p].conjugate()));
       const Mat CtMrr = Product(Mat(C[p].transpose()), Mrr);
       Trr[p] = dMrr[p] - CtMrr - CtMrr.adjoint();
@@ -311,14 +322,15 @@ struct TangentImpl final : StepResponseTangent::Impl {
 StepResponseTangent::StepResponseTangent(const PreviewClosedLoop& loop,
                                          const ModalDecomposition& modes,
                                          const std::vector<RoadStepHit>& hits,
-                                         const std::vector<ClosedLoopTangent>& directions) {
+                                         const std::vector<ClosedLoopTangent>& directions,
+                                         bool state_only) {
   if (loop.Ac.rows() == 10) {
     auto impl = std::make_unique<TangentImpl<10>>();
-    impl->Build(loop, modes, hits, directions);
+    impl->Build(loop, modes, hits, directions, state_only);
     impl_ = std::move(impl);
   } else {
     auto impl = std::make_unique<TangentImpl<Eigen::Dynamic>>();
-    impl->Build(loop, modes, hits, directions);
+    impl->Build(loop, modes, hits, directions, state_only);
     impl_ = std::move(impl);
   }
 }

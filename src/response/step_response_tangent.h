@@ -37,9 +37,11 @@ class StepResponseTangent {
   // is treated as the limit of a previewed hit at a vanishing time: the value is that of the
   // unpreviewed hit, the derivative along dtime > 0 the one-sided one (derivatives with
   // respect to the preview distance at P_d = 0).
+  // With `state_only` only Pxx and its changes are formed (all a fixed-point Jacobian needs);
+  // Combined then leaves Pxr and Prr empty.
   StepResponseTangent(const PreviewClosedLoop& loop, const ModalDecomposition& modes,
                       const std::vector<RoadStepHit>& hits,
-                      const std::vector<ClosedLoopTangent>& directions);
+                      const std::vector<ClosedLoopTangent>& directions, bool state_only = false);
   ~StepResponseTangent();
   StepResponseTangent(StepResponseTangent&&) noexcept;
   StepResponseTangent& operator=(StepResponseTangent&&) noexcept;

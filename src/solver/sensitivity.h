@@ -34,6 +34,15 @@ struct DesignSensitivity {
   Eigen::Matrix4d fixed_point_jacobian;
 };
 
+// dG/dtheta of the fixed-point map at the coefficients that gave `model`, `gains` (and the
+// closed loop's `closed_loop` modes) and the stroke covariance of (v_f, z_f, v_r, z_r) there:
+// the 4 coefficient directions of the forward pass, state Gramians only. Newton's method on
+// the fixed point uses it.
+Eigen::Matrix4d FixedPointJacobian(const Design& design, const LinearHalfCar& model,
+                                   const PreviewLqrGains& gains,
+                                   const ModalDecomposition& closed_loop,
+                                   const Eigen::Matrix4d& stroke_covariance);
+
 // `solution` is SolveEquivalentLinearization(design, ...). Throws SolverError if I - dG/dtheta
 // is singular (no locally unique fixed point, so no derivative).
 DesignSensitivity ComputeDesignSensitivity(const Design& design,

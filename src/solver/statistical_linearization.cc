@@ -6,10 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/LU>
+
 #include "base/errors.h"
 #include "base/number_rule.h"
 #include "linearization/gaussian_bouc_wen.h"
 #include "numerics/anderson.h"
+#include "solver/sensitivity.h"
 
 namespace halfcar {
 
@@ -19,6 +22,7 @@ using Coefficients = Eigen::Vector4d;  // (C_f, K_f, C_r, K_r)
 
 struct MapValue {
   Coefficients next;
+  Eigen::Matrix4d stroke_covariance;  // of (v_f, z_f, v_r, z_r), for Newton's Jacobian
   LinearHalfCar model;
   PreviewLqrGains gains;
   std::unique_ptr<SpectralStepResponse> response;  // modal decomposition of the closed loop
@@ -48,7 +52,9 @@ MapValue EvaluateMap(const Design& d, const Coefficients& x, const Eigen::Matrix
     Or4.row(i) = Or.row(kStrokeOutputs[i]);
   }
   GaussianStrokeStatistics sf, sr;
-  StrokeStatisticsFromGramian(v.response->Gramian(Ox4, Or4), d.road, sf, sr);
+  const Eigen::Matrix4d gram = v.response->Gramian(Ox4, Or4);
+  StrokeStatisticsFromGramian(gram, d.road, sf, sr);
+  v.stroke_covariance = 2.0 * M_PI * d.road.roughness * d.road.speed * gram;
   const LinearizedHysteresis f = LinearizeBoucWen(d.vehicle.front.bouc_wen, sf);
   const LinearizedHysteresis r = LinearizeBoucWen(d.vehicle.rear.bouc_wen, sr);
   v.next << f.C, f.K, r.C, r.K;
@@ -84,7 +90,12 @@ bool LinearizationOptions::IsValid(std::string* why) const {
 }
 
 const char* ToString(LinearizationOptions::Method method) {
-  return method == LinearizationOptions::Method::kAnderson ? "anderson" : "damped";
+  switch (method) {
+    case LinearizationOptions::Method::kAnderson: return "anderson";
+    case LinearizationOptions::Method::kNewton: return "newton";
+    case LinearizationOptions::Method::kDamped: return "damped";
+  }
+  return "?";
 }
 
 EquivalentLinearSolution SolveEquivalentLinearization(const Design& d,
@@ -162,6 +173,12 @@ EquivalentLinearSolution SolveEquivalentLinearization(const Design& d,
     if (opt.method == LinearizationOptions::Method::kAnderson) {
       const Eigen::VectorXd y = mixer.Next(x.cwiseQuotient(scale), f.cwiseQuotient(scale));
       proposal = Coefficients(y).cwiseProduct(scale);
+    } else if (opt.method == LinearizationOptions::Method::kNewton) {
+      // Newton on F(x) = G(x) - x: (I - dG/dx) step = f, with the exact Jacobian.
+      const Eigen::Matrix4d J =
+          FixedPointJacobian(d, v.model, v.gains, v.response->modes(), v.stroke_covariance);
+      const Eigen::PartialPivLU<Eigen::Matrix4d> lu(Eigen::Matrix4d::Identity() - J);
+      proposal = lu.rcond() > 1e-12 ? Coefficients(x + lu.solve(f)) : Coefficients(x + opt.damping * f);
     } else {
       proposal = x + opt.damping * f;
     }

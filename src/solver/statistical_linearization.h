@@ -18,8 +18,11 @@ namespace halfcar {
 // Settings of the fixed point (the optional `linearization` block of a spec; field names are
 // its keys).
 struct LinearizationOptions {
-  enum class Method { kAnderson, kDamped };
-  Method method = Method::kAnderson;  // Anderson mixing needs ~4x fewer iterations
+  // kAnderson: Anderson mixing of the map's iterates (~4x fewer iterations than damped);
+  // kNewton: Newton on G(x) - x with the exact Jacobian (solver/sensitivity.h);
+  // kDamped: relaxation x + damping (G(x) - x).
+  enum class Method { kAnderson, kNewton, kDamped };
+  Method method = Method::kAnderson;
   double tolerance = 1e-10;           // relative change of (C_f, K_f, C_r, K_r), in [1e-15, 1e-2]
   int max_iterations = 200;           // in [1, 100000]
   double damping = 0.5;               // in (0, 1]: relaxation of the damped iteration, and of

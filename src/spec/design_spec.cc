@@ -111,8 +111,9 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
   if (root.Has("linearization")) {
     ObjectReader l = root.Object("linearization");
     LinearizationOptions& o = spec.linearization;
-    const std::string method = l.ChoiceOr("method", "anderson", {"anderson", "damped"});
+    const std::string method = l.ChoiceOr("method", "anderson", {"anderson", "newton", "damped"});
     o.method = method == "anderson" ? LinearizationOptions::Method::kAnderson
+               : method == "newton" ? LinearizationOptions::Method::kNewton
                                     : LinearizationOptions::Method::kDamped;
     o.tolerance = l.NumberOr("tolerance", o.tolerance);
     o.max_iterations = l.IntegerOr("max_iterations", o.max_iterations);
