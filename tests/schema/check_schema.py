@@ -245,7 +245,7 @@ def bad_cases():
              expect="/linearization/max_iterations"),
         Case("anderson_depth 11", V, S("/linearization", {"anderson_depth": 11}),
              expect="/linearization/anderson_depth"),
-        Case("unknown linearization method", V, S("/linearization", {"method": "newton"}),
+        Case("unknown linearization method", V, S("/linearization", {"method": "broyden"}),
              expect="/linearization/method"),
         # --- monte_carlo block (read by simulate and by run)
         Case("monte_carlo realizations 1", W, S(mc + "realizations", 1)),
@@ -303,6 +303,7 @@ def bad_cases():
         Case("study: optimizer starts 0", P, S("/study/optimizer/starts", 0)),
         Case("study: optimizer starts 1001", P, S("/study/optimizer/starts", 1001)),
         Case("study: unknown optimizer library", P, S("/study/optimizer/library", "scipy")),
+        Case("study: unknown gradient method", P, S("/study/optimizer/gradient", "adjoint")),
         Case("study: algorithm with ipopt", P, S("/study/optimizer/algorithm", "LN_COBYLA")),
         Case("study: unknown NLopt algorithm", O, S("/study/optimizer/algorithm", "LN_FOO")),
         Case("study: AUGLAG without a subsidiary algorithm", O,
