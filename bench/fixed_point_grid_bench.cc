@@ -26,7 +26,8 @@ std::vector<Design> Grid() {
               a->bouc_wen.beta = a->bouc_wen.gamma = bw;
               a->bouc_wen.n = n;
             }
-            d.road = {c, v};
+            d.road.roughness = c;
+            d.road.speed = v;
             d.control.law = law;
             designs.push_back(d);
           }

@@ -18,7 +18,7 @@ Design ZeroDesignTangent() {
     a->bouc_wen = {0, 0, 0, 0};
   }
   d.vehicle.sprung_mass = d.vehicle.pitch_inertia = 0;
-  d.road = {0, 0};
+  d.road.roughness = d.road.speed = 0;
   d.control.preview_distance = 0;
   d.control.front = d.control.rear = {0, 0, 0};
   return d;

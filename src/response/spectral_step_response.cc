@@ -44,26 +44,30 @@ inline cd DividedDifferenceFromExponentials(cd a, cd b, cd ea, cd eb, double tau
   return (ea - eb) / d;
 }
 
-// U N U' for symmetric N that is nonzero only on a few rows and columns (N = G R^-1 G', G
-// with few nonzero rows): the product runs over that k x k block only, n^2 k instead of n^3.
+// U N U' for N that is nonzero only on a few rows and columns (N = G R^-1 G', G with few
+// nonzero rows; with filter states appended, also the filters' rows): the product runs over
+// that kr x kc block only, n^2 k instead of n^3.
 template <int N>
 Eigen::Matrix<cd, N, N> ModalControlMatrix(const Eigen::Matrix<cd, N, N>& U,
                                            const Eigen::MatrixXd& Nmat) {
   const Eigen::Index n = Nmat.rows();
-  std::vector<Eigen::Index> idx;
+  std::vector<Eigen::Index> rows, cols;
   for (Eigen::Index j = 0; j < n; ++j) {
-    if (Nmat.col(j).cwiseAbs().maxCoeff() > 0.0) idx.push_back(j);
+    if (Nmat.row(j).cwiseAbs().maxCoeff() > 0.0) rows.push_back(j);
+    if (Nmat.col(j).cwiseAbs().maxCoeff() > 0.0) cols.push_back(j);
   }
-  const Eigen::Index k = static_cast<Eigen::Index>(idx.size());
+  const Eigen::Index kr = static_cast<Eigen::Index>(rows.size());
+  const Eigen::Index kc = static_cast<Eigen::Index>(cols.size());
   // Storage bounded by N: no heap allocation for the fixed-size case.
-  Eigen::Matrix<cd, N, Eigen::Dynamic, 0, N, N> Uk(n, k);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N> Nk(k, k);
-  for (Eigen::Index b = 0; b < k; ++b) {
-    Uk.col(b) = U.col(idx[b]);
-    for (Eigen::Index a = 0; a < k; ++a) Nk(a, b) = Nmat(idx[a], idx[b]);
+  Eigen::Matrix<cd, N, Eigen::Dynamic, 0, N, N> Ur(n, kr), Uc(n, kc);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N> Nk(kr, kc);
+  for (Eigen::Index a = 0; a < kr; ++a) Ur.col(a) = U.col(rows[a]);
+  for (Eigen::Index b = 0; b < kc; ++b) {
+    Uc.col(b) = U.col(cols[b]);
+    for (Eigen::Index a = 0; a < kr; ++a) Nk(a, b) = Nmat(rows[a], cols[b]);
   }
-  const Eigen::Matrix<cd, N, Eigen::Dynamic, 0, N, N> UkNk = Uk * Nk.template cast<cd>();
-  return UkNk * Uk.transpose();
+  const Eigen::Matrix<cd, N, Eigen::Dynamic, 0, N, N> UrNk = Ur * Nk.template cast<cd>();
+  return UrNk * Uc.transpose();
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 // and x jumps by d_i when wheel i meets the step at T_i (t = 0 is when the preview sensor
 // first sees it). Control u = -R^-1 G' (S x + r).
 #include <complex>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -80,11 +81,16 @@ Eigen::MatrixXd VanLoanStepResponseGramian(const PreviewClosedLoop& loop,
 // O_hat(omega) O_hat(omega)^H, the Fourier transform of the step response, with the preview
 // window entering as (Ac' + i w I)^-1 (e^{(Ac' + i w I) T_i} - I) S d_i. Numerical quadrature
 // up to `max_frequency` [rad/s] plus the analytic 1/omega^2 tail of the jumps.
+// With `row_weights` (omega -> one complex factor per output row, e.g. a frequency
+// weighting W(i omega)) each row of O_hat is multiplied by its factor; the tail is then left
+// out, so the weights must make it negligible beyond max_frequency.
+using RowWeights = std::function<Eigen::VectorXcd(double omega)>;
 Eigen::MatrixXd FrequencyDomainStepResponseGramian(const PreviewClosedLoop& loop,
                                                    const std::vector<RoadStepHit>& hits,
                                                    const Eigen::Ref<const Eigen::MatrixXd>& Ox,
                                                    const Eigen::Ref<const Eigen::MatrixXd>& Or,
-                                                   double max_frequency = 2e4);
+                                                   double max_frequency = 2e4,
+                                                   const RowWeights& row_weights = {});
 
 namespace internal {
 // (e^y - 1) / y for complex y, accurate near y = 0.

@@ -86,7 +86,7 @@ MatrixXd FrequencyDomainStepResponseGramian(const PreviewClosedLoop& loop,
                                             const std::vector<RoadStepHit>& hits_in,
                                             const Eigen::Ref<const MatrixXd>& Ox,
                                             const Eigen::Ref<const MatrixXd>& Or,
-                                            double max_frequency) {
+                                            double max_frequency, const RowWeights& row_weights) {
   const Eigen::Index n = loop.Ac.rows();
   const Eigen::Index p = Ox.rows();
   const std::vector<RoadStepHit> hits = Sorted(hits_in);
@@ -138,13 +138,16 @@ MatrixXd FrequencyDomainStepResponseGramian(const PreviewClosedLoop& loop,
     for (size_t k = 0; k < abscissa.size(); ++k) {
       const double offsets[2] = {abscissa[k], -abscissa[k]};
       for (int sgn = 0; sgn < (abscissa[k] == 0.0 ? 1 : 2); ++sgn) {
-        const VectorXcd o = transform(mid + half * offsets[sgn]);
+        const double w = mid + half * offsets[sgn];
+        VectorXcd o = transform(w);
+        if (row_weights) o = o.cwiseProduct(row_weights(w));
         integral += weights[k] * half * (o * o.adjoint()).real();
       }
     }
     w0 += width;
   }
 
+  if (row_weights) return 0.5 * (integral + integral.transpose()) / M_PI;
   // Tail beyond max_frequency: o_hat ~ sum_e j_e e^{-i w t_e} / (i w), j_e the jump of o at t_e.
   std::vector<std::pair<double, VectorXd>> jumps;
   {

@@ -1,2 +1,4 @@
 halfcar_add_test(half_car_response_test)
 halfcar_add_test(step_response_test)
+halfcar_add_test(iso2631_weighting_test)
+halfcar_add_test(filtered_response_test)

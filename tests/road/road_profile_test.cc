@@ -10,7 +10,12 @@
 namespace halfcar {
 namespace {
 
-const RoadParameters kRoad{1e-5, 20};
+const RoadParameters kRoad = [] {
+  RoadParameters r;
+  r.roughness = 1e-5;
+  r.speed = 20;
+  return r;
+}();
 
 TEST(RoadProfile, LinesCarryTheTargetOneSidedPsd) {
   std::mt19937_64 rng(1);

@@ -23,7 +23,8 @@ int main() {
   d.vehicle.pitch_inertia = 1230;
   d.vehicle.front = axle(1.011, 40, 1290, 19960);
   d.vehicle.rear = axle(1.803, 35.5, 1620, 17500);
-  d.road = {1e-5, 20};
+  d.road.roughness = 1e-5;
+  d.road.speed = 20;
   d.control.law = ControlLaw::kPreviewLqr;
   d.control.preview_distance = 2.0;
   d.control.front = {10, 10, 0.5e-8};
