@@ -16,9 +16,13 @@ option(HALFCAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(HalfcarDependencies)
+include(HalfcarPython)
 include(HalfcarModule)
 
 add_subdirectory(src)
+if(HALFCAR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(HALFCAR_BUILD_TESTS)
   enable_testing()

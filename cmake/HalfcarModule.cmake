@@ -29,6 +29,10 @@ function(halfcar_add_module name)
   add_library(${target} STATIC ${M_SOURCES})
   add_library(halfcar::${name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  # The Python extension is a shared object that takes in the static libraries.
+  if(HALFCAR_BUILD_PYTHON)
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/src/generated>

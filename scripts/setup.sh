@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every build, test and plotting dependency of halfcar from Debian packages.
+# Installs every build, test and plotting dependency of halfcar from Debian packages (the
+# Python module's too: pybind11 and the packages its tests and examples import).
 # Safe to run any number of times: it does nothing when all packages are present.
 set -euo pipefail
 
@@ -11,6 +12,8 @@ packages=(
   libsqlite3-dev gnuplot-nox
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-jsonschema
+  python3-dev pybind11-dev
+  python3-numpy python3-pandas python3-pytest python3-scipy python3-matplotlib python3-distributed
 )
 
 missing=()

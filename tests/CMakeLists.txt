@@ -22,3 +22,6 @@ foreach(module base numerics model linearization control response solver road si
     add_subdirectory(${module})
   endif()
 endforeach()
+if(HALFCAR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -1,14 +1,10 @@
 // halfcar evaluate SPEC [-o FILE] [--gradient PTR ...]
 #include <filesystem>
 #include <iostream>
-#include <optional>
 
 #include "cli/command.h"
-#include "report/evaluation_report.h"
+#include "report/documents.h"
 #include "report/result_writer.h"
-#include "solver/sensitivity.h"
-#include "spec/design_pointer.h"
-#include "spec/design_spec.h"
 #include "spec/json_reader.h"
 
 namespace halfcar {
@@ -38,21 +34,10 @@ Command RegisterEvaluateCommand(CLI::App& parent) {
                   "continuous field); adds \"gradient\": {output: {field: value}}")
       ->allow_extra_args(false);
   return {app, [options]() {
-            const nlohmann::json spec = ReadJsonFile(options->spec_file);
             const std::string base =
                 std::filesystem::path(options->spec_file).parent_path().string();
-            // Blocks used by other commands may sit in the same file.
-            const DesignSpec design = ParseDesignSpec(spec, base, {"monte_carlo", "name"});
-            const std::vector<DesignParameter> parameters =
-                ResolveGradientPointers(options->gradient, design.design, "--gradient");
-            const EquivalentLinearSolution solution =
-                SolveEquivalentLinearization(design.design, design.linearization);
-            std::optional<DesignSensitivity> sensitivity;
-            if (!parameters.empty()) {
-              sensitivity = ComputeDesignSensitivity(design.design, solution, parameters);
-            }
-            WriteJsonResult(EvaluationToJson(design.design, design.linearization, solution, spec,
-                                             sensitivity ? &*sensitivity : nullptr),
+            WriteJsonResult(EvaluateDocument(ReadJsonFile(options->spec_file), base,
+                                             options->gradient, "--gradient"),
                             options->output_file);
             return 0;
           }};

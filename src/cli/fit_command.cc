@@ -3,12 +3,9 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "fitting/bouc_wen_fit.h"
-#include "report/fit_report.h"
-#include "spec/fit_spec.h"
-#include "report/loop_plot.h"
-#include "spec/json_reader.h"
+#include "report/documents.h"
 #include "report/result_writer.h"
+#include "spec/json_reader.h"
 
 namespace halfcar {
 
@@ -23,38 +20,17 @@ struct FitArguments {
 
 int RunFit(const FitArguments& args) {
   namespace fs = std::filesystem;
-  const nlohmann::json spec_json = ReadJsonFile(args.spec_file);
-  const std::string base_dir = fs::path(args.spec_file).parent_path().string();
-  const FitSpec spec = ParseFitSpec(spec_json, base_dir);
-  const std::vector<LoopData> loops = ReadLoops(spec);
-  const FitResult result = FitBoucWen(loops, spec.options);
-
   // Plots go next to the result file (or to --plot-dir); plot paths in the result are
   // relative to the result file's directory.
-  std::vector<std::string> plots(loops.size()), warnings;
-  fs::path plot_dir = args.plot_dir.empty() ? fs::path(args.output).parent_path() : fs::path(args.plot_dir);
-  const bool want_plots = !args.no_plots && !(args.output.empty() && args.plot_dir.empty());
-  if (want_plots) {
-    std::error_code ec;
-    if (!plot_dir.empty()) fs::create_directories(plot_dir, ec);
-    const std::string stem = args.output.empty() ? "fit" : fs::path(args.output).stem().string();
-    const fs::path result_dir = fs::path(args.output).parent_path();
-    for (size_t l = 0; l < loops.size(); ++l) {
-      const fs::path png = plot_dir / (stem + "_loop" + std::to_string(l + 1) + ".png");
-      const PlotOutcome outcome = WriteLoopPlot(
-          loops[l], result.model_force[l], png.string(),
-          "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file);
-      if (outcome.written) {
-        plots[l] = args.output.empty() ? png.string()
-                                       : fs::relative(png, result_dir.empty() ? "." : result_dir).string();
-      } else {
-        warnings.push_back(outcome.message);
-      }
-    }
-  }
-  for (const auto& w : result.warnings) std::cerr << "halfcar fit: warning: " << w << "\n";
-  for (const auto& w : warnings) std::cerr << "halfcar fit: warning: " << w << "\n";
-  WriteJsonResult(FitReportJson(spec, spec_json, result, plots, warnings), args.output);
+  FitPlotOptions plots;
+  plots.draw = !args.no_plots && !(args.output.empty() && args.plot_dir.empty());
+  plots.dir = args.plot_dir.empty() ? fs::path(args.output).parent_path().string() : args.plot_dir;
+  plots.stem = args.output.empty() ? "fit" : fs::path(args.output).stem().string();
+  if (!args.output.empty()) plots.relative_to = fs::path(args.output).parent_path().string();
+  const std::string base_dir = fs::path(args.spec_file).parent_path().string();
+  const FitRun run = FitDocument(ReadJsonFile(args.spec_file), base_dir, plots);
+  for (const auto& w : run.warnings) std::cerr << "halfcar fit: warning: " << w << "\n";
+  WriteJsonResult(run.document, args.output);
   return 0;
 }
 

@@ -6,12 +6,10 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "report/documents.h"
 #include "report/result_writer.h"
 #include "report/simulation_report.h"
-#include "simulation/design_simulation.h"
-#include "spec/design_spec.h"
 #include "spec/json_reader.h"
-#include "spec/monte_carlo_spec.h"
 
 namespace halfcar {
 
@@ -44,32 +42,26 @@ Command RegisterSimulateCommand(CLI::App& parent) {
             const nlohmann::json spec = ReadJsonFile(options->spec_file);
             const std::string base =
                 std::filesystem::path(options->spec_file).parent_path().string();
-            ObjectReader root(spec, "");
-            const DesignSpec design = ReadDesignSpec(root, base);
-            const MonteCarloOptions mc = ReadMonteCarloBlock(root);
-            root.Find("name");
-            root.Finish();
-
+            const SimulationSpec parsed = ReadSimulationSpec(spec, base);
+            const double duration = parsed.monte_carlo.duration;
             const bool show = !options->quiet && isatty(fileno(stderr));
             bool shown = false;
             auto progress = [&](const MonteCarloProgress& p) {
               if (!show || p.elapsed < 1.0) return;
-              const double rate = p.done * mc.duration / p.elapsed;
+              const double rate = p.done * duration / p.elapsed;
               const double eta = p.done > 0 ? p.elapsed * (p.total - p.done) / p.done : 0.0;
               std::fprintf(stderr, "\rsimulate: %d/%d realizations, %.0f simulated s per s, ETA %.0f s   ",
                            p.done, p.total, rate, eta);
               shown = true;
             };
-            FirstRealization first;
             const bool histories = !options->histories_dir.empty();
-            const DesignSimulation simulation =
-                SimulateDesign(design.design, design.linearization, mc, progress,
-                               histories ? &first : nullptr);
+            const SimulationRun run = SimulateDocument(parsed, spec, histories, progress);
             if (shown) std::fprintf(stderr, "\n");
-            if (histories) WriteHistories(options->histories_dir, design.design, mc, first);
-            WriteJsonResult(
-                SimulationToJson(design.design, design.linearization, mc, simulation, spec),
-                options->output_file);
+            if (histories) {
+              WriteHistories(options->histories_dir, parsed.design.design, parsed.monte_carlo,
+                             *run.first);
+            }
+            WriteJsonResult(run.document, options->output_file);
             return 0;
           }};
 }

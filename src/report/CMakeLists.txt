@@ -1,5 +1,5 @@
 # Result documents (JSON), CSV tables and gnuplot figures.
 halfcar_add_module(report
-  SOURCES result_writer.cc evaluation_report.cc simulation_report.cc fit_report.cc
+  SOURCES result_writer.cc evaluation_report.cc simulation_report.cc fit_report.cc documents.cc
           csv_table.cc gnuplot.cc plots.cc loop_plot.cc
   DEPENDS spec)

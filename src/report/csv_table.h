@@ -3,6 +3,7 @@
 // the shortest text that reads back to the same double, NaN for a missing number, fields
 // with commas or quotes quoted (RFC 4180).
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "base/number_text.h"
@@ -19,5 +20,12 @@ struct CsvTable {
 
 // Written atomically (no half-written file after a crash).
 void WriteCsv(const std::string& file, const CsvTable& table);
+
+// Parses CSV text as ToText writes it (RFC 4180 quoting, "\n" or "\r\n" line ends): the first
+// row is the header. Throws InputError("<where>:<line>: ...") for an unterminated quote or a
+// row whose field count differs from the header's.
+CsvTable ParseCsv(std::string_view text, const std::string& where);
+// Reads a CSV file; a missing file is an InputError naming it.
+CsvTable ReadCsv(const std::string& file);
 
 }  // namespace halfcar

@@ -29,10 +29,11 @@ std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file) {
     const PlotCurve& c = plot.curves[i];
     if (i) s += ", \\\n     ";
     // Data files are referenced by name relative to the script's directory.
-    s += GnuplotQuote(fs::path(c.data_file).filename().string()) + " skip 1 using " +
-         std::to_string(c.x_column) + ":" + std::to_string(c.y_column) +
-         (c.error_column > 0 ? ":" + std::to_string(c.error_column) : std::string()) + " with " + c.style +
-         " title " + GnuplotQuote(c.title);
+    // Appended piece by piece: GCC 12 reports a false -Wrestrict for ":" + std::string.
+    s.append(GnuplotQuote(fs::path(c.data_file).filename().string())).append(" skip 1 using ");
+    s.append(std::to_string(c.x_column)).append(":").append(std::to_string(c.y_column));
+    if (c.error_column > 0) s.append(":").append(std::to_string(c.error_column));
+    s.append(" with ").append(c.style).append(" title ").append(GnuplotQuote(c.title));
   }
   s += "\n";
   return s;

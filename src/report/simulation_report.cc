@@ -1,5 +1,6 @@
 #include "report/simulation_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -57,35 +58,40 @@ nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions
   return out;
 }
 
-void WriteFirstRealizationCsv(const std::string& file, const FirstRealization& first) {
+NumberTable FirstRealizationTable(const FirstRealization& first) {
   namespace o = output;
   const TimeHistory& h = first.history;
-  std::ostringstream csv;
-  csv.precision(9);
-  csv << "time_s,road_front_m,road_rear_m,road_velocity_front_m_per_s,"
-         "road_velocity_rear_m_per_s,feedforward_front_N,feedforward_rear_N,"
-         "demanded_force_front_N,demanded_force_rear_N,"
-         "front_tyre_deflection_m,rear_tyre_deflection_m,front_suspension_stroke_m,"
-         "rear_suspension_stroke_m,front_hysteretic_displacement_m,"
-         "rear_hysteretic_displacement_m,front_stroke_velocity_m_per_s,"
-         "rear_stroke_velocity_m_per_s,front_control_force_N,rear_control_force_N,"
-         "heave_acceleration_m_per_s2,pitch_acceleration_rad_per_s2\n";
-  for (Eigen::Index n = 0; n < h.time.size(); ++n) {
-    csv << h.time(n) << ',' << first.road_front(n) << ',' << first.road_rear(n);
-    for (int c = 0; c < input::kCount; ++c) csv << ',' << first.inputs(2 * n, c);
-    csv << ',' << h.demanded_force(n, 0) << ',' << h.demanded_force(n, 1);
-    for (int c = 0; c < o::kCount; ++c) csv << ',' << h.outputs(n, c);
-    csv << '\n';
+  NumberTable t;
+  t.columns = {"time_s", "road_front_m", "road_rear_m", "road_velocity_front_m_per_s",
+               "road_velocity_rear_m_per_s", "feedforward_front_N", "feedforward_rear_N",
+               "demanded_force_front_N", "demanded_force_rear_N",
+               "front_tyre_deflection_m", "rear_tyre_deflection_m", "front_suspension_stroke_m",
+               "rear_suspension_stroke_m", "front_hysteretic_displacement_m",
+               "rear_hysteretic_displacement_m", "front_stroke_velocity_m_per_s",
+               "rear_stroke_velocity_m_per_s", "front_control_force_N", "rear_control_force_N",
+               "heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2"};
+  const Eigen::Index rows = h.time.size();
+  t.values.resize(rows, static_cast<Eigen::Index>(t.columns.size()));
+  for (Eigen::Index n = 0; n < rows; ++n) {
+    Eigen::Index c = 0;
+    t.values(n, c++) = h.time(n);
+    t.values(n, c++) = first.road_front(n);
+    t.values(n, c++) = first.road_rear(n);
+    for (int i = 0; i < input::kCount; ++i) t.values(n, c++) = first.inputs(2 * n, i);
+    t.values(n, c++) = h.demanded_force(n, 0);
+    t.values(n, c++) = h.demanded_force(n, 1);
+    for (int i = 0; i < o::kCount; ++i) t.values(n, c++) = h.outputs(n, i);
   }
-  WriteFileAtomically(file, csv.str());
+  return t;
 }
 
-int WriteRoadPsdCsv(const std::string& file, const Design& design,
-                    const MonteCarloOptions& options, const FirstRealization& first) {
+NumberTable RoadPsdTable(const Design& design, const MonteCarloOptions& options,
+                         const FirstRealization& first, int* segment_used) {
   // Segments: the largest power of two giving at least 8 half-overlapping segments.
   const Eigen::Index samples = first.road_front.size();
   int segment = 8;
   while (2 * segment * 4.5 <= samples) segment *= 2;
+  if (segment_used) *segment_used = segment;
   const double dt = options.time_step;
   const PsdEstimate disp = WelchPsd(first.road_front, dt, segment);
   Eigen::VectorXd velocity(samples);
@@ -93,19 +99,45 @@ int WriteRoadPsdCsv(const std::string& file, const Design& design,
   const PsdEstimate vel = WelchPsd(velocity, dt, segment);
   const double cv = design.road.roughness * design.road.speed;
   const double wc = 2.0 * M_PI * options.road.cutoff_frequency;
-  std::ostringstream csv;
-  csv.precision(9);
-  csv << "frequency_hz,frequency_rad_per_s,displacement_psd_m2_per_rad_per_s,"
-         "displacement_target_m2_per_rad_per_s,velocity_psd_m2_per_s2_per_rad_per_s,"
-         "velocity_target_m2_per_s2_per_rad_per_s\n";
-  for (Eigen::Index b = 1; b < disp.frequency.size(); ++b) {
+  NumberTable t;
+  t.columns = {"frequency_hz", "frequency_rad_per_s", "displacement_psd_m2_per_rad_per_s",
+               "displacement_target_m2_per_rad_per_s", "velocity_psd_m2_per_s2_per_rad_per_s",
+               "velocity_target_m2_per_s2_per_rad_per_s"};
+  // Bin 0 (the mean) is left out.
+  const Eigen::Index rows = std::max<Eigen::Index>(disp.frequency.size() - 1, 0);
+  t.values.resize(rows, static_cast<Eigen::Index>(t.columns.size()));
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const Eigen::Index b = r + 1;
     const double w = disp.frequency(b);
     const bool in_band = w <= wc;
-    csv << w / (2.0 * M_PI) << ',' << w << ',' << disp.psd(b) << ','
-        << (in_band ? 2.0 * cv / (w * w) : 0.0) << ',' << vel.psd(b) << ','
-        << (in_band ? 2.0 * cv : 0.0) << '\n';
+    t.values.row(r) << w / (2.0 * M_PI), w, disp.psd(b), (in_band ? 2.0 * cv / (w * w) : 0.0),
+        vel.psd(b), (in_band ? 2.0 * cv : 0.0);
+  }
+  return t;
+}
+
+namespace {
+void WriteNumberTableCsv(const std::string& file, const NumberTable& t) {
+  std::ostringstream csv;
+  csv.precision(9);
+  for (size_t c = 0; c < t.columns.size(); ++c) csv << (c ? "," : "") << t.columns[c];
+  csv << '\n';
+  for (Eigen::Index n = 0; n < t.values.rows(); ++n) {
+    for (Eigen::Index c = 0; c < t.values.cols(); ++c) csv << (c ? "," : "") << t.values(n, c);
+    csv << '\n';
   }
   WriteFileAtomically(file, csv.str());
+}
+}  // namespace
+
+void WriteFirstRealizationCsv(const std::string& file, const FirstRealization& first) {
+  WriteNumberTableCsv(file, FirstRealizationTable(first));
+}
+
+int WriteRoadPsdCsv(const std::string& file, const Design& design,
+                    const MonteCarloOptions& options, const FirstRealization& first) {
+  int segment = 0;
+  WriteNumberTableCsv(file, RoadPsdTable(design, options, first, &segment));
   return segment;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The `simulate` output: JSON result document and the optional CSV histories.
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,12 +16,25 @@ nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions
                                 const MonteCarloOptions& options,
                                 const DesignSimulation& simulation, const nlohmann::json& spec);
 
+// Named columns of numbers, one row per sample (the histories' CSV files hold them).
+struct NumberTable {
+  std::vector<std::string> columns;  // names with their units, e.g. "time_s"
+  Eigen::MatrixXd values;            // rows x columns
+};
+
 // The time histories of realization 0 (road, inputs, demanded force, outputs), one row per
-// time step; written atomically.
-void WriteFirstRealizationCsv(const std::string& file, const FirstRealization& first);
+// time step.
+NumberTable FirstRealizationTable(const FirstRealization& first);
 
 // Welch estimate of realization 0's front road displacement and velocity PSD next to the
-// target (paper Fig. 9); written atomically. Returns the Welch segment length used.
+// target (paper Fig. 9), one row per frequency. `segment` (optional) receives the Welch
+// segment length used.
+NumberTable RoadPsdTable(const Design& design, const MonteCarloOptions& options,
+                         const FirstRealization& first, int* segment = nullptr);
+
+// The tables as CSV (9 significant digits), written atomically.
+void WriteFirstRealizationCsv(const std::string& file, const FirstRealization& first);
+// Returns the Welch segment length used.
 int WriteRoadPsdCsv(const std::string& file, const Design& design,
                     const MonteCarloOptions& options, const FirstRealization& first);
 

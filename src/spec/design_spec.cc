@@ -28,8 +28,7 @@ BoucWenParameters ReadBoucWen(ObjectReader r) {
 void ReadSpringFromFit(ObjectReader& r, const std::string& base_dir, AxleParameters* a) {
   namespace fs = std::filesystem;
   const std::string name = r.String("from_fit");
-  const fs::path given(name);
-  const fs::path file = given.is_absolute() || base_dir.empty() ? given : fs::path(base_dir) / given;
+  const fs::path file = ResolveSpecPath(name, base_dir);
   if (name.empty() || !fs::is_regular_file(file)) {
     Fail(r.PathOf("from_fit"), name,
              "a fit result file (halfcar fit -o) relative to the spec; " + file.string() +

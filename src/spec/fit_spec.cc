@@ -40,10 +40,10 @@ FitSpec ParseFitSpec(const nlohmann::json& json, const std::string& base_dir) {
     LoopSource source;
     source.file = r.String("file");
     if (source.file.empty()) Fail(r.PathOf("file"), source.file, "a CSV file name");
-    const std::filesystem::path file(source.file);
-    source.path = file.is_absolute() || base_dir.empty()
-                      ? file.string()
-                      : (std::filesystem::path(base_dir) / file).lexically_normal().string();
+    source.path = ResolveSpecPath(source.file, base_dir);
+    if (source.path != source.file) {
+      source.path = std::filesystem::path(source.path).lexically_normal().string();
+    }
     source.columns.time = r.StringOr("time", source.columns.time);
     source.columns.displacement = r.StringOr("displacement", source.columns.displacement);
     source.columns.force = r.StringOr("force", source.columns.force);

@@ -224,4 +224,10 @@ nlohmann::json ReadJsonFile(const std::string& file) {
   }
 }
 
+std::string ResolveSpecPath(const std::string& name, const std::string& base_dir) {
+  const std::filesystem::path given(name);
+  if (given.is_absolute() || base_dir.empty()) return name;
+  return (std::filesystem::path(base_dir) / given).string();
+}
+
 }  // namespace halfcar

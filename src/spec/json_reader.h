@@ -76,4 +76,8 @@ double CheckNumber(const nlohmann::json& value, const std::string& path, const N
 // Parses a file; a missing file or a syntax error is an InputError naming the file.
 nlohmann::json ReadJsonFile(const std::string& file);
 
+// A file named in a spec: absolute as written, else relative to `base_dir` (the spec file's
+// directory; "" for the current directory).
+std::string ResolveSpecPath(const std::string& name, const std::string& base_dir);
+
 }  // namespace halfcar

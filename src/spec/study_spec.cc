@@ -192,33 +192,6 @@ std::string ReadName(ObjectReader& root) {
   return name;
 }
 
-// The base spec's blocks, overridden key by key (JSON merge patch, RFC 7386) by the study's
-// own blocks. Validated by the caller, after the top-level monte_carlo block (whose errors
-// come first).
-nlohmann::json MergeDesign(ObjectReader& root, const std::string& base_dir) {
-  namespace fs = std::filesystem;
-  nlohmann::json design = nlohmann::json::object();
-  if (root.Has("base")) {
-    const std::string base = root.String("base");
-    const fs::path file = fs::path(base).is_absolute() ? fs::path(base) : fs::path(base_dir) / base;
-    if (!fs::is_regular_file(file)) {
-      Fail("/base", base, "a design spec file relative to the study; " + file.string() +
-                                  " does not exist");
-    }
-    const nlohmann::json base_spec = ReadJsonFile(file.string());
-    if (!base_spec.is_object()) Fail("/base", base, "a file holding a JSON object");
-    for (const auto& block : kDesignBlocks) {
-      if (base_spec.contains(block)) design[block] = base_spec[block];
-    }
-  }
-  for (const auto& block : kDesignBlocks) {
-    if (const nlohmann::json* own = root.Find(block)) {
-      if (!design.contains(block)) design[block] = nlohmann::json::object();
-      design[block].merge_patch(*own);
-    }
-  }
-  return design;
-}
 
 StudyKind ReadKind(ObjectReader& s) {
   const std::string kind = s.Choice("kind", {"sweep", "optimize", "pareto"});
@@ -425,6 +398,31 @@ const char* ToString(StudyKind kind) {
   return "?";
 }
 
+nlohmann::json MergeDesignBlocks(ObjectReader& root, const std::string& base_dir) {
+  namespace fs = std::filesystem;
+  nlohmann::json design = nlohmann::json::object();
+  if (root.Has("base")) {
+    const std::string base = root.String("base");
+    const fs::path file = ResolveSpecPath(base, base_dir);
+    if (!fs::is_regular_file(file)) {
+      Fail("/base", base, "a design spec file relative to the study; " + file.string() +
+                                  " does not exist");
+    }
+    const nlohmann::json base_spec = ReadJsonFile(file.string());
+    if (!base_spec.is_object()) Fail("/base", base, "a file holding a JSON object");
+    for (const auto& block : kDesignBlocks) {
+      if (base_spec.contains(block)) design[block] = base_spec[block];
+    }
+  }
+  for (const auto& block : kDesignBlocks) {
+    if (const nlohmann::json* own = root.Find(block)) {
+      if (!design.contains(block)) design[block] = nlohmann::json::object();
+      design[block].merge_patch(*own);
+    }
+  }
+  return design;
+}
+
 StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base_dir) {
   StudySpec spec;
   spec.document = document;
@@ -432,7 +430,8 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   ObjectReader root(document, "");
   spec.name = ReadName(root);
   root.Find("description");
-  spec.design = MergeDesign(root, base_dir);
+  // Validated after the top-level monte_carlo block, whose errors come first.
+  spec.design = MergeDesignBlocks(root, base_dir);
   spec.monte_carlo_options = ReadMonteCarloBlock(root);
   spec.monte_carlo_block = document.contains("monte_carlo") ? document["monte_carlo"] : nlohmann::json::object();
   ParseDesignSpec(spec.design, base_dir);  // the design itself must be valid

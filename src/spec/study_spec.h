@@ -10,6 +10,7 @@
 
 #include "optimization/optimizer.h"
 #include "optimization/problem.h"
+#include "spec/json_reader.h"
 #include "spec/monte_carlo_spec.h"
 
 namespace halfcar {
@@ -89,6 +90,11 @@ struct StudySpec {
 // in the evaluate output.
 StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base_dir);
 StudySpec LoadStudySpec(const std::string& file);
+
+// The design blocks (vehicle, road, control, linearization) of a study document: those of its
+// `base` spec (a file relative to `base_dir`) overridden key by key by the study's own (JSON
+// merge patch, RFC 7386). Not validated here.
+nlohmann::json MergeDesignBlocks(ObjectReader& root, const std::string& base_dir);
 
 // The variables as the optimizers see them (metrics and evaluate are filled by the runner).
 std::vector<Variable> ToOptimizationVariables(const StudySpec& spec);

@@ -21,9 +21,11 @@ void Progress::Update(long done, long failed, std::optional<double> best, bool f
   last_ = now;
   printed_ = true;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  std::string line = "halfcar run: " + label_ + ": " + std::to_string(done);
-  if (total_ > 0) line += "/" + std::to_string(total_);
-  line += " evaluations, " + std::to_string(failed) + " failed";
+  // Appended, not "literal" + std::string: GCC 12 reports a false -Wrestrict for those.
+  std::string line = "halfcar run: ";
+  line.append(label_).append(": ").append(std::to_string(done));
+  if (total_ > 0) line.append("/").append(std::to_string(total_));
+  line.append(" evaluations, ").append(std::to_string(failed)).append(" failed");
   if (best) {
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, ", best %.6g%s", *best, feasible ? "" : " (infeasible)");
@@ -31,9 +33,9 @@ void Progress::Update(long done, long failed, std::optional<double> best, bool f
   }
   if (total_ > 0 && done > 0 && done < total_) {
     const double eta = elapsed * static_cast<double>(total_ - done) / static_cast<double>(done);
-    line += ", ETA " + std::to_string(static_cast<long>(std::ceil(eta))) + " s";
+    line.append(", ETA ").append(std::to_string(static_cast<long>(std::ceil(eta)))).append(" s");
   } else {
-    line += ", " + std::to_string(static_cast<long>(elapsed)) + " s";
+    line.append(", ").append(std::to_string(static_cast<long>(elapsed))).append(" s");
   }
   std::fprintf(stderr, "%s\n", line.c_str());
 }

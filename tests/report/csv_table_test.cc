@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "base/errors.h"
+
 namespace halfcar {
 namespace {
 
@@ -28,6 +30,33 @@ TEST(CsvTable, QuotesFieldsThatNeedIt) {
             "/rms/front/tyre_deflection,reason\n"
             "0.004,\"closed loop unstable, max Re = 0.1\"\n"
             "1,\"said \"\"no\"\" then stopped\"\n");
+}
+
+TEST(ParseCsv, ReadsBackWhatToTextWrites) {
+  CsvTable t;
+  t.header = {"evaluation", "/vehicle/front/damping", "reason"};
+  t.AddRow({"0", FormatNumber(1.0 / 3.0), ""});
+  t.AddRow({"1", "NaN", "closed loop unstable, max Re = 0.1"});
+  t.AddRow({"2", "1290", "said \"no\""});
+  const CsvTable back = ParseCsv(t.ToText(), "t.csv");
+  EXPECT_EQ(back.header, t.header);
+  EXPECT_EQ(back.rows, t.rows);
+  EXPECT_EQ(std::strtod(back.rows[0][1].c_str(), nullptr), 1.0 / 3.0);
+  // CRLF line ends and a last line without one.
+  const CsvTable crlf = ParseCsv("a,b\r\n1,2\r\n3,\"x,\r\ny\"", "t.csv");
+  ASSERT_EQ(crlf.rows.size(), 2u);
+  EXPECT_EQ(crlf.rows[1][1], "x,\r\ny");
+}
+
+TEST(ParseCsv, NamesTheLineOfAMalformedRow) {
+  try {
+    ParseCsv("a,b\n1,2\n3\n", "t.csv");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "t.csv:3: 1 fields where the header has 2");
+  }
+  EXPECT_THROW(ParseCsv("a,b\n1,\"2\n", "t.csv"), InputError);
+  EXPECT_THROW(ReadCsv("/nonexistent/halfcar.csv"), InputError);
 }
 
 }  // namespace

@@ -1,0 +1,265 @@
+"""halfcar: random-road response, preview LQR control and design studies of a half car with
+hysteretic (Bouc-Wen) suspension springs, from Python.
+
+The functions run the same C++ library as the ``halfcar`` command line program and return its
+JSON documents as plain Python objects (dicts, lists, floats), so a result compares equal to
+``json.loads`` of the CLI's output:
+
+    evaluate(spec)            halfcar evaluate SPEC       one design's equivalent-linear rms
+    simulate(spec)            halfcar simulate SPEC       Monte Carlo check of one design
+    run_study(study, out)     halfcar run STUDY --out     sweeps, optimization, Pareto fronts
+    fit(fit_spec)             halfcar fit FIT             Bouc-Wen parameters from loops
+    read_results(directory)   the files a study run left
+    load_spec(path)           a spec file, independent of its directory
+
+A spec is a dict (the JSON document), or the path of a JSON file (str or os.PathLike). The
+formats are those of the CLI: docs/spec.md (design specs), docs/simulation.md (the
+``monte_carlo`` block), docs/studies.md (studies), docs/fitting.md (fit specs); the JSON Schema
+of all three documents is docs/spec.schema.json. SI units everywhere.
+
+Bad input raises SpecError (``.path`` is the JSON Pointer of the offending value), a numerical
+failure raises SolverError; their messages are the CLI's error lines. The C++ work runs without
+the GIL, so a concurrent.futures.ThreadPoolExecutor evaluates designs in parallel; results are
+plain picklable objects, so dask.distributed and multiprocessing can ship them.
+"""
+
+import os
+import tempfile
+import warnings as _warnings
+
+from ._errors import SolverError, SpecError
+from . import _core
+
+__version__ = _core.__version__
+
+__all__ = ["evaluate", "simulate", "run_study", "fit", "read_results", "load_spec",
+           "StudyResult", "SpecError", "SolverError", "__version__"]
+
+
+def _route(spec, base_dir):
+    """(document, file, base_dir) for the C++ routes: a dict goes as it is, a path is read
+    there (so that file errors are the CLI's)."""
+    if base_dir is not None:
+        base_dir = os.fsdecode(os.fspath(base_dir))
+    if isinstance(spec, dict):
+        return spec, None, base_dir
+    if isinstance(spec, (str, bytes, os.PathLike)):
+        return None, os.fsdecode(os.fspath(spec)), base_dir
+    return spec, None, base_dir
+
+
+def evaluate(spec, gradient=None, *, base_dir=None):
+    """Equivalent-linear rms response of one design: ``halfcar evaluate SPEC``.
+
+    The Bouc-Wen springs are statistically linearized, the optimal preview LQR is designed on
+    the linear model, and the rms responses come from the spectral decomposition of the
+    road-step response, iterated to a fixed point.
+
+    spec: a design spec as a dict or the path of its JSON file. It holds the blocks
+        ``vehicle`` (masses, axles with damping, stiffness, alpha, ``bouc_wen`` or
+        ``from_fit``), ``road`` (roughness, speed), ``control`` (``law`` "passive" or
+        "preview_lqr", preview_distance, weights) and optionally ``linearization``; a
+        ``monte_carlo`` block and a ``name`` may be present and are ignored. Every field, its
+        unit and range: docs/spec.md. Example: studies/seed_vehicle.json.
+    gradient: reserved for exact sensitivities of the outputs with respect to the design
+        fields named by JSON Pointer (a "gradient" block in the result). They are not
+        available yet: anything but None raises NotImplementedError.
+    base_dir: the directory relative ``from_fit`` files resolve against; default: the spec
+        file's directory, or the current directory for a dict.
+
+    Returns the CLI's JSON document as a dict: ``rms`` (front/rear tyre_deflection,
+    suspension_stroke, control_force, hysteretic_displacement, stroke_velocity; body
+    heave_acceleration, pitch_acceleration), ``performance_index`` (controlled designs),
+    ``linearization`` (converged, iterations, residual, C_eq/K_eq per axle), ``controller``,
+    ``spec`` (the spec as given) and ``version``. Any number in it is a study metric by its
+    JSON Pointer, e.g. ``/rms/body/heave_acceleration``.
+
+    Raises SpecError for bad input (``.path`` names the field), SolverError when the fixed
+    point or the Riccati solution fails. Releases the GIL while it computes.
+    """
+    if gradient is not None:
+        raise NotImplementedError(
+            "gradient: exact sensitivities are not available yet; evaluate(spec) without "
+            "gradient, or difference the outputs (a study's optimizer does)")
+    document, file, base = _route(spec, base_dir)
+    return _core.evaluate(document, file, base)
+
+
+def simulate(spec, histories=False, *, base_dir=None):
+    """Monte Carlo check of one design: ``halfcar simulate SPEC``.
+
+    Random roads by the spectral representation, the nonlinear Bouc-Wen half car integrated
+    (RK4) under the preview LQR of the converged equivalent-linear model, pooled rms with
+    standard errors and 95 % intervals next to the equivalent-linear and band-limited linear
+    values.
+
+    spec: a design spec (see evaluate; docs/spec.md) with an optional ``monte_carlo`` block
+        (realizations, duration, transient, time_step, seed, frequencies, cutoff_frequency,
+        jitter, actuator, threads: docs/simulation.md). A dict or the path of a JSON file.
+    histories: also return realization 0's time histories and the Welch PSD of its road,
+        the numbers of the CLI's ``--histories`` files, as NumPy arrays.
+    base_dir: as in evaluate.
+
+    Returns the CLI's document as a dict: ``rms``, ``rms_stderr``, ``rms_ci95``,
+    ``equivalent_linear`` (the evaluate document), ``band_limited_linear``, ``monte_carlo``
+    (settings and run facts), ``realizations``, ``seed``, ``spec``, ``version``. With
+    histories=True it also has ``histories``: ``first_realization`` (first_realization.csv's
+    columns, e.g. ``time_s``, ``road_front_m``, ``front_suspension_stroke_m``, one float64
+    array each), ``road_psd`` (road_psd.csv's columns, e.g. ``frequency_hz``,
+    ``displacement_psd_m2_per_rad_per_s``) and ``welch_segment`` (samples per segment).
+
+    Raises SpecError or SolverError (a realization diverged). Releases the GIL; the
+    realizations run on ``monte_carlo.threads`` threads (default all cores).
+    """
+    document, file, base = _route(spec, base_dir)
+    return _core.simulate(document, file, base, bool(histories))
+
+
+class StudyResult:
+    """What a study run leaves, read back: run_study and read_results return it.
+
+    evaluations: pandas DataFrame of evaluations.csv, one row per evaluation in the run's
+        order, indexed by ``evaluation``: the variables' values (columns named by their JSON
+        Pointers into the design, e.g. ``/control/preview_distance``), every number of the
+        evaluate output (columns named by their JSON Pointers, e.g.
+        ``/rms/body/heave_acceleration``; NaN where the evaluation failed), then ``status``
+        ("ok" or "failed"), ``reason``, ``wall_time`` [s] and ``source`` ("computed",
+        "store" or "repeat").
+    pareto: DataFrame of pareto.csv (the non-dominated designs: variables, objectives,
+        constraint metrics) for a Pareto study, else None.
+    summary: dict of summary.json: counts, wall time, the best design or the optimizer's
+        result, the study as given, the program version (docs/studies.md).
+    best_design: dict of best_design.json, a design spec evaluate accepts (the sweep's best
+        feasible design, the optimum, or the Pareto knee), None when the study has none (a
+        ``for_each`` optimization has one per run: ``summary["runs"][i]["best"]["design"]``).
+    tables: the other CSV files (figures, convergence, optimum, pareto_knee, Monte Carlo
+        figures) as DataFrames, by file stem.
+    directory: the results folder, or None when run_study wrote into a temporary one.
+    """
+
+    def __init__(self, summary, evaluations, pareto, best_design, tables, directory):
+        self.summary = summary
+        self.evaluations = evaluations
+        self.pareto = pareto
+        self.best_design = best_design
+        self.tables = tables
+        self.directory = directory
+
+    def __repr__(self):
+        counts = self.summary.get("evaluations", {})
+        return (f"<StudyResult {self.summary.get('name')!r} ({self.summary.get('kind')}): "
+                f"{len(self.evaluations)} evaluations, {counts.get('failed', 0)} failed"
+                + (f", in {self.directory}>" if self.directory else ">"))
+
+
+def _frame(columns):
+    import pandas as pd
+    return pd.DataFrame(columns)
+
+
+def _read_results(directory, shown_directory):
+    summary = _core.read_json(os.path.join(directory, "summary.json"))
+    tables = {}
+    for name in sorted(os.listdir(directory)):
+        if name.endswith(".csv"):
+            tables[name[:-4]] = _frame(_core.read_table(os.path.join(directory, name)))
+    if "evaluations" not in tables:
+        raise SpecError(os.path.join(directory, "evaluations.csv") +
+                        ": cannot open file (missing or unreadable)")
+    evaluations = tables.pop("evaluations")
+    if "evaluation" in evaluations.columns:
+        evaluations = evaluations.set_index("evaluation")
+    pareto = tables.pop("pareto", None)
+    best_file = os.path.join(directory, "best_design.json")
+    best_design = _core.read_json(best_file) if os.path.isfile(best_file) else None
+    return StudyResult(summary, evaluations, pareto, best_design, tables, shown_directory)
+
+
+def read_results(directory):
+    """The results of a study run from its folder (``halfcar run``'s output directory, e.g.
+    results/seed_paper): summary.json, evaluations.csv and the other CSV files, best_design.json.
+
+    Numbers are read back exactly (the files hold the shortest text that reads back to the
+    same double). Returns a StudyResult (evaluations, pareto, summary, best_design, tables).
+    Raises SpecError naming a missing or malformed file.
+    """
+    directory = os.fsdecode(os.fspath(directory))
+    return _read_results(directory, directory)
+
+
+def run_study(study, out=None, threads=0, progress=True, *, plots=None, base_dir=None):
+    """Run a design study: ``halfcar run STUDY --out OUT``.
+
+    study: a study as a dict or the path of its JSON file: a ``name``, the design blocks
+        (inline, or merged over a ``base`` design spec file) and a ``study`` block with
+        ``kind`` ("sweep", "optimize" or "pareto"), ``variables`` (JSON Pointers into the
+        design with values or bounds), ``objectives`` and ``constraints`` (JSON Pointers into
+        the evaluate output), the optimizer and figures. Format: docs/studies.md and
+        docs/optimization.md; examples in studies/.
+    out: the output directory, created if missing. It keeps the evaluation store, so running
+        again into it resumes without recomputing any design. None: a temporary directory,
+        read and deleted before returning (nothing is kept, nothing resumes).
+    threads: parallel evaluations in sweeps and gradient batches; 0 takes the study's
+        ``threads`` (default 2). The results do not depend on it.
+    progress: one-line progress reports on the process's standard error (the terminal that
+        runs the interpreter or notebook server), as the CLI prints them.
+    plots: draw the PNG figures with gnuplot (default: True when ``out`` is given).
+    base_dir: the directory ``base`` and ``from_fit`` files resolve against; default: the
+        study file's directory, or the current directory for a dict.
+
+    Returns a StudyResult. Raises SpecError for a bad study (also for metric pointers the
+    first design's output lacks), SolverError when the first design cannot be evaluated at
+    all; later failures are rows with status "failed" and their reason. Releases the GIL
+    while it runs (a KeyboardInterrupt takes effect when the run returns).
+    """
+    if not isinstance(threads, int) or isinstance(threads, bool) or not 0 <= threads <= 256:
+        raise ValueError(f"threads: {threads!r} is not allowed (expected an integer in [0, 256]; "
+                         "0 takes the study's threads)")
+    document, file, base = _route(study, base_dir)
+    if out is None:
+        with tempfile.TemporaryDirectory(prefix="halfcar_study_") as tmp:
+            _core.run_study(document, file, base, tmp, threads, bool(progress), bool(plots))
+            return _read_results(tmp, None)
+    out = os.fsdecode(os.fspath(out))
+    _core.run_study(document, file, base, out, threads, bool(progress),
+                    True if plots is None else bool(plots))
+    return _read_results(out, out)
+
+
+def fit(fit_spec, *, plot_dir=None, base_dir=None):
+    """Fit Bouc-Wen spring parameters to measured force-displacement loops: ``halfcar fit``.
+
+    fit_spec: a fit spec as a dict or the path of its JSON file: ``loops`` (CSV files with
+        their time, displacement and force columns), optional ``fixed``, ``initial``,
+        ``bounds``, ``loss``, ``starts``, ``max_iterations``. Format: docs/fitting.md; example:
+        studies/fit_example.json.
+    plot_dir: draw fit_loop<i>.png (measured against fitted loop) into this directory; the
+        document names the files as written. None: no plots.
+    base_dir: the directory relative loop files resolve against; default: the fit spec's
+        directory, or the current directory for a dict.
+
+    Returns the fit result document as a dict (parameters with standard errors and
+    correlation, fit quality, solver summary, and ``suspension``/``bouc_wen`` blocks a design
+    spec takes with ``"from_fit"``). The fit's warnings are also issued as UserWarning.
+    Raises SpecError (bad spec, bad CSV: file:line:column) or SolverError (no finite start).
+    """
+    document, file, base = _route(fit_spec, base_dir)
+    if plot_dir is not None:
+        plot_dir = os.fsdecode(os.fspath(plot_dir))
+    result, messages = _core.fit(document, file, base, plot_dir)
+    for message in messages:
+        _warnings.warn("halfcar fit: " + message, UserWarning, stacklevel=2)
+    return result
+
+
+def load_spec(path):
+    """A spec file (design, study or fit spec) as a dict that no longer depends on its
+    directory: the file references resolve as the CLI resolves them. A study's ``base`` design
+    spec is merged into the design blocks (its blocks overridden key by key by the study's own)
+    and dropped; ``from_fit`` of either axle and the ``file`` of each fit loop become absolute
+    paths. Nothing else changes and nothing is validated yet, so the dict can be edited and
+    then passed to evaluate, simulate, run_study or fit from any directory.
+
+    Raises SpecError for a missing or malformed file or ``base`` (path "/base").
+    """
+    return _core.load_spec(os.fsdecode(os.fspath(path)))

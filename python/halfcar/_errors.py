@@ -1,0 +1,36 @@
+"""The two kinds of failure a halfcar call reports (the CLI's exit codes 2 and 3)."""
+
+
+class SpecError(ValueError):
+    """Bad input: a malformed or out-of-range spec, a missing or unreadable file, a bad CSV.
+
+    ``str(error)`` is the line the CLI prints after ``halfcar <command>: error:`` (exit code 2),
+    e.g. ``/vehicle/front/damping: -5 is not allowed (expected a number >= 0)``.
+
+    ``path`` is the JSON Pointer of the offending value (``"/vehicle/front/damping"``) when the
+    message starts with one, ``""`` for the document itself (a message starting ``/: ``), and
+    None when the message names something else first: a file (``spec.json: cannot open
+    file ...``, ``fit.json#/bouc_wen/n: ...`` inside a ``from_fit`` result, ``loop.csv:3:4:
+    ...``) or an option such as ``--out``.
+    """
+
+    def __init__(self, message):
+        super().__init__(message)
+        self.path = _pointer_of(message)
+
+
+class SolverError(RuntimeError):
+    """A numerical method could not deliver (the CLI's exit code 3): no stabilizing Riccati
+    solution, an unstable closed loop, a fixed point that did not converge, a diverging
+    simulation, a fit without any finite start. ``str(error)`` says what failed and with which
+    residual, as the CLI's ``halfcar <command>: solver failed:`` line does."""
+
+
+def _pointer_of(message):
+    if not isinstance(message, str) or not message.startswith("/"):
+        return None
+    end = message.find(": ")
+    if end < 0:
+        return None
+    pointer = message[:end]
+    return "" if pointer == "/" else pointer

@@ -1,0 +1,89 @@
+#include "report/documents.h"
+
+#include <filesystem>
+
+#include "fitting/bouc_wen_fit.h"
+#include "report/evaluation_report.h"
+#include "report/fit_report.h"
+#include "report/loop_plot.h"
+#include "report/simulation_report.h"
+#include "solver/sensitivity.h"
+#include "spec/design_pointer.h"
+#include "spec/fit_spec.h"
+#include "spec/monte_carlo_spec.h"
+
+namespace halfcar {
+
+nlohmann::json EvaluateDocument(const nlohmann::json& spec, const std::string& base_dir,
+                                const std::vector<std::string>& gradient,
+                                const std::string& gradient_option) {
+  // Blocks used by other commands may sit in the same file.
+  const DesignSpec design = ParseDesignSpec(spec, base_dir, {"monte_carlo", "name"});
+  const std::vector<DesignParameter> parameters =
+      ResolveGradientPointers(gradient, design.design, gradient_option);
+  const EquivalentLinearSolution solution =
+      SolveEquivalentLinearization(design.design, design.linearization);
+  std::optional<DesignSensitivity> sensitivity;
+  if (!parameters.empty()) {
+    sensitivity = ComputeDesignSensitivity(design.design, solution, parameters);
+  }
+  return EvaluationToJson(design.design, design.linearization, solution, spec,
+                          sensitivity ? &*sensitivity : nullptr);
+}
+
+SimulationSpec ReadSimulationSpec(const nlohmann::json& spec, const std::string& base_dir) {
+  SimulationSpec parsed;
+  ObjectReader root(spec, "");
+  parsed.design = ReadDesignSpec(root, base_dir);
+  parsed.monte_carlo = ReadMonteCarloBlock(root);
+  root.Find("name");
+  root.Finish();
+  return parsed;
+}
+
+SimulationRun SimulateDocument(const SimulationSpec& parsed, const nlohmann::json& spec,
+                               bool histories, const MonteCarloProgressCallback& progress) {
+  SimulationRun run;
+  if (histories) run.first.emplace();
+  const DesignSpec& d = parsed.design;
+  const DesignSimulation simulation = SimulateDesign(
+      d.design, d.linearization, parsed.monte_carlo, progress, run.first ? &*run.first : nullptr);
+  run.document = SimulationToJson(d.design, d.linearization, parsed.monte_carlo, simulation, spec);
+  return run;
+}
+
+FitRun FitDocument(const nlohmann::json& spec_json, const std::string& base_dir,
+                   const FitPlotOptions& plots) {
+  namespace fs = std::filesystem;
+  const FitSpec spec = ParseFitSpec(spec_json, base_dir);
+  const std::vector<LoopData> loops = ReadLoops(spec);
+  const FitResult result = FitBoucWen(loops, spec.options);
+
+  std::vector<std::string> plot_files(loops.size()), plot_warnings;
+  if (plots.draw) {
+    std::error_code ec;
+    if (!plots.dir.empty()) fs::create_directories(plots.dir, ec);
+    for (size_t l = 0; l < loops.size(); ++l) {
+      const fs::path png =
+          fs::path(plots.dir) / (plots.stem + "_loop" + std::to_string(l + 1) + ".png");
+      const PlotOutcome outcome =
+          WriteLoopPlot(loops[l], result.model_force[l], png.string(),
+                        "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file);
+      if (!outcome.written) {
+        plot_warnings.push_back(outcome.message);
+      } else if (plots.relative_to) {
+        plot_files[l] =
+            fs::relative(png, plots.relative_to->empty() ? "." : *plots.relative_to).string();
+      } else {
+        plot_files[l] = png.string();
+      }
+    }
+  }
+  FitRun run;
+  run.document = FitReportJson(spec, spec_json, result, plot_files, plot_warnings);
+  run.warnings = result.warnings;
+  run.warnings.insert(run.warnings.end(), plot_warnings.begin(), plot_warnings.end());
+  return run;
+}
+
+}  // namespace halfcar

@@ -1,0 +1,64 @@
+#pragma once
+// From a spec document to its result document, as `halfcar evaluate`, `simulate` and `fit`
+// make it: one definition for the CLI and the Python module. `base_dir` is the directory that
+// relative file references of the spec (`from_fit`, loop files) resolve against: the spec
+// file's directory, or "" for the current one. Bad input throws InputError naming the JSON
+// path; a numerical failure throws SolverError.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "simulation/design_simulation.h"
+#include "spec/design_spec.h"
+
+namespace halfcar {
+
+// The `evaluate` document (report/evaluation_report.h) of a design spec. The spec may carry a
+// `monte_carlo` block and a `name` (they belong to other commands and are not read).
+// `gradient`: JSON Pointers of spec fields (or "all", spec/design_pointer.h) whose exact
+// derivatives the document gains as its "gradient" block; a pointer that names no such field
+// throws InputError "<gradient_option>: ..." whose pointer() is that pointer.
+nlohmann::json EvaluateDocument(const nlohmann::json& spec, const std::string& base_dir,
+                                const std::vector<std::string>& gradient = {},
+                                const std::string& gradient_option = "gradient");
+
+// What `simulate` reads from a spec: the design blocks, the optional `monte_carlo` block and
+// an optional `name`.
+struct SimulationSpec {
+  DesignSpec design;
+  MonteCarloOptions monte_carlo;
+};
+SimulationSpec ReadSimulationSpec(const nlohmann::json& spec, const std::string& base_dir);
+
+struct SimulationRun {
+  nlohmann::json document;                 // the `simulate` document
+  std::optional<FirstRealization> first;   // realization 0's histories, when asked for
+};
+
+// The `simulate` document of `parsed`, read from `spec` (echoed in the document).
+// `histories`: keep realization 0's time histories in SimulationRun::first.
+SimulationRun SimulateDocument(const SimulationSpec& parsed, const nlohmann::json& spec,
+                               bool histories,
+                               const MonteCarloProgressCallback& progress = nullptr);
+
+// Whether and where `fit` draws its loop plots: <dir>/<stem>_loop<i>.png (dir "" is the
+// current directory), named in the document relative to `relative_to` ("" the current
+// directory), or as written when that is unset.
+struct FitPlotOptions {
+  bool draw = false;
+  std::string dir;
+  std::string stem = "fit";
+  std::optional<std::string> relative_to;
+};
+
+struct FitRun {
+  nlohmann::json document;             // the fit result document (report/fit_report.h)
+  std::vector<std::string> warnings;   // the fit's warnings, then the plots' (also in document)
+};
+
+FitRun FitDocument(const nlohmann::json& spec, const std::string& base_dir,
+                   const FitPlotOptions& plots);
+
+}  // namespace halfcar

@@ -1,0 +1,88 @@
+"""The GIL is released inside the solver: threads evaluate in parallel; results are plain
+picklable data, so dask.distributed ships them between processes."""
+import concurrent.futures
+import json
+import os
+import pickle
+import time
+
+import pytest
+
+import halfcar
+from conftest import STUDIES, assert_same
+
+SEED = json.loads((STUDIES / "seed_vehicle.json").read_text())
+
+
+def specs(count):
+    out = []
+    for i in range(count):
+        spec = json.loads(json.dumps(SEED))
+        spec["road"]["speed"] = 10 + 20 * i / max(count - 1, 1)
+        spec["control"]["preview_distance"] = 0.5 + (i % 7) * 0.5
+        out.append(spec)
+    return out
+
+
+def cores():
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+@pytest.mark.skipif(cores() < 2, reason="needs two cores")
+def test_two_threads_are_at_least_1_7_times_one():
+    work = specs(80)  # 40 evaluations per thread
+    for spec in work[:4]:
+        halfcar.evaluate(spec)  # warm up (first-call costs, page faults)
+
+    def serial():
+        start = time.perf_counter()
+        for spec in work:
+            halfcar.evaluate(spec)
+        return time.perf_counter() - start
+
+    def threaded():
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            start = time.perf_counter()
+            list(pool.map(halfcar.evaluate, work))
+            return time.perf_counter() - start
+
+    # Best of a few tries: another process on the machine only ever slows a try down.
+    best = 0.0
+    for _ in range(7):
+        one, two = min(serial() for _ in range(2)), min(threaded() for _ in range(2))
+        best = max(best, one / two)
+        if best >= 1.7:
+            break
+    assert best >= 1.7, f"2 threads: {best:.2f}x one thread"
+
+
+def test_threads_give_the_same_results():
+    work = specs(12)
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        threaded = list(pool.map(halfcar.evaluate, work))
+    for spec, result in zip(work, threaded):
+        assert_same(result, halfcar.evaluate(spec))
+
+
+def test_results_are_plain_picklable_data():
+    result = halfcar.evaluate(SEED)
+    assert_same(pickle.loads(pickle.dumps(result)), result)
+    assert json.loads(json.dumps(result)) == result
+    error = pytest.raises(halfcar.SpecError, halfcar.evaluate, {"vehicle": 1}).value
+    back = pickle.loads(pickle.dumps(error))
+    assert type(back) is halfcar.SpecError and str(back) == str(error) and back.path == error.path
+
+
+def test_dask_local_cluster_maps_evaluate():
+    distributed = pytest.importorskip("distributed")
+    work = specs(8)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None,
+                                  silence_logs=40) as cluster, \
+            distributed.Client(cluster) as client:
+        futures = client.map(halfcar.evaluate, work)
+        results = client.gather(futures)
+        workers = {who for keys in client.who_has(futures).values() for who in keys}
+    assert len(workers) == 2
+    for spec, result in zip(work, results):
+        assert_same(result, halfcar.evaluate(spec))

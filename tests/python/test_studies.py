@@ -1,0 +1,159 @@
+"""run_study and read_results against the CLI's files: the same numbers, bit for bit."""
+import csv
+import json
+import math
+import pickle
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import halfcar
+from conftest import RESULTS, STUDIES, assert_same
+
+# Run times differ from run to run; everything else is deterministic.
+TIMING = {"/wall_time", "/result/wall_time", "/pareto/wall_time"} | {f"/runs/{i}/wall_time" for i in range(10)} | {
+    f"/pareto/runs/{i}/wall_time" for i in range(100)}
+
+
+def _numbers(text):
+    """A CSV field as the library wrote it: a number (int or float) or text."""
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def read_csv_exactly(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], [[_numbers(x) for x in row] for row in rows[1:]]
+
+
+def assert_frame_is_csv(frame, path, index=None, skip_columns=()):
+    header, rows = read_csv_exactly(path)
+    frame = frame.reset_index() if index else frame
+    assert list(frame.columns) == header
+    assert len(frame) == len(rows)
+    for j, name in enumerate(header):
+        if name in skip_columns:
+            continue
+        column = frame[name].tolist()
+        expected = [row[j] for row in rows]
+        if all(isinstance(x, int) for x in expected):
+            assert frame[name].dtype == np.int64, name
+        for got, want in zip(column, expected):
+            if isinstance(want, str) and want == "":
+                assert got == "", name
+            elif isinstance(want, (int, float)):
+                assert got == want or (math.isnan(got) and math.isnan(want)), (name, got, want)
+            else:
+                assert got == want, (name, got, want)
+
+
+def assert_result_is_folder(result, folder):
+    assert_frame_is_csv(result.evaluations, folder / "evaluations.csv", index=True)
+    assert result.evaluations.index.name == "evaluation"
+    if (folder / "pareto.csv").exists():
+        assert_frame_is_csv(result.pareto, folder / "pareto.csv")
+    else:
+        assert result.pareto is None
+    for name, table in result.tables.items():
+        assert_frame_is_csv(table, folder / (name + ".csv"))
+    assert_same(result.summary, json.loads((folder / "summary.json").read_text()))
+    best = folder / "best_design.json"
+    if best.exists():
+        assert_same(result.best_design, json.loads(best.read_text()))
+    else:
+        assert result.best_design is None
+
+
+@pytest.mark.parametrize("name", ["seed_paper", "comfort_vs_road_holding", "preview_per_speed"])
+def test_read_results_of_the_shipped_results(name):
+    result = halfcar.read_results(RESULTS / name)
+    assert_result_is_folder(result, RESULTS / name)
+    assert len(result.evaluations) == result.summary["evaluations"]["requested"]
+    assert (result.evaluations["status"] == "ok").all()
+    assert "/rms/body/heave_acceleration" in result.evaluations.columns
+
+
+@pytest.mark.parametrize("name", ["comfort_vs_road_holding", "preview_per_speed"])
+def test_run_study_is_the_cli_run(cli, tmp_path, name):
+    study = STUDIES / (name + ".json")
+    code, _, err = cli.run("run", study, "--out", tmp_path / "cli", "--no-plots", "-q")
+    assert code == 0, err
+    result = halfcar.run_study(study, out=tmp_path / "py", progress=False, plots=False)
+    assert result.directory == str(tmp_path / "py")
+    assert_result_is_folder(result, tmp_path / "py")
+    cli_result = halfcar.read_results(tmp_path / "cli")
+    assert_same(result.summary, cli_result.summary, skip=TIMING)
+    pd.testing.assert_frame_equal(result.evaluations.drop(columns="wall_time"),
+                                  cli_result.evaluations.drop(columns="wall_time"))
+    assert_same(result.best_design, cli_result.best_design)
+    if result.pareto is not None:
+        pd.testing.assert_frame_equal(result.pareto, cli_result.pareto)
+    # The shipped results came from the same program: the same designs and numbers.
+    shipped = halfcar.read_results(RESULTS / name)
+    pd.testing.assert_frame_equal(result.evaluations.drop(columns="wall_time"),
+                                  shipped.evaluations.drop(columns="wall_time"))
+
+
+def test_sweep_of_the_paper_study_is_the_cli_run(cli, tmp_path):
+    # The paper's sweep without its Monte Carlo figures (the long part; tested in C++).
+    study = halfcar.load_spec(STUDIES / "seed_paper.json")
+    del study["study"]["monte_carlo"]
+    file = tmp_path / "seed_paper.json"
+    file.write_text(json.dumps(study))
+    code, _, err = cli.run("run", file, "--out", tmp_path / "cli", "--no-plots", "-q")
+    assert code == 0, err
+    result = halfcar.run_study(study, out=tmp_path / "py", threads=2, progress=False, plots=False)
+    cli_result = halfcar.read_results(tmp_path / "cli")
+    assert_same(result.summary, cli_result.summary, skip=TIMING)
+    pd.testing.assert_frame_equal(result.evaluations.drop(columns="wall_time"),
+                                  cli_result.evaluations.drop(columns="wall_time"))
+    for name, table in cli_result.tables.items():
+        pd.testing.assert_frame_equal(result.tables[name], table)
+    shipped = halfcar.read_results(RESULTS / "seed_paper")
+    pd.testing.assert_frame_equal(result.evaluations.drop(columns="wall_time"),
+                                  shipped.evaluations.drop(columns="wall_time"))
+    assert_same(result.best_design, shipped.best_design)
+
+
+def test_run_study_resumes_and_keeps_nothing_without_out(tmp_path):
+    study = STUDIES / "preview_per_speed.json"
+    first = halfcar.run_study(study, out=tmp_path, progress=False, plots=False)
+    again = halfcar.run_study(study, out=tmp_path, progress=False, plots=False)
+    assert again.summary["evaluations"]["computed"] == 0
+    assert again.summary["evaluations"]["from_store"] > 0
+    assert (again.evaluations["source"] != "computed").all()
+    pd.testing.assert_frame_equal(first.evaluations.drop(columns=["wall_time", "source"]),
+                                  again.evaluations.drop(columns=["wall_time", "source"]))
+    temporary = halfcar.run_study(halfcar.load_spec(study), progress=False)
+    assert temporary.directory is None
+    assert temporary.summary["evaluations"]["computed"] > 0
+    pd.testing.assert_frame_equal(first.evaluations.drop(columns=["wall_time", "source"]),
+                                  temporary.evaluations.drop(columns=["wall_time", "source"]))
+    # Plain data: the whole result pickles.
+    back = pickle.loads(pickle.dumps(temporary))
+    pd.testing.assert_frame_equal(back.evaluations, temporary.evaluations)
+    assert back.summary == temporary.summary
+    assert "preview_per_speed" in repr(back)
+
+
+def test_failed_evaluations_are_rows_with_their_reason(tmp_path):
+    study = halfcar.load_spec(STUDIES / "preview_per_speed.json")
+    study["linearization"] = {"max_iterations": 50}
+    study["study"] = {
+        "kind": "sweep",
+        "variables": [{"path": "/linearization/max_iterations", "values": [50, 1]}],
+    }
+    result = halfcar.run_study(study, progress=False)
+    ev = result.evaluations
+    assert list(ev["status"]) == ["ok", "failed"]
+    assert ev["reason"].iloc[0] == "" and "converge" in ev["reason"].iloc[1]
+    assert math.isnan(ev["/rms/body/heave_acceleration"].iloc[1])
+    assert ev["/rms/body/heave_acceleration"].dtype == np.float64
