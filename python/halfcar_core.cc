@@ -375,8 +375,8 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "halfcar's C++ library; use the functions of the halfcar package.";
   m.attr("__version__") = kVersion;
 
-  // The exception classes live in halfcar/_errors.py (their .path is parsed there); they
-  // outlive the module, so the handles are never released.
+  // The exception classes live in halfcar/_errors.py; they outlive the module, so the
+  // handles are never released.
   py::module_ errors = py::module_::import("halfcar._errors");
   static py::handle spec_error = py::object(errors.attr("SpecError")).release();
   static py::handle solver_error = py::object(errors.attr("SolverError")).release();
@@ -384,7 +384,8 @@ PYBIND11_MODULE(_core, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetObject(spec_error.ptr(), py::str(e.what()).ptr());
+      const py::object path = e.has_pointer() ? py::object(py::str(e.pointer())) : py::none();
+      PyErr_SetObject(spec_error.ptr(), py::make_tuple(e.what(), path).ptr());
     } catch (const SolverError& e) {
       PyErr_SetObject(solver_error.ptr(), py::str(e.what()).ptr());
     }

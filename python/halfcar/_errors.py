@@ -7,16 +7,19 @@ class SpecError(ValueError):
     ``str(error)`` is the line the CLI prints after ``halfcar <command>: error:`` (exit code 2),
     e.g. ``/vehicle/front/damping: -5 is not allowed (expected a number >= 0)``.
 
-    ``path`` is the JSON Pointer of the offending value (``"/vehicle/front/damping"``) when the
-    message starts with one, ``""`` for the document itself (a message starting ``/: ``), and
-    None when the message names something else first: a file (``spec.json: cannot open
-    file ...``, ``fit.json#/bouc_wen/n: ...`` inside a ``from_fit`` result, ``loop.csv:3:4:
-    ...``) or an option such as ``--out``.
+    ``path`` is the JSON Pointer of the offending value (``"/vehicle/front/damping"``), the
+    one the message starts with; ``""`` when the document itself is wrong (a message starting
+    ``/: ``); None when the message names something else first: a file (``spec.json: cannot
+    open file ...``, ``fit.json#/bouc_wen/n: ...`` inside a ``from_fit`` result,
+    ``loop.csv:3:4: ...``) or an option such as ``--out``.
     """
 
-    def __init__(self, message):
+    def __init__(self, message, path=None):
         super().__init__(message)
-        self.path = _pointer_of(message)
+        self.path = path
+
+    def __reduce__(self):
+        return type(self), (str(self), self.path)
 
 
 class SolverError(RuntimeError):
@@ -25,12 +28,3 @@ class SolverError(RuntimeError):
     simulation, a fit without any finite start. ``str(error)`` says what failed and with which
     residual, as the CLI's ``halfcar <command>: solver failed:`` line does."""
 
-
-def _pointer_of(message):
-    if not isinstance(message, str) or not message.startswith("/"):
-        return None
-    end = message.find(": ")
-    if end < 0:
-        return None
-    pointer = message[:end]
-    return "" if pointer == "/" else pointer

@@ -10,6 +10,23 @@ namespace halfcar {
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+
+  // "<pointer>: <rest>" about the value at a JSON Pointer of the spec ("" the document
+  // itself, written "/"), which pointer() then returns.
+  static InputError AtPointer(const std::string& pointer, const std::string& rest) {
+    InputError e((pointer.empty() ? std::string("/") : pointer) + ": " + rest);
+    e.pointer_ = pointer;
+    e.has_pointer_ = true;
+    return e;
+  }
+  // Whether the message is about a value of the spec, and its JSON Pointer; messages that
+  // start with a file name (file:line:column, a from_fit result) or a CLI option have none.
+  bool has_pointer() const { return has_pointer_; }
+  const std::string& pointer() const { return pointer_; }
+
+ private:
+  std::string pointer_;
+  bool has_pointer_ = false;
 };
 
 // A numerical method could not deliver: no stabilizing Riccati solution, unstable closed

@@ -53,8 +53,13 @@ std::string Render(const nlohmann::json& value) {
 }
 
 void Fail(const std::string& path, const nlohmann::json& value, const std::string& expected) {
-  throw InputError((path.empty() ? std::string("/") : path) + ": " + Render(value) +
-                   " is not allowed (expected " + expected + ")");
+  throw AtPath(path, Render(value) + " is not allowed (expected " + expected + ")");
+}
+
+InputError AtPath(const std::string& path, const std::string& rest) {
+  // Paths inside another file ("fit.json#/bouc_wen") are no pointers into the spec.
+  if (path.empty() || path.front() == '/') return InputError::AtPointer(path, rest);
+  return InputError(path + ": " + rest);
 }
 
 double CheckNumber(const nlohmann::json& value, const std::string& path, const NumberRule& rule) {
@@ -81,8 +86,8 @@ const nlohmann::json* ObjectReader::Find(std::string_view key) {
 const nlohmann::json& ObjectReader::Require(std::string_view key) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) {
-    throw InputError(PathOf(key) + ": missing (required in " +
-                     (path_.empty() ? std::string("the document") : path_) + ")");
+    throw AtPath(PathOf(key),
+                 "missing (required in " + (path_.empty() ? std::string("the document") : path_) + ")");
   }
   return *v;
 }
@@ -163,14 +168,14 @@ ObjectReader ObjectReader::Object(std::string_view key) {
 void ObjectReader::Finish() const {
   for (auto it = object_.begin(); it != object_.end(); ++it) {
     if (!consumed_.contains(it.key())) {
-      throw InputError(PathOf(it.key()) + ": unknown key (not part of the spec; check spelling)");
+      throw AtPath(PathOf(it.key()), "unknown key (not part of the spec; check spelling)");
     }
   }
 }
 
 void ObjectReader::Reject(const std::string& why) const {
   const size_t colon = why.find(": ");
-  if (colon == std::string::npos) throw InputError((path_.empty() ? "/" : path_) + ": " + why);
+  if (colon == std::string::npos) throw AtPath(path_, why);
   const std::string key = why.substr(0, colon);
   std::string rest = why.substr(colon + 2);
   std::string path = path_;
@@ -194,7 +199,7 @@ void ObjectReader::Reject(const std::string& why) const {
   const std::string marker = " is not allowed";
   const size_t end = rest.find(marker);
   if (value != nullptr && end != std::string::npos) rest = Render(*value) + rest.substr(end);
-  throw InputError(path + ": " + rest);
+  throw AtPath(path, rest);
 }
 
 nlohmann::json ReadJsonFile(const std::string& file) {

@@ -23,6 +23,9 @@ std::string Render(const nlohmann::json& value);
 // Throws InputError("<path>: <value> is not allowed (expected <what>)").
 [[noreturn]] void Fail(const std::string& path, const nlohmann::json& value,
                        const std::string& expected);
+// InputError("<path>: <rest>"), carrying the path as its pointer() when it is a JSON Pointer
+// into the spec ("" the document), not a place in another file.
+InputError AtPath(const std::string& path, const std::string& rest);
 
 // Reads one JSON object, remembering which keys were consumed.
 class ObjectReader {

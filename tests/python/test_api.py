@@ -98,12 +98,16 @@ def test_fit_is_the_cli_document(cli, tmp_path):
     expected = cli.json("fit", spec)
     result = halfcar.fit(spec)
     timing = ("/solver/wall_time_s",)
-    assert_same(result, expected, skip=timing)
+    # The correlation matrix (Ceres' covariance) can differ in its last bits from one fit to the
+    # next in the same process; everything else is exact.
+    assert_same(result, expected, skip=timing + ("/correlation/matrix",))
+    assert np.allclose(result["correlation"]["matrix"], expected["correlation"]["matrix"],
+                       rtol=0, atol=1e-13)
     # A dict with the directory its loop files are relative to; plots on request.
     loaded = json.loads(spec.read_text())
     plotted = halfcar.fit(loaded, base_dir=STUDIES, plot_dir=tmp_path)
     plots = tuple(f"/loops/{i}/plot" for i in range(3))
-    assert_same(plotted, expected, skip=timing + plots + ("/warnings",))
+    assert_same(plotted, expected, skip=timing + plots + ("/warnings", "/correlation/matrix"))
     for i in range(3):
         png = tmp_path / f"fit_loop{i + 1}.png"
         assert plotted["loops"][i]["plot"] == str(png) and png.stat().st_size > 0

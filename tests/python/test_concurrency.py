@@ -4,6 +4,7 @@ import concurrent.futures
 import json
 import os
 import pickle
+import threading
 import time
 
 import pytest
@@ -28,6 +29,52 @@ def cores():
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 
 
+def _spin(_):
+    start = time.perf_counter()
+    sum(range(3_000_000))
+    return time.perf_counter() - start
+
+
+def machine_parallelism():
+    """How much faster two processes finish two pieces of pure-Python work than one process
+    finishes them: about 2 on an idle 2-core machine, less when other work takes a core."""
+    import multiprocessing
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        pool.map(_spin, range(2))  # start-up
+        start = time.perf_counter()
+        pool.map(_spin, range(2), chunksize=1)
+        two = time.perf_counter() - start
+    start = time.perf_counter()
+    _spin(0), _spin(1)
+    return (time.perf_counter() - start) / two
+
+
+def test_the_gil_is_released_while_the_solver_runs():
+    # A Python thread keeps counting while another thread is inside a long C++ call; with the
+    # GIL held through the call it would not count at all (true on any number of cores).
+    study = halfcar.load_spec(STUDIES / "seed_vehicle.json")
+    study["name"] = "gil"
+    study["study"] = {"kind": "sweep", "threads": 1, "variables": [
+        {"path": "/road/speed", "values": [5 + 0.05 * i for i in range(400)]}]}
+    done = threading.Event()
+    ticks_during = []
+
+    def count():
+        while not done.is_set():
+            ticks_during.append(time.perf_counter())
+
+    counter = threading.Thread(target=count)
+    start = time.perf_counter()
+    counter.start()
+    halfcar.run_study(study, progress=False)
+    end = time.perf_counter()
+    done.set()
+    counter.join()
+    inside = [t for t in ticks_during if start + 0.1 * (end - start) < t < end - 0.1 * (end - start)]
+    assert end - start > 0.05
+    assert len(inside) > 1000, f"{len(inside)} ticks while run_study ran {end - start:.2f} s"
+
+
 @pytest.mark.skipif(cores() < 2, reason="needs two cores")
 def test_two_threads_are_at_least_1_7_times_one():
     work = specs(80)  # 40 evaluations per thread
@@ -47,13 +94,17 @@ def test_two_threads_are_at_least_1_7_times_one():
             return time.perf_counter() - start
 
     # Best of a few tries: another process on the machine only ever slows a try down.
-    best = 0.0
-    for _ in range(7):
+    best, machine = 0.0, 0.0
+    for _ in range(10):
         one, two = min(serial() for _ in range(2)), min(threaded() for _ in range(2))
         best = max(best, one / two)
+        machine = max(machine, machine_parallelism())
         if best >= 1.7:
             break
-    assert best >= 1.7, f"2 threads: {best:.2f}x one thread"
+    if best < 1.7 and machine < 1.8:
+        pytest.skip(f"the machine is busy: two processes run only {machine:.2f}x one "
+                    f"(2 threads of evaluate: {best:.2f}x)")
+    assert best >= 1.7, f"2 threads: {best:.2f}x one thread (two processes: {machine:.2f}x)"
 
 
 def test_threads_give_the_same_results():
