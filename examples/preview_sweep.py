@@ -8,24 +8,34 @@
 #
 # Run: `PYTHONPATH=build/python /usr/bin/python3 examples/preview_sweep.py [OUT_DIR]`
 # (writes OUT_DIR/preview_sweep.png and OUT_DIR/pareto.png; default: the current directory).
+# As a notebook: `/usr/bin/python3 examples/to_notebook.py examples/preview_sweep.py
+# examples/preview_sweep.ipynb`, then open it from examples/ (or set HALFCAR_SOURCE_DIR).
 
 # %%
 import concurrent.futures
 import copy
+import os
 import pathlib
 import sys
 
 import matplotlib
 
-matplotlib.use("Agg")  # files only; drop this line in a notebook
+SCRIPT = "__file__" in globals()  # run as a script, not as a notebook
+if SCRIPT:
+    matplotlib.use("Agg")  # files only; a notebook shows the figures too
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
 import halfcar
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-OUT = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(".")
+# The source tree and where the figures go: a script's OUT_DIR argument, a notebook's folder.
+if SCRIPT:
+    ROOT = pathlib.Path(__file__).resolve().parents[1]
+    OUT = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(".")
+else:
+    ROOT = pathlib.Path(os.environ.get("HALFCAR_SOURCE_DIR", pathlib.Path.cwd().parent))
+    OUT = pathlib.Path(".")
 seed = halfcar.load_spec(ROOT / "studies" / "seed_vehicle.json")
 
 # %% [markdown]

@@ -23,6 +23,7 @@
 #include "report/csv_table.h"
 #include "report/documents.h"
 #include "report/simulation_report.h"
+#include "spec/design_pointer.h"
 #include "spec/json_reader.h"
 #include "spec/spec_document.h"
 #include "study/study_runner.h"
@@ -201,7 +202,7 @@ enum class ColumnKind { kInteger, kNumber, kText };
 
 // Numbers as the CSV writer wrote them (shortest round trip, "NaN"); from_chars reads them
 // back to the same double.
-bool ParseNumber(const std::string& s, double* x) {
+bool ParseNumber(std::string_view s, double* x) {
   if (s.empty()) {
     *x = std::nan("");
     return true;
@@ -211,28 +212,30 @@ bool ParseNumber(const std::string& s, double* x) {
   return ec == std::errc() && ptr == end;
 }
 
-bool IsInteger(const std::string& s) {
+bool IsInteger(std::string_view s) {
   if (s.empty() || s.size() > 18) return false;
   const size_t start = s[0] == '-' ? 1 : 0;
-  return start < s.size() && s.find_first_not_of("0123456789", start) == std::string::npos;
+  return start < s.size() && s.find_first_not_of("0123456789", start) == std::string_view::npos;
 }
 
 // Column name -> NumPy array (int64 when every field is an integer, float64 when every field
 // is a number or empty), or a list of str.
 py::dict ReadTable(const std::string& file) {
-  CsvTable table;
+  std::string text;
+  CsvView table;
   std::vector<ColumnKind> kinds;
   std::vector<std::vector<double>> numbers;
   {
     py::gil_scoped_release release;
-    table = ReadCsv(file);
+    text = ReadCsvText(file);
+    table = ParseCsvView(text, file);
     const size_t columns = table.header.size();
     kinds.assign(columns, ColumnKind::kInteger);
-    numbers.assign(columns, std::vector<double>(table.rows.size()));
+    numbers.assign(columns, std::vector<double>(table.rows));
     for (size_t c = 0; c < columns; ++c) {
       bool all_empty = true;
-      for (size_t r = 0; r < table.rows.size() && kinds[c] != ColumnKind::kText; ++r) {
-        const std::string& field = table.rows[r][c];
+      for (size_t r = 0; r < table.rows && kinds[c] != ColumnKind::kText; ++r) {
+        const std::string_view field = table.at(r, c);
         all_empty = all_empty && field.empty();
         if (!ParseNumber(field, &numbers[c][r])) {
           kinds[c] = ColumnKind::kText;
@@ -241,18 +244,18 @@ py::dict ReadTable(const std::string& file) {
         }
       }
       // A column of empty fields is text (e.g. `reason` when nothing failed).
-      if (all_empty && !table.rows.empty()) kinds[c] = ColumnKind::kText;
+      if (all_empty && table.rows > 0) kinds[c] = ColumnKind::kText;
     }
   }
   py::dict out;
-  const size_t rows = table.rows.size();
+  const size_t rows = table.rows;
   for (size_t c = 0; c < table.header.size(); ++c) {
-    py::str name(table.header[c]);
+    py::str name(table.header[c].data(), table.header[c].size());
     if (kinds[c] == ColumnKind::kInteger) {
       py::array_t<std::int64_t> column(static_cast<py::ssize_t>(rows));
       auto* data = column.mutable_data();
       for (size_t r = 0; r < rows; ++r) {
-        const std::string& f = table.rows[r][c];
+        const std::string_view f = table.at(r, c);
         std::from_chars(f.data(), f.data() + f.size(), data[r]);
       }
       out[name] = std::move(column);
@@ -263,8 +266,8 @@ py::dict ReadTable(const std::string& file) {
     } else {
       py::list column(rows);
       for (size_t r = 0; r < rows; ++r) {
-        const std::string& s = table.rows[r][c];
-        column[r] = py::str(s.data(), s.size());
+        const std::string_view f = table.at(r, c);
+        column[r] = py::str(f.data(), f.size());
       }
       out[name] = std::move(column);
     }
@@ -275,12 +278,13 @@ py::dict ReadTable(const std::string& file) {
 // ---- the routes -----------------------------------------------------------------------------
 
 py::object Evaluate(const py::object& spec, const std::optional<std::string>& file,
-                    const std::optional<std::string>& base_dir) {
+                    const std::optional<std::string>& base_dir,
+                    const std::vector<std::string>& gradient) {
   SpecInput in = TakeSpec(spec, file, base_dir);
   nlohmann::json result;
   {
     py::gil_scoped_release release;
-    result = EvaluateDocument(Document(in), in.base_dir);
+    result = EvaluateDocument(Document(in), in.base_dir, gradient, "gradient");
   }
   return ToPython(result);
 }
@@ -383,6 +387,8 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const GradientPointerError& e) {
+      PyErr_SetObject(spec_error.ptr(), py::make_tuple(e.what(), e.gradient_pointer()).ptr());
     } catch (const InputError& e) {
       const py::object path = e.has_pointer() ? py::object(py::str(e.pointer())) : py::none();
       PyErr_SetObject(spec_error.ptr(), py::make_tuple(e.what(), path).ptr());
@@ -394,7 +400,8 @@ PYBIND11_MODULE(_core, m) {
   const auto spec = py::arg("spec");
   const auto file = py::arg("file") = py::none();
   const auto base_dir = py::arg("base_dir") = py::none();
-  m.def("evaluate", &Evaluate, spec, file, base_dir);
+  m.def("evaluate", &Evaluate, spec, file, base_dir,
+        py::arg("gradient") = std::vector<std::string>{});
   m.def("simulate", &Simulate, spec, file, base_dir, py::arg("histories") = false);
   m.def("fit", &Fit, spec, file, base_dir, py::arg("plot_dir") = py::none());
   m.def("run_study", &RunStudyDocument, py::arg("study"), file, base_dir, py::arg("out_dir"),

@@ -14,6 +14,7 @@ packages=(
   python3-jsonschema
   python3-dev pybind11-dev
   python3-numpy python3-pandas python3-pytest python3-scipy python3-matplotlib python3-distributed
+  jupyter-nbconvert python3-ipykernel
 )
 
 missing=()

@@ -61,9 +61,15 @@ def evaluate(spec, gradient=None, *, base_dir=None):
         "preview_lqr", preview_distance, weights) and optionally ``linearization``; a
         ``monte_carlo`` block and a ``name`` may be present and are ignored. Every field, its
         unit and range: docs/spec.md. Example: studies/seed_vehicle.json.
-    gradient: reserved for exact sensitivities of the outputs with respect to the design
-        fields named by JSON Pointer (a "gradient" block in the result). They are not
-        available yet: anything but None raises NotImplementedError.
+    gradient: None, or the design fields to differentiate along: a JSON Pointer such as
+        ``"/vehicle/front/damping"``, ``"all"`` (every continuous field; no LQR weights for a
+        passive design) or a list of them, as ``halfcar evaluate SPEC --gradient PTR``. The
+        result then gains the CLI's ``gradient`` block, ``{output: {field: derivative}}``:
+        the exact derivatives, through the fixed point, of every rms entry,
+        ``/performance_index`` (controlled designs) and ``/linearization/<axle>/C_eq``,
+        ``K_eq``, e.g. ``result["gradient"]["/rms/body/heave_acceleration"]
+        ["/vehicle/front/damping"]`` in (m/s^2)/(N s/m). A pointer that names no such field
+        raises SpecError whose ``.path`` is that pointer. Fields: docs/spec.md.
     base_dir: the directory relative ``from_fit`` files resolve against; default: the spec
         file's directory, or the current directory for a dict.
 
@@ -77,12 +83,22 @@ def evaluate(spec, gradient=None, *, base_dir=None):
     Raises SpecError for bad input (``.path`` names the field), SolverError when the fixed
     point or the Riccati solution fails. Releases the GIL while it computes.
     """
-    if gradient is not None:
-        raise NotImplementedError(
-            "gradient: exact sensitivities are not available yet; evaluate(spec) without "
-            "gradient, or difference the outputs (a study's optimizer does)")
+    pointers = _gradient_pointers(gradient)
     document, file, base = _route(spec, base_dir)
-    return _core.evaluate(document, file, base)
+    return _core.evaluate(document, file, base, pointers)
+
+
+def _gradient_pointers(gradient):
+    if gradient is None:
+        return []
+    if isinstance(gradient, str):
+        return [gradient]
+    pointers = list(gradient)
+    for pointer in pointers:
+        if not isinstance(pointer, str):
+            raise TypeError(f"gradient: expected a JSON Pointer string or \"all\", got "
+                            f"{type(pointer).__name__} {pointer!r}")
+    return pointers
 
 
 def simulate(spec, histories=False, *, base_dir=None):

@@ -41,35 +41,38 @@ void WriteCsv(const std::string& file, const CsvTable& table) {
   WriteFileAtomically(file, table.ToText());
 }
 
-CsvTable ParseCsv(std::string_view text, const std::string& where) {
-  CsvTable table;
-  std::vector<std::string> row;
-  std::string field;
+CsvView ParseCsvView(std::string_view text, const std::string& where) {
+  CsvView view;
+  std::vector<std::string_view> row;
   long line = 1;
+  bool have_header = false;
   size_t i = 0;
   const size_t n = text.size();
   auto end_row = [&] {
-    row.push_back(std::move(field));
-    field.clear();
-    if (table.header.empty() && table.rows.empty()) {
-      table.header = std::move(row);
-    } else if (row.size() != table.header.size()) {
+    if (!have_header) {
+      view.header = std::move(row);
+      have_header = true;
+    } else if (row.size() != view.header.size()) {
       throw InputError(where + ":" + std::to_string(line) + ": " + std::to_string(row.size()) +
-                       " fields where the header has " + std::to_string(table.header.size()));
+                       " fields where the header has " + std::to_string(view.header.size()));
     } else {
-      table.rows.push_back(std::move(row));
+      view.fields.insert(view.fields.end(), row.begin(), row.end());
+      ++view.rows;
     }
     row.clear();
   };
+  bool pending = false;  // a field has begun (a line that ends in a separator has one more)
   while (i < n) {
+    std::string* quoted = nullptr;
     if (text[i] == '"') {
       const long opened = line;
+      quoted = &view.unquoted.emplace_back();
       ++i;
       while (true) {
         if (i >= n) throw InputError(where + ":" + std::to_string(opened) + ": unterminated quote");
         if (text[i] == '"') {
           if (i + 1 < n && text[i + 1] == '"') {
-            field += '"';
+            *quoted += '"';
             i += 2;
             continue;
           }
@@ -77,37 +80,67 @@ CsvTable ParseCsv(std::string_view text, const std::string& where) {
           break;
         }
         if (text[i] == '\n') ++line;
-        field += text[i++];
+        *quoted += text[i++];
       }
     }
     // Unquoted run up to the next separator.
     const size_t stop = text.find_first_of(",\r\n", i);
     const size_t end = stop == std::string_view::npos ? n : stop;
-    field.append(text.substr(i, end - i));
+    std::string_view field = text.substr(i, end - i);
+    if (quoted) {
+      quoted->append(field);
+      field = *quoted;
+    }
     i = end;
-    if (i >= n) break;
+    if (i >= n) {
+      // A last line without its line end.
+      if (!field.empty() || quoted || !row.empty() || pending) {
+        row.push_back(field);
+        end_row();
+      }
+      pending = false;
+      break;
+    }
+    row.push_back(field);
     if (text[i] == ',') {
-      row.push_back(std::move(field));
-      field.clear();
+      pending = true;
       ++i;
     } else {
       if (text[i] == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;
       ++i;
       end_row();
+      pending = false;
       ++line;
     }
   }
-  // A last line without its line end.
-  if (!field.empty() || !row.empty()) end_row();
+  if (pending) {
+    row.push_back(std::string_view());
+    end_row();
+  }
+  return view;
+}
+
+CsvTable ParseCsv(std::string_view text, const std::string& where) {
+  const CsvView view = ParseCsvView(text, where);
+  CsvTable table;
+  table.header.assign(view.header.begin(), view.header.end());
+  table.rows.reserve(view.rows);
+  const size_t columns = view.header.size();
+  for (size_t r = 0; r < view.rows; ++r) {
+    const auto first = view.fields.begin() + static_cast<std::ptrdiff_t>(r * columns);
+    table.rows.emplace_back(first, first + static_cast<std::ptrdiff_t>(columns));
+  }
   return table;
 }
 
-CsvTable ReadCsv(const std::string& file) {
+std::string ReadCsvText(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open file (missing or unreadable)");
   std::ostringstream text;
   text << in.rdbuf();
-  return ParseCsv(text.str(), file);
+  return std::move(text).str();
 }
+
+CsvTable ReadCsv(const std::string& file) { return ParseCsv(ReadCsvText(file), file); }
 
 }  // namespace halfcar

@@ -95,13 +95,14 @@ std::vector<DesignParameter> ResolveGradientPointers(const std::vector<std::stri
     const std::optional<DesignParameter> p = DesignParameterAt(pointer);
     if (!p || std::find(allowed.begin(), allowed.end(), *p) == allowed.end()) {
       const bool weight = p && IsWeight(p->field);
-      throw InputError(NotAllowed(what, "\"" + pointer + "\"",
-                                  weight ? "a continuous field of this spec: a passive design "
-                                           "has no LQR weights"
-                                         : "\"all\" or a JSON Pointer to a continuous numeric "
-                                           "field of the spec, e.g. /vehicle/front/damping, "
-                                           "/road/speed, /control/preview_distance "
-                                           "(docs/spec.md)"));
+      throw GradientPointerError(
+          NotAllowed(what, "\"" + pointer + "\"",
+                     weight ? "a continuous field of this spec: a passive design has no LQR "
+                              "weights"
+                            : "\"all\" or a JSON Pointer to a continuous numeric field of the "
+                              "spec, e.g. /vehicle/front/damping, /road/speed, "
+                              "/control/preview_distance (docs/spec.md)"),
+          pointer);
     }
     add(*p);
   }

@@ -4,8 +4,10 @@
 // the directions `evaluate --gradient` and a study's exact gradients differentiate along.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "base/errors.h"
 #include "model/design_parameter.h"
 #include "spec/design_spec.h"
 
@@ -20,9 +22,22 @@ std::string PointerOf(DesignParameter parameter);
 // weights for a passive design (which has none).
 std::vector<DesignParameter> DifferentiableParameters(const Design& design);
 
+// The InputError "<what>: \"<pointer>\" is not allowed (expected ...)" of a gradient pointer
+// that names no field a gradient can take: the message names the option (`what`) first,
+// gradient_pointer() is the pointer asked for.
+class GradientPointerError : public InputError {
+ public:
+  GradientPointerError(const std::string& message, std::string pointer)
+      : InputError(message), pointer_(std::move(pointer)) {}
+  const std::string& gradient_pointer() const { return pointer_; }
+
+ private:
+  std::string pointer_;
+};
+
 // The parameters of a list of pointers ("all" expands to DifferentiableParameters), in the
-// order given, duplicates removed. Throws InputError "<what>: <pointer> is not allowed
-// (expected ...)" for a pointer that names no field of `design` a gradient can take.
+// order given, duplicates removed. Throws GradientPointerError for a pointer that names no
+// field of `design` a gradient can take.
 std::vector<DesignParameter> ResolveGradientPointers(const std::vector<std::string>& pointers,
                                                      const Design& design,
                                                      const std::string& what);

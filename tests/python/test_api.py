@@ -44,9 +44,99 @@ def test_passive_design_has_no_performance_index(cli, tmp_path):
     assert_same(result, cli.json("evaluate", write_json(tmp_path / "passive.json", spec)))
 
 
-def test_gradient_is_not_available_yet():
-    with pytest.raises(NotImplementedError, match="gradient"):
-        halfcar.evaluate(SEED, gradient=["/vehicle/front/damping"])
+GRADIENT_CASES = {
+    "one": ["/vehicle/front/damping"],
+    "several": ["/road/speed", "/vehicle/rear/bouc_wen/gamma", "/control/preview_distance",
+                "/road/speed"],
+    "all": "all",
+}
+
+
+@pytest.mark.parametrize("case", GRADIENT_CASES, ids=str)
+def test_gradient_is_the_cli_block(cli, case):
+    pointers = GRADIENT_CASES[case]
+    flags = [a for p in ([pointers] if isinstance(pointers, str) else pointers)
+             for a in ("--gradient", p)]
+    expected = cli.json("evaluate", SEED, *flags)
+    result = halfcar.evaluate(SEED, gradient=pointers)
+    assert_same(result, expected)
+    assert list(result) == list(expected)
+    assert "gradient" in result and "gradient" not in halfcar.evaluate(SEED)
+    # The same numbers with and without the gradient.
+    assert_same({k: v for k, v in result.items() if k != "gradient"}, halfcar.evaluate(SEED))
+
+
+def test_gradient_of_a_passive_design_is_the_cli_block(cli, tmp_path):
+    spec = json.loads(SEED.read_text())
+    spec["control"] = {"law": "passive"}
+    file = write_json(tmp_path / "passive.json", spec)
+    result = halfcar.evaluate(spec, gradient="all")
+    assert_same(result, cli.json("evaluate", file, "--gradient", "all"))
+    assert "/performance_index" not in result["gradient"]
+    assert not any(p.startswith("/control/weights") for p in
+                   result["gradient"]["/rms/body/heave_acceleration"])
+
+
+def test_gradient_agrees_with_finite_differences():
+    # Richardson-extrapolated central differences of the solver converged to 1e-12; the
+    # elasticities (dy/dp) p / y agree to 1e-6 (tests/solver/sensitivity_test.cc).
+    spec = json.loads(SEED.read_text())
+    spec["linearization"] = {"tolerance": 1e-12, "max_iterations": 1000}
+    fields = ["/vehicle/front/damping", "/road/speed", "/control/preview_distance",
+              "/vehicle/rear/bouc_wen/gamma"]
+    result = halfcar.evaluate(spec, gradient=fields)
+    outputs = list(result["gradient"])
+    assert "/rms/front/tyre_deflection" in outputs and "/performance_index" in outputs
+
+    def value(document, pointer):
+        for key in pointer.strip("/").split("/"):
+            document = document[key]
+        return document
+
+    def at(field, x):
+        moved = copy.deepcopy(spec)
+        *parents, last = field.strip("/").split("/")
+        value(moved, "/" + "/".join(parents))[last] = x
+        r = halfcar.evaluate(moved)
+        return np.array([value(r, o) for o in outputs])
+
+    y = np.array([value(result, o) for o in outputs])
+    for field in fields:
+        x = value(spec, field)
+        h = 1e-3 * abs(x)
+        d_h = (at(field, x + h) - at(field, x - h)) / (2 * h)
+        d_h2 = (at(field, x + h / 2) - at(field, x - h / 2)) / h
+        fd = (4 * d_h2 - d_h) / 3
+        exact = np.array([result["gradient"][o][field] for o in outputs])
+        scale = abs(x) / np.where(y != 0, np.abs(y), 1.0)
+        worst = np.max(np.abs((exact - fd) * scale))
+        assert worst < 1e-6, f"{field}: elasticities differ by {worst:.2e}"
+
+
+@pytest.mark.parametrize("pointer,passive", [("/vehicle/front/dampng", False),
+                                              ("vehicle/front/damping", False),
+                                              ("/control/weights/front/tyre_deflection", True)])
+def test_gradient_bad_pointer_is_a_spec_error_at_that_pointer(cli, tmp_path, pointer, passive):
+    spec = json.loads(SEED.read_text())
+    if passive:
+        spec["control"] = {"law": "passive"}
+    file = write_json(tmp_path / "spec.json", spec)
+    code, message = cli.error("evaluate", file, "--gradient", "/road/speed", "--gradient",
+                              pointer)
+    assert code == 2 and message.startswith(f'--gradient: "{pointer}" is not allowed')
+    with pytest.raises(halfcar.SpecError) as error:
+        halfcar.evaluate(spec, gradient=["/road/speed", pointer])
+    assert str(error.value) == message.replace("--gradient: ", "gradient: ", 1)
+    assert error.value.path == pointer
+
+
+def test_gradient_takes_strings_only():
+    with pytest.raises(TypeError, match="gradient"):
+        halfcar.evaluate(SEED, gradient=["/road/speed", 3])
+    with pytest.raises(TypeError):
+        halfcar.evaluate(SEED, gradient=5)
+    # An empty list asks for nothing.
+    assert "gradient" not in halfcar.evaluate(SEED, gradient=[])
 
 
 def test_numpy_numbers_and_tuples_are_json():

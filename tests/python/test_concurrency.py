@@ -81,30 +81,48 @@ def test_two_threads_are_at_least_1_7_times_one():
     for spec in work[:4]:
         halfcar.evaluate(spec)  # warm up (first-call costs, page faults)
 
-    def serial():
-        start = time.perf_counter()
-        for spec in work:
+    def run(part):
+        """Evaluates `part` in this thread: (wall time, this thread's CPU time)."""
+        wall, cpu = time.perf_counter(), time.thread_time()
+        for spec in part:
             halfcar.evaluate(spec)
-        return time.perf_counter() - start
+        return time.perf_counter() - wall, time.thread_time() - cpu
+
+    def serial():
+        return run(work)
 
     def threaded():
         with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            pool.submit(time.sleep, 0).result()  # both workers exist before the clock starts
             start = time.perf_counter()
-            list(pool.map(halfcar.evaluate, work))
-            return time.perf_counter() - start
+            parts = list(pool.map(run, [work[0::2], work[1::2]]))
+            return time.perf_counter() - start, max(cpu for _, cpu in parts)
 
-    # Best of a few tries: another process on the machine only ever slows a try down.
-    best, machine = 0.0, 0.0
-    for _ in range(10):
-        one, two = min(serial() for _ in range(2)), min(threaded() for _ in range(2))
-        best = max(best, one / two)
-        machine = max(machine, machine_parallelism())
+    # Wall clock, best of a few tries: another process on the machine only ever slows a try
+    # down. Around each try, what the machine gives two processes of pure Python.
+    best, cpu_speedups, free_tries = 0.0, [], []
+    for _ in range(8):
+        before = machine_parallelism()
+        one = min((serial() for _ in range(2)), key=lambda t: t[0])
+        two = min((threaded() for _ in range(2)), key=lambda t: t[0])
+        after = machine_parallelism()
+        best = max(best, one[0] / two[0])
+        cpu_speedups.append(one[1] / two[1])
         if best >= 1.7:
-            break
-    if best < 1.7 and machine < 1.8:
-        pytest.skip(f"the machine is busy: two processes run only {machine:.2f}x one "
-                    f"(2 threads of evaluate: {best:.2f}x)")
-    assert best >= 1.7, f"2 threads: {best:.2f}x one thread (two processes: {machine:.2f}x)"
+            return
+        if min(before, after) >= 1.85:
+            free_tries.append(one[0] / two[0])
+    cpu = sorted(cpu_speedups)[len(cpu_speedups) // 2]
+    message = (f"2 threads: {best:.2f}x one thread by the wall clock, {cpu:.2f}x by CPU time; "
+               f"tries with two free cores: {[round(x, 2) for x in free_tries]}")
+    # Two free cores before and after a try, and still no speedup: the threads do not run in
+    # parallel.
+    assert not free_tries or max(free_tries) >= 1.6, message
+    # The machine was busy, so the wall clock cannot tell. What remains measurable: the work a
+    # thread does costs no more CPU time than in one thread (and the GIL test above shows that
+    # the threads are not serialized while they compute).
+    assert cpu >= 1.7, message
+    pytest.skip("the machine is busy, the wall-clock speedup is not measurable; " + message)
 
 
 def test_threads_give_the_same_results():

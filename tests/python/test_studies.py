@@ -96,10 +96,18 @@ def test_run_study_is_the_cli_run(cli, tmp_path, name):
     assert_same(result.best_design, cli_result.best_design)
     if result.pareto is not None:
         pd.testing.assert_frame_equal(result.pareto, cli_result.pareto)
+
+
+@pytest.mark.parametrize("name", ["comfort_vs_road_holding", "preview_per_speed"])
+def test_run_study_reproduces_the_shipped_results(tmp_path, name):
     # The shipped results came from the same program: the same designs and numbers.
+    result = halfcar.run_study(STUDIES / (name + ".json"), out=tmp_path, progress=False,
+                               plots=False)
     shipped = halfcar.read_results(RESULTS / name)
     pd.testing.assert_frame_equal(result.evaluations.drop(columns="wall_time"),
                                   shipped.evaluations.drop(columns="wall_time"))
+    if shipped.pareto is not None:
+        pd.testing.assert_frame_equal(result.pareto, shipped.pareto)
 
 
 def test_sweep_of_the_paper_study_is_the_cli_run(cli, tmp_path):
@@ -157,3 +165,30 @@ def test_failed_evaluations_are_rows_with_their_reason(tmp_path):
     assert ev["reason"].iloc[0] == "" and "converge" in ev["reason"].iloc[1]
     assert math.isnan(ev["/rms/body/heave_acceleration"].iloc[1])
     assert ev["/rms/body/heave_acceleration"].dtype == np.float64
+
+
+def test_a_10000_row_study_reads_into_a_dataframe_in_under_0_2_s(tmp_path):
+    # The shipped Pareto study's folder with its evaluations repeated to 10,000 rows (about
+    # 35 columns). CPU time, not the wall clock: another process on the machine does not
+    # count against the reader.
+    import shutil
+    import time
+    folder = tmp_path / "big"
+    shutil.copytree(RESULTS / "comfort_vs_road_holding", folder)
+    header, *rows = (folder / "evaluations.csv").read_text().splitlines()
+    lines = [header]
+    for i in range(10_000):
+        lines.append(str(i) + rows[i % len(rows)][rows[i % len(rows)].index(","):])
+    (folder / "evaluations.csv").write_text("\n".join(lines) + "\n")
+    halfcar.read_results(folder)  # warm up (imports, page cache)
+    times = []
+    for _ in range(5):
+        start = time.process_time()
+        result = halfcar.read_results(folder)
+        times.append(time.process_time() - start)
+    assert result.evaluations.shape[0] == 10_000
+    assert list(result.evaluations.index[:3]) == [0, 1, 2]
+    original = halfcar.read_results(RESULTS / "comfort_vs_road_holding").evaluations
+    repeated = result.evaluations.iloc[len(rows) + 5]
+    assert repeated.equals(original.iloc[5])
+    assert sorted(times)[2] < 0.2, f"read_results of 10,000 rows: {sorted(times)} s CPU"

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -46,6 +47,30 @@ TEST(ParseCsv, ReadsBackWhatToTextWrites) {
   const CsvTable crlf = ParseCsv("a,b\r\n1,2\r\n3,\"x,\r\ny\"", "t.csv");
   ASSERT_EQ(crlf.rows.size(), 2u);
   EXPECT_EQ(crlf.rows[1][1], "x,\r\ny");
+}
+
+// The view holds the same fields, as views of the text or of its unquoted copies; it stays
+// valid when moved.
+TEST(ParseCsvView, SplitsInPlace) {
+  const std::string text = "a,b,c\n1,\"x \"\"y\"\"\",\n2,short,\"\"\n3,,z";
+  CsvView view;
+  view = ParseCsvView(text, "t.csv");
+  ASSERT_EQ(view.header.size(), 3u);
+  ASSERT_EQ(view.rows, 3u);
+  EXPECT_EQ(view.at(0, 1), "x \"y\"");
+  EXPECT_EQ(view.at(0, 2), "");
+  EXPECT_EQ(view.at(1, 1), "short");
+  EXPECT_EQ(view.at(1, 2), "");
+  EXPECT_EQ(view.at(2, 1), "");
+  EXPECT_EQ(view.at(2, 2), "z");
+  EXPECT_EQ(view.at(1, 1).data(), text.data() + text.find("short"));
+  const CsvTable table = ParseCsv(text, "t.csv");
+  for (size_t r = 0; r < view.rows; ++r) {
+    for (size_t c = 0; c < 3; ++c) EXPECT_EQ(table.rows[r][c], view.at(r, c));
+  }
+  // A last line that ends in a separator has an empty last field.
+  EXPECT_EQ(ParseCsvView("a,b\n1,", "t.csv").at(0, 1), "");
+  EXPECT_EQ(ParseCsvView("", "t.csv").rows, 0u);
 }
 
 TEST(ParseCsv, NamesTheLineOfAMalformedRow) {
