@@ -23,6 +23,9 @@ std::string Render(const nlohmann::json& value);
 // Throws InputError("<path>: <value> is not allowed (expected <what>)").
 [[noreturn]] void Fail(const std::string& path, const nlohmann::json& value,
                        const std::string& expected);
+// InputError("<path>: <rest>"), carrying the path as its pointer() when it is a JSON Pointer
+// into the spec ("" the document), not a place in another file.
+InputError AtPath(const std::string& path, const std::string& rest);
 
 // Reads one JSON object, remembering which keys were consumed.
 class ObjectReader {
@@ -75,5 +78,9 @@ double CheckNumber(const nlohmann::json& value, const std::string& path, const N
 
 // Parses a file; a missing file or a syntax error is an InputError naming the file.
 nlohmann::json ReadJsonFile(const std::string& file);
+
+// A file named in a spec: absolute as written, else relative to `base_dir` (the spec file's
+// directory; "" for the current directory).
+std::string ResolveSpecPath(const std::string& name, const std::string& base_dir);
 
 }  // namespace halfcar
