@@ -15,3 +15,13 @@ find_package(NLopt REQUIRED)
 find_package(Pagmo REQUIRED)
 find_package(SQLite3 REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)
+
+# MPI is optional (docs/parallel.md): found, it is used unless HALFCAR_WITH_MPI=OFF; without it
+# halfcar builds and runs as one process.
+find_package(MPI COMPONENTS CXX QUIET)
+option(HALFCAR_WITH_MPI "Spread `halfcar run` and `halfcar simulate` over the ranks of an MPI job"
+       ${MPI_CXX_FOUND})
+if(HALFCAR_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "HALFCAR_WITH_MPI is ON but no MPI was found (scripts/setup.sh installs "
+                      "Open MPI: libopenmpi-dev, openmpi-bin)")
+endif()

@@ -3,14 +3,16 @@
 
 Usage: scripts/compare_results.py EXPECTED_DIR ACTUAL_DIR
 CSV and JSON files must agree exactly (same text of every number) apart from the columns and
-keys that hold wall times; exit status 1 lists the files and fields that differ.
+keys that hold wall times and the `parallel` record of how a run was spread (ranks, threads
+per rank); exit status 1 lists the files and fields that differ.
 """
 import csv
 import json
 import pathlib
 import sys
 
-WALL_TIME_KEYS = {"wall_time", "wall_time_s", "solve_seconds", "simulated_seconds_per_wall_second"}
+WALL_TIME_KEYS = {"wall_time", "wall_time_s", "solve_seconds", "simulated_seconds_per_wall_second",
+                  "parallel"}
 
 
 def strip_json(value):

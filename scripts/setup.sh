@@ -9,6 +9,7 @@ packages=(
   liblapack-dev libblas-dev libslicot-dev
   coinor-libipopt-dev libnlopt-cxx-dev libceres-dev libpagmo-dev
   libsqlite3-dev gnuplot-nox
+  libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-jsonschema
 )

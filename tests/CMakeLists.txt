@@ -16,8 +16,20 @@ function(halfcar_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+if(HALFCAR_WITH_MPI)
+  # Tests that start mpirun: Open MPI refuses to run as root unless told it may, and on a
+  # machine with fewer cores than ranks it needs --oversubscribe.
+  set(HALFCAR_MPI_TEST_ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  set(HALFCAR_MPIEXEC_FLAGS "")
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE mpiexec_version
+                  ERROR_QUIET)
+  if(mpiexec_version MATCHES "Open MPI|OpenRTE")
+    set(HALFCAR_MPIEXEC_FLAGS --oversubscribe)
+  endif()
+endif()
+
 foreach(module base numerics model linearization control response solver road simulation
-               optimization fitting spec report study cli layers install schema)
+               optimization fitting spec report study distributed cli layers install schema)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

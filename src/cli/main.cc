@@ -9,41 +9,49 @@
 
 int main(int argc, char** argv) {
   using namespace halfcar;
+  // Joins the MPI job when mpirun or srun started this process; otherwise one rank, no MPI.
+  Cluster cluster(&argc, &argv);
+  // Every rank sees the same command line and the same errors; rank 0 reports them.
+  const bool root = cluster.rank() == 0;
   CLI::App app{
       "halfcar: random-road response, preview LQR control and design studies of a half car with "
       "hysteretic (Bouc-Wen) suspension springs"};
   app.set_version_flag("--version", std::string("halfcar ") + kVersion);
   app.require_subcommand(1);
+  // Bad usage is one line naming the option, like every other input error.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("halfcar: error: ") + e.what() + "\n";
+  });
 
   std::vector<Command> commands = {
       RegisterEvaluateCommand(app),
       RegisterFitCommand(app),
-      RegisterSimulateCommand(app),
-      RegisterRunCommand(app),
+      RegisterSimulateCommand(app, cluster),
+      RegisterRunCommand(app, cluster),
   };
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    const int code = root ? app.exit(e) : e.get_exit_code();
     // CLI11 returns 0 for --help/--version; usage errors are bad input.
     return code == 0 ? 0 : kExitInputError;
   }
 
   for (const auto& command : commands) {
     if (!command.app->parsed()) continue;
+    if (!root && !command.uses_all_ranks) return 0;
+    const std::string name = command.app->get_name();
     try {
       return command.run();
     } catch (const InputError& e) {
-      std::cerr << "halfcar " << command.app->get_name() << ": error: " << e.what() << "\n";
+      if (root) std::cerr << "halfcar " << name << ": error: " << e.what() << "\n";
       return kExitInputError;
     } catch (const SolverError& e) {
-      std::cerr << "halfcar " << command.app->get_name() << ": solver failed: " << e.what()
-                << "\n";
+      if (root) std::cerr << "halfcar " << name << ": solver failed: " << e.what() << "\n";
       return kExitSolverError;
     } catch (const std::exception& e) {
-      std::cerr << "halfcar " << command.app->get_name() << ": internal error: " << e.what()
-                << "\n";
+      if (root) std::cerr << "halfcar " << name << ": internal error: " << e.what() << "\n";
       return 1;
     }
   }

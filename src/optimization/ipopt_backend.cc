@@ -4,6 +4,7 @@
 #include <IpTNLP.hpp>
 
 #include <exception>
+#include <mutex>
 #include <string>
 
 namespace halfcar::internal {
@@ -37,11 +38,31 @@ std::string StatusName(Ipopt::ApplicationReturnStatus status) {
   return "Unknown_Status";
 }
 
+// Ipopt's sequential MUMPS keeps state in globals, so two runs must never be inside Ipopt at
+// once: a run holds this lock except while its designs are evaluated (which is nearly all
+// of its time), so runs on several threads still evaluate side by side.
+std::mutex& IpoptMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// Releases the run's hold on Ipopt for the lifetime of the object.
+class OutsideIpopt {
+ public:
+  explicit OutsideIpopt(std::unique_lock<std::mutex>& lock) : lock_(lock) { lock_.unlock(); }
+  ~OutsideIpopt() { lock_.lock(); }
+  OutsideIpopt(const OutsideIpopt&) = delete;
+  OutsideIpopt& operator=(const OutsideIpopt&) = delete;
+
+ private:
+  std::unique_lock<std::mutex>& lock_;
+};
+
 class UnitBoxNlp final : public Ipopt::TNLP {
  public:
   UnitBoxNlp(EvaluationTracker& tracker, GradientProvider& gradient,
-             const Eigen::VectorXd& start_unit)
-      : tracker_(tracker), cache_(tracker, gradient), start_(start_unit) {}
+             const Eigen::VectorXd& start_unit, std::unique_lock<std::mutex>& ipopt_lock)
+      : tracker_(tracker), cache_(tracker, gradient), start_(start_unit), lock_(ipopt_lock) {}
 
   bool stopped_by_budget() const { return stopped_by_budget_; }
   bool stopped_by_time() const { return stopped_by_time_; }
@@ -77,21 +98,21 @@ class UnitBoxNlp final : public Ipopt::TNLP {
   }
 
   bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
-    const ProblemEvaluation& evaluation = cache_.At(Map(n, x));
+    const ProblemEvaluation& evaluation = At(n, x);
     if (!evaluation.ok) return false;
     obj_value = tracker_.ScaledObjective(evaluation);
     return true;
   }
 
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
-    const Eigen::MatrixXd* jacobian = cache_.JacobianAt(Map(n, x));
+    const Eigen::MatrixXd* jacobian = JacobianAt(n, x);
     if (jacobian == nullptr) return false;
     Eigen::Map<Eigen::VectorXd>(grad_f, n) = tracker_.ObjectiveGradient(*jacobian);
     return true;
   }
 
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    const ProblemEvaluation& evaluation = cache_.At(Map(n, x));
+    const ProblemEvaluation& evaluation = At(n, x);
     if (!evaluation.ok) return false;
     Eigen::Map<Eigen::VectorXd>(g, m) = tracker_.ScaledInequalities(evaluation);
     return true;
@@ -108,7 +129,7 @@ class UnitBoxNlp final : public Ipopt::TNLP {
       }
       return true;
     }
-    const Eigen::MatrixXd* jacobian = cache_.JacobianAt(Map(n, x));
+    const Eigen::MatrixXd* jacobian = JacobianAt(n, x);
     if (jacobian == nullptr) return false;
     const Eigen::MatrixXd g = tracker_.InequalityJacobian(*jacobian);
     for (Index j = 0; j < m; ++j) {
@@ -138,12 +159,21 @@ class UnitBoxNlp final : public Ipopt::TNLP {
   static Eigen::VectorXd Map(Index n, const Number* x) {
     return Eigen::Map<const Eigen::VectorXd>(x, n);
   }
+  const ProblemEvaluation& At(Index n, const Number* x) {
+    OutsideIpopt outside(lock_);
+    return cache_.At(Map(n, x));
+  }
+  const Eigen::MatrixXd* JacobianAt(Index n, const Number* x) {
+    OutsideIpopt outside(lock_);
+    return cache_.JacobianAt(Map(n, x));
+  }
 
   EvaluationTracker& tracker_;
   PointCache cache_;
   Eigen::VectorXd start_;
   bool stopped_by_budget_ = false;
   bool stopped_by_time_ = false;
+  std::unique_lock<std::mutex>& lock_;
 };
 
 }  // namespace
@@ -151,6 +181,7 @@ class UnitBoxNlp final : public Ipopt::TNLP {
 RunStatus RunIpopt(EvaluationTracker& tracker, GradientProvider& gradient,
                    const Eigen::VectorXd& start_unit, const OptimizerOptions& options) {
   RunStatus status;
+  std::unique_lock<std::mutex> lock(IpoptMutex());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");  // no banner on stdout (results go there)
   app->Options()->SetIntegerValue("print_level", options.verbose ? 3 : 0);
@@ -168,7 +199,7 @@ RunStatus RunIpopt(EvaluationTracker& tracker, GradientProvider& gradient,
     status.message = "Ipopt could not be initialized";
     return status;
   }
-  Ipopt::SmartPtr<UnitBoxNlp> nlp = new UnitBoxNlp(tracker, gradient, start_unit);
+  Ipopt::SmartPtr<UnitBoxNlp> nlp = new UnitBoxNlp(tracker, gradient, start_unit, lock);
   Ipopt::ApplicationReturnStatus code;
   try {
     code = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));

@@ -8,6 +8,8 @@
 
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/batch_evaluators/member_bfe.hpp>
+#include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
@@ -33,11 +35,10 @@ struct Nsga2Context {
 struct Nsga2Problem {
   std::shared_ptr<Nsga2Context> context;
 
-  pagmo::vector_double fitness(const pagmo::vector_double& decision) const {
+  // The objective values pagmo minimizes for one decision vector and its evaluation.
+  pagmo::vector_double Fitness(const pagmo::vector_double& decision,
+                               const ProblemEvaluation& evaluation) const {
     const Problem& problem = *context->problem;
-    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(decision.data(),
-                                                                decision.size());
-    const ProblemEvaluation evaluation = SafeEvaluate(problem, FromUnit(problem, u));
     const size_t count = problem.objectives.size();
     pagmo::vector_double values(count, 1e30);
     bool feasible = false;
@@ -62,6 +63,37 @@ struct Nsga2Problem {
     return values;
   }
 
+  pagmo::vector_double fitness(const pagmo::vector_double& decision) const {
+    const Problem& problem = *context->problem;
+    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(decision.data(),
+                                                                decision.size());
+    return Fitness(decision, SafeEvaluate(problem, FromUnit(problem, u)));
+  }
+
+  // A whole population (the initial one, each generation's offspring) as one batch: spread
+  // over threads or ranks by EvaluateBatch, taken in population order.
+  pagmo::vector_double batch_fitness(const pagmo::vector_double& decisions) const {
+    const Problem& problem = *context->problem;
+    const size_t n = problem.variables.size();
+    const size_t count = n == 0 ? 0 : decisions.size() / n;
+    std::vector<Eigen::VectorXd> xs;
+    xs.reserve(count);
+    for (size_t i = 0; i < count; ++i) {
+      xs.push_back(FromUnit(problem, Eigen::Map<const Eigen::VectorXd>(
+                                         decisions.data() + i * n, static_cast<Eigen::Index>(n))));
+    }
+    const std::vector<ProblemEvaluation> results = EvaluateBatch(problem, xs);
+    pagmo::vector_double fitnesses;
+    fitnesses.reserve(count * problem.objectives.size());
+    for (size_t i = 0; i < count; ++i) {
+      const pagmo::vector_double decision(decisions.begin() + static_cast<long>(i * n),
+                                          decisions.begin() + static_cast<long>((i + 1) * n));
+      const pagmo::vector_double f = Fitness(decision, CheckedEvaluation(problem, results[i]));
+      fitnesses.insert(fitnesses.end(), f.begin(), f.end());
+    }
+    return fitnesses;
+  }
+
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
     const size_t n = context->problem->variables.size();
     return {pagmo::vector_double(n, 0.0), pagmo::vector_double(n, 1.0)};
@@ -83,10 +115,15 @@ Nsga2Outcome RunNsga2(const Problem& problem, const ParetoOptions& options,
   // pagmo's NSGA-II needs a population that is a multiple of 4 and at least 8.
   const int population_size = std::max(8, (options.points + 3) / 4 * 4);
   pagmo::problem udp{Nsga2Problem{context}};
-  pagmo::population population(udp, static_cast<pagmo::population::size_type>(population_size),
+  // The initial population and every generation's offspring are evaluated as batches.
+  const pagmo::bfe batch{pagmo::member_bfe{}};
+  pagmo::population population(udp, batch,
+                               static_cast<pagmo::population::size_type>(population_size),
                                options.seed);
-  pagmo::algorithm algorithm{pagmo::nsga2(static_cast<unsigned>(options.generations), 0.95, 10.,
-                                          0.01, 50., options.seed)};
+  pagmo::nsga2 nsga2(static_cast<unsigned>(options.generations), 0.95, 10., 0.01, 50.,
+                     options.seed);
+  nsga2.set_bfe(batch);
+  pagmo::algorithm algorithm{nsga2};
   population = algorithm.evolve(population);
   Nsga2Outcome outcome;
   for (const pagmo::vector_double& decision : population.get_x()) {

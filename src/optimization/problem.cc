@@ -143,4 +143,12 @@ std::vector<ProblemEvaluation> EvaluateBatch(const Problem& problem,
   return results;
 }
 
+void RunIndependent(const Problem& problem, int count, const std::function<void(int)>& job) {
+  if (problem.run_independent) {
+    problem.run_independent(count, job);
+    return;
+  }
+  for (int i = 0; i < count; ++i) job(i);
+}
+
 }  // namespace halfcar

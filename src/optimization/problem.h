@@ -63,7 +63,15 @@ struct Problem {
   // Whether every evaluation carries its Jacobian (exact derivatives of the objectives' and
   // constraints' metrics at least); the optimizers then need no finite differences.
   bool supplies_jacobian = false;
+  // Optional: runs job(0), ..., job(count - 1), independent runs over this problem (the
+  // sub-problems of a Pareto sweep), possibly side by side; returns when all have ended.
+  // Each job must give the same result however the jobs are spread. When unset,
+  // RunIndependent runs them one after another.
+  std::function<void(int count, const std::function<void(int)>& job)> run_independent;
 };
+
+// problem.run_independent if set, else job(0), ..., job(count - 1) in turn.
+void RunIndependent(const Problem& problem, int count, const std::function<void(int)>& job);
 
 // The evaluations of `xs` in their order: problem.evaluate_batch if set, else
 // problem.evaluate on `threads` threads (0 = all cores). An exception thrown by an evaluation

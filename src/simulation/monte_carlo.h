@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "base/task_executor.h"
+
 #include "solver/statistical_linearization.h"
 #include "simulation/half_car_simulation.h"
 #include "simulation/monte_carlo_options.h"
@@ -43,6 +45,24 @@ struct MonteCarloResult {
 // receives the histories of realization 0. Throws SolverError if a realization diverges.
 MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolution& linear,
                                const MonteCarloOptions& options,
+                               const MonteCarloProgressCallback& progress = nullptr,
+                               FirstRealization* first = nullptr);
+
+// Realizations as tasks (base/task_executor.h), for spreading them over the ranks of an MPI
+// job. Task input: the realization index (decimal); output: its mean squares (output::kCount
+// doubles, bytes as in memory) followed by the road sampling route used (one byte). Every
+// rank builds the function from the same design, solution and options.
+TaskFunction MakeRealizationTaskFunction(const Design& design,
+                                         const EquivalentLinearSolution& linear,
+                                         const MonteCarloOptions& options);
+
+// RunMonteCarlo with the realizations computed by `executor` (running
+// MakeRealizationTaskFunction of the same design, solution and options) and pooled in index
+// order: the same numbers as RunMonteCarlo. With `first`, realization 0 is simulated here as
+// well, for its histories. `threads` in the result is the executor's threads per rank (at
+// most R, as in RunMonteCarlo).
+MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolution& linear,
+                               const MonteCarloOptions& options, TaskExecutor& executor,
                                const MonteCarloProgressCallback& progress = nullptr,
                                FirstRealization* first = nullptr);
 

@@ -1,18 +1,16 @@
 #include "study/design_evaluator.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
-#include <map>
+#include <stdexcept>
 
-#include "base/errors.h"
 #include "base/parallel_for.h"
-#include "report/evaluation_report.h"
-#include "solver/sensitivity.h"
+#include "simulation/monte_carlo_options.h"
 #include "spec/design_pointer.h"
-#include "spec/design_spec.h"
 #include "spec/json_pointer.h"
+#include "study/study_tasks.h"
 
 namespace halfcar {
 
@@ -26,6 +24,8 @@ std::string GradientKey(const std::vector<DesignParameter>& parameters) {
 
 }  // namespace
 
+thread_local DesignEvaluator::Stream* DesignEvaluator::stream_ = nullptr;
+
 const char* ToString(EvaluationSource source) {
   switch (source) {
     case EvaluationSource::kComputed: return "computed";
@@ -38,7 +38,10 @@ const char* ToString(EvaluationSource source) {
 DesignEvaluator::DesignEvaluator(nlohmann::json design, std::string base_dir,
                                  std::vector<std::string> variable_paths, EvaluationStore* store)
     : design_(std::move(design)), base_dir_(std::move(base_dir)),
-      variable_paths_(std::move(variable_paths)), store_(store) {}
+      variable_paths_(std::move(variable_paths)), store_(store),
+      function_(MakeStudyTaskFunction(base_dir_, MonteCarloOptions{})) {
+  main_.owner = this;
+}
 
 void DesignEvaluator::SetMetrics(std::vector<std::string> metric_names,
                                  std::vector<std::string> required) {
@@ -48,6 +51,19 @@ void DesignEvaluator::SetMetrics(std::vector<std::string> metric_names,
 
 void DesignEvaluator::SetGradient(std::vector<DesignParameter> parameters) {
   gradient_ = std::move(parameters);
+}
+
+std::string DesignEvaluator::KeyOf(const nlohmann::json& design) const {
+  // A record with gradients answers more than one without: they are different records.
+  return (gradient_.empty() ? "" : "gradient " + GradientKey(gradient_) + " ") +
+         CanonicalDesignText(design);
+}
+
+Task DesignEvaluator::TaskOf(const nlohmann::json& design) const {
+  if (gradient_.empty()) return {study_task::kEvaluate, false, design.dump(), design};
+  nlohmann::json input = {{"design", design}, {"gradient", nlohmann::json::array()}};
+  for (const DesignParameter& p : gradient_) input["gradient"].push_back(PointerOf(p));
+  return {study_task::kEvaluateGradient, false, input.dump(), input};
 }
 
 void DesignEvaluator::SetFixed(std::vector<std::string> paths, std::vector<double> values) {
@@ -65,55 +81,153 @@ nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values,
                         values);
 }
 
-DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values) {
-  const nlohmann::json design = DesignAt(values);
-  // A record with gradients answers more than one without: they are different records.
-  const std::string key =
-      (gradient_.empty() ? "" : "gradient " + GradientKey(gradient_) + " ") +
-      CanonicalDesignText(design);
-  if (store_) {
-    if (auto stored = store_->Find(key)) {
+// Delivers a batch's computed outcomes: stored (one transaction per group the executor
+// flushes) and handed to whoever waits for them.
+class DesignEvaluator::BatchSink final : public TaskSink {
+ public:
+  BatchSink(DesignEvaluator& evaluator, const std::vector<std::string>& keys,
+            const std::vector<size_t>& task_design, const std::function<void(long)>& done,
+            long settled)
+      : evaluator_(evaluator), keys_(keys), task_design_(task_design), done_(done),
+        settled_(settled) {}
+
+  void Deliver(size_t index, TaskOutcome outcome) override {
+    DesignOutcome o;
+    o.key = keys_[task_design_[index]];
+    o.ok = outcome.ok();
+    o.reason = std::move(outcome.reason);
+    o.wall_time = outcome.wall_time;
+    if (o.ok) {
+      if (auto* document = std::any_cast<nlohmann::json>(&outcome.local)) {
+        o.output = std::move(*document);
+      } else {
+        o.output = nlohmann::json::parse(outcome.output);
+      }
+    }
+    if (evaluator_.store_) {
+      evaluator_.store_->Buffer(o.key, {o.ok, o.reason, o.ok ? outcome.output : std::string(),
+                                        o.wall_time});
+    }
+    ++evaluator_.computed_;
+    {
+      std::lock_guard lock(evaluator_.mutex_);
+      evaluator_.computed_here_.insert(o.key);
+    }
+    const std::string key = o.key;  // `o` is moved into the call
+    evaluator_.Complete(key, std::move(o));
+    if (done_) done_(++settled_);
+  }
+
+  void Flush() override {
+    if (evaluator_.store_) evaluator_.store_->Commit();
+  }
+
+ private:
+  DesignEvaluator& evaluator_;
+  const std::vector<std::string>& keys_;
+  const std::vector<size_t>& task_design_;
+  const std::function<void(long)>& done_;
+  long settled_;
+};
+
+void DesignEvaluator::Complete(const std::string& key, DesignOutcome outcome) {
+  std::lock_guard lock(mutex_);
+  const auto it = pending_.find(key);
+  if (it == pending_.end()) return;
+  it->second->outcome = std::move(outcome);
+  it->second->done = true;
+  pending_.erase(it);
+  settled_.notify_all();
+}
+
+std::vector<DesignOutcome> DesignEvaluator::Settle(const std::vector<nlohmann::json>& designs,
+                                                   const std::vector<std::string>& keys,
+                                                   TaskExecutor& executor,
+                                                   const std::function<void(long)>& done) {
+  const size_t n = keys.size();
+  std::vector<std::shared_ptr<Pending>> slots(n);
+  std::vector<size_t> owned;
+  {
+    std::lock_guard lock(mutex_);
+    for (size_t k = 0; k < n; ++k) {
+      auto [it, inserted] = pending_.try_emplace(keys[k]);
+      if (inserted) {
+        it->second = std::make_shared<Pending>();
+        owned.push_back(k);
+      }
+      slots[k] = it->second;
+    }
+  }
+  // Designs of this batch: from the store, else computed. Lookups happen here, after the
+  // design is claimed, so a record being written by another batch is never missed.
+  long settled = 0;
+  std::vector<Task> tasks;
+  std::vector<size_t> task_design;
+  try {
+    for (size_t k : owned) {
+      std::optional<StoredEvaluation> stored;
+      if (store_) stored = store_->Find(keys[k]);
+      if (!stored) {
+        tasks.push_back(TaskOf(designs[k]));
+        task_design.push_back(k);
+        continue;
+      }
       DesignOutcome o;
       o.ok = stored->ok;
       o.reason = stored->reason;
       o.output = o.ok ? nlohmann::json::parse(stored->output) : nlohmann::json();
       o.wall_time = stored->wall_time;
       o.from_store = true;
-      o.key = key;
-      return o;
+      o.key = keys[k];
+      Complete(keys[k], std::move(o));
+      if (done) done(++settled);
     }
-  }
-  DesignOutcome o;
-  o.key = key;
-  const auto start = std::chrono::steady_clock::now();
-  try {
-    const DesignSpec d = ParseDesignSpec(design, base_dir_);
-    const EquivalentLinearSolution e = SolveEquivalentLinearization(d.design, d.linearization);
-    if (gradient_.empty()) {
-      o.output = EvaluationToJson(d.design, d.linearization, e, nullptr);
-    } else {
-      const DesignSensitivity s = ComputeDesignSensitivity(d.design, e, gradient_);
-      o.output = EvaluationToJson(d.design, d.linearization, e, nullptr, &s);
-    }
-    o.output.erase("spec");
-    o.ok = true;
-  } catch (const InputError& e) {
-    o.reason = std::string("invalid design: ") + e.what();
-  } catch (const SolverError& e) {
-    o.reason = e.what();
-  } catch (const std::exception& e) {
-    o.reason = std::string("evaluation error: ") + e.what();
-  }
-  o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (store_) {
-    store_->Put(key, {o.ok, o.reason, o.ok ? o.output.dump() : std::string(), o.wall_time});
-  }
-  ++computed_;
-  {
+    BatchSink sink(*this, keys, task_design, done, settled);
+    if (!tasks.empty()) executor.Run(tasks, sink);
+  } catch (...) {
+    // Whoever waits for a design of this batch must not wait forever.
     std::lock_guard lock(mutex_);
-    computed_here_.insert(key);
+    for (size_t k : owned) {
+      if (slots[k]->done) continue;
+      slots[k]->abandoned = slots[k]->done = true;
+      pending_.erase(keys[k]);
+    }
+    settled_.notify_all();
+    throw;
   }
-  return o;
+  std::vector<DesignOutcome> outcomes(n);
+  std::unique_lock lock(mutex_);
+  for (size_t k = 0; k < n; ++k) {
+    settled_.wait(lock, [&] { return slots[k]->done; });
+    if (slots[k]->abandoned) {
+      throw std::runtime_error("the evaluation of a design was abandoned by a failed batch");
+    }
+    outcomes[k] = slots[k]->outcome;
+  }
+  return outcomes;
+}
+
+DesignEvaluator::Stream& DesignEvaluator::CurrentStreamLocked() {
+  return stream_ && stream_->owner == this ? *stream_ : main_;
+}
+
+std::vector<std::vector<long>> DesignEvaluator::ReservePositions(long count, long first_order) {
+  std::lock_guard lock(mutex_);
+  Stream& stream = CurrentStreamLocked();
+  long base = first_order;
+  if (base < 0) {
+    base = stream.next;
+    stream.next += count;
+  }
+  std::vector<std::vector<long>> positions(static_cast<size_t>(count), stream.prefix);
+  for (long i = 0; i < count; ++i) positions[static_cast<size_t>(i)].push_back(base + i);
+  return positions;
+}
+
+DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values) {
+  const nlohmann::json design = DesignAt(values);
+  LocalTaskExecutor here(function_, 1);
+  return Settle({design}, {KeyOf(design)}, here, nullptr).front();
 }
 
 ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
@@ -137,7 +251,9 @@ ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
       if (row == g->end()) continue;
       for (size_t k = 0; k < gradient_.size(); ++k) {
         const auto v = row->find(PointerOf(gradient_[k]));
-        if (v != row->end() && v->is_number()) e.jacobian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = v->get<double>();
+        if (v != row->end() && v->is_number()) {
+          e.jacobian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = v->get<double>();
+        }
       }
     }
   }
@@ -153,67 +269,122 @@ ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
 }
 
 ProblemEvaluation DesignEvaluator::Evaluate(const std::vector<double>& values, long order) {
-  const DesignOutcome outcome = EvaluateDesign(values);
+  std::vector<long> position = ReservePositions(1, order).front();
+  const nlohmann::json design = DesignAt(values);
+  LocalTaskExecutor here(function_, 1);
+  const DesignOutcome outcome =
+      Settle({design}, {KeyOf(design)}, executor_ ? *executor_ : here, nullptr)
+          .front();
   std::lock_guard lock(mutex_);
-  return RecordLocked(outcome, values, order >= 0 ? order : sequence_++);
+  RecordLocked(outcome, values, std::move(position));
+  return Metrics(outcome);
 }
 
 std::vector<ProblemEvaluation> DesignEvaluator::EvaluateBatch(
     const std::vector<std::vector<double>>& points, int threads, long first_order,
     const std::function<void(long)>& done) {
-  long base = first_order;
-  if (base < 0) {
-    std::lock_guard lock(mutex_);
-    base = sequence_;
-    sequence_ += static_cast<long>(points.size());
-  }
-  // Each distinct design is computed once, by the first point that names it.
+  std::vector<std::vector<long>> positions =
+      ReservePositions(static_cast<long>(points.size()), first_order);
+  // Each distinct design is settled once, for the first point that names it.
   std::vector<size_t> first_of(points.size());
-  std::vector<size_t> unique;
+  std::vector<nlohmann::json> designs;
+  std::vector<std::string> keys;
   {
     std::map<std::string, size_t> seen;
     for (size_t i = 0; i < points.size(); ++i) {
-      const auto [it, inserted] =
-          seen.emplace(CanonicalDesignText(DesignAt(points[i])), unique.size());
-      if (inserted) unique.push_back(i);
+      nlohmann::json design = DesignAt(points[i]);
+      std::string key = KeyOf(design);
+      const auto [it, inserted] = seen.emplace(key, keys.size());
+      if (inserted) {
+        designs.push_back(std::move(design));
+        keys.push_back(std::move(key));
+      }
       first_of[i] = it->second;
     }
   }
-  std::vector<DesignOutcome> outcomes(unique.size());
-  std::atomic<long> finished{0};
-  ParallelFor(static_cast<long>(unique.size()), threads, [&](long k) {
-    outcomes[static_cast<size_t>(k)] = EvaluateDesign(points[unique[static_cast<size_t>(k)]]);
-    if (done) done(++finished);
-  });
+  LocalTaskExecutor here(function_, threads);
+  const std::vector<DesignOutcome> outcomes =
+      Settle(designs, keys, executor_ ? *executor_ : here, done);
   std::vector<ProblemEvaluation> results;
   results.reserve(points.size());
   std::lock_guard lock(mutex_);
   for (size_t i = 0; i < points.size(); ++i) {
-    results.push_back(RecordLocked(outcomes[first_of[i]], points[i], base + static_cast<long>(i)));
+    RecordLocked(outcomes[first_of[i]], points[i], std::move(positions[i]));
+    results.push_back(rows_.back().evaluation);
   }
   return results;
 }
 
-ProblemEvaluation DesignEvaluator::RecordLocked(const DesignOutcome& outcome,
-                                                const std::vector<double>& values, long order) {
+void DesignEvaluator::RunIndependent(int count, int concurrency,
+                                     const std::function<void(int)>& job) {
+  std::vector<Stream> streams(static_cast<size_t>(std::max(count, 0)));
+  {
+    std::lock_guard lock(mutex_);
+    Stream& parent = CurrentStreamLocked();
+    std::vector<long> prefix = parent.prefix;
+    prefix.push_back(parent.next++);
+    for (size_t i = 0; i < streams.size(); ++i) {
+      streams[i].owner = this;
+      streams[i].prefix = prefix;
+      streams[i].prefix.push_back(static_cast<long>(i));
+    }
+  }
+  std::vector<std::exception_ptr> errors(streams.size());
+  ParallelFor(count, std::max(1, concurrency), [&](long i) {
+    Stream* saved = stream_;
+    stream_ = &streams[static_cast<size_t>(i)];
+    try {
+      job(static_cast<int>(i));
+    } catch (...) {
+      errors[static_cast<size_t>(i)] = std::current_exception();
+    }
+    stream_ = saved;
+  });
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+}
+
+void DesignEvaluator::RecordLocked(const DesignOutcome& outcome, const std::vector<double>& values,
+                                   std::vector<long> position) {
   ProblemEvaluation e = Metrics(outcome);
   if (!e.ok) ++failed_;
-  EvaluationSource source = EvaluationSource::kRepeat;
-  if (recorded_.insert(outcome.key).second) {
-    source = computed_here_.count(outcome.key) ? EvaluationSource::kComputed : EvaluationSource::kStore;
-  }
-  if (source == EvaluationSource::kStore) ++from_store_;
-  if (source == EvaluationSource::kRepeat) ++repeated_;
-  records_.push_back({order, fixed_values_, values, e, source});
-  return e;
+  rows_.push_back({std::move(position), outcome.key, fixed_values_, values, std::move(e)});
 }
 
 std::vector<EvaluationRecord> DesignEvaluator::records() const {
   std::lock_guard lock(mutex_);
-  std::vector<EvaluationRecord> out = records_;
-  std::stable_sort(out.begin(), out.end(),
-                   [](const EvaluationRecord& a, const EvaluationRecord& b) { return a.order < b.order; });
+  std::vector<const Row*> sorted;
+  sorted.reserve(rows_.size());
+  for (const Row& row : rows_) sorted.push_back(&row);
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const Row* a, const Row* b) { return a->position < b->position; });
+  // The source follows the row order: the first row of a design computed in this run is
+  // "computed", a first row of a design found in the store "store", any later one "repeat".
+  std::set<std::string> seen;
+  std::vector<EvaluationRecord> out;
+  out.reserve(sorted.size());
+  for (const Row* row : sorted) {
+    EvaluationSource source = EvaluationSource::kRepeat;
+    if (seen.insert(row->key).second) {
+      source = computed_here_.count(row->key) ? EvaluationSource::kComputed
+                                              : EvaluationSource::kStore;
+    }
+    out.push_back({static_cast<long>(out.size()), row->fixed, row->values, row->evaluation, source});
+  }
   return out;
+}
+
+long DesignEvaluator::from_store() const {
+  const auto r = records();
+  return std::count_if(r.begin(), r.end(),
+                       [](const EvaluationRecord& e) { return e.source == EvaluationSource::kStore; });
+}
+
+long DesignEvaluator::repeated() const {
+  const auto r = records();
+  return std::count_if(r.begin(), r.end(),
+                       [](const EvaluationRecord& e) { return e.source == EvaluationSource::kRepeat; });
 }
 
 }  // namespace halfcar

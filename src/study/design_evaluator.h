@@ -1,10 +1,19 @@
 #pragma once
 // Evaluates study designs: applies variable values to the design document by JSON Pointer,
-// serves repeated designs from the evaluation store, otherwise runs `evaluate` and stores the
-// outcome. Failures (invalid design, no stabilizing controller, linearization not converged)
-// are outcomes with a reason, never exceptions.
+// serves the designs the evaluation store has, computes the others (on this process's
+// threads, or through a TaskExecutor over the ranks of an MPI job) and stores their
+// outcomes. Failures (invalid design, no stabilizing controller, linearization not
+// converged) are outcomes with a reason, never exceptions.
+//
+// Rows are recorded in an order that does not depend on where or when anything ran: a batch
+// in the order of its points, independent jobs (RunIndependent) as if they had run one after
+// another. A design is computed at most once per run, even when batches of several threads
+// ask for it at the same moment.
 #include <atomic>
+#include <condition_variable>
 #include <functional>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
@@ -14,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/design_parameter.h"
+#include "base/task_executor.h"
 #include "optimization/problem.h"
 #include "study/evaluation_store.h"
 
@@ -52,6 +62,11 @@ class DesignEvaluator {
   DesignEvaluator(nlohmann::json design, std::string base_dir,
                   std::vector<std::string> variable_paths, EvaluationStore* store);
 
+  // Computes through `executor` (running MakeStudyTaskFunction, study_tasks.h), which must
+  // outlive the evaluations; null (the default): on this process, each batch on the
+  // `threads` it is given and single evaluations in the calling thread.
+  void SetExecutor(TaskExecutor* executor) { executor_ = executor; }
+  TaskExecutor* executor() const { return executor_; }
   void SetMetrics(std::vector<std::string> metric_names, std::vector<std::string> required);
   // Exact derivatives of every output with respect to the variables (which must all name
   // continuous design fields, in this order): each evaluation then also carries its
@@ -68,18 +83,23 @@ class DesignEvaluator {
   nlohmann::json DesignAt(const std::vector<double>& values,
                           const std::vector<double>& fixed_values) const;
 
-  // Thread-safe. Not recorded.
+  // Thread-safe; computed in the calling thread, never through the executor. Not recorded.
   DesignOutcome EvaluateDesign(const std::vector<double>& values);
   // Thread-safe; recorded with `order` (-1 = call sequence).
   ProblemEvaluation Evaluate(const std::vector<double>& values, long order = -1);
-  // Evaluates the designs of `points` on `threads` threads (each distinct design once) and
-  // records them in the order of `points`, with orders first_order, first_order + 1, ...
-  // (first_order -1: the next numbers of the call sequence). The records and counts do not
-  // depend on the thread count or on which evaluation finishes first. `done` (optional) is
-  // called with the number of designs computed so far.
+  // Evaluates the designs of `points` on `threads` threads or the executor (each distinct
+  // design once) and records them in the order of `points`, with orders first_order,
+  // first_order + 1, ... (first_order -1: the next numbers of the call sequence). The records
+  // and counts do not depend on the thread or rank count or on which evaluation finishes
+  // first. `done` (optional) is called with the number of designs settled so far.
   std::vector<ProblemEvaluation> EvaluateBatch(const std::vector<std::vector<double>>& points,
                                                int threads, long first_order = -1,
                                                const std::function<void(long)>& done = nullptr);
+  // Runs job(0), ..., job(count - 1), up to `concurrency` at a time on threads of their own.
+  // Their evaluations are recorded as if the jobs had run one after another in index order
+  // at this point of the call sequence, whatever the concurrency. After all jobs have ended
+  // the exception of the lowest-numbered failed job, if any, is rethrown.
+  void RunIndependent(int count, int concurrency, const std::function<void(int)>& job);
   ProblemEvaluation Metrics(const DesignOutcome& outcome) const;
 
   const std::vector<std::string>& metric_names() const { return metric_names_; }
@@ -87,29 +107,70 @@ class DesignEvaluator {
   const std::vector<std::string>& fixed_paths() const { return fixed_paths_; }
   // Records sorted by order.
   std::vector<EvaluationRecord> records() const;
-  long computed() const { return computed_; }      // designs computed (solver runs)
-  long from_store() const { return from_store_; }  // rows served from earlier runs' records
-  long repeated() const { return repeated_; }      // rows repeating an earlier row's design
-  long failed() const { return failed_; }          // failed rows
+  long computed() const { return computed_; }  // designs computed (solver runs)
+  long from_store() const;                      // rows served from earlier runs' records
+  long repeated() const;                        // rows repeating an earlier row's design
+  long failed() const { return failed_; }       // failed rows
 
  private:
+  // A sequence of evaluations that records in call order: the main one, and one per job of
+  // RunIndependent (position prefix {parent position, job index}).
+  struct Stream {
+    const DesignEvaluator* owner = nullptr;
+    std::vector<long> prefix;
+    long next = 0;
+  };
+  struct Row {
+    std::vector<long> position;  // lexicographic: the row order
+    std::string key;
+    std::vector<double> fixed, values;
+    ProblemEvaluation evaluation;
+  };
+  // A design some batch is settling; the others asking for it wait for its outcome.
+  struct Pending {
+    bool done = false;
+    bool abandoned = false;  // its batch failed
+    DesignOutcome outcome;
+  };
+  class BatchSink;
+
+  // The store key of a design: its canonical text, prefixed with the gradient's parameters
+  // when exact gradients are on.
+  std::string KeyOf(const nlohmann::json& design) const;
+  // The task that computes it (with its gradient when exact gradients are on).
+  Task TaskOf(const nlohmann::json& design) const;
+
   nlohmann::json design_;
   std::string base_dir_;
   std::vector<std::string> variable_paths_;
   EvaluationStore* store_;
+  TaskExecutor* executor_ = nullptr;
+  TaskFunction function_;
   std::vector<std::string> metric_names_, required_;
   std::vector<DesignParameter> gradient_;
   std::vector<std::string> fixed_paths_;
   std::vector<double> fixed_values_;
   mutable std::mutex mutex_;
-  std::vector<EvaluationRecord> records_;
-  long sequence_ = 0;
-  std::set<std::string> computed_here_, recorded_;
+  std::condition_variable settled_;
+  std::vector<Row> rows_;
+  Stream main_;
+  std::set<std::string> computed_here_;
+  std::map<std::string, std::shared_ptr<Pending>> pending_;
+  std::atomic<long> computed_{0}, failed_{0};
+  static thread_local Stream* stream_;
 
-  // Records an outcome under the lock held by the caller.
-  ProblemEvaluation RecordLocked(const DesignOutcome& outcome, const std::vector<double>& values,
-                                 long order);
-  std::atomic<long> computed_{0}, from_store_{0}, repeated_{0}, failed_{0};
+  Stream& CurrentStreamLocked();
+  // Positions of `count` rows: first_order, ... in the current stream's prefix, or its next
+  // `count` sequence numbers.
+  std::vector<std::vector<long>> ReservePositions(long count, long first_order);
+  // The outcomes of `designs` (distinct `keys`), from the store, from a batch already
+  // settling them or computed through `executor`.
+  std::vector<DesignOutcome> Settle(const std::vector<nlohmann::json>& designs,
+                                    const std::vector<std::string>& keys, TaskExecutor& executor,
+                                    const std::function<void(long)>& done);
+  void Complete(const std::string& key, DesignOutcome outcome);
+  void RecordLocked(const DesignOutcome& outcome, const std::vector<double>& values,
+                    std::vector<long> position);
 };
 
 }  // namespace halfcar

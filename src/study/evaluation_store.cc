@@ -69,7 +69,14 @@ EvaluationStore::EvaluationStore(const std::string& file) : file_(file) {
   }
 }
 
-EvaluationStore::~EvaluationStore() { sqlite3_close(db_); }
+EvaluationStore::~EvaluationStore() {
+  try {
+    Commit();
+  } catch (const InputError&) {
+    // Records that cannot be committed are not stored: a rerun computes them again.
+  }
+  sqlite3_close(db_);
+}
 
 std::optional<StoredEvaluation> EvaluationStore::Find(const std::string& design) const {
   std::lock_guard lock(mutex_);
@@ -90,7 +97,25 @@ std::optional<StoredEvaluation> EvaluationStore::Find(const std::string& design)
 
 void EvaluationStore::Put(const std::string& design, const StoredEvaluation& e) {
   std::lock_guard lock(mutex_);
-  // One statement = one implicit transaction: the record is either wholly there or absent.
+  WriteLocked(design, e);
+  CommitLocked();
+}
+
+void EvaluationStore::Buffer(const std::string& design, const StoredEvaluation& e) {
+  std::lock_guard lock(mutex_);
+  WriteLocked(design, e);
+}
+
+void EvaluationStore::Commit() {
+  std::lock_guard lock(mutex_);
+  CommitLocked();
+}
+
+void EvaluationStore::WriteLocked(const std::string& design, const StoredEvaluation& e) {
+  if (!open_transaction_) {
+    Exec(db_, "BEGIN", file_);
+    open_transaction_ = true;
+  }
   Statement s(db_,
               "INSERT OR REPLACE INTO evaluations (design, ok, reason, output, wall_time)"
               " VALUES (?, ?, ?, ?, ?)",
@@ -104,6 +129,13 @@ void EvaluationStore::Put(const std::string& design, const StoredEvaluation& e) 
   if (sqlite3_step(s.get()) != SQLITE_DONE) {
     throw InputError(file_ + ": cannot write the evaluation store: " + sqlite3_errmsg(db_));
   }
+}
+
+void EvaluationStore::CommitLocked() {
+  if (!open_transaction_) return;
+  // Cleared first: a failed COMMIT leaves SQLite to roll the transaction back.
+  open_transaction_ = false;
+  Exec(db_, "COMMIT", file_);
 }
 
 long long EvaluationStore::Count() const {

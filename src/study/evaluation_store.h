@@ -1,9 +1,10 @@
 #pragma once
 // Resumable record of design evaluations: an SQLite database in the study's output directory,
-// keyed by the program version and the canonical design text (json_pointer_design.h), so a
-// study that is interrupted and started again repeats none of the evaluations it already has,
-// and a store left by another version of halfcar is recomputed rather than trusted. WAL journaling and one
-// transaction per record leave a consistent database after Ctrl-C or kill -9.
+// keyed by the program version and the canonical design text (json_pointer.h), so a study
+// that is interrupted and started again repeats none of the evaluations it already has, and a
+// store left by another version of halfcar is recomputed rather than trusted. WAL journaling
+// and whole transactions (one per record, or one per group of buffered records) leave a
+// consistent database after Ctrl-C or kill -9.
 #include <mutex>
 #include <optional>
 #include <string>
@@ -28,9 +29,14 @@ class EvaluationStore {
   EvaluationStore(const EvaluationStore&) = delete;
   EvaluationStore& operator=(const EvaluationStore&) = delete;
 
-  // Thread-safe.
+  // Thread-safe. Find and Count see buffered records too.
   std::optional<StoredEvaluation> Find(const std::string& design) const;
+  // Writes and commits one record (its own transaction).
   void Put(const std::string& design, const StoredEvaluation& evaluation);
+  // Writes a record into the open transaction (opening one if needed): many records, one
+  // commit. Until Commit they are lost if the process dies, never half-written.
+  void Buffer(const std::string& design, const StoredEvaluation& evaluation);
+  void Commit();
   long long Count() const;
 
   const std::string& file() const { return file_; }
@@ -38,7 +44,11 @@ class EvaluationStore {
  private:
   std::string file_;
   sqlite3* db_ = nullptr;
+  bool open_transaction_ = false;
   mutable std::mutex mutex_;
+
+  void WriteLocked(const std::string& design, const StoredEvaluation& evaluation);
+  void CommitLocked();
 };
 
 }  // namespace halfcar

@@ -1,11 +1,10 @@
 #include "study/monte_carlo_points.h"
 
-#include "report/evaluation_report.h"
-#include "report/simulation_report.h"
-#include "simulation/design_simulation.h"
+#include "base/errors.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
 #include "study/progress.h"
+#include "study/study_tasks.h"
 
 namespace halfcar {
 
@@ -18,49 +17,92 @@ nlohmann::json KeyBlock(const StudySpec& spec) {
   return block;
 }
 
-nlohmann::json Simulate(const StudySpec& spec, const DesignSpec& design, FirstRealization* first) {
-  const DesignSimulation s = SimulateDesign(design.design, design.linearization,
-                                            spec.monte_carlo_options, nullptr, first);
-  const RmsStatistics& statistics = s.monte_carlo.statistics;
-  return {{"rms", OutputTreeToJson(statistics.rms)},
-          {"rms_stderr", OutputTreeToJson(statistics.standard_error)},
-          {"equivalent_linear", RmsToJson(s.linear.response)},
-          {"band_limited_linear", RmsToJson(s.band_limited)},
-          {"realizations", statistics.realizations},
-          {"wall_time", s.monte_carlo.wall_time}};
-}
+// Stores the points' outcomes as they arrive, one transaction per group.
+class PointSink final : public TaskSink {
+ public:
+  PointSink(MonteCarloPoints& out, EvaluationStore& store, const std::vector<std::string>& keys,
+            const std::vector<size_t>& task_point, std::vector<TaskOutcome>& failures,
+            Progress& progress, long& settled)
+      : out_(out), store_(store), keys_(keys), task_point_(task_point), failures_(failures),
+        progress_(progress), settled_(settled) {}
+
+  void Deliver(size_t index, TaskOutcome outcome) override {
+    const size_t p = task_point_[index];
+    if (outcome.ok()) {
+      auto* document = std::any_cast<nlohmann::json>(&outcome.local);
+      out_.points[p].result = document ? std::move(*document) : nlohmann::json::parse(outcome.output);
+      store_.Buffer(keys_[p], {true, "", outcome.output, outcome.wall_time});
+      ++out_.computed;
+    } else {
+      failures_[p] = std::move(outcome);
+    }
+    progress_.Update(++settled_, 0);
+  }
+
+  void Flush() override { store_.Commit(); }
+
+ private:
+  MonteCarloPoints& out_;
+  EvaluationStore& store_;
+  const std::vector<std::string>& keys_;
+  const std::vector<size_t>& task_point_;
+  std::vector<TaskOutcome>& failures_;
+  Progress& progress_;
+  long& settled_;
+};
 
 }  // namespace
 
 MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& store,
-                                     bool want_road_psd, bool progress) {
+                                     bool want_road_psd, bool progress, TaskExecutor* executor) {
   const MonteCarloFigures& mc = *spec.monte_carlo;
   MonteCarloPoints out;
   const long total = static_cast<long>(mc.x_values.size() * mc.series_values.size());
   Progress report("monte carlo", total, progress);
+  std::vector<nlohmann::json> designs;
+  std::vector<std::string> keys;
   for (double series : mc.series_values) {
     for (double x : mc.x_values) {
-      const nlohmann::json design_json = ApplyVariables(spec.design, {mc.x, mc.series}, {x, series});
-      const std::string key = "monte_carlo " + CanonicalDesignText({{"design", design_json},
-                                                                    {"monte_carlo", KeyBlock(spec)}});
-      const bool keep_first = want_road_psd && out.points.empty();
-      MonteCarloPoint point{x, series, {}};
-      if (auto stored = store.Find(key); stored && stored->ok && !keep_first) {
-        point.result = nlohmann::json::parse(stored->output);
-        ++out.from_store;
-      } else {
-        const DesignSpec design = ParseDesignSpec(design_json, spec.base_dir);
-        if (keep_first) {
-          out.first.emplace();
-          out.first_design = design.design;
-        }
-        point.result = Simulate(spec, design, keep_first ? &*out.first : nullptr);
-        store.Put(key, {true, "", point.result.dump(), point.result.value("wall_time", 0.0)});
-        ++out.computed;
-      }
-      out.points.push_back(std::move(point));
-      report.Update(static_cast<long>(out.points.size()), 0);
+      designs.push_back(ApplyVariables(spec.design, {mc.x, mc.series}, {x, series}));
+      keys.push_back("monte_carlo " + CanonicalDesignText({{"design", designs.back()},
+                                                           {"monte_carlo", KeyBlock(spec)}}));
+      out.points.push_back({x, series, {}});
     }
+  }
+  // Stored points are taken as they are; the others are simulated as one batch, each point
+  // with all threads of the rank it runs on.
+  long settled = 0;
+  std::vector<Task> tasks;
+  std::vector<size_t> task_point;
+  for (size_t p = 0; p < keys.size(); ++p) {
+    if (auto stored = store.Find(keys[p]); stored && stored->ok) {
+      out.points[p].result = nlohmann::json::parse(stored->output);
+      ++out.from_store;
+      report.Update(++settled, 0);
+      continue;
+    }
+    tasks.push_back({study_task::kSimulate, true, designs[p].dump(), designs[p]});
+    task_point.push_back(p);
+  }
+  std::vector<TaskOutcome> failures(keys.size());
+  PointSink sink(out, store, keys, task_point, failures, report, settled);
+  LocalTaskExecutor here(MakeStudyTaskFunction(spec.base_dir, spec.monte_carlo_options), 1);
+  if (!tasks.empty()) (executor ? *executor : here).Run(tasks, sink);
+  // As if the points had run in order: the first failure stops the study.
+  for (const TaskOutcome& failure : failures) {
+    if (failure.failure == TaskFailure::kInput) throw InputError(failure.reason);
+    if (failure.failure == TaskFailure::kSolver) throw SolverError(failure.reason);
+    if (failure.failure == TaskFailure::kOther) throw std::runtime_error(failure.reason);
+  }
+  if (want_road_psd && !out.points.empty()) {
+    // Realization 0 of the first point again, for its histories: the same draws as in its
+    // simulation (seed_seq{seed, 0}).
+    const DesignSpec design = ParseDesignSpec(designs.front(), spec.base_dir);
+    const EquivalentLinearSolution linear =
+        SolveEquivalentLinearization(design.design, design.linearization);
+    out.first.emplace();
+    RunRealization(design.design, linear, spec.monte_carlo_options, 0, &*out.first);
+    out.first_design = design.design;
   }
   report.Finish(static_cast<long>(out.points.size()), 0);
   return out;

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/task_executor.h"
 #include "model/design.h"
 #include "simulation/monte_carlo.h"
 #include "spec/study_spec.h"
@@ -30,10 +31,13 @@ struct MonteCarloPoints {
   Design first_design;
 };
 
-// Simulates (or takes from `store`) every point of spec.monte_carlo. With `want_road_psd` the
-// first point is simulated even if stored, to keep its first realization. Throws SolverError
-// if a simulation diverges.
+// Simulates (or takes from `store`) every point of spec.monte_carlo: the missing ones as one
+// batch on `executor` (running MakeStudyTaskFunction; null: one after another on this
+// process), each stored as it completes. With `want_road_psd` realization 0 of the first
+// point is simulated again for its histories. Throws SolverError if a simulation diverges
+// (the first such point's error, in point order).
 MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& store,
-                                     bool want_road_psd, bool progress);
+                                     bool want_road_psd, bool progress,
+                                     TaskExecutor* executor = nullptr);
 
 }  // namespace halfcar

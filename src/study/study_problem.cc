@@ -135,6 +135,15 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
     for (const Eigen::VectorXd& x : xs) points.push_back(ToStd(x));
     return evaluator.EvaluateBatch(points, threads);
   };
+  // Independent runs (the sub-problems of a Pareto sweep) side by side only when an executor
+  // spreads the evaluations over ranks: twice as many as there are threads, so that every
+  // thread has work while some runs are between evaluations. On one process they run in
+  // turn, each batch on `threads` threads. The records are the same either way.
+  const TaskExecutor* executor = evaluator.executor();
+  const int concurrency = executor ? 2 * executor->ranks() * executor->threads_per_rank() : 1;
+  p.run_independent = [&evaluator, concurrency](int count, const std::function<void(int)>& job) {
+    evaluator.RunIndependent(count, concurrency, job);
+  };
   return s;
 }
 

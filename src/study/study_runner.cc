@@ -36,6 +36,7 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   std::vector<std::string> paths;
   for (const auto& v : spec.variables) paths.push_back(v.path);
   DesignEvaluator evaluator(spec.design, spec.base_dir, paths, &store);
+  evaluator.SetExecutor(options.executor);
   if (spec.for_each) evaluator.SetFixed({spec.for_each->path}, {spec.for_each->values.front()});
   const StudyProblem problem = MakeStudyProblem(spec, evaluator, threads);
 
@@ -70,6 +71,10 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
                             {"store", {{"file", "evaluations.sqlite"},
                                        {"records_before", stored_before},
                                        {"records_after", store.Count()}}}};
+  // How the run was spread (like the wall time, not part of the results).
+  summary["parallel"] = {
+      {"ranks", options.executor ? options.executor->ranks() : 1},
+      {"threads_per_rank", options.executor ? options.executor->threads_per_rank() : threads}};
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary["warnings"] = result.warnings;
   summary["study"] = spec.document;

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/task_executor.h"
 #include "spec/study_spec.h"
 
 namespace halfcar {
@@ -22,6 +23,9 @@ struct RunOptions {
   bool plots = true;     // run gnuplot
   bool progress = true;  // progress lines on stderr
   int threads = 0;       // parallel sweep evaluations; 0 = the study's `threads`
+  // Where evaluations and simulations run (running MakeStudyTaskFunction, study_tasks.h),
+  // e.g. over the ranks of an MPI job; null: on this process's `threads`.
+  TaskExecutor* executor = nullptr;
 };
 
 struct RunResult {

@@ -26,7 +26,8 @@ SweepStudyResult RunSweepStudy(const StudySpec& spec, const StudyProblem& proble
     if (p.objectives[0].maximize) v = -v;
     if (r.best < 0 || v < best_value) r.best = static_cast<long>(i), best_value = v;
   }
-  if (spec.monte_carlo) r.monte_carlo = RunMonteCarloPoints(spec, store, want_road_psd, progress);
+  if (spec.monte_carlo) r.monte_carlo = RunMonteCarloPoints(spec, store, want_road_psd, progress,
+                                                      evaluator.executor());
   return r;
 }
 

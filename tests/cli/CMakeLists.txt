@@ -3,3 +3,21 @@ halfcar_add_test(fit_command_test)
 halfcar_add_test(from_fit_cli_test)
 halfcar_add_test(run_command_test)
 halfcar_add_test(simulate_command_test)
+
+# Under mpirun: every test starts `mpirun -n 2` or `-n 3` itself (`mpi` label; also `long`:
+# the sanitizer pass skips them, Open MPI's own allocations would read as leaks).
+if(HALFCAR_WITH_MPI)
+  add_executable(mpi_cli_test mpi_cli_test.cc)
+  target_link_libraries(mpi_cli_test PRIVATE halfcar_study GTest::gtest GTest::gtest_main)
+  target_include_directories(mpi_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+  string(REPLACE ";" " " mpiexec_flags "${HALFCAR_MPIEXEC_FLAGS}")
+  target_compile_definitions(mpi_cli_test PRIVATE
+    HALFCAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HALFCAR_BINARY="$<TARGET_FILE:halfcar>"
+    HALFCAR_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+    HALFCAR_MPIEXEC_FLAGS="${mpiexec_flags}")
+  halfcar_set_warnings(mpi_cli_test)
+  add_dependencies(mpi_cli_test halfcar)
+  gtest_discover_tests(mpi_cli_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "mpi;long" TIMEOUT 600)
+endif()

@@ -5,7 +5,8 @@ The allowed edges come from the build itself: <build>/layers.json, written by CM
 halfcar_add_module() calls (module -> the modules and third-party targets it links). A
 module may include its own headers, those of every module it reaches through its links, and
 the headers of the third-party libraries among those links. Everything up to and including
-`solver` must reach none of nlohmann-json, SQLite, CLI11, Ipopt, NLopt, pagmo2 or Ceres.
+`solver` must reach none of nlohmann-json, SQLite, CLI11, Ipopt, NLopt, pagmo2 or Ceres, and
+only `distributed` links MPI (so every other module builds without it).
 
 Usage: check_layers.py LAYERS_JSON SRC_DIR      (exit 1 and one line per violation)
        check_layers.py --self-test              (the checker finds planted violations)
@@ -32,10 +33,12 @@ THIRD_PARTY = {
     "nlopt.h": "NLopt::nlopt",
     "pagmo": "Pagmo::pagmo",
     "ceres": "Ceres::ceres",
+    "mpi.h": "MPI::MPI_CXX",
 }
 # What the solver core must never reach.
 FORBIDDEN_IN_CORE = {"nlohmann_json::nlohmann_json", "SQLite::SQLite3", "CLI11::CLI11",
-                     "PkgConfig::IPOPT", "NLopt::nlopt", "Pagmo::pagmo", "Ceres::ceres"}
+                     "PkgConfig::IPOPT", "NLopt::nlopt", "Pagmo::pagmo", "Ceres::ceres",
+                     "MPI::MPI_CXX"}
 CORE = ["base", "numerics", "model", "linearization", "control", "response", "solver"]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
@@ -62,6 +65,9 @@ def check(layers, src):
             bad = reach(modules, name)[1] & FORBIDDEN_IN_CORE
             if bad:
                 problems.append(f"{name}: the solver core links {', '.join(sorted(bad))}")
+    for name in modules:
+        if "MPI::MPI_CXX" in modules[name]["libraries"] and name != "distributed":
+            problems.append(f"{name}: links MPI::MPI_CXX, which only `distributed` may link")
     for name in modules:
         reached, libs = reach(modules, name)
         folder = src / name
@@ -110,6 +116,8 @@ def self_test():
         found = check(layers, src)
         layers["modules"]["solver"]["libraries"].append("Ceres::ceres")
         found_core = check(layers, src)
+        layers["modules"]["spec"]["libraries"].append("MPI::MPI_CXX")
+        found_mpi = check(layers, src)
     expected = ["solver/upward.cc: #include \"spec/reader.h\": module solver does not link spec",
                 "solver/json.cc: #include <nlohmann/json.hpp>: module solver does not link "
                 "nlohmann_json::nlohmann_json",
@@ -119,6 +127,8 @@ def self_test():
         missing.append(f"expected exactly {len(expected)} findings, got {found}")
     if not any("the solver core links Ceres::ceres" in p for p in found_core):
         missing.append("a core module linking Ceres was not reported")
+    if not any(p.startswith("spec: links MPI::MPI_CXX") for p in found_mpi):
+        missing.append("a module other than distributed linking MPI was not reported")
     for m in missing:
         print("self-test: not reported: " + m)
     return 1 if missing else 0

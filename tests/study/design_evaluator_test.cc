@@ -1,5 +1,6 @@
 #include "study/design_evaluator.h"
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <thread>
@@ -10,6 +11,7 @@
 #include "report/evaluation_report.h"
 #include "spec/json_pointer.h"
 #include "base/parallel_for.h"
+#include "study/study_tasks.h"
 #include "study/sweep.h"
 #include "support/study_builders.h"
 
@@ -138,6 +140,116 @@ TEST(DesignEvaluator, ParallelEvaluationEqualsSerial) {
     EXPECT_EQ(serial[i].values, parallel[i].values);
     EXPECT_EQ(serial[i].evaluation.metrics, parallel[i].evaluation.metrics) << i;
   }
+}
+
+// Computes a batch the way another rank would: from the task text alone (no parsed
+// document), in reverse order, delivering in groups.
+class FromTextExecutor final : public TaskExecutor {
+ public:
+  void Run(const std::vector<Task>& tasks, TaskSink& sink) override {
+    const TaskFunction function = MakeStudyTaskFunction("", MonteCarloOptions{});
+    for (size_t k = tasks.size(); k-- > 0;) {
+      Task copy = tasks[k];
+      copy.local.reset();
+      TaskOutcome outcome = function(copy, 1);
+      outcome.local.reset();
+      sink.Deliver(k, std::move(outcome));
+      if (k % 3 == 0) sink.Flush();
+    }
+    sink.Flush();
+    ++batches;
+  }
+  int ranks() const override { return 3; }
+  int threads_per_rank() const override { return 1; }
+  int batches = 0;
+};
+
+void ExpectSameRecords(const std::vector<EvaluationRecord>& a,
+                       const std::vector<EvaluationRecord>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].order, b[i].order);
+    EXPECT_EQ(a[i].values, b[i].values) << i;
+    EXPECT_EQ(a[i].source, b[i].source) << i;
+    EXPECT_EQ(a[i].evaluation.ok, b[i].evaluation.ok) << i;
+    EXPECT_EQ(a[i].evaluation.reason, b[i].evaluation.reason) << i;
+    // Bit for bit (NaN where the metric is absent on both sides).
+    ASSERT_EQ(a[i].evaluation.metrics.size(), b[i].evaluation.metrics.size());
+    for (Eigen::Index k = 0; k < a[i].evaluation.metrics.size(); ++k) {
+      const double x = a[i].evaluation.metrics[k], y = b[i].evaluation.metrics[k];
+      EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << i << " " << k;
+    }
+  }
+}
+
+TEST(DesignEvaluator, AnExecutorComputingFromTextGivesTheSameRecordsAndStore) {
+  // Repeated points and a failing design (negative preview distance).
+  const std::vector<std::vector<double>> points = {{0.5}, {1.0}, {-1.0}, {0.5}, {2.0}, {1.0}};
+  auto run = [&](TaskExecutor* executor, const std::string& name) {
+    const auto dir = testing::FreshDir(name);
+    EvaluationStore store((dir / "e.sqlite").string());
+    DesignEvaluator evaluator(testing::SeedSpec(), "", {"/control/preview_distance"}, &store);
+    evaluator.SetExecutor(executor);
+    evaluator.SetMetrics({"/rms/front/tyre_deflection", "/performance_index"}, {});
+    evaluator.EvaluateBatch(points, 2);
+    evaluator.Evaluate({2.0});
+    EXPECT_EQ(evaluator.computed(), 4);
+    EXPECT_EQ(evaluator.repeated(), 3);
+    EXPECT_EQ(evaluator.failed(), 1);
+    EXPECT_EQ(store.Count(), 4);
+    return evaluator.records();
+  };
+  FromTextExecutor remote;
+  const auto local = run(nullptr, "evaluator_local");
+  const auto spread = run(&remote, "evaluator_spread");
+  EXPECT_EQ(remote.batches, 1);  // the single evaluation repeats a design of the batch
+  ExpectSameRecords(local, spread);
+  EXPECT_EQ(local[2].evaluation.reason.rfind("invalid design: ", 0), 0u) << local[2].evaluation.reason;
+}
+
+TEST(DesignEvaluator, IndependentJobsRecordAsIfTheyHadRunInTurn) {
+  auto run = [&](int concurrency) {
+    const auto dir = testing::FreshDir("evaluator_jobs_" + std::to_string(concurrency));
+    EvaluationStore store((dir / "e.sqlite").string());
+    DesignEvaluator evaluator(testing::SeedSpec(), "", {"/control/preview_distance"}, &store);
+    evaluator.SetMetrics({"/rms/front/tyre_deflection"}, {});
+    evaluator.Evaluate({4.0});
+    evaluator.RunIndependent(6, concurrency, [&](int job) {
+      for (int k = 0; k < 3; ++k) evaluator.Evaluate({0.25 * job + 0.05 * k});
+      // Every job asks for 3.0; only one computes it, whichever gets there first.
+      evaluator.EvaluateBatch({{3.0}, {0.25 * job}}, 1);
+    });
+    evaluator.Evaluate({4.0});
+    EXPECT_EQ(evaluator.computed(), 1 + 6 * 3 + 1);
+    EXPECT_EQ(store.Count(), evaluator.computed());
+    return evaluator.records();
+  };
+  const auto in_turn = run(1), side_by_side = run(4);
+  ASSERT_EQ(in_turn.size(), 2u + 6 * 5);
+  ExpectSameRecords(in_turn, side_by_side);
+  // Job 0's request for 3.0 is the first row of that design.
+  EXPECT_EQ(in_turn[4].values, std::vector<double>{3.0});
+  EXPECT_EQ(in_turn[4].source, EvaluationSource::kComputed);
+  EXPECT_EQ(in_turn[9].source, EvaluationSource::kRepeat);
+  EXPECT_EQ(in_turn.back().source, EvaluationSource::kRepeat);
+}
+
+TEST(DesignEvaluator, AFailedJobIsRethrownAfterTheOthersEnded) {
+  DesignEvaluator evaluator(testing::SeedSpec(), "", {"/control/preview_distance"}, nullptr);
+  evaluator.SetMetrics({"/rms/front/tyre_deflection"}, {});
+  std::atomic<int> ended{0};
+  try {
+    evaluator.RunIndependent(4, 2, [&](int job) {
+      evaluator.Evaluate({0.5 * job});
+      ++ended;
+      if (job == 1 || job == 3) throw std::runtime_error("job " + std::to_string(job));
+    });
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "job 1");
+  }
+  EXPECT_EQ(ended.load(), 4);
+  EXPECT_EQ(evaluator.records().size(), 4u);
 }
 
 }  // namespace

@@ -88,6 +88,31 @@ TEST(EvaluationStore, ConcurrentWritersLoseNothing) {
   EXPECT_EQ(store.Count(), 200);
 }
 
+TEST(EvaluationStore, BufferedRecordsAreOneTransaction) {
+  const fs::path file = TempFile("t.sqlite");
+  EvaluationStore store(file.string());
+  for (int i = 0; i < 100; ++i) store.Buffer(std::to_string(i), {true, "", "{}", 0});
+  // Visible here at once, elsewhere only once committed.
+  EXPECT_EQ(store.Count(), 100);
+  EXPECT_TRUE(store.Find("42"));
+  EXPECT_EQ(EvaluationStore(file.string()).Count(), 0);
+  store.Commit();
+  EXPECT_EQ(EvaluationStore(file.string()).Count(), 100);
+  store.Buffer("100", {true, "", "{}", 0});
+  store.Put("101", {true, "", "{}", 0});  // commits what was buffered too
+  EXPECT_EQ(EvaluationStore(file.string()).Count(), 102);
+  store.Buffer("102", {true, "", "{}", 0});
+}
+
+TEST(EvaluationStore, ClosingCommitsBufferedRecords) {
+  const fs::path file = TempFile("u.sqlite");
+  {
+    EvaluationStore store(file.string());
+    store.Buffer("a", {true, "", "{}", 0});
+  }
+  EXPECT_EQ(EvaluationStore(file.string()).Count(), 1);
+}
+
 TEST(EvaluationStore, ANonDatabaseFileIsAnInputError) {
   const fs::path file = TempFile("d.sqlite");
   {

@@ -1,0 +1,118 @@
+#include "base/task_executor.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace halfcar {
+namespace {
+
+// Collects outcomes by index and counts flushes.
+class Collect final : public TaskSink {
+ public:
+  explicit Collect(size_t n) : outcomes(n) {}
+  void Deliver(size_t index, TaskOutcome outcome) override {
+    ++delivered;
+    outcomes.at(index) = std::move(outcome);
+  }
+  void Flush() override { ++flushes; }
+  std::vector<TaskOutcome> outcomes;
+  int delivered = 0, flushes = 0;
+};
+
+TaskOutcome Square(const Task& task, int threads) {
+  TaskOutcome o;
+  const long v = std::stol(task.input);
+  o.output = std::to_string(v * v) + "/" + std::to_string(threads);
+  return o;
+}
+
+TEST(LocalTaskExecutor, DeliversEveryOutcomeByIndexAndFlushesEach) {
+  LocalTaskExecutor executor(Square, 3);
+  EXPECT_EQ(executor.ranks(), 1);
+  EXPECT_EQ(executor.threads_per_rank(), 3);
+  std::vector<Task> tasks;
+  for (int i = 0; i < 200; ++i) tasks.push_back({0, false, std::to_string(i), {}});
+  Collect sink(tasks.size());
+  executor.Run(tasks, sink);
+  EXPECT_EQ(sink.delivered, 200);
+  EXPECT_EQ(sink.flushes, 200);
+  for (int i = 0; i < 200; ++i) {
+    EXPECT_TRUE(sink.outcomes[static_cast<size_t>(i)].ok());
+    EXPECT_EQ(sink.outcomes[static_cast<size_t>(i)].output, std::to_string(i * i) + "/1");
+  }
+  Collect none(0);
+  executor.Run({}, none);
+  EXPECT_EQ(none.delivered, 0);
+}
+
+TEST(LocalTaskExecutor, WholeRankTasksRunOneAtATimeWithEveryThread) {
+  std::atomic<int> running{0}, most{0};
+  LocalTaskExecutor executor(
+      [&](const Task& task, int threads) {
+        most = std::max(most.load(), ++running);
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        --running;
+        return Square(task, threads);
+      },
+      4);
+  std::vector<Task> tasks;
+  for (int i = 0; i < 6; ++i) tasks.push_back({0, true, std::to_string(i), {}});
+  Collect sink(tasks.size());
+  executor.Run(tasks, sink);
+  EXPECT_EQ(most.load(), 1);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(sink.outcomes[static_cast<size_t>(i)].output, std::to_string(i * i) + "/4");
+  }
+}
+
+TEST(LocalTaskExecutor, WhatTheFunctionThrowsIsAFailedOutcome) {
+  LocalTaskExecutor executor([](const Task&, int) -> TaskOutcome { throw std::runtime_error("no"); },
+                             2);
+  Collect sink(2);
+  executor.Run({{0, false, "1", {}}, {0, false, "2", {}}}, sink);
+  for (const TaskOutcome& o : sink.outcomes) {
+    EXPECT_EQ(o.failure, TaskFailure::kOther);
+    EXPECT_EQ(o.reason, "no");
+  }
+}
+
+TEST(LocalTaskExecutor, ASinkErrorIsRethrownAfterTheBatch) {
+  class Failing final : public TaskSink {
+   public:
+    void Deliver(size_t, TaskOutcome) override { throw std::runtime_error("sink"); }
+  } sink;
+  LocalTaskExecutor executor(Square, 2);
+  std::vector<Task> tasks(10, Task{0, false, "3", {}});
+  EXPECT_THROW(executor.Run(tasks, sink), std::runtime_error);
+}
+
+TEST(LocalTaskExecutor, BatchesFromSeveralThreadsRunSideBySide) {
+  LocalTaskExecutor executor(Square, 2);
+  std::vector<std::thread> callers;
+  std::mutex mutex;
+  std::set<std::string> seen;
+  for (int c = 0; c < 4; ++c) {
+    callers.emplace_back([&, c] {
+      std::vector<Task> tasks;
+      for (int i = 0; i < 50; ++i) tasks.push_back({0, false, std::to_string(100 * c + i), {}});
+      Collect sink(tasks.size());
+      executor.Run(tasks, sink);
+      std::lock_guard lock(mutex);
+      for (const auto& o : sink.outcomes) seen.insert(o.output);
+    });
+  }
+  for (auto& t : callers) t.join();
+  EXPECT_EQ(seen.size(), 200u);
+}
+
+}  // namespace
+}  // namespace halfcar

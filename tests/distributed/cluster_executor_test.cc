@@ -1,0 +1,185 @@
+// The cluster executor under mpirun: rank 0 runs the tests with one executor over every rank,
+// the other ranks serve it until the tests are done. Without MPI (or not under mpirun) the
+// cluster has one rank and the executor computes on this process's threads.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "distributed/cluster.h"
+
+namespace halfcar {
+namespace {
+
+constexpr int kThreads = 2;
+constexpr int kSquare = 0, kSleep = 1, kFail = 2, kThrow = 3, kWhole = 4;
+
+// The rank a task ran on, as the process id (every rank is a process).
+std::string Where() { return std::to_string(::getpid()); }
+
+std::atomic<int> whole_running{0};
+
+TaskOutcome Compute(const Task& task, int threads) {
+  TaskOutcome o;
+  const long v = std::stol(task.input);
+  switch (task.kind) {
+    case kSquare:
+      o.output = std::to_string(v * v);
+      break;
+    case kSleep:
+      std::this_thread::sleep_for(std::chrono::microseconds(v));
+      o.output = Where();
+      break;
+    case kFail:
+      o.failure = TaskFailure::kSolver;
+      o.reason = "design " + task.input + " diverged";
+      break;
+    case kThrow:
+      throw std::runtime_error("thrown by " + task.input);
+    case kWhole: {
+      const int running = ++whole_running;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      --whole_running;
+      o.output = std::to_string(threads) + " " + std::to_string(running);
+      break;
+    }
+  }
+  o.wall_time = 1e-3 * static_cast<double>(v);
+  return o;
+}
+
+std::unique_ptr<TaskExecutor> executor;
+int ranks = 1;
+
+class Collect final : public TaskSink {
+ public:
+  explicit Collect(size_t n) : outcomes(n) {}
+  void Deliver(size_t index, TaskOutcome outcome) override {
+    ++delivered;
+    outcomes.at(index) = std::move(outcome);
+  }
+  void Flush() override { ++flushes; }
+  std::vector<TaskOutcome> outcomes;
+  size_t delivered = 0, flushes = 0;
+};
+
+std::vector<Task> Tasks(int kind, int count, int scale = 1, bool whole = false) {
+  std::vector<Task> tasks;
+  for (int i = 0; i < count; ++i) tasks.push_back({kind, whole, std::to_string(scale * i), {}});
+  return tasks;
+}
+
+TEST(ClusterExecutor, EveryTaskOnceWithItsOwnOutcome) {
+  EXPECT_EQ(executor->ranks(), ranks);
+  EXPECT_EQ(executor->threads_per_rank(), kThreads);
+  const auto tasks = Tasks(kSquare, 3000);
+  Collect sink(tasks.size());
+  executor->Run(tasks, sink);
+  EXPECT_EQ(sink.delivered, tasks.size());
+  EXPECT_GE(sink.flushes, 1u);
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    ASSERT_TRUE(sink.outcomes[i].ok()) << i;
+    EXPECT_EQ(sink.outcomes[i].output, std::to_string(i * i)) << i;
+    EXPECT_EQ(sink.outcomes[i].wall_time, 1e-3 * static_cast<double>(i));
+  }
+  Collect none(0);
+  executor->Run({}, none);
+  EXPECT_EQ(none.delivered, 0u);
+}
+
+TEST(ClusterExecutor, UnevenTasksReachEveryRank) {
+  // Costs 0.2 ms to 2 ms, mixed: every rank ends up with some.
+  std::vector<Task> tasks;
+  for (int i = 0; i < 400; ++i) tasks.push_back({kSleep, false, std::to_string(i % 2 ? 2000 : 200), {}});
+  Collect sink(tasks.size());
+  executor->Run(tasks, sink);
+  std::set<std::string> where;
+  for (const TaskOutcome& o : sink.outcomes) where.insert(o.output);
+  EXPECT_EQ(static_cast<int>(where.size()), ranks);
+}
+
+TEST(ClusterExecutor, FailuresAndExceptionsAreOutcomes) {
+  std::vector<Task> tasks = Tasks(kFail, 20);
+  for (const Task& t : Tasks(kThrow, 20)) tasks.push_back(t);
+  Collect sink(tasks.size());
+  executor->Run(tasks, sink);
+  for (size_t i = 0; i < 20; ++i) {
+    EXPECT_EQ(sink.outcomes[i].failure, TaskFailure::kSolver);
+    EXPECT_EQ(sink.outcomes[i].reason, "design " + std::to_string(i) + " diverged");
+    EXPECT_EQ(sink.outcomes[20 + i].failure, TaskFailure::kOther);
+    EXPECT_EQ(sink.outcomes[20 + i].reason, "thrown by " + std::to_string(i));
+  }
+}
+
+TEST(ClusterExecutor, BatchesFromSeveralThreadsRunSideBySide) {
+  std::vector<std::thread> callers;
+  std::atomic<int> wrong{0};
+  for (int c = 0; c < 6; ++c) {
+    callers.emplace_back([&, c] {
+      for (int round = 0; round < 5; ++round) {
+        std::vector<Task> tasks;
+        for (int i = 0; i < 1 + 37 * c; ++i) {
+          tasks.push_back({kSquare, false, std::to_string(1000 * c + i), {}});
+        }
+        Collect sink(tasks.size());
+        executor->Run(tasks, sink);
+        for (size_t i = 0; i < tasks.size(); ++i) {
+          const long v = 1000 * c + static_cast<long>(i);
+          if (sink.outcomes[i].output != std::to_string(v * v)) ++wrong;
+        }
+      }
+    });
+  }
+  for (auto& t : callers) t.join();
+  EXPECT_EQ(wrong.load(), 0);
+}
+
+TEST(ClusterExecutor, WholeRankTasksRunAloneWithEveryThread) {
+  const auto tasks = Tasks(kWhole, 3 * ranks, 1, true);
+  Collect sink(tasks.size());
+  executor->Run(tasks, sink);
+  for (const TaskOutcome& o : sink.outcomes) {
+    EXPECT_EQ(o.output, std::to_string(kThreads) + " 1");
+  }
+}
+
+TEST(ClusterExecutor, ASinkErrorIsRethrownAndTheNextBatchRuns) {
+  class Failing final : public TaskSink {
+   public:
+    void Deliver(size_t index, TaskOutcome) override {
+      if (index == 7) throw std::runtime_error("cannot store");
+    }
+  } failing;
+  const auto tasks = Tasks(kSquare, 50);
+  EXPECT_THROW(executor->Run(tasks, failing), std::runtime_error);
+  Collect sink(tasks.size());
+  executor->Run(tasks, sink);
+  EXPECT_EQ(sink.delivered, tasks.size());
+}
+
+}  // namespace
+}  // namespace halfcar
+
+int main(int argc, char** argv) {
+  using namespace halfcar;
+  Cluster cluster(&argc, &argv);
+  if (cluster.rank() != 0) {
+    cluster.Serve(Compute, kThreads);
+    return 0;
+  }
+  ranks = cluster.size();
+  executor = cluster.MakeExecutor(Compute, kThreads);
+  ::testing::InitGoogleTest(&argc, argv);
+  const int code = RUN_ALL_TESTS();
+  executor.reset();  // releases the other ranks
+  return code;
+}
