@@ -6,19 +6,13 @@
 # Warnings for every target of the project (libraries, executables, tests, benchmarks).
 function(halfcar_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
-  # GCC 12 takes `"literal" + std::string&&` at -O2 for an overlapping memcpy,
-  # a false positive that -Werror would turn into a failed build.
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
-     AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(${target} PRIVATE -Wno-restrict)
-  endif()
-  if(HALFCAR_WERROR)
-    target_compile_options(${target} PRIVATE -Werror)
-  endif()
   # GCC 12 reports -Wrestrict inside libstdc++'s std::string operator+ depending on what it
   # inlines (GCC bug 105329), so a warning-free tree can fail on another run of the optimiser.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
+  if(HALFCAR_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
   endif()
 endfunction()
 
