@@ -49,6 +49,8 @@ SimulationRun SimulateDocument(const SimulationSpec& parsed, const nlohmann::jso
   const DesignSimulation simulation = SimulateDesign(
       d.design, d.linearization, parsed.monte_carlo, progress, run.first ? &*run.first : nullptr);
   run.document = SimulationToJson(d.design, d.linearization, parsed.monte_carlo, simulation, spec);
+  // One process here; `mpirun halfcar simulate` records its ranks the same way.
+  run.document["parallel"] = {{"ranks", 1}, {"threads_per_rank", simulation.monte_carlo.threads}};
   return run;
 }
 
