@@ -123,7 +123,8 @@ TEST(ObjectReader, MissingKeysNameTheirParent) {
   EXPECT_EQ(ErrorOf([&] { r.Object("bouc_wen"); }),
             "/vehicle/front/bouc_wen: missing (required in /vehicle/front)");
   EXPECT_EQ(ErrorOf([&] { r.Value("x"); }), "/vehicle/front/x: missing (required in /vehicle/front)");
-  ObjectReader root(json::object(), "");
+  const json empty = json::object();  // the reader keeps a reference: no temporary
+  ObjectReader root(empty, "");
   EXPECT_EQ(ErrorOf([&] { root.String("vehicle"); }),
             "/vehicle: missing (required in the document)");
 }
@@ -259,7 +260,8 @@ TEST(ObjectReader, RejectMapsAnIsValidMessageOntoTheSpec) {
   EXPECT_EQ(rejected("damping: must be set with method damped"),
             "/linearization/damping: must be set with method damped");
   EXPECT_EQ(rejected("nothing to estimate"), "/linearization: nothing to estimate");
-  ObjectReader root(json::object(), "");
+  const json empty = json::object();  // the reader keeps a reference: no temporary
+  ObjectReader root(empty, "");
   EXPECT_EQ(ErrorOf([&] { root.Reject("nothing to estimate"); }), "/: nothing to estimate");
 }
 
