@@ -95,8 +95,6 @@ HalfCarResponse HalfCarResponseFromGramian(const Eigen::MatrixXd& gram,
                                        controlled);
 }
 
-namespace {
-
 GaussianStrokeStatistics StrokeStatistics(const Eigen::Matrix4d& P, int v, int z) {
   GaussianStrokeStatistics s;
   s.velocity_std = std::sqrt(std::max(P(v, v), 0.0));
@@ -105,8 +103,6 @@ GaussianStrokeStatistics StrokeStatistics(const Eigen::Matrix4d& P, int v, int z
   s.correlation = denom > 0 ? P(v, z) / denom : 0.0;
   return s;
 }
-
-}  // namespace
 
 HalfCarResponse HalfCarResponseFromCovariance(Eigen::MatrixXd covariance,
                                               const ControlParameters& control, bool controlled) {

@@ -98,6 +98,9 @@ HalfCarResponse HalfCarResponseFromGramian(const Eigen::MatrixXd& gramian,
 // Output rows of the stroke statistics (v_f, z_f, v_r, z_r), for the fixed-point iterations.
 inline constexpr int kStrokeOutputs[4] = {output::kFrontStrokeVelocity, output::kFrontHysteretic,
                                           output::kRearStrokeVelocity, output::kRearHysteretic};
+// (sigma_v, sigma_z, rho) of one axle from a 4 x 4 covariance (or Gramian) of the stroke
+// outputs: rows v (velocity) and z (hysteretic displacement).
+GaussianStrokeStatistics StrokeStatistics(const Eigen::Matrix4d& P, int v, int z);
 // (v, z) statistics of both axles from the 4 x 4 Gramian of kStrokeOutputs.
 void StrokeStatisticsFromGramian(const Eigen::Matrix4d& gramian, const RoadParameters& road,
                                  GaussianStrokeStatistics& front, GaussianStrokeStatistics& rear);

@@ -21,15 +21,6 @@ struct Direction {
   Eigen::Vector4d dtheta = Eigen::Vector4d::Zero();
 };
 
-GaussianStrokeStatistics StatisticsOf(const Eigen::Matrix4d& P, int v, int z) {
-  GaussianStrokeStatistics s;
-  s.velocity_std = std::sqrt(std::max(P(v, v), 0.0));
-  s.z_std = std::sqrt(std::max(P(z, z), 0.0));
-  const double denom = s.velocity_std * s.z_std;
-  s.correlation = denom > 0 ? P(v, z) / denom : 0.0;
-  return s;
-}
-
 // d(sigma_v, sigma_z, rho) from dP: sigma = sqrt(P_ii), rho = P_vz / (sigma_v sigma_z).
 Eigen::Vector3d StatisticsTangent(const GaussianStrokeStatistics& s, const Eigen::MatrixXd& dP,
                                   int v, int z) {
@@ -80,8 +71,8 @@ class MapDifferentiation {
     Eigen::MatrixXd Os(4, state::kSize);
     for (int i = 0; i < 4; ++i) Os.row(i) = Ox_.row(kStrokeOutputs[i]);
     const Eigen::MatrixXd Ws = Os * tangent_->value().Pxx * Os.transpose();
-    const GaussianStrokeStatistics sf = StatisticsOf(stroke_cov, 0, 1);
-    const GaussianStrokeStatistics sr = StatisticsOf(stroke_cov, 2, 3);
+    const GaussianStrokeStatistics sf = StrokeStatistics(stroke_cov, 0, 1);
+    const GaussianStrokeStatistics sr = StrokeStatistics(stroke_cov, 2, 3);
     const LinearizationJacobian jf = LinearizeBoucWenJacobian(d.vehicle.front.bouc_wen, sf);
     const LinearizationJacobian jr = LinearizeBoucWenJacobian(d.vehicle.rear.bouc_wen, sr);
     dG_.resize(4, static_cast<Eigen::Index>(K));
