@@ -7,6 +7,7 @@
 #include "control/preview_lqr.h"
 #include "numerics/modal_decomposition.h"
 #include "response/half_car_response.h"
+#include "response/ride_metrics.h"
 #include "response/step_response.h"
 #include "solver/sensitivity.h"
 #include "solver/statistical_linearization.h"
@@ -34,6 +35,34 @@ void BM_EvaluateSeedVehicle(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "anderson" : "damped");
 }
 BENCHMARK(BM_EvaluateSeedVehicle)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Evaluate with the ride measures (two seats, bump stops; ISO 2631-1 weighted accelerations
+// by the augmented spectral route), against BM_EvaluateSeedVehicle/0 in the same run.
+void BM_EvaluateWithRideMetrics(benchmark::State& state) {
+  Design d = SeedDesign();
+  d.vehicle.points = {{"driver", 0.3}, {"rear_passenger", -0.8}};
+  d.vehicle.front.rattle_space = 0.01;
+  d.vehicle.rear.rattle_space = 0.01;
+  for (auto _ : state) {
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+    const RideMetrics ride =
+        ComputeRideMetrics(d.vehicle, d.road, s.model, s.gains, s.response, &s.closed_loop);
+    benchmark::DoNotOptimize(ride.points[0].total_value);
+  }
+}
+BENCHMARK(BM_EvaluateWithRideMetrics)->Unit(benchmark::kMicrosecond);
+
+// The ride measures alone, at the converged solution.
+void BM_RideMetrics(benchmark::State& state) {
+  Design d = SeedDesign();
+  d.vehicle.points = {{"driver", 0.3}, {"rear_passenger", -0.8}};
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        ComputeRideMetrics(d.vehicle, d.road, s.model, s.gains, s.response, &s.closed_loop).cg.total_value);
+  }
+}
+BENCHMARK(BM_RideMetrics)->Unit(benchmark::kMicrosecond);
 
 // Value plus the exact gradient with respect to 10 parameters (the design fields a
 // study typically varies), against BM_EvaluateSeedVehicle/0 in the same run.

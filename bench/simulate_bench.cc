@@ -17,6 +17,10 @@ struct Setup {
   MonteCarloOptions options;
   Setup() {
     design = testing::SeedDesign();
+    // Two seats and bump stops, so that the ride measures run in full.
+    design.vehicle.points = {{"driver", 0.3}, {"rear_passenger", -0.8}};
+    design.vehicle.front.rattle_space = 0.01;
+    design.vehicle.rear.rattle_space = 0.01;
     linear = SolveEquivalentLinearization(design);
     options.duration = 100;
     options.threads = 1;
@@ -68,12 +72,16 @@ void BM_IntegrationOnly100s(benchmark::State& state) {
   const RealizationInputs in = BuildRealizationInputs(
       road, ff, s.design.vehicle.wheelbase() / s.design.road.speed, s.options.time_step,
       s.options.steps());
-  const SimulationSettings settings{s.options.steps(), s.options.transient_steps(), Actuator::kActive};
+  SimulationSettings settings{s.options.steps(), s.options.transient_steps(), Actuator::kActive,
+                              s.design.road.speed};
+  settings.ride = state.range(0) != 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(SimulateRealization(model, s.linear.gains.feedback, in, settings));
   }
 }
-BENCHMARK(BM_IntegrationOnly100s)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Argument 0: the plain integration; 1: with the ride measures (ISO 2631-1 filters, two body
+// points, bump-stop and lift-off counting).
+BENCHMARK(BM_IntegrationOnly100s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The whole Monte Carlo run on one thread: 8 realizations of 100 s, pooled.
 void BM_MonteCarlo8x100sOneThread(benchmark::State& state) {

@@ -57,7 +57,8 @@ def evaluate(spec, gradient=None, *, base_dir=None):
 
     spec: a design spec as a dict or the path of its JSON file. It holds the blocks
         ``vehicle`` (masses, axles with damping, stiffness, alpha, ``bouc_wen`` or
-        ``from_fit``), ``road`` (roughness, speed), ``control`` (``law`` "passive" or
+        ``from_fit``, optional ``rattle_space``; optional ``points``), ``road`` (roughness or
+        ``iso8608_class``, speed), ``control`` (``law`` "passive" or
         "preview_lqr", preview_distance, weights) and optionally ``linearization``; a
         ``monte_carlo`` block and a ``name`` may be present and are ignored. Every field, its
         unit and range: docs/spec.md. Example: studies/seed_vehicle.json.
@@ -75,7 +76,12 @@ def evaluate(spec, gradient=None, *, base_dir=None):
 
     Returns the CLI's JSON document as a dict: ``rms`` (front/rear tyre_deflection,
     suspension_stroke, control_force, hysteretic_displacement, stroke_velocity; body
-    heave_acceleration, pitch_acceleration), ``performance_index`` (controlled designs),
+    heave_acceleration, pitch_acceleration and their ISO 2631-1 ``*_weighted`` values;
+    ``points.<name>`` for the spec's ``vehicle.points``), ``comfort`` (ISO 2631-1 total value
+    and reaction at ``cg`` and every point), ``road_holding`` (static and dynamic tyre load,
+    their ratio, lift-off probability per axle), ``working_space`` (bump-stop exceedance
+    probability and hits per km, axles with ``rattle_space``), ``road`` (roughness,
+    iso8608_class, speed as resolved), ``performance_index`` (controlled designs),
     ``linearization`` (converged, iterations, residual, C_eq/K_eq per axle), ``controller``,
     ``spec`` (the spec as given) and ``version``. Any number in it is a study metric by its
     JSON Pointer, e.g. ``/rms/body/heave_acceleration``.

@@ -4,7 +4,7 @@ set datafile separator ','
 set datafile missing 'NaN'
 set title 'Convergence: preview_per_speed' noenhanced
 set xlabel 'evaluation' noenhanced
-set ylabel 'best feasible /rms/body/heave_acceleration' noenhanced
+set ylabel 'best feasible rms heave acceleration at the centre of gravity [m/s²]' noenhanced
 set grid
 set key top right noenhanced
 plot 'convergence.csv' skip 1 using 1:2 with lines lw 2 title '/road/speed=5', \

@@ -3,8 +3,8 @@ set output 'optimum_control_weights_front_tyre_deflection.png'
 set datafile separator ','
 set datafile missing 'NaN'
 set title 'Optimum /control/weights/front/tyre_deflection against /road/speed' noenhanced
-set xlabel '/road/speed' noenhanced
-set ylabel '/control/weights/front/tyre_deflection' noenhanced
+set xlabel 'road speed [m/s]' noenhanced
+set ylabel 'front tyre deflection weight [1/m²]' noenhanced
 set grid
 set key top left noenhanced
 set logscale y

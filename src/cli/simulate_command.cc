@@ -128,7 +128,8 @@ int SimulateOnCluster(const SimulateOptions& options, const Cluster& cluster) {
   simulation.band_limited =
       BandLimitedHalfCarResponse(design.vehicle, simulation.linear.model, simulation.linear.gains,
                                  design.control, design.road,
-                                 2.0 * M_PI * mc.road.cutoff_frequency);
+                                 2.0 * M_PI * mc.road.cutoff_frequency,
+                                 &simulation.band_limited_weighted);
   FirstRealization first;
   const bool histories = !options.histories_dir.empty();
   {

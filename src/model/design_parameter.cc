@@ -114,4 +114,29 @@ std::string Describe(DesignParameter p) {
   return "?";
 }
 
+const char* UnitOf(DesignField field) {
+  switch (field) {
+    case DesignField::kSprungMass: return "kg";
+    case DesignField::kPitchInertia: return "kg m²";
+    case DesignField::kCgDistance: return "m";
+    case DesignField::kUnsprungMass: return "kg";
+    case DesignField::kTyreStiffness: return "N/m";
+    case DesignField::kDamping: return "N s/m";
+    case DesignField::kStiffness: return "N/m";
+    case DesignField::kAlpha: return "-";
+    case DesignField::kBoucWenA: return "-";
+    case DesignField::kBoucWenBeta: return "m^-n";
+    case DesignField::kBoucWenGamma: return "m^-n";
+    case DesignField::kBoucWenN: return "-";
+    case DesignField::kRoughness: return "m";
+    case DesignField::kSpeed: return "m/s";
+    case DesignField::kPreviewDistance: return "m";
+    // The LQR weights multiply squared deflections (m²) and forces (N²) in the cost.
+    case DesignField::kWeightTyreDeflection: return "1/m²";
+    case DesignField::kWeightSuspensionStroke: return "1/m²";
+    case DesignField::kWeightControlForce: return "1/N²";
+  }
+  return "?";
+}
+
 }  // namespace halfcar

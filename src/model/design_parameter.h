@@ -37,5 +37,7 @@ Design UnitDesignTangent(DesignParameter parameter);
 std::vector<DesignParameter> AllDesignParameters();
 // "front damping", "road speed", ... for messages.
 std::string Describe(DesignParameter parameter);
+// The field's SI unit, for axis labels ("N s/m", "-" for dimensionless).
+const char* UnitOf(DesignField field);
 
 }  // namespace halfcar

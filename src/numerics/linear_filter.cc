@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <Eigen/LU>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace halfcar {
 
@@ -43,6 +44,24 @@ LinearFilter Series(const LinearFilter& first, const LinearFilter& second) {
   s.C << second.D * first.C, second.C;
   s.D = second.D * first.D;
   return s;
+}
+
+DiscreteFilter DiscretizeFirstOrderHold(const LinearFilter& f, double h) {
+  // d/dt [w; y; s] = [[A, B, 0], [0, 0, 1], [0, 0, 0]] [w; y; s] with s = (y_{n+1} - y_n) / h.
+  const Eigen::Index m = f.order();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m + 2, m + 2);
+  M.topLeftCorner(m, m) = f.A * h;
+  M.block(0, m, m, 1) = f.B * h;
+  M(m, m + 1) = h;
+  const Eigen::MatrixXd E = M.exp();
+  DiscreteFilter d;
+  d.Phi = E.topLeftCorner(m, m);
+  d.Gamma0 = E.block(0, m, m, 1);
+  d.Gamma1 = E.block(0, m + 1, m, 1) / h;
+  d.C = f.C;
+  d.D = f.D;
+  d.h = h;
+  return d;
 }
 
 }  // namespace halfcar

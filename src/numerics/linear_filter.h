@@ -29,4 +29,21 @@ LinearFilter SecondOrderSection(double b2, double b1, double b0, double a1, doub
 // `first` then `second`: y -> first -> second -> f.
 LinearFilter Series(const LinearFilter& first, const LinearFilter& second);
 
+
+// The filter for an input sampled every h and linear between samples (first-order hold),
+// discretized exactly by the matrix exponential of the state equations extended by the
+// input and its slope:
+//   w_{n+1} = Phi w_n + Gamma0 y_n + Gamma1 (y_{n+1} - y_n),   f_n = C w_n + D y_n.
+// Exact for piecewise-linear input; for a sampled broadband signal its error is the
+// interpolation's, O(h^2), like the trapezoidal rule's.
+struct DiscreteFilter {
+  Eigen::MatrixXd Phi;
+  Eigen::VectorXd Gamma0, Gamma1;
+  Eigen::RowVectorXd C;
+  double D = 0;
+  double h = 0;
+};
+
+DiscreteFilter DiscretizeFirstOrderHold(const LinearFilter& filter, double h);
+
 }  // namespace halfcar

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "response/ride_metrics.h"
 #include "solver/sensitivity.h"
 #include "solver/statistical_linearization.h"
 
@@ -19,10 +20,25 @@ nlohmann::json EvaluationToJson(const Design& design, const LinearizationOptions
                                 const nlohmann::json& spec,
                                 const DesignSensitivity* gradient = nullptr);
 
+// Adds the ride measures to an evaluate-shaped document: the weighted and point entries of
+// `rms`, and the `comfort`, `road_holding` and `working_space` trees.
+void AddRideMetrics(const RideMetrics& ride, nlohmann::json& out);
+// The resolved road: {"roughness", "iso8608_class", "speed"}; the class is the one the
+// spec named, or the one whose band holds the roughness.
+nlohmann::json RoadToJson(const RoadParameters& road);
+
 // Only the `rms` tree (shared by `evaluate` and `simulate`).
 nlohmann::json RmsToJson(const HalfCarResponse& response);
 // The rms-shaped tree of one value per output (output:: order): rms, standard errors, ...
 nlohmann::json OutputTreeToJson(const Eigen::Ref<const Eigen::VectorXd>& values);
+
+// The axis label of a metric (a JSON Pointer into the evaluate output): the quantity and its
+// unit, "rms front tyre deflection [m]", "ISO 2631-1 total value at driver [m/s²]"; the
+// pointer itself for anything else.
+std::string MetricLabel(const std::string& pointer);
+// The axis label of a design field by its JSON Pointer ("front damping [N s/m]"); the path
+// itself for anything else.
+std::string VariableLabel(const std::string& path);
 
 // The outputs of `evaluate` that have exact derivatives, by JSON Pointer: the rms tree, the
 // performance index (controlled designs), the equivalent coefficients.

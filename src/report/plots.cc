@@ -33,6 +33,7 @@ std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file) {
     s.append(GnuplotQuote(fs::path(c.data_file).filename().string())).append(" skip 1 using ");
     s.append(std::to_string(c.x_column)).append(":").append(std::to_string(c.y_column));
     if (c.error_column > 0) s.append(":").append(std::to_string(c.error_column));
+    if (c.color_column > 0) s.append(":").append(std::to_string(c.color_column));
     s.append(" with ").append(c.style).append(" title ").append(GnuplotQuote(c.title));
   }
   s += "\n";

@@ -16,6 +16,7 @@ struct PlotCurve {
   std::string title;
   std::string style = "linespoints";  // gnuplot `with` clause, e.g. "points pt 7"
   int error_column = 0;   // > 0: x:y:error (for `yerrorbars`)
+  int color_column = 0;   // > 0: x:y:colour (for a `palette` style)
 };
 
 struct PlotSpec {

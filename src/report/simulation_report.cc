@@ -20,6 +20,43 @@ nlohmann::json ZipIntervals(const nlohmann::json& lo, const nlohmann::json& hi) 
   for (auto it = lo.begin(); it != lo.end(); ++it) out[it.key()] = ZipIntervals(*it, hi[it.key()]);
   return out;
 }
+
+// The simulated ride measures in the evaluate document's shape (`rms` entries, `comfort`,
+// `road_holding`, `working_space`), from the pooled values or their standard errors.
+// Tyre loads are k_t times the rms tyre deflection; simulated probabilities are fractions of
+// time, crossings are counted.
+void AddSimulatedRide(const Design& design, const RideStatistics& ride,
+                      const Eigen::VectorXd& ride_values, const Eigen::VectorXd& output_values,
+                      nlohmann::json& out) {
+  const RideColumns& c = ride.columns;
+  const VehicleParameters& v = design.vehicle;
+  nlohmann::json& rms = out["rms"];
+  rms["body"]["heave_acceleration_weighted"] = ride_values(RideColumns::kHeaveWeighted);
+  rms["body"]["pitch_acceleration_weighted"] = ride_values(RideColumns::kPitchWeighted);
+  out["comfort"]["cg"] = {{"total_value", ride_values(RideColumns::kCgTotal)}};
+  for (int i = 0; i < c.points; ++i) {
+    const std::string& name = v.points[static_cast<size_t>(i)].name;
+    rms["points"][name] = {{"vertical_acceleration", ride_values(c.PointVertical(i))},
+                           {"vertical_acceleration_weighted", ride_values(c.PointWeighted(i))}};
+    out["comfort"][name] = {{"total_value", ride_values(c.PointTotal(i))}};
+  }
+  const AxleParameters* axles[2] = {&v.front, &v.rear};
+  const double loads[2] = {FrontStaticLoad(v), RearStaticLoad(v)};
+  const int tyre[2] = {output::kFrontTyreDeflection, output::kRearTyreDeflection};
+  const char* names[2] = {"front", "rear"};
+  for (int a = 0; a < 2; ++a) {
+    const double load = axles[a]->tyre_stiffness * output_values(tyre[a]);
+    out["road_holding"][names[a]] = {{"dynamic_load", load},
+                                     {"dynamic_load_coefficient", load / loads[a]},
+                                     {"lift_off_fraction", ride_values(c.LiftOff(a))}};
+    if (axles[a]->rattle_space) {
+      out["working_space"][names[a]] = {
+          {"time_beyond_rattle_space", ride_values(c.BeyondRattleSpace(a))},
+          {"bump_stop_hits_per_km", ride_values(c.BumpStopHitsPerKm(a))}};
+    }
+  }
+}
+
 }  // namespace
 
 nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions& linearization,
@@ -33,9 +70,24 @@ nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions
   out["rms"] = OutputTreeToJson(s.rms);
   out["rms_stderr"] = OutputTreeToJson(s.standard_error);
   out["rms_ci95"] = ZipIntervals(OutputTreeToJson(s.lower), OutputTreeToJson(s.upper));
+  {
+    nlohmann::json value, error;
+    AddSimulatedRide(design, result.ride, result.ride.value, s.rms, value);
+    AddSimulatedRide(design, result.ride, result.ride.standard_error, s.standard_error, error);
+    out["rms"].update(value["rms"], true);
+    out["rms_stderr"].update(error["rms"], true);
+    for (const char* tree : {"comfort", "road_holding", "working_space"}) {
+      if (!value.contains(tree)) continue;
+      out[tree] = value[tree];
+      out[std::string(tree) + "_stderr"] = error[tree];
+    }
+  }
   out["equivalent_linear"] = EvaluationToJson(design, linearization, linear, spec);
   nlohmann::json band = {{"cutoff_frequency", options.road.cutoff_frequency},
                          {"rms", RmsToJson(band_limited)}};
+  AddRideMetrics(RideMetricsFromCovariance(design.vehicle, design.road.speed,
+                                           band_limited.covariance, simulation.band_limited_weighted),
+                 band);
   if (linear.gains.active) band["performance_index"] = band_limited.performance_index;
   out["band_limited_linear"] = band;
   out["monte_carlo"] = {

@@ -1,6 +1,11 @@
 #include "response/filtered_response.h"
 
+#include <algorithm>
+#include <complex>
+#include <sstream>
 #include <stdexcept>
+
+#include "base/errors.h"
 
 namespace halfcar {
 
@@ -46,13 +51,75 @@ AugmentedStepResponse AugmentWithFilters(const PreviewClosedLoop& loop,
   return a;
 }
 
+ModalDecomposition AugmentedModes(const ModalDecomposition& loop_modes,
+                                  const ModalDecomposition& filter_modes,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& E) {
+  using cd = std::complex<double>;
+  const Eigen::Index n = loop_modes.lambda.size(), m = filter_modes.lambda.size();
+  // F = U_w E V: the coupling between the two sets of modes.
+  const Eigen::MatrixXcd F = filter_modes.U * (E.cast<cd>() * loop_modes.V);
+  Eigen::MatrixXcd G(m, n);  // G_pk = F_pk / (lambda_k - mu_p)
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (Eigen::Index p = 0; p < m; ++p) {
+      const cd d = loop_modes.lambda[k] - filter_modes.lambda[p];
+      // |d| > 1e-8 max(|lambda_k|, |mu_p|), in squares (no square roots in the loop).
+      const double scale = std::max(std::norm(loop_modes.lambda[k]), std::norm(filter_modes.lambda[p]));
+      if (!(std::norm(d) > 1e-16 * scale)) {
+        std::ostringstream s;
+        s << "weighting filter mode " << filter_modes.lambda[p]
+          << " coincides with a closed-loop mode " << loop_modes.lambda[k];
+        throw SolverError(s.str());
+      }
+      G(p, k) = F(p, k) / d;
+    }
+  }
+  ModalDecomposition a;
+  a.lambda.resize(n + m);
+  a.lambda << loop_modes.lambda, filter_modes.lambda;
+  a.V = Eigen::MatrixXcd::Zero(n + m, n + m);
+  a.U = Eigen::MatrixXcd::Zero(n + m, n + m);
+  a.V.topLeftCorner(n, n) = loop_modes.V;
+  a.V.bottomLeftCorner(m, n) = filter_modes.V * G;
+  a.V.bottomRightCorner(m, m) = filter_modes.V;
+  a.U.topLeftCorner(n, n) = loop_modes.U;
+  a.U.bottomLeftCorner(m, n) = -G * loop_modes.U;
+  a.U.bottomRightCorner(m, m) = filter_modes.U;
+  return a;
+}
+
+ModalDecomposition FilterModes(const std::vector<LinearFilter>& filters) {
+  Eigen::Index m = 0;
+  for (const LinearFilter& f : filters) m += f.order();
+  ModalDecomposition d;
+  d.lambda.resize(m);
+  d.V = Eigen::MatrixXcd::Zero(m, m);
+  d.U = Eigen::MatrixXcd::Zero(m, m);
+  Eigen::Index at = 0;
+  for (const LinearFilter& f : filters) {
+    const ModalDecomposition b = Diagonalize(f.A);
+    const Eigen::Index k = f.order();
+    d.lambda.segment(at, k) = b.lambda;
+    d.V.block(at, at, k, k) = b.V;
+    d.U.block(at, at, k, k) = b.U;
+    at += k;
+  }
+  return d;
+}
+
 Eigen::MatrixXd FilteredStepResponseGramian(const PreviewClosedLoop& loop,
                                             const std::vector<RoadStepHit>& hits,
                                             const Eigen::Ref<const Eigen::MatrixXd>& Ox,
                                             const Eigen::Ref<const Eigen::MatrixXd>& Or,
-                                            const std::vector<LinearFilter>& filters) {
+                                            const std::vector<LinearFilter>& filters,
+                                            const ModalDecomposition* loop_modes,
+                                            const ModalDecomposition* filter_modes) {
   const AugmentedStepResponse a = AugmentWithFilters(loop, hits, Ox, Or, filters);
-  return SpectralStepResponseGramian(a.loop, a.hits, a.Ox, a.Or);
+  if (!loop_modes) return SpectralStepResponseGramian(a.loop, a.hits, a.Ox, a.Or);
+  const Eigen::Index n = loop.Ac.rows();
+  const ModalDecomposition modes =
+      AugmentedModes(*loop_modes, filter_modes ? *filter_modes : FilterModes(filters),
+                     a.loop.Ac.bottomLeftCorner(a.loop.Ac.rows() - n, n));
+  return ProjectedSpectralGramian(a.loop, a.hits, modes, a.Ox, a.Or);
 }
 
 }  // namespace halfcar

@@ -89,14 +89,20 @@ struct SpectralImpl {
   Mat Mxx, Mxr, Mrr;
   Eigen::Matrix<double, N, N> Pxx;  // integral of x x' dt = Re(V Mxx V^H)
 
-  void Build(const PreviewClosedLoop& loop, std::vector<RoadStepHit> hits) {
+  // `known`: the decomposition of loop.Ac if the caller has it.
+  void Build(const PreviewClosedLoop& loop, std::vector<RoadStepHit> hits,
+             ModalDecomposition* known = nullptr) {
     const Eigen::Index n = loop.Ac.rows();
     std::sort(hits.begin(), hits.end(),
               [](const RoadStepHit& a, const RoadStepHit& b) { return a.time < b.time; });
-    try {
-      modes = Diagonalize(loop.Ac);
-    } catch (const SolverError& e) {
-      throw SolverError(std::string("response: closed loop: ") + e.what());
+    if (known) {
+      modes = std::move(*known);
+    } else {
+      try {
+        modes = Diagonalize(loop.Ac);
+      } catch (const SolverError& e) {
+        throw SolverError(std::string("response: closed loop: ") + e.what());
+      }
     }
     const Eigen::VectorXcd& lambda = modes.lambda;
     for (Eigen::Index k = 0; k < n; ++k) {
@@ -214,18 +220,30 @@ struct SpectralStepResponse::Impl {
   // Exactly one is used, chosen by the state dimension.
   std::unique_ptr<SpectralImpl<10>> fixed;
   std::unique_ptr<SpectralImpl<Eigen::Dynamic>> dynamic;
+
+  void Build(const PreviewClosedLoop& loop, const std::vector<RoadStepHit>& hits,
+             ModalDecomposition* known) {
+    if (loop.Ac.rows() == 10) {
+      fixed = std::make_unique<SpectralImpl<10>>();
+      fixed->Build(loop, hits, known);
+    } else {
+      dynamic = std::make_unique<SpectralImpl<Eigen::Dynamic>>();
+      dynamic->Build(loop, hits, known);
+    }
+  }
 };
 
 SpectralStepResponse::SpectralStepResponse(const PreviewClosedLoop& loop,
                                            const std::vector<RoadStepHit>& hits)
     : impl_(std::make_unique<Impl>()) {
-  if (loop.Ac.rows() == 10) {
-    impl_->fixed = std::make_unique<SpectralImpl<10>>();
-    impl_->fixed->Build(loop, hits);
-  } else {
-    impl_->dynamic = std::make_unique<SpectralImpl<Eigen::Dynamic>>();
-    impl_->dynamic->Build(loop, hits);
-  }
+  impl_->Build(loop, hits, nullptr);
+}
+
+SpectralStepResponse::SpectralStepResponse(const PreviewClosedLoop& loop,
+                                           const std::vector<RoadStepHit>& hits,
+                                           ModalDecomposition modes)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->Build(loop, hits, &modes);
 }
 
 SpectralStepResponse::~SpectralStepResponse() = default;
@@ -243,6 +261,105 @@ const Eigen::VectorXcd& SpectralStepResponse::eigenvalues() const {
 
 const ModalDecomposition& SpectralStepResponse::modes() const {
   return impl_->fixed ? impl_->fixed->modes : impl_->dynamic->modes;
+}
+
+Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
+                                         std::vector<RoadStepHit> hits,
+                                         const ModalDecomposition& modes,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Ox,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Or) {
+  using CM = Eigen::MatrixXcd;
+  using CV = Eigen::VectorXcd;
+  const Eigen::Index n = loop.Ac.rows(), p = Ox.rows();
+  std::sort(hits.begin(), hits.end(),
+            [](const RoadStepHit& a, const RoadStepHit& b) { return a.time < b.time; });
+  const CV& lambda = modes.lambda;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (!(lambda[k].real() < 0.0)) {
+      std::ostringstream s;
+      s << "response: closed loop not stable (eigenvalue " << lambda[k] << ")";
+      throw SolverError(s.str());
+    }
+  }
+  const CM& V = modes.V;
+  const CM& U = modes.U;
+  // Outputs o = Ox x + Or r with x = V q and r = U' p: o = OxV q + OrU p.
+  const CM OxV = Ox.cast<cd>().lazyProduct(V);
+  const CM OrU = Or.cast<cd>().lazyProduct(U.transpose());
+  const CM M = ModalControlMatrix<Eigen::Dynamic>(U, loop.N);
+  CM inverse_sum(n, n);  // 1 / (lambda_k + lambda_m)
+  for (Eigen::Index m = 0; m < n; ++m) {
+    for (Eigen::Index k = 0; k < n; ++k) inverse_sum(k, m) = 1.0 / (lambda[k] + lambda[m]);
+  }
+  std::vector<CV> beta(hits.size());
+  for (size_t i = 0; i < hits.size(); ++i) {
+    if (hits[i].previewed) beta[i] = V.transpose() * (loop.S * hits[i].jump).cast<cd>();
+  }
+  CV q = CV::Zero(n);
+  double t_a = 0.0;
+  size_t next = 0;
+  while (next < hits.size() && hits[next].time <= 0.0) {
+    q += U * hits[next].jump.cast<cd>();
+    ++next;
+  }
+  CM G = CM::Zero(p, p);
+  CV e_tau(n), c(n), pb(n);
+  CM X(n, n), Wff(n, n), Wfb(n, n);
+  while (next < hits.size()) {
+    const double t_b = hits[next].time;
+    const double tau = t_b - t_a;
+    if (tau > 0.0) {
+      pb.setZero();
+      for (size_t i = next; i < hits.size(); ++i) {
+        if (!hits[i].previewed) continue;
+        for (Eigen::Index m = 0; m < n; ++m) {
+          pb[m] += std::exp(lambda[m] * (hits[i].time - t_b)) * beta[i][m];
+        }
+      }
+      for (Eigen::Index m = 0; m < n; ++m) e_tau[m] = std::exp(lambda[m] * tau);
+      // As in SpectralImpl::Build: q(s) = e^{Lambda s} c + X e^{Lambda (tau - s)} 1.
+      X = M.cwiseProduct(inverse_sum) * pb.asDiagonal();
+      c = q - X * e_tau;
+      // o(s) = F e^{Lambda s} 1 + B e^{Lambda (tau - s)} 1.
+      // The products with p rows are lazy: Eigen's blocked kernel costs more than it saves
+      // at p = 3.
+      const CM F = OxV * c.asDiagonal();
+      CM B = OxV.lazyProduct(X);
+      B.noalias() += OrU * pb.asDiagonal();
+      for (Eigen::Index l = 0; l < n; ++l) {
+        const cd ll = std::conj(lambda[l]);
+        const cd el = std::conj(e_tau[l]);
+        for (Eigen::Index j = l; j < n; ++j) {
+          const cd lj = lambda[j];
+          Wff(j, l) = DividedDifferenceFromExponentials(lj + ll, 0.0, e_tau[j] * el, 1.0, tau);
+          Wfb(j, l) = DividedDifferenceFromExponentials(lj, ll, e_tau[j], el, tau);
+          Wff(l, j) = std::conj(Wff(j, l));
+          Wfb(l, j) = std::conj(Wfb(j, l));
+        }
+      }
+      const CM FWfb = F.lazyProduct(Wfb), FWff = F.lazyProduct(Wff), BWff = B.lazyProduct(Wff);
+      const CM cross = FWfb.lazyProduct(B.adjoint());
+      G.noalias() += FWff.lazyProduct(F.adjoint());
+      G.noalias() += BWff.lazyProduct(B.adjoint());
+      G += cross + cross.adjoint();
+      q = e_tau.cwiseProduct(c) + X.rowwise().sum();
+    }
+    while (next < hits.size() && hits[next].time <= t_b) {
+      q += U * hits[next].jump.cast<cd>();
+      ++next;
+    }
+    t_a = t_b;
+  }
+  // Tail: o(s) = OxV e^{Lambda s} q, integral of e^{(lambda_j + conj lambda_l) s} = -1/(...).
+  const CM F = OxV * q.asDiagonal();
+  CM tail(n, n);
+  for (Eigen::Index l = 0; l < n; ++l) {
+    for (Eigen::Index j = 0; j < n; ++j) tail(j, l) = -1.0 / (lambda[j] + std::conj(lambda[l]));
+  }
+  const CM Ftail = F.lazyProduct(tail);
+  G.noalias() += Ftail.lazyProduct(F.adjoint());
+  const Eigen::MatrixXd out = G.real();
+  return 0.5 * (out + out.transpose());
 }
 
 Eigen::MatrixXd SpectralStepResponseGramian(const PreviewClosedLoop& loop,

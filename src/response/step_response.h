@@ -43,6 +43,17 @@ Eigen::MatrixXd SpectralStepResponseGramian(const PreviewClosedLoop& loop,
                                             const Eigen::Ref<const Eigen::MatrixXd>& Ox,
                                             const Eigen::Ref<const Eigen::MatrixXd>& Or);
 
+// The same method projected onto the outputs from the start: each interval's modal
+// coefficients are mapped to the p outputs before they are integrated, which costs p n^2 per
+// interval instead of the n^3 of the n x n modal accumulators below. For a few outputs of a
+// large system (the closed loop with weighting filters appended), with its decomposition
+// `modes` already known (not checked against loop.Ac).
+Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
+                                         std::vector<RoadStepHit> hits,
+                                         const ModalDecomposition& modes,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Ox,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Or);
+
 // The same method split in two: the modal decomposition and per-interval coefficients
 // (independent of the outputs) are computed once, then Gramians of any output map are cheap
 // projections. The fixed point needs only the stroke statistics on each iteration and the
@@ -50,6 +61,9 @@ Eigen::MatrixXd SpectralStepResponseGramian(const PreviewClosedLoop& loop,
 class SpectralStepResponse {
  public:
   SpectralStepResponse(const PreviewClosedLoop& loop, const std::vector<RoadStepHit>& hits);
+  // With the decomposition of loop.Ac already known (it is not checked against loop.Ac).
+  SpectralStepResponse(const PreviewClosedLoop& loop, const std::vector<RoadStepHit>& hits,
+                       ModalDecomposition modes);
   ~SpectralStepResponse();
   SpectralStepResponse(SpectralStepResponse&&) noexcept;
   SpectralStepResponse& operator=(SpectralStepResponse&&) noexcept;

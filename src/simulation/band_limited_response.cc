@@ -6,6 +6,8 @@
 #include <Eigen/LU>
 #include <boost/math/quadrature/gauss.hpp>
 
+#include "response/iso2631_weighting.h"
+#include "response/ride_metrics.h"
 #include "simulation/preview_feedforward.h"
 
 namespace halfcar {
@@ -14,7 +16,8 @@ HalfCarResponse BandLimitedHalfCarResponse(const VehicleParameters& vehicle,
                                            const LinearHalfCar& model,
                                            const PreviewLqrGains& gains,
                                            const ControlParameters& control,
-                                           const RoadParameters& road, double cutoff) {
+                                           const RoadParameters& road, double cutoff,
+                                           Eigen::Matrix3d* weighted) {
   using cd = std::complex<double>;
   Eigen::MatrixXd Ox, Or;
   HalfCarOutputMatrices(vehicle, gains, Ox, Or);
@@ -40,6 +43,7 @@ HalfCarResponse BandLimitedHalfCarResponse(const VehicleParameters& vehicle,
   const double period = t_max > 0 ? 2.0 * M_PI / t_max : 1e9;
   using Gauss = boost::math::quadrature::gauss<double, 20>;
   Eigen::MatrixXd integral = Eigen::MatrixXd::Zero(output::kCount, output::kCount);
+  Eigen::Matrix3d weighted_integral = Eigen::Matrix3d::Zero();
   double w0 = 0;
   while (w0 < cutoff) {
     const double width = std::min({std::max(0.25, 0.02 * w0), period / 4.0, cutoff - w0});
@@ -48,13 +52,27 @@ HalfCarResponse BandLimitedHalfCarResponse(const VehicleParameters& vehicle,
     const auto& wts = Gauss::weights();
     for (size_t k = 0; k < x.size(); ++k) {
       for (int sgn = 0; sgn < (x[k] == 0.0 ? 1 : 2); ++sgn) {
-        const Eigen::VectorXcd o = response(mid + half * (sgn ? -x[k] : x[k]));
+        const double w = mid + half * (sgn ? -x[k] : x[k]);
+        const Eigen::VectorXcd o = response(w);
         integral += wts[k] * half * (o * o.adjoint()).real();
+        if (weighted) {
+          const double f = w / (2.0 * M_PI);
+          const cd wk = Iso2631Response(Iso2631Weighting::kWk, f);
+          const cd we = Iso2631Response(Iso2631Weighting::kWe, f);
+          const Eigen::Vector3cd g(wk * o(output::kHeaveAcceleration),
+                                   wk * o(output::kPitchAcceleration),
+                                   we * o(output::kPitchAcceleration));
+          weighted_integral += wts[k] * half * (g * g.adjoint()).real();
+        }
       }
     }
     w0 += width;
   }
   const Eigen::MatrixXd covariance = 2.0 * road.roughness * road.speed * integral;
+  if (weighted) {
+    *weighted = 2.0 * road.roughness * road.speed * weighted_integral;
+    *weighted = 0.5 * (*weighted + weighted->transpose()).eval();
+  }
   return HalfCarResponseFromCovariance(0.5 * (covariance + covariance.transpose()), control,
                                        gains.active);
 }

@@ -14,10 +14,13 @@
 
 namespace halfcar {
 
+// `weighted` (optional) receives the covariance of the ISO 2631-1 weighted body outputs
+// (response/ride_metrics.h, weighted:: order) over the same band, |W(i w)|^2 in the integrand.
 HalfCarResponse BandLimitedHalfCarResponse(const VehicleParameters& vehicle,
                                            const LinearHalfCar& model,
                                            const PreviewLqrGains& gains,
                                            const ControlParameters& control,
-                                           const RoadParameters& road, double cutoff);  // [rad/s]
+                                           const RoadParameters& road, double cutoff,  // [rad/s]
+                                           Eigen::Matrix3d* weighted = nullptr);
 
 }  // namespace halfcar

@@ -12,6 +12,8 @@ namespace halfcar {
 struct DesignSimulation {
   EquivalentLinearSolution linear;  // the equivalent-linear design whose gains are simulated
   HalfCarResponse band_limited;     // linear response to the road band-limited like the MC road
+  Eigen::Matrix3d band_limited_weighted = Eigen::Matrix3d::Zero();  // its ISO 2631-1 weighted
+                                                                    // body covariance
   MonteCarloResult monte_carlo;     // pooled statistics of the realizations
 };
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "base/errors.h"
+#include "simulation/ride_statistics.h"
 
 namespace halfcar {
 
@@ -80,6 +81,7 @@ RealizationResult SimulateRealization(const NonlinearHalfCar& model,
   Eigen::Matrix<double, output::kCount, 1> sum = Eigen::Matrix<double, output::kCount, 1>::Zero();
   Eigen::Matrix<double, output::kCount, 1> o;
   StateVector x = StateVector::Zero();
+  RideAccumulator ride(vehicle, dt);
   long kept = 0;
   for (int n = 0; n <= steps; ++n) {
     Eigen::Vector2d u, demanded;
@@ -89,7 +91,7 @@ RealizationResult SimulateRealization(const NonlinearHalfCar& model,
       s << "time integration diverged at t = " << n * dt << " s (non-finite state)";
       throw SolverError(s.str());
     }
-    if (n >= settings.transient_steps || history) {
+    if (settings.ride || n >= settings.transient_steps || history) {
       namespace out = output;
       o.setZero();
       for (const StateOutputTerm& t : kStateOutputTerms) o(t.output) += t.coefficient * x(t.state);
@@ -103,6 +105,7 @@ RealizationResult SimulateRealization(const NonlinearHalfCar& model,
         sum += o.cwiseAbs2();
         ++kept;
       }
+      if (settings.ride) ride.Add(o, n >= settings.transient_steps);
       if (history) {
         history->time(n) = n * dt;
         history->outputs.row(n) = o.transpose();
@@ -118,6 +121,7 @@ RealizationResult SimulateRealization(const NonlinearHalfCar& model,
   RealizationResult r;
   r.samples = kept;
   r.mean_square = sum / static_cast<double>(std::max(kept, 1L));
+  if (settings.ride) r.ride = ride.Values(settings.speed);
   return r;
 }
 

@@ -53,6 +53,8 @@ struct SimulationSettings {
   int steps = 0;
   int transient_steps = 0;  // outputs at steps n >= transient_steps enter the statistics
   Actuator actuator = Actuator::kActive;
+  double speed = 0;  // [m/s] forward speed, for the bump-stop hits per km
+  bool ride = true;  // accumulate the ride measures (RealizationResult::ride)
 };
 
 // Output time history, rows n = 0..steps (t = n dt); columns in output:: ordering with the
@@ -66,6 +68,7 @@ struct TimeHistory {
 struct RealizationResult {
   Eigen::VectorXd mean_square;  // output::kCount, time averages over the kept steps
   long samples = 0;             // kept steps
+  Eigen::VectorXd ride;         // RideColumns values (simulation/ride_statistics.h)
 };
 
 // Integrates from rest. Throws SolverError when the state becomes non-finite.

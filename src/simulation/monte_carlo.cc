@@ -31,7 +31,8 @@ RealizationResult RunRealization(const Design& design, const EquivalentLinearSol
                          w.inputs);
   const RealizationInputs& inputs = w.inputs;
   if (used) *used = inputs.sampling;
-  const SimulationSettings settings{steps, options.transient_steps(), options.actuator};
+  const SimulationSettings settings{steps, options.transient_steps(), options.actuator,
+                                    design.road.speed};
   if (first == nullptr) return SimulateRealization(model, linear.gains.feedback, inputs, settings);
   RealizationResult r =
       SimulateRealization(model, linear.gains.feedback, inputs, settings, &first->history);
@@ -98,8 +99,14 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   }
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
-  for (int i = 0; i < R; ++i) result.mean_squares.row(i) = per[i].mean_square.transpose();
+  const RideColumns columns{static_cast<int>(design.vehicle.points.size())};
+  result.ride_samples.resize(R, columns.count());
+  for (int i = 0; i < R; ++i) {
+    result.mean_squares.row(i) = per[i].mean_square.transpose();
+    result.ride_samples.row(i) = per[i].ride.transpose();
+  }
   result.statistics = PoolRms(result.mean_squares);
+  result.ride = PoolRide(result.ride_samples, columns);
   result.sampling = sampling;
   result.wall_time = elapsed();
   result.simulated_time = R * options.duration;
@@ -118,20 +125,23 @@ void CheckOptions(const MonteCarloOptions& options) {
 // Collects the realizations' mean squares by index.
 class RealizationSink final : public TaskSink {
  public:
-  RealizationSink(Eigen::MatrixXd& mean_squares, std::vector<TaskOutcome>& failures,
-                  SeriesSampling& sampling, const std::vector<int>& indices,
-                  std::atomic<int>& done)
-      : mean_squares_(mean_squares), failures_(failures), sampling_(sampling),
+  RealizationSink(Eigen::MatrixXd& mean_squares, Eigen::MatrixXd& ride,
+                  std::vector<TaskOutcome>& failures, SeriesSampling& sampling,
+                  const std::vector<int>& indices, std::atomic<int>& done)
+      : mean_squares_(mean_squares), ride_(ride), failures_(failures), sampling_(sampling),
         indices_(indices), done_(done) {}
 
   void Deliver(size_t task, TaskOutcome outcome) override {
     const int i = indices_[task];
     const size_t bytes = sizeof(double) * output::kCount;
-    if (outcome.ok() && outcome.output.size() == bytes + 1) {
-      Eigen::VectorXd row(output::kCount);
+    const size_t ride_bytes = sizeof(double) * static_cast<size_t>(ride_.cols());
+    if (outcome.ok() && outcome.output.size() == bytes + ride_bytes + 1) {
+      Eigen::VectorXd row(output::kCount), ride(ride_.cols());
       std::memcpy(row.data(), outcome.output.data(), bytes);
+      std::memcpy(ride.data(), outcome.output.data() + bytes, ride_bytes);
       mean_squares_.row(i) = row.transpose();
-      if (i == 0) sampling_ = static_cast<SeriesSampling>(outcome.output[bytes]);
+      ride_.row(i) = ride.transpose();
+      if (i == 0) sampling_ = static_cast<SeriesSampling>(outcome.output[bytes + ride_bytes]);
     } else {
       if (outcome.ok()) {
         outcome.failure = TaskFailure::kOther;
@@ -144,6 +154,7 @@ class RealizationSink final : public TaskSink {
 
  private:
   Eigen::MatrixXd& mean_squares_;
+  Eigen::MatrixXd& ride_;
   std::vector<TaskOutcome>& failures_;
   SeriesSampling& sampling_;
   const std::vector<int>& indices_;
@@ -167,6 +178,8 @@ TaskFunction MakeRealizationTaskFunction(const Design& design,
                                                  SeriesSampling::kAuto, &used, &workspace);
       outcome.output.assign(reinterpret_cast<const char*>(r.mean_square.data()),
                             sizeof(double) * output::kCount);
+      outcome.output.append(reinterpret_cast<const char*>(r.ride.data()),
+                            sizeof(double) * static_cast<size_t>(r.ride.size()));
       outcome.output.push_back(static_cast<char>(used));
     } catch (const SolverError& e) {
       outcome.failure = TaskFailure::kSolver;
@@ -187,6 +200,8 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   MonteCarloResult result;
   result.threads = std::max(1, std::min(executor.threads_per_rank(), R));
   result.mean_squares.resize(R, output::kCount);
+  const RideColumns columns{static_cast<int>(design.vehicle.points.size())};
+  result.ride_samples.resize(R, columns.count());
   SeriesSampling sampling = SeriesSampling::kAuto;
   std::vector<TaskOutcome> failures(static_cast<size_t>(R));
   std::atomic<int> done{0};
@@ -204,13 +219,15 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
         const RealizationResult r =
             RunRealization(design, linear, options, 0, first, SeriesSampling::kAuto, &sampling);
         result.mean_squares.row(0) = r.mean_square.transpose();
+        result.ride_samples.row(0) = r.ride.transpose();
       } catch (...) {
         first_error = std::current_exception();
       }
       ++done;
     });
   }
-  RealizationSink sink(result.mean_squares, failures, sampling, indices, done);
+  RealizationSink sink(result.mean_squares, result.ride_samples, failures, sampling, indices,
+                       done);
   std::exception_ptr batch_error;
   std::thread batch([&] {
     try {
@@ -237,6 +254,7 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
     if (f.failure != TaskFailure::kNone) throw std::runtime_error(f.reason);
   }
   result.statistics = PoolRms(result.mean_squares);
+  result.ride = PoolRide(result.ride_samples, columns);
   result.sampling = sampling;
   result.wall_time = elapsed();
   result.simulated_time = R * options.duration;

@@ -13,6 +13,7 @@
 #include "solver/statistical_linearization.h"
 #include "simulation/half_car_simulation.h"
 #include "simulation/monte_carlo_options.h"
+#include "simulation/ride_statistics.h"
 #include "simulation/rms_statistics.h"
 
 namespace halfcar {
@@ -34,6 +35,8 @@ struct FirstRealization {
 struct MonteCarloResult {
   Eigen::MatrixXd mean_squares;     // R x output::kCount
   RmsStatistics statistics;         // pooled rms, standard error, 95 % interval
+  Eigen::MatrixXd ride_samples;     // R x RideColumns::count(): per-realization ride values
+  RideStatistics ride;              // pooled ride measures
   SeriesSampling sampling = SeriesSampling::kAuto;  // route used for the road series
   int threads = 1;
   double wall_time = 0;             // [s]
@@ -50,7 +53,8 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
 
 // Realizations as tasks (base/task_executor.h), for spreading them over the ranks of an MPI
 // job. Task input: the realization index (decimal); output: its mean squares (output::kCount
-// doubles, bytes as in memory) followed by the road sampling route used (one byte). Every
+// doubles, bytes as in memory), its ride values (RideColumns::count() doubles) and the road
+// sampling route used (one byte). Every
 // rank builds the function from the same design, solution and options.
 TaskFunction MakeRealizationTaskFunction(const Design& design,
                                          const EquivalentLinearSolution& linear,

@@ -1,6 +1,10 @@
 #include "spec/design_spec.h"
 
+#include <cctype>
 #include <filesystem>
+#include <set>
+
+#include "model/iso8608_road_class.h"
 
 namespace halfcar {
 
@@ -59,8 +63,43 @@ AxleParameters ReadAxle(ObjectReader r, const std::string& base_dir) {
   if (!from_fit || r.Has("stiffness")) a.stiffness = r.Number("stiffness", NumberRule::Positive());
   if (!from_fit || r.Has("alpha")) a.alpha = r.Number("alpha", NumberRule::Closed(0.0, 1.0));
   if (!from_fit || r.Has("bouc_wen")) a.bouc_wen = ReadBoucWen(r.Object("bouc_wen"));
+  if (r.Has("rattle_space")) a.rattle_space = r.Number("rattle_space", NumberRule::Positive());
   r.Finish();
   return a;
+}
+
+// `points`: [{"name", "x"}, ...]; names are unique identifiers (they become JSON keys and
+// CSV columns), "cg" is the centre of gravity's own entry, and a point lies on the body: at
+// most a wheelbase beyond either axle.
+std::vector<BodyPoint> ReadPoints(ObjectReader& v, const VehicleParameters& vehicle) {
+  const std::string path = v.PathOf("points");
+  const nlohmann::json& list = v.Value("points");
+  if (!list.is_array()) Fail(path, list, "an array of {\"name\", \"x\"} objects");
+  std::vector<BodyPoint> points;
+  std::set<std::string> names;
+  const double a = vehicle.front.cg_distance, b = vehicle.rear.cg_distance, L = a + b;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string at = path + "/" + std::to_string(i);
+    if (!list[i].is_object()) Fail(at, list[i], "an object {\"name\", \"x\"}");
+    ObjectReader r(list[i], at);
+    BodyPoint p;
+    p.name = r.String("name");
+    bool identifier = !p.name.empty() && p.name.size() <= 64;
+    for (char c : p.name) {
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) identifier = false;
+    }
+    if (!identifier) {
+      Fail(r.PathOf("name"), p.name, "a name of 1 to 64 letters, digits, '_' or '-'");
+    }
+    if (p.name == "cg") Fail(r.PathOf("name"), p.name, "a name other than \"cg\" (the centre of gravity's)");
+    if (!names.insert(p.name).second) {
+      Fail(r.PathOf("name"), p.name, "a name no other point has");
+    }
+    p.x = r.Number("x", NumberRule::Closed(-(b + L), a + L));
+    r.Finish();
+    points.push_back(std::move(p));
+  }
+  return points;
 }
 
 AxleWeights ReadWeights(ObjectReader r) {
@@ -83,11 +122,28 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
     d.vehicle.pitch_inertia = v.Number("pitch_inertia", NumberRule::Positive());
     d.vehicle.front = ReadAxle(v.Object("front"), base_dir);
     d.vehicle.rear = ReadAxle(v.Object("rear"), base_dir);
+    if (v.Has("points")) d.vehicle.points = ReadPoints(v, d.vehicle);
     v.Finish();
   }
   {
     ObjectReader r = root.Object("road");
-    d.road.roughness = r.Number("roughness", NumberRule::Positive());
+    // Exactly one of roughness (c) and an ISO 8608 class.
+    const bool has_class = r.Has("iso8608_class");
+    if (has_class && r.Has("roughness")) {
+      Fail(r.PathOf("iso8608_class"), r.Value("iso8608_class"),
+           "no class beside \"roughness\": give exactly one of the two");
+    }
+    if (!has_class && !r.Has("roughness")) {
+      throw AtPath(r.path(), "neither \"roughness\" (c [m]) nor \"iso8608_class\" (\"A\" ... "
+                             "\"H\") is given: exactly one is required");
+    }
+    if (has_class) {
+      d.road.iso8608_class =
+          r.Choice("iso8608_class", {"A", "B", "C", "D", "E", "F", "G", "H"});
+      d.road.roughness = *Iso8608Roughness(d.road.iso8608_class);
+    } else {
+      d.road.roughness = r.Number("roughness", NumberRule::Positive());
+    }
     d.road.speed = r.Number("speed", NumberRule::Positive());
     r.Finish();
   }

@@ -68,8 +68,10 @@ std::vector<DesignParameter> GradientParameters(const StudySpec& spec) {
   const std::vector<std::string> outputs = DifferentiableOutputs(Controlled(spec));
   auto check = [&](const std::string& path, const std::string& metric) {
     if (std::find(outputs.begin(), outputs.end(), metric) == outputs.end()) {
-      Fail(path, metric, "a metric with an exact derivative: the rms tree, /performance_index "
-                         "or /linearization/<axle>/C_eq, K_eq" + hint);
+      Fail(path, metric,
+           "a metric with an exact derivative: the unweighted rms of the axles and of the body "
+           "at the centre of gravity, /performance_index or /linearization/<axle>/C_eq, K_eq" +
+               hint);
     }
   };
   for (size_t i = 0; i < spec.objectives.size(); ++i) {
@@ -112,7 +114,9 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
   const bool exact = UsesExactGradient(spec);
   if (exact) evaluator.SetGradient(GradientParameters(spec));
   s.first_output = CheckMetrics(spec, evaluator, FirstDesignValues(spec));
-  s.metrics = NumericLeaves(s.first_output, {"/spec", "/version", "/gradient"});
+  // /road echoes the design's own road (the resolved roughness and the speed): an input the
+  // variables and for_each columns already hold, not a response.
+  s.metrics = NumericLeaves(s.first_output, {"/spec", "/version", "/gradient", "/road"});
   std::vector<std::string> required;
   for (const auto& o : spec.objectives) required.push_back(o.metric);
   for (const auto& k : spec.constraints) required.push_back(k.metric);

@@ -155,8 +155,9 @@ void StudyWriter::WriteSweepFigure(const SweepFigure& f,
 
   PlotSpec plot;
   plot.title = f.title;
-  plot.x_label = f.x_label;
-  plot.y_label = f.y_label;
+  // Labels the study left at their defaults (the pointers) name the quantity and its unit.
+  plot.x_label = f.x_label == f.x ? VariableLabel(f.x) : f.x_label;
+  plot.y_label = f.y_label == f.y && f.y_scale == 1.0 ? MetricLabel(f.y) : f.y_label;
   for (size_t k = 0; k < series.size(); ++k) {
     PlotCurve curve;
     curve.data_file = f.name + ".csv";
@@ -200,7 +201,9 @@ nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_po
       for (size_t k = 4; k < row.size(); k += 4) row[k] = FormatNumber(2 * std::stod(row[k]));
     }
     WriteCsv(File(f.name + "_2se.csv"), two_se);
-    PlotSpec plot{f.title, f.x_label, f.y_label, {}, false, false, "top left", ""};
+    PlotSpec plot{f.title, f.x_label == mc.x ? VariableLabel(mc.x) : f.x_label,
+                  f.y_label == f.y && f.y_scale == 1.0 ? MetricLabel(f.y) : f.y_label,
+                  {}, false, false, "top left", ""};
     const char* dashes[] = {"dt 1", "dt 2", "dt 3", "dt 4"};
     for (size_t s = 0; s < mc.series_values.size(); ++s) {
       const int base = 2 + 4 * static_cast<int>(s);
@@ -306,7 +309,7 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
       t.AddRow({std::to_string(i + 1), FormatNumber(r.best_history[i])});
     }
     WriteCsv(File("convergence.csv"), t);
-    Plot({"Convergence: " + spec_.name, "evaluation", "best feasible " + objective,
+    Plot({"Convergence: " + spec_.name, "evaluation", "best feasible " + MetricLabel(objective),
           {{"convergence.csv", 1, 2, "best so far", "lines lw 2"}}, false, false, "top right", ""},
          "convergence.png");
     if (r.x.size() > 0) {
@@ -349,7 +352,9 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
     const std::string name = optimum.header[static_cast<size_t>(k) + 1];
     const bool log_y = k < static_cast<int>(spec_.variables.size()) &&
                        spec_.variables[static_cast<size_t>(k)].scale == VariableScale::kLog;
-    Plot({"Optimum " + name + " against " + each.path, each.path, name,
+    const std::string label =
+        k < static_cast<int>(spec_.variables.size()) ? VariableLabel(name) : MetricLabel(name);
+    Plot({"Optimum " + name + " against " + each.path, VariableLabel(each.path), label,
           {{"optimum.csv", 1, k + 2, name, "linespoints pt 7 lw 2"}}, false, log_y, "top left", ""},
          "optimum_" + Stem(name) + ".png");
   }
@@ -368,7 +373,7 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
     t.AddRow(std::move(row));
   }
   WriteCsv(File("convergence.csv"), t);
-  PlotSpec plot{"Convergence: " + spec_.name, "evaluation", "best feasible " + objective,
+  PlotSpec plot{"Convergence: " + spec_.name, "evaluation", "best feasible " + MetricLabel(objective),
                 {}, false, false, "top right", ""};
   for (size_t i = 0; i < result.runs.size(); ++i) {
     plot.curves.push_back({"convergence.csv", 1, static_cast<int>(i) + 2, t.header[i + 1], "lines lw 2"});
@@ -433,17 +438,27 @@ nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
     WriteFileAtomically(File("best_design.json"), DesignSpecAt(x).dump(2) + "\n");
   }
 
-  // Front in the plane of the first two objectives, over all evaluations.
+  // Front in the plane of the first two objectives, over all evaluations; a third objective
+  // colours the points (palette with its own axis), so that every objective is seen.
   const int nv = static_cast<int>(spec_.variables.size());
   const int nf = static_cast<int>(evaluator_.fixed_paths().size());
   const int o0 = problem_.MetricIndex(spec_.objectives[0].metric);
   const int o1 = problem_.MetricIndex(spec_.objectives[1].metric);
-  PlotSpec plot{"Pareto front: " + spec_.name, spec_.objectives[0].metric,
-                spec_.objectives[1].metric, {}, false, false, "top right", ""};
+  PlotSpec plot{"Pareto front: " + spec_.name, MetricLabel(spec_.objectives[0].metric),
+                MetricLabel(spec_.objectives[1].metric), {}, false, false, "top right", ""};
   WriteEvaluations();  // the plot reads it
   plot.curves.push_back({"evaluations.csv", 2 + nf + nv + o0, 2 + nf + nv + o1, "all evaluations",
                          "points pt 7 ps 0.3 lc rgb '#b0b0b0'"});
-  plot.curves.push_back({"pareto.csv", nv + 1, nv + 2, "non-dominated", "linespoints pt 7 ps 0.8 lw 2 lc rgb '#1f77b4'"});
+  if (spec_.objectives.size() >= 3) {
+    PlotCurve front{"pareto.csv", nv + 1, nv + 2, "non-dominated (colour: third objective)",
+                    "points pt 7 ps 1.2 palette"};
+    front.color_column = nv + 3;
+    plot.curves.push_back(front);
+    plot.settings = "set cblabel " + GnuplotQuote(MetricLabel(spec_.objectives[2].metric)) +
+                    " noenhanced\nset palette rgbformulae 33,13,10\n";
+  } else {
+    plot.curves.push_back({"pareto.csv", nv + 1, nv + 2, "non-dominated", "linespoints pt 7 ps 0.8 lw 2 lc rgb '#1f77b4'"});
+  }
   plot.curves.push_back({"pareto_knee.csv", nv + 1, nv + 2, "knee", "points pt 9 ps 2.5 lc rgb '#d62728'"});
   Plot(plot, "pareto.png");
   return {{"pareto", pareto}};

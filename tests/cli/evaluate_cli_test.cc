@@ -1,5 +1,6 @@
 // `halfcar evaluate` end to end: output document, and one test per class of bad input
 // (exit code 2, one line naming the JSON path, the value and what is allowed, no output file).
+#include <cmath>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -79,6 +80,13 @@ json Without(const std::string& parent, const std::string& key) {
   return spec;
 }
 
+// The seed spec on an ISO 8608 class road instead of its roughness.
+json ClassRoad(const std::string& road_class) {
+  json spec = Without("/road", "roughness");
+  spec["road"]["iso8608_class"] = road_class;
+  return spec;
+}
+
 class EvaluateBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(EvaluateBadInput, ExitsWithCode2AndOneLineNamingPathValueAndRule) {
@@ -135,8 +143,74 @@ INSTANTIATE_TEST_SUITE_P(
                  "in (0, 1])"},
         BadInput{"unknown_law", [] { return With("/control/law", "skyhook").dump(); },
                  "/control/law: \"skyhook\" is not allowed (expected one of \"passive\", "
-                 "\"preview_lqr\")"}),
+                 "\"preview_lqr\")"},
+        BadInput{"unknown_road_class",
+                 [] { return ClassRoad("J").dump(); },
+                 "/road/iso8608_class: \"J\" is not allowed (expected one of \"A\", \"B\", "
+                 "\"C\", \"D\", \"E\", \"F\", \"G\", \"H\")"},
+        BadInput{"roughness_and_class", [] { return With("/road/iso8608_class", "C").dump(); },
+                 "/road/iso8608_class: \"C\" is not allowed (expected no class beside "
+                 "\"roughness\": give exactly one of the two)"},
+        BadInput{"neither_roughness_nor_class", [] { return Without("/road", "roughness").dump(); },
+                 "/road: neither \"roughness\" (c [m]) nor \"iso8608_class\" (\"A\" ... \"H\") "
+                 "is given: exactly one is required"},
+        BadInput{"zero_rattle_space", [] { return With("/vehicle/front/rattle_space", 0).dump(); },
+                 "/vehicle/front/rattle_space: 0 is not allowed (expected a finite number > 0)"},
+        BadInput{"negative_rattle_space",
+                 [] { return With("/vehicle/rear/rattle_space", -0.01).dump(); },
+                 "/vehicle/rear/rattle_space: -0.01 is not allowed (expected a finite number > 0)"},
+        BadInput{"duplicate_point",
+                 [] {
+                   return With("/vehicle/points", json::parse(R"([{"name": "driver", "x": 0.3},
+                                                                 {"name": "driver", "x": -0.5}])"))
+                       .dump();
+                 },
+                 "/vehicle/points/1/name: \"driver\" is not allowed (expected a name no other "
+                 "point has)"},
+        BadInput{"point_outside_the_body",
+                 [] {
+                   return With("/vehicle/points", json::parse(R"([{"name": "tow_bar", "x": -5}])")).dump();
+                 },
+                 // Seed: a = 1.011 m, b = 1.803 m, wheelbase 2.814 m.
+                 "/vehicle/points/0/x: -5 is not allowed (expected a finite number in [-4.617, "
+                 "3.825])"},
+        BadInput{"point_named_cg",
+                 [] { return With("/vehicle/points", json::parse(R"([{"name": "cg", "x": 0}])")).dump(); },
+                 "/vehicle/points/0/name: \"cg\" is not allowed (expected a name other than "
+                 "\"cg\" (the centre of gravity's))"},
+        BadInput{"point_without_x",
+                 [] { return With("/vehicle/points", json::parse(R"([{"name": "driver"}])")).dump(); },
+                 "/vehicle/points/0/x: missing (required in /vehicle/points/0)"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.name); });
+
+TEST(EvaluateCli, ReportsRideMeasuresAndTheResolvedRoad) {
+  json spec = ClassRoad("C");
+  spec["vehicle"]["points"] = json::parse(R"([{"name": "driver", "x": 0.3}])");
+  spec["vehicle"]["front"]["rattle_space"] = 0.01;
+  const std::string file = WriteTempFile("evaluate_class_c.json", spec.dump());
+  const auto r = RunHalfcar("evaluate " + file);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  // Class C: Gd(n0) = 256e-6 m^3, c = pi n0^2 Gd(n0).
+  EXPECT_DOUBLE_EQ(doc["road"]["roughness"].get<double>(), M_PI * 0.01 * 256e-6);
+  EXPECT_EQ(doc["road"]["iso8608_class"], "C");
+  for (const char* p : {"/rms/body/heave_acceleration_weighted", "/rms/body/pitch_acceleration_weighted",
+                        "/rms/points/driver/vertical_acceleration",
+                        "/rms/points/driver/vertical_acceleration_weighted", "/comfort/cg/total_value",
+                        "/comfort/driver/total_value", "/road_holding/front/static_load",
+                        "/road_holding/rear/dynamic_load", "/road_holding/rear/dynamic_load_coefficient",
+                        "/road_holding/front/lift_off_probability",
+                        "/working_space/front/exceedance_probability",
+                        "/working_space/front/bump_stop_hits_per_km"}) {
+    EXPECT_TRUE(doc.contains(json::json_pointer(p)) && doc[json::json_pointer(p)].is_number()) << p;
+  }
+  EXPECT_TRUE(doc["comfort"]["driver"]["reaction"].is_string());
+  EXPECT_FALSE(doc["working_space"].contains("rear"));  // no rattle space given there
+  // The seed's own roughness (1e-5 m) is reported as the class whose band holds it.
+  const auto seed = RunHalfcar("evaluate " + std::string(HALFCAR_SOURCE_DIR) + "/studies/seed_vehicle.json");
+  ASSERT_EQ(seed.exit_code, 0) << seed.err;
+  EXPECT_EQ(json::parse(seed.out)["road"]["iso8608_class"], "C");
+}
 
 TEST(EvaluateCli, MalformedJsonNamesFileAndPosition) {
   const std::string spec = WriteTempFile("malformed2.json", "{\"vehicle\": {");

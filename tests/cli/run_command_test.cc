@@ -63,6 +63,17 @@ TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
        "halfcar run: error: /study/optimizer/algorithm: \"LN_COBYLAX\" is not allowed"},
       {[](auto& s) { s["objectives"][0]["metric"] = "/rms/body/heave"; },
        "halfcar run: error: /study/objectives/0/metric: \"/rms/body/heave\" is not allowed"},
+      // The seed design has no body points: a comfort metric at one does not exist.
+      {[](auto& s) { s["objectives"][0]["metric"] = "/comfort/driver/total_value"; },
+       "halfcar run: error: /study/objectives/0/metric: \"/comfort/driver/total_value\" is not "
+       "allowed"},
+      // The ride measures have no exact derivatives: a gradient optimizer is told what to use.
+      {[](auto& s) {
+         s["objectives"][0]["metric"] = "/comfort/cg/total_value";
+         s["optimizer"] = {{"library", "ipopt"}, {"max_evaluations", 5}};
+       },
+       "halfcar run: error: /study/objectives/0/metric: \"/comfort/cg/total_value\" is not allowed "
+       "(expected a metric with an exact derivative"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     nlohmann::json study = kOptimize;

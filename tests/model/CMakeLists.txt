@@ -1,2 +1,3 @@
 halfcar_add_test(bouc_wen_test)
 halfcar_add_test(half_car_model_test)
+halfcar_add_test(iso8608_road_class_test)

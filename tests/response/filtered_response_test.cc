@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "base/errors.h"
 #include "response/half_car_response.h"
 #include "response/iso2631_weighting.h"
 #include "support/seed_vehicle.h"
@@ -32,6 +33,10 @@ void ExpectWeightedGramianMatchesFrequencyDomain(const Design& d, const char* la
   const PreviewClosedLoop loop{g.Ac, g.N, g.S};
   const std::vector<RoadStepHit> hits = HalfCarRoadHits(m, g);
   const Eigen::MatrixXd spectral = FilteredStepResponseGramian(loop, hits, Ox3, Or3, filters);
+  // The same with the augmented decomposition assembled from the closed loop's modes.
+  const ModalDecomposition loop_modes = Diagonalize(g.Ac);
+  const Eigen::MatrixXd assembled =
+      FilteredStepResponseGramian(loop, hits, Ox3, Or3, filters, &loop_modes);
   const RowWeights weights = [](double omega) {
     const double f = omega / (2 * M_PI);
     Eigen::VectorXcd w(3);
@@ -45,6 +50,8 @@ void ExpectWeightedGramianMatchesFrequencyDomain(const Design& d, const char* la
     for (int j = 0; j < 3; ++j) {
       const double scale = std::sqrt(spectral(i, i) * spectral(j, j));
       EXPECT_NEAR(spectral(i, j), frequency(i, j), 1e-7 * scale) << label << " " << i << j;
+      EXPECT_NEAR(assembled(i, j), frequency(i, j), 1e-7 * scale) << label << " " << i << j;
+      EXPECT_NEAR(assembled(i, j), spectral(i, j), 1e-10 * scale) << label << " " << i << j;
     }
   }
   // The weighting removes more than it adds for this car (|Wk| <= 1.06, < 0.5 near the
@@ -61,6 +68,33 @@ TEST(FilteredStepResponse, IsoWeightedAccelerationsMatchTheFrequencyDomainIntegr
   Design passive = testing::SeedDesign();
   passive.control.law = ControlLaw::kPassive;
   ExpectWeightedGramianMatchesFrequencyDomain(passive, "passive");
+}
+
+TEST(FilteredStepResponse, AssembledAugmentedModesDiagonalizeTheAugmentedMatrix) {
+  const Design d = testing::SeedDesign();
+  const LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {1.495, -0.091}, {1.496, -0.087});
+  const PreviewLqrGains g = DesignPreviewLqr(m, d.vehicle, d.control, d.road.speed);
+  Eigen::MatrixXd Ox, Or;
+  HalfCarOutputMatrices(d.vehicle, g, Ox, Or);
+  const LinearFilter wk = Iso2631Filter(Iso2631Weighting::kWk);
+  const AugmentedStepResponse a =
+      AugmentWithFilters({g.Ac, g.N, g.S}, HalfCarRoadHits(m, g),
+                         Ox.middleRows(output::kHeaveAcceleration, 1),
+                         Or.middleRows(output::kHeaveAcceleration, 1), {wk});
+  const ModalDecomposition filter_modes = Diagonalize(wk.A);
+  const ModalDecomposition modes =
+      AugmentedModes(Diagonalize(g.Ac), filter_modes, a.loop.Ac.bottomLeftCorner(8, 10));
+  const Eigen::MatrixXcd A = a.loop.Ac.cast<std::complex<double>>();
+  const Eigen::Index n = A.rows();
+  // A V = V Lambda, U V = I, and U A = Lambda U, to round-off.
+  EXPECT_LT((A * modes.V - modes.V * modes.lambda.asDiagonal()).norm(), 1e-10 * A.norm() * modes.V.norm());
+  EXPECT_LT((modes.U * modes.V - Eigen::MatrixXcd::Identity(n, n)).norm(), 1e-10);
+  EXPECT_LT((modes.U * A - modes.lambda.asDiagonal() * modes.U).norm(), 1e-10 * A.norm() * modes.U.norm());
+  // A filter pole placed on a closed-loop pole leaves no eigenvector basis: said, not used.
+  ModalDecomposition clash = filter_modes;
+  clash.lambda[0] = Diagonalize(g.Ac).lambda[0];
+  EXPECT_THROW(AugmentedModes(Diagonalize(g.Ac), clash, a.loop.Ac.bottomLeftCorner(8, 10)),
+               SolverError);
 }
 
 TEST(FilteredStepResponse, UnitFilterLeavesTheGramianUnchanged) {
