@@ -284,10 +284,23 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   const CM& V = modes.V;
   const CM& U = modes.U;
   // Outputs o = Ox x + Or r with x = V q and r = U' p: o = OxV q + OrU p.
-  const CM OxV = Ox.cast<cd>().lazyProduct(V);
-  const CM OrU = Or.cast<cd>().lazyProduct(U.transpose());
+  // Real times complex as two real products (a lazy mixed product with the transpose was
+  // a fifth of the call).
+  CM OxV(p, n), OrU(p, n);
+  OxV.real() = Ox * V.real();
+  OxV.imag() = Ox * V.imag();
+  const Eigen::MatrixXd Ut_re = U.real().transpose(), Ut_im = U.imag().transpose();
+  OrU.real() = Or * Ut_re;
+  OrU.imag() = Or * Ut_im;
   const CM M = ModalControlMatrix<Eigen::Dynamic>(U, loop.N);
-  CM inverse_sum(n, n);  // 1 / (lambda_k + lambda_m)
+  // The n x n work matrices stay with the thread: allocated and freed on every call they
+  // took the heap past glibc's trim threshold, and the page faults of regrowing it cost
+  // about as much as the arithmetic (measured: 190 against 120 us per call at n = 32).
+  thread_local struct {
+    CM inverse_sum, X, Wff, Wfb, tail;
+  } work;
+  CM& inverse_sum = work.inverse_sum;  // 1 / (lambda_k + lambda_m)
+  inverse_sum.resize(n, n);
   for (Eigen::Index m = 0; m < n; ++m) {
     for (Eigen::Index k = 0; k < n; ++k) inverse_sum(k, m) = 1.0 / (lambda[k] + lambda[m]);
   }
@@ -304,7 +317,12 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   }
   CM G = CM::Zero(p, p);
   CV e_tau(n), c(n), pb(n);
-  CM X(n, n), Wff(n, n), Wfb(n, n);
+  CM& X = work.X;
+  CM& Wff = work.Wff;
+  CM& Wfb = work.Wfb;
+  X.resize(n, n);
+  Wff.resize(n, n);
+  Wfb.resize(n, n);
   while (next < hits.size()) {
     const double t_b = hits[next].time;
     const double tau = t_b - t_a;
@@ -352,7 +370,8 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   }
   // Tail: o(s) = OxV e^{Lambda s} q, integral of e^{(lambda_j + conj lambda_l) s} = -1/(...).
   const CM F = OxV * q.asDiagonal();
-  CM tail(n, n);
+  CM& tail = work.tail;
+  tail.resize(n, n);
   for (Eigen::Index l = 0; l < n; ++l) {
     for (Eigen::Index j = 0; j < n; ++j) tail(j, l) = -1.0 / (lambda[j] + std::conj(lambda[l]));
   }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "report/evaluation_report.h"
 #include "support/study_builders.h"
 
 namespace halfcar {
@@ -24,6 +25,34 @@ TEST(GnuplotScript, ReadsTheCsvAndQuotes) {
   EXPECT_NE(s.find("'Fig. X: it''s a title'"), std::string::npos);
   EXPECT_NE(s.find("'data.csv' skip 1 using 1:3 with lines title 'P_d = 2'"), std::string::npos);
   EXPECT_NE(s.find("set logscale y"), std::string::npos);
+}
+
+TEST(GnuplotScript, ColourColumnFeedsThePalette) {
+  PlotSpec plot = Example();
+  plot.curves.resize(1);
+  plot.curves[0].color_column = 4;
+  plot.curves[0].style = "points palette";
+  const std::string s = GnuplotScript(plot, "out.png");
+  EXPECT_NE(s.find("'data.csv' skip 1 using 1:2:4 with points palette"), std::string::npos) << s;
+}
+
+TEST(MetricLabel, NamesTheQuantityAndItsUnit) {
+  EXPECT_EQ(MetricLabel("/rms/front/tyre_deflection"), "rms front tyre deflection [m]");
+  EXPECT_EQ(MetricLabel("/comfort/driver/total_value"), "ISO 2631-1 total value at driver [m/s²]");
+  EXPECT_EQ(MetricLabel("/comfort/cg/total_value"),
+            "ISO 2631-1 total value at the centre of gravity [m/s²]");
+  EXPECT_EQ(MetricLabel("/road_holding/front/dynamic_load_coefficient"),
+            "front dynamic load coefficient [-]");
+  EXPECT_EQ(MetricLabel("/working_space/rear/bump_stop_hits_per_km"),
+            "rear bump-stop hits per km [1/km]");
+  EXPECT_EQ(MetricLabel("/rms/points/rear_seat/vertical_acceleration_weighted"),
+            "ISO 2631-1 Wk-weighted rms vertical acceleration at rear_seat [m/s²]");
+  // Anything else keeps its pointer: never a wrong label.
+  EXPECT_EQ(MetricLabel("/controller/spectral_abscissa"), "/controller/spectral_abscissa");
+  EXPECT_EQ(MetricLabel("/comfort/a/b/total_value"), "/comfort/a/b/total_value");
+  EXPECT_EQ(VariableLabel("/vehicle/front/damping"), "front damping [N s/m]");
+  EXPECT_EQ(VariableLabel("/control/preview_distance"), "preview distance [m]");
+  EXPECT_EQ(VariableLabel("/no/such/field"), "/no/such/field");
 }
 
 TEST(WritePlot, WritesAPngOrSaysWhyNot) {
