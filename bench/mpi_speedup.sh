@@ -9,7 +9,7 @@
 # Usage: bench/mpi_speedup.sh [HALFCAR_BINARY] [REPEATS]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-halfcar="${1:-$root/build/src/cli/halfcar}"
+halfcar="${1:-$root/build/src/halfcar}"
 repeats="${2:-5}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpirun=(mpirun --oversubscribe)

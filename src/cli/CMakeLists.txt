@@ -7,5 +7,7 @@ if(HALFCAR_WITH_MPI)
   target_link_libraries(halfcar PRIVATE MPI::MPI_CXX)
 endif()
 target_link_libraries(halfcar PRIVATE halfcar_distributed halfcar_study CLI11::CLI11)
+# build/src/halfcar, where the README and scripts/main.sh call it.
+set_target_properties(halfcar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/src)
 halfcar_set_warnings(halfcar)
 install(TARGETS halfcar RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -70,6 +70,41 @@ Eigen::Matrix<cd, N, N> ModalControlMatrix(const Eigen::Matrix<cd, N, N>& U,
   return UrNk * Uc.transpose();
 }
 
+// Coefficients of the preview signal on the interval ending at t_b: p_m(t) = pb_m
+// e^{lambda_m (t_b - t)}, summed over the previewed hits from `next` on.
+template <class Vec, class Beta>
+void PreviewCoefficients(const std::vector<RoadStepHit>& hits, size_t next,
+                         const std::vector<Beta>& beta, const Eigen::VectorXcd& lambda,
+                         double t_b, Vec& pb) {
+  const Eigen::Index n = lambda.size();
+  pb.setZero();
+  for (size_t i = next; i < hits.size(); ++i) {
+    if (!hits[i].previewed) continue;
+    for (Eigen::Index m = 0; m < n; ++m) {
+      pb[m] += std::exp(lambda[m] * (hits[i].time - t_b)) * beta[i][m];
+    }
+  }
+}
+
+// integral_0^tau e^{(lj + conj ll) s} ds and integral_0^tau e^{lj s} e^{conj ll (tau - s)} ds
+// (e_tau = e^{lambda tau}); both are Hermitian in (j, l).
+template <class Mat, class Vec>
+void IntervalIntegrals(const Eigen::VectorXcd& lambda, const Vec& e_tau, double tau, Mat& Wff,
+                       Mat& Wfb) {
+  const Eigen::Index n = lambda.size();
+  for (Eigen::Index l = 0; l < n; ++l) {
+    const cd ll = std::conj(lambda[l]);
+    const cd el = std::conj(e_tau[l]);
+    for (Eigen::Index j = l; j < n; ++j) {
+      const cd lj = lambda[j];
+      Wff(j, l) = DividedDifferenceFromExponentials(lj + ll, 0.0, e_tau[j] * el, 1.0, tau);
+      Wfb(j, l) = DividedDifferenceFromExponentials(lj, ll, e_tau[j], el, tau);
+      Wff(l, j) = std::conj(Wff(j, l));
+      Wfb(l, j) = std::conj(Wfb(j, l));
+    }
+  }
+}
+
 }  // namespace
 
 // Fixed-size storage for the half car (n = 10) keeps the many small complex products
@@ -138,13 +173,7 @@ struct SpectralImpl {
       const double t_b = hits[next].time;
       const double tau = t_b - t_a;
       if (tau > 0.0) {
-        pb.setZero();
-        for (size_t i = next; i < hits.size(); ++i) {
-          if (!hits[i].previewed) continue;
-          for (Eigen::Index m = 0; m < n; ++m) {
-            pb[m] += std::exp(lambda[m] * (hits[i].time - t_b)) * beta[i][m];
-          }
-        }
+        PreviewCoefficients(hits, next, beta, lambda, t_b, pb);
         for (Eigen::Index m = 0; m < n; ++m) e_tau[m] = std::exp(lambda[m] * tau);
         // Particular solution of q' = Lambda q - M p: q_k = sum_m X_km e^{lambda_m (t_b - t)}.
         for (Eigen::Index m = 0; m < n; ++m) {
@@ -153,19 +182,7 @@ struct SpectralImpl {
           }
         }
         c = q - X * e_tau;
-        // integral_0^tau e^{(lj + conj ll) s} ds and integral_0^tau e^{lj s} e^{conj ll (tau - s)} ds;
-        // both are Hermitian in (j, l).
-        for (Eigen::Index l = 0; l < n; ++l) {
-          const cd ll = std::conj(lambda[l]);
-          const cd el = std::conj(e_tau[l]);
-          for (Eigen::Index j = l; j < n; ++j) {
-            const cd lj = lambda[j];
-            Wff(j, l) = DividedDifferenceFromExponentials(lj + ll, 0.0, e_tau[j] * el, 1.0, tau);
-            Wfb(j, l) = DividedDifferenceFromExponentials(lj, ll, e_tau[j], el, tau);
-            Wff(l, j) = std::conj(Wff(j, l));
-            Wfb(l, j) = std::conj(Wfb(j, l));
-          }
-        }
+        IntervalIntegrals(lambda, e_tau, tau, Wff, Wfb);
         // Forward-forward: D_c Wff D_c^H. Backward-backward (Wbb = Wff): (X, D_pb) Wff (.)^H.
         // Forward-backward: D_c Wfb (X, D_pb)^H and its adjoint.
         const Mat Xh = X.adjoint();
@@ -327,13 +344,7 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
     const double t_b = hits[next].time;
     const double tau = t_b - t_a;
     if (tau > 0.0) {
-      pb.setZero();
-      for (size_t i = next; i < hits.size(); ++i) {
-        if (!hits[i].previewed) continue;
-        for (Eigen::Index m = 0; m < n; ++m) {
-          pb[m] += std::exp(lambda[m] * (hits[i].time - t_b)) * beta[i][m];
-        }
-      }
+      PreviewCoefficients(hits, next, beta, lambda, t_b, pb);
       for (Eigen::Index m = 0; m < n; ++m) e_tau[m] = std::exp(lambda[m] * tau);
       // As in SpectralImpl::Build: q(s) = e^{Lambda s} c + X e^{Lambda (tau - s)} 1.
       X = M.cwiseProduct(inverse_sum) * pb.asDiagonal();
@@ -344,17 +355,7 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
       const CM F = OxV * c.asDiagonal();
       CM B = OxV.lazyProduct(X);
       B.noalias() += OrU * pb.asDiagonal();
-      for (Eigen::Index l = 0; l < n; ++l) {
-        const cd ll = std::conj(lambda[l]);
-        const cd el = std::conj(e_tau[l]);
-        for (Eigen::Index j = l; j < n; ++j) {
-          const cd lj = lambda[j];
-          Wff(j, l) = DividedDifferenceFromExponentials(lj + ll, 0.0, e_tau[j] * el, 1.0, tau);
-          Wfb(j, l) = DividedDifferenceFromExponentials(lj, ll, e_tau[j], el, tau);
-          Wff(l, j) = std::conj(Wff(j, l));
-          Wfb(l, j) = std::conj(Wfb(j, l));
-        }
-      }
+      IntervalIntegrals(lambda, e_tau, tau, Wff, Wfb);
       const CM FWfb = F.lazyProduct(Wfb), FWff = F.lazyProduct(Wff), BWff = B.lazyProduct(Wff);
       const CM cross = FWfb.lazyProduct(B.adjoint());
       G.noalias() += FWff.lazyProduct(F.adjoint());

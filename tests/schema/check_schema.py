@@ -11,7 +11,7 @@
 Uses only Debian's python3-jsonschema. The schema's extension keyword "x-halfcar-order"
 (orderings between values, see the schema's description) is implemented here.
 
-  check_schema.py --schema docs/spec.schema.json --studies studies --halfcar build/src/cli/halfcar
+  check_schema.py --schema docs/spec.schema.json --studies studies --halfcar build/src/halfcar
   check_schema.py --schema docs/spec.schema.json --validate FILE... [--kind design|study|fit]
 """
 import argparse
