@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "base/number_text.h"
+#include "model/bouc_wen.h"
 
 namespace halfcar {
 
@@ -19,7 +20,7 @@ NumberRule AdmissibleRule(int p) {
     case kStiffness: case kA: return NumberRule::Positive();
     case kAlpha: return NumberRule::Closed(0.0, 1.0);
     case kDamping: return NumberRule::NonNegative();
-    case kN: return NumberRule::AtLeast(1.0);
+    case kN: return NumberRule::Closed(1.0, kMaxBoucWenExponent);
     default: return NumberRule::Any();
   }
 }

@@ -10,8 +10,13 @@ struct BoucWenParameters {
   double A = 1.0;      // [-] slope of z against stroke at z = 0
   double beta = 0.5;   // [m^-n] weight of |z|^n v
   double gamma = 0.5;  // [m^-n] weight of |v| z |z|^(n-1)
-  double n = 1.0;      // [-] smoothness exponent, n >= 1
+  double n = 1.0;      // [-] smoothness exponent, in [1, kMaxBoucWenExponent]
 };
+
+// Largest exponent n the specs accept: beyond about 20 the law is a step for any practical
+// z, and the Gaussian closure's moments (Gamma functions of n/2, |z|^n) leave the double
+// range not far above n = 300.
+inline constexpr double kMaxBoucWenExponent = 20.0;
 
 // dz/dt of the Bouc–Wen law for hysteretic displacement z [m] and stroke velocity v [m/s].
 double BoucWenRate(const BoucWenParameters& p, double z, double v);

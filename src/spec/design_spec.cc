@@ -16,7 +16,7 @@ BoucWenParameters ReadBoucWen(ObjectReader r) {
   p.A = r.Number("A", NumberRule::Positive());
   p.beta = r.Number("beta", NumberRule::Any());
   p.gamma = r.Number("gamma", NumberRule::Any());
-  p.n = r.Number("n", NumberRule::AtLeast(1.0));
+  p.n = r.Number("n", NumberRule::Closed(1.0, kMaxBoucWenExponent));
   r.Finish();
   // The law saturates (bounded z) only if beta + gamma > 0; gamma < |beta| breaks the
   // Gaussian closure's physical meaning but is still a valid law, so only require

@@ -30,6 +30,32 @@ int ClampToInt(double x) {
                                      double(std::numeric_limits<int>::max())));
 }
 
+// Edit distance (insertions, deletions, substitutions, transpositions of neighbours),
+// case-insensitive: how far a typo is from the key meant.
+size_t TypoDistance(std::string_view a, std::string_view b) {
+  const size_t n = a.size(), m = b.size();
+  std::vector<std::vector<size_t>> d(n + 1, std::vector<size_t>(m + 1));
+  for (size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (size_t j = 0; j <= m; ++j) d[0][j] = j;
+  auto lower = [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); };
+  for (size_t i = 1; i <= n; ++i) {
+    for (size_t j = 1; j <= m; ++j) {
+      const size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1])) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[n][m];
+}
+
+// A typo of `key`: at most 2 edits, and fewer than half its length.
+bool LooksLikeTypoOf(std::string_view typo, std::string_view key) {
+  const size_t d = TypoDistance(typo, key);
+  return d > 0 && d <= 2 && 2 * d < key.size();
+}
+
 }  // namespace
 
 std::string PointerToken(std::string_view key) {
@@ -74,9 +100,13 @@ ObjectReader::ObjectReader(const nlohmann::json& object, std::string path)
   if (!object_.is_object()) Fail(path_, object_, "an object, found " + TypeName(object_));
 }
 
-bool ObjectReader::Has(std::string_view key) const { return object_.contains(key); }
+bool ObjectReader::Has(std::string_view key) const {
+  asked_.emplace(key);
+  return object_.contains(key);
+}
 
 const nlohmann::json* ObjectReader::Find(std::string_view key) {
+  asked_.emplace(key);
   auto it = object_.find(key);
   if (it == object_.end()) return nullptr;
   consumed_.emplace(key);
@@ -86,8 +116,15 @@ const nlohmann::json* ObjectReader::Find(std::string_view key) {
 const nlohmann::json& ObjectReader::Require(std::string_view key) {
   const nlohmann::json* v = Find(key);
   if (v == nullptr) {
-    throw AtPath(PathOf(key),
-                 "missing (required in " + (path_.empty() ? std::string("the document") : path_) + ")");
+    const std::string where = path_.empty() ? std::string("the document") : path_;
+    // A misspelt key is what the user has to fix: name it, not the key it failed to be.
+    for (auto it = object_.begin(); it != object_.end(); ++it) {
+      if (!consumed_.contains(it.key()) && LooksLikeTypoOf(it.key(), key)) {
+        throw AtPath(PathOf(it.key()), "unknown key (did you mean \"" + std::string(key) +
+                                           "\"? it is required in " + where + ")");
+      }
+    }
+    throw AtPath(PathOf(key), "missing (required in " + where + ")");
   }
   return *v;
 }
@@ -167,9 +204,14 @@ ObjectReader ObjectReader::Object(std::string_view key) {
 
 void ObjectReader::Finish() const {
   for (auto it = object_.begin(); it != object_.end(); ++it) {
-    if (!consumed_.contains(it.key())) {
-      throw AtPath(PathOf(it.key()), "unknown key (not part of the spec; check spelling)");
+    if (consumed_.contains(it.key())) continue;
+    // The keys this object was asked for include the optional ones it lacks.
+    for (const std::string& known : asked_) {
+      if (!object_.contains(known) && LooksLikeTypoOf(it.key(), known)) {
+        throw AtPath(PathOf(it.key()), "unknown key (did you mean \"" + known + "\"?)");
+      }
     }
+    throw AtPath(PathOf(it.key()), "unknown key (not part of the spec; check spelling)");
   }
 }
 

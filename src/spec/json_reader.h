@@ -71,6 +71,9 @@ class ObjectReader {
   const nlohmann::json& object_;
   std::string path_;
   std::set<std::string, std::less<>> consumed_;
+  // Every key asked for (Has, Find, ...), present or not: the candidates a misspelt key is
+  // matched against.
+  mutable std::set<std::string, std::less<>> asked_;
 };
 
 // Checks a JSON value as a number under `rule` (not NaN, not Inf, in range).

@@ -133,8 +133,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "number >= 0)"},
         BadInput{"alpha_above_one", [] { return With("/vehicle/rear/alpha", 1.5).dump(); },
                  "/vehicle/rear/alpha: 1.5 is not allowed (expected a finite number in [0, 1])"},
+        BadInput{"huge_exponent", [] { return With("/vehicle/rear/bouc_wen/n", 1e9).dump(); },
+                 "/vehicle/rear/bouc_wen/n: 1000000000.0 is not allowed (expected a finite number "
+                 "in [1, 20])"},
         BadInput{"exponent_below_one", [] { return With("/vehicle/front/bouc_wen/n", 0.5).dump(); },
-                 "/vehicle/front/bouc_wen/n: 0.5 is not allowed (expected a finite number >= 1)"},
+                 "/vehicle/front/bouc_wen/n: 0.5 is not allowed (expected a finite number in "
+                 "[1, 20])"},
         BadInput{"negative_preview", [] { return With("/control/preview_distance", -2).dump(); },
                  "/control/preview_distance: -2 is not allowed (expected a finite number >= 0)"},
         BadInput{"mixing_above_one",
@@ -178,6 +182,16 @@ INSTANTIATE_TEST_SUITE_P(
                  [] { return With("/vehicle/points", json::parse(R"([{"name": "cg", "x": 0}])")).dump(); },
                  "/vehicle/points/0/name: \"cg\" is not allowed (expected a name other than "
                  "\"cg\" (the centre of gravity's))"},
+        BadInput{"misspelt_required_key",
+                 [] {
+                   json spec = Without("/vehicle/front", "damping");
+                   spec["vehicle"]["front"]["dampng"] = 1000;
+                   return spec.dump();
+                 },
+                 "/vehicle/front/dampng: unknown key (did you mean \"damping\"? it is required "
+                 "in /vehicle/front)"},
+        BadInput{"misspelt_optional_key", [] { return With("/vehicle/rear/rattle_spce", 0.02).dump(); },
+                 "/vehicle/rear/rattle_spce: unknown key (did you mean \"rattle_space\"?)"},
         BadInput{"point_without_x",
                  [] { return With("/vehicle/points", json::parse(R"([{"name": "driver"}])")).dump(); },
                  "/vehicle/points/0/x: missing (required in /vehicle/points/0)"}),

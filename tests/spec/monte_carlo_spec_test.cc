@@ -64,7 +64,7 @@ TEST(MonteCarloSpec, ErrorsNameThePathTheValueAndTheRule) {
   EXPECT_NE(ErrorOf({{"seed", -3}}).find("/monte_carlo/seed: -3"), std::string::npos);
   EXPECT_NE(ErrorOf({{"duration", "long"}}).find("/monte_carlo/duration"), std::string::npos);
   EXPECT_EQ(ErrorOf({{"realisations", 3}}),
-            "/monte_carlo/realisations: unknown key (not part of the spec; check spelling)");
+            "/monte_carlo/realisations: unknown key (did you mean \"realizations\"?)");
   // Couplings.
   EXPECT_NE(ErrorOf({{"transient", 100}}).find("/monte_carlo/transient: 100 is not allowed "
                                                "(expected a number < duration = 100 s"),
