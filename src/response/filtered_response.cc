@@ -9,11 +9,13 @@
 
 namespace halfcar {
 
-AugmentedStepResponse AugmentWithFilters(const PreviewClosedLoop& loop,
-                                         const std::vector<RoadStepHit>& hits,
-                                         const Eigen::Ref<const Eigen::MatrixXd>& Ox,
-                                         const Eigen::Ref<const Eigen::MatrixXd>& Or,
-                                         const std::vector<LinearFilter>& filters) {
+namespace {
+
+// AugmentWithFilters into `a`, whose storage is reused when the sizes match.
+void AugmentInto(const PreviewClosedLoop& loop, const std::vector<RoadStepHit>& hits,
+                 const Eigen::Ref<const Eigen::MatrixXd>& Ox,
+                 const Eigen::Ref<const Eigen::MatrixXd>& Or,
+                 const std::vector<LinearFilter>& filters, AugmentedStepResponse& a) {
   if (static_cast<size_t>(Ox.rows()) != filters.size() || Or.rows() != Ox.rows()) {
     throw std::invalid_argument("AugmentWithFilters: one filter per output row");
   }
@@ -21,7 +23,6 @@ AugmentedStepResponse AugmentWithFilters(const PreviewClosedLoop& loop,
   Eigen::Index m = 0;
   for (const LinearFilter& f : filters) m += f.order();
   const Eigen::Index na = n + m, p = Ox.rows();
-  AugmentedStepResponse a;
   a.loop.Ac = Eigen::MatrixXd::Zero(na, na);
   a.loop.N = Eigen::MatrixXd::Zero(na, na);
   a.loop.S = Eigen::MatrixXd::Zero(na, na);
@@ -42,18 +43,33 @@ AugmentedStepResponse AugmentWithFilters(const PreviewClosedLoop& loop,
     a.Or.row(j).head(n) = f.D * Or.row(j);
     at += k;
   }
-  a.hits = hits;
-  for (RoadStepHit& h : a.hits) {
-    Eigen::VectorXd jump = Eigen::VectorXd::Zero(na);
-    jump.head(n) = h.jump;
-    h.jump = jump;
+  a.hits.resize(hits.size());
+  for (size_t i = 0; i < hits.size(); ++i) {
+    a.hits[i].time = hits[i].time;
+    a.hits[i].previewed = hits[i].previewed;
+    a.hits[i].jump = Eigen::VectorXd::Zero(na);
+    a.hits[i].jump.head(n) = hits[i].jump;
   }
+}
+
+}  // namespace
+
+AugmentedStepResponse AugmentWithFilters(const PreviewClosedLoop& loop,
+                                         const std::vector<RoadStepHit>& hits,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Ox,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Or,
+                                         const std::vector<LinearFilter>& filters) {
+  AugmentedStepResponse a;
+  AugmentInto(loop, hits, Ox, Or, filters, a);
   return a;
 }
 
-ModalDecomposition AugmentedModes(const ModalDecomposition& loop_modes,
-                                  const ModalDecomposition& filter_modes,
-                                  const Eigen::Ref<const Eigen::MatrixXd>& E) {
+namespace {
+
+// AugmentedModes into `a`, whose storage is reused when the sizes match.
+void AugmentedModesInto(const ModalDecomposition& loop_modes,
+                        const ModalDecomposition& filter_modes,
+                        const Eigen::Ref<const Eigen::MatrixXd>& E, ModalDecomposition& a) {
   using cd = std::complex<double>;
   const Eigen::Index n = loop_modes.lambda.size(), m = filter_modes.lambda.size();
   // F = U_w E V: the coupling between the two sets of modes.
@@ -73,7 +89,6 @@ ModalDecomposition AugmentedModes(const ModalDecomposition& loop_modes,
       G(p, k) = F(p, k) / d;
     }
   }
-  ModalDecomposition a;
   a.lambda.resize(n + m);
   a.lambda << loop_modes.lambda, filter_modes.lambda;
   a.V = Eigen::MatrixXcd::Zero(n + m, n + m);
@@ -84,6 +99,15 @@ ModalDecomposition AugmentedModes(const ModalDecomposition& loop_modes,
   a.U.topLeftCorner(n, n) = loop_modes.U;
   a.U.bottomLeftCorner(m, n) = -G * loop_modes.U;
   a.U.bottomRightCorner(m, m) = filter_modes.U;
+}
+
+}  // namespace
+
+ModalDecomposition AugmentedModes(const ModalDecomposition& loop_modes,
+                                  const ModalDecomposition& filter_modes,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& E) {
+  ModalDecomposition a;
+  AugmentedModesInto(loop_modes, filter_modes, E, a);
   return a;
 }
 
@@ -113,12 +137,19 @@ Eigen::MatrixXd FilteredStepResponseGramian(const PreviewClosedLoop& loop,
                                             const std::vector<LinearFilter>& filters,
                                             const ModalDecomposition* loop_modes,
                                             const ModalDecomposition* filter_modes) {
-  const AugmentedStepResponse a = AugmentWithFilters(loop, hits, Ox, Or, filters);
-  if (!loop_modes) return SpectralStepResponseGramian(a.loop, a.hits, a.Ox, a.Or);
+  if (!loop_modes) {
+    const AugmentedStepResponse a = AugmentWithFilters(loop, hits, Ox, Or, filters);
+    return SpectralStepResponseGramian(a.loop, a.hits, a.Ox, a.Or);
+  }
+  // The augmented system and its modes stay with the thread: allocated afresh on every call,
+  // their 32 x 32 matrices made the heap shrink and regrow, and two threads evaluating
+  // designs serialized on the page faults (1.35x instead of about 2x).
+  thread_local AugmentedStepResponse a;
+  thread_local ModalDecomposition modes;
+  AugmentInto(loop, hits, Ox, Or, filters, a);
   const Eigen::Index n = loop.Ac.rows();
-  const ModalDecomposition modes =
-      AugmentedModes(*loop_modes, filter_modes ? *filter_modes : FilterModes(filters),
-                     a.loop.Ac.bottomLeftCorner(a.loop.Ac.rows() - n, n));
+  AugmentedModesInto(*loop_modes, filter_modes ? *filter_modes : FilterModes(filters),
+                     a.loop.Ac.bottomLeftCorner(a.loop.Ac.rows() - n, n), modes);
   return ProjectedSpectralGramian(a.loop, a.hits, modes, a.Ox, a.Or);
 }
 

@@ -303,19 +303,24 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   // Outputs o = Ox x + Or r with x = V q and r = U' p: o = OxV q + OrU p.
   // Real times complex as two real products (a lazy mixed product with the transpose was
   // a fifth of the call).
-  CM OxV(p, n), OrU(p, n);
-  OxV.real() = Ox * V.real();
-  OxV.imag() = Ox * V.imag();
-  const Eigen::MatrixXd Ut_re = U.real().transpose(), Ut_im = U.imag().transpose();
-  OrU.real() = Or * Ut_re;
-  OrU.imag() = Or * Ut_im;
-  const CM M = ModalControlMatrix<Eigen::Dynamic>(U, loop.N);
   // The n x n work matrices stay with the thread: allocated and freed on every call they
   // took the heap past glibc's trim threshold, and the page faults of regrowing it cost
   // about as much as the arithmetic (measured: 190 against 120 us per call at n = 32).
   thread_local struct {
-    CM inverse_sum, X, Wff, Wfb, tail;
+    CM inverse_sum, X, Wff, Wfb, tail, M;
+    Eigen::MatrixXd V_re, V_im, Ut_re, Ut_im;
   } work;
+  CM OxV(p, n), OrU(p, n);
+  work.V_re = V.real();
+  work.V_im = V.imag();
+  work.Ut_re = U.real().transpose();
+  work.Ut_im = U.imag().transpose();
+  OxV.real() = Ox * work.V_re;
+  OxV.imag() = Ox * work.V_im;
+  OrU.real() = Or * work.Ut_re;
+  OrU.imag() = Or * work.Ut_im;
+  work.M = ModalControlMatrix<Eigen::Dynamic>(U, loop.N);
+  const CM& M = work.M;
   CM& inverse_sum = work.inverse_sum;  // 1 / (lambda_k + lambda_m)
   inverse_sum.resize(n, n);
   for (Eigen::Index m = 0; m < n; ++m) {
