@@ -70,6 +70,40 @@ Eigen::Matrix<cd, N, N> ModalControlMatrix(const Eigen::Matrix<cd, N, N>& U,
   return UrNk * Uc.transpose();
 }
 
+// beta_i = V' S d_i of every previewed hit (the preview signal's modal coefficients at T_i).
+template <class Vec, class Mat>
+std::vector<Vec> PreviewBetas(const std::vector<RoadStepHit>& hits, const Mat& V,
+                              const Eigen::MatrixXd& S) {
+  std::vector<Vec> beta(hits.size());
+  for (size_t i = 0; i < hits.size(); ++i) {
+    if (hits[i].previewed) beta[i] = V.transpose() * (S * hits[i].jump).cast<cd>();
+  }
+  return beta;
+}
+
+// Applies the hits at t = 0 (no preview window) to the modal state q; returns the first hit
+// after them (hits sorted by time).
+template <class Vec, class Mat>
+size_t JumpsAtStart(const std::vector<RoadStepHit>& hits, const Mat& U, Vec& q) {
+  size_t next = 0;
+  while (next < hits.size() && hits[next].time <= 0.0) {
+    q += U * hits[next].jump.cast<cd>();
+    ++next;
+  }
+  return next;
+}
+
+// Throws SolverError unless every mode decays.
+void CheckStable(const Eigen::VectorXcd& lambda) {
+  for (Eigen::Index k = 0; k < lambda.size(); ++k) {
+    if (!(lambda[k].real() < 0.0)) {
+      std::ostringstream s;
+      s << "response: closed loop not stable (eigenvalue " << lambda[k] << ")";
+      throw SolverError(s.str());
+    }
+  }
+}
+
 // Coefficients of the preview signal on the interval ending at t_b: p_m(t) = pb_m
 // e^{lambda_m (t_b - t)}, summed over the previewed hits from `next` on.
 template <class Vec, class Beta>
@@ -140,13 +174,7 @@ struct SpectralImpl {
       }
     }
     const Eigen::VectorXcd& lambda = modes.lambda;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      if (!(lambda[k].real() < 0.0)) {
-        std::ostringstream s;
-        s << "response: closed loop not stable (eigenvalue " << lambda[k] << ")";
-        throw SolverError(s.str());
-      }
-    }
+    CheckStable(lambda);
     V = modes.V;
     U = modes.U;
     Mxx = Mat::Zero(n, n);
@@ -155,18 +183,10 @@ struct SpectralImpl {
     // Modal form: q = U x, x = V q; r = U' p, p_m(t) = sum_i e^{lambda_m (T_i - t)} beta_im.
     // N = G R^-1 G' has rank m (2 for the half car): factor it so M costs n^2 m, not n^3.
     const Mat M = ModalControlMatrix<N>(U, loop.N);
-    std::vector<Vec> beta(hits.size());
-    for (size_t i = 0; i < hits.size(); ++i) {
-      if (hits[i].previewed) beta[i] = V.transpose() * (loop.S * hits[i].jump).cast<cd>();
-    }
+    const std::vector<Vec> beta = PreviewBetas<Vec>(hits, V, loop.S);
     Vec q = Vec::Zero(n);
     double t_a = 0.0;
-    size_t next = 0;
-    // Hits at t = 0 (no preview window) jump the state immediately.
-    while (next < hits.size() && hits[next].time <= 0.0) {
-      q += U * hits[next].jump.cast<cd>();
-      ++next;
-    }
+    size_t next = JumpsAtStart(hits, U, q);
     Vec e_tau(n), c(n), pb(n);
     Mat X(n, n), Wff(n, n), Wfb(n, n), XW(n, n);
     while (next < hits.size()) {
@@ -291,13 +311,7 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   std::sort(hits.begin(), hits.end(),
             [](const RoadStepHit& a, const RoadStepHit& b) { return a.time < b.time; });
   const CV& lambda = modes.lambda;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    if (!(lambda[k].real() < 0.0)) {
-      std::ostringstream s;
-      s << "response: closed loop not stable (eigenvalue " << lambda[k] << ")";
-      throw SolverError(s.str());
-    }
-  }
+  CheckStable(lambda);
   const CM& V = modes.V;
   const CM& U = modes.U;
   // Outputs o = Ox x + Or r with x = V q and r = U' p: o = OxV q + OrU p.
@@ -326,17 +340,10 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   for (Eigen::Index m = 0; m < n; ++m) {
     for (Eigen::Index k = 0; k < n; ++k) inverse_sum(k, m) = 1.0 / (lambda[k] + lambda[m]);
   }
-  std::vector<CV> beta(hits.size());
-  for (size_t i = 0; i < hits.size(); ++i) {
-    if (hits[i].previewed) beta[i] = V.transpose() * (loop.S * hits[i].jump).cast<cd>();
-  }
+  const std::vector<CV> beta = PreviewBetas<CV>(hits, V, loop.S);
   CV q = CV::Zero(n);
   double t_a = 0.0;
-  size_t next = 0;
-  while (next < hits.size() && hits[next].time <= 0.0) {
-    q += U * hits[next].jump.cast<cd>();
-    ++next;
-  }
+  size_t next = JumpsAtStart(hits, U, q);
   CM G = CM::Zero(p, p);
   CV e_tau(n), c(n), pb(n);
   CM& X = work.X;
