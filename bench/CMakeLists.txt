@@ -13,3 +13,10 @@ foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   halfcar_add_benchmark(${name})
 endforeach()
+
+# Not a benchmark: the reliability campaign's runner (docs/method.md §11).
+add_executable(design_campaign design_campaign.cc)
+target_link_libraries(design_campaign PRIVATE halfcar_study)
+halfcar_set_warnings(design_campaign)
+target_include_directories(design_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(design_campaign PRIVATE HALFCAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -31,9 +31,35 @@ class InputError : public std::runtime_error {
 
 // A numerical method could not deliver: no stabilizing Riccati solution, unstable closed
 // loop, fixed point not converged. The message says what failed and with which residual.
+// Why: the iteration limit, a physical obstruction (no Gaussian equivalent exists), no
+// stabilizing controller, or a numerical method that broke down.
+enum class SolverFailure {
+  kNumerical,       // a factorization, decomposition or reordering failed
+  kNotConverged,    // an iteration limit was reached
+  kSaturated,       // the hysteretic displacement saturates: no equivalent-linear fixed point
+  kNoController,    // the Riccati equation has no stabilizing solution
+  kUnstable,        // the closed loop is unstable
+};
+
+inline const char* ToString(SolverFailure reason) {
+  switch (reason) {
+    case SolverFailure::kNumerical: return "numerical";
+    case SolverFailure::kNotConverged: return "not_converged";
+    case SolverFailure::kSaturated: return "saturated";
+    case SolverFailure::kNoController: return "no_controller";
+    case SolverFailure::kUnstable: return "unstable";
+  }
+  return "?";
+}
+
 class SolverError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SolverError(const std::string& what, SolverFailure reason = SolverFailure::kNumerical)
+      : std::runtime_error(what), reason_(reason) {}
+  SolverFailure reason() const { return reason_; }
+
+ private:
+  SolverFailure reason_;
 };
 
 inline constexpr int kExitInputError = 2;

@@ -74,9 +74,11 @@ MatrixXd SolveBySchur(const Eigen::Ref<const MatrixXd>& A, const MatrixXd& N,
     case 4:
       throw SolverError(
           "care: no stabilizing solution (the Hamiltonian has eigenvalues on or near the "
-          "imaginary axis: (A, B) not stabilizable or (Q, A) has an undetectable mode there)");
+          "imaginary axis: (A, B) not stabilizable or (Q, A) has an undetectable mode there)",
+          SolverFailure::kNoController);
     case 5:
-      throw SolverError("care: no stabilizing solution (U11 singular to working precision)");
+      throw SolverError("care: no stabilizing solution (U11 singular to working precision)",
+                        SolverFailure::kNoController);
     default:
       throw std::logic_error("care: SB02MD returned info " + std::to_string(info));
   }
@@ -154,7 +156,7 @@ CareSolution Finish(const Eigen::Ref<const MatrixXd>& A, const MatrixXd& N,
     if (!(sol.closed_loop_poles[i].real() < 0.0)) {
       std::ostringstream s;
       s << "care: closed loop not stable (pole " << sol.closed_loop_poles[i] << ")";
-      throw SolverError(s.str());
+      throw SolverError(s.str(), SolverFailure::kNoController);
     }
   }
   return sol;

@@ -179,16 +179,18 @@ nlohmann::json EvaluationToJson(const Design& design, const LinearizationOptions
                                     &e.closed_loop),
                  out);
   out["road"] = RoadToJson(design.road);
-  auto coeffs = [](const LinearizedHysteresis& h) {
-    return nlohmann::json{{"C_eq", h.C}, {"K_eq", h.K}};
+  auto coeffs = [](const LinearizedHysteresis& h, double saturation) {
+    return nlohmann::json{{"C_eq", h.C}, {"K_eq", h.K}, {"saturation", saturation}};
   };
   out["linearization"] = {
       {"converged", e.converged},
       {"iterations", e.iterations},
       {"residual", e.residual},
       {"method", ToString(options.method)},
-      {"front", coeffs(e.front)},
-      {"rear", coeffs(e.rear)}};
+      {"stage", ToString(e.stage)},
+      {"continuation_steps", e.continuation_steps},
+      {"front", coeffs(e.front, e.front_saturation)},
+      {"rear", coeffs(e.rear, e.rear_saturation)}};
   nlohmann::json controller = {{"law", ToString(design.control.law)}};
   if (e.gains.active) {
     controller["front_preview_time"] = e.gains.front_horizon;

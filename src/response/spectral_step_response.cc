@@ -99,7 +99,7 @@ void CheckStable(const Eigen::VectorXcd& lambda) {
     if (!(lambda[k].real() < 0.0)) {
       std::ostringstream s;
       s << "response: closed loop not stable (eigenvalue " << lambda[k] << ")";
-      throw SolverError(s.str());
+      throw SolverError(s.str(), SolverFailure::kUnstable);
     }
   }
 }
@@ -170,7 +170,7 @@ struct SpectralImpl {
       try {
         modes = Diagonalize(loop.Ac);
       } catch (const SolverError& e) {
-        throw SolverError(std::string("response: closed loop: ") + e.what());
+        throw SolverError(std::string("response: closed loop: ") + e.what(), e.reason());
       }
     }
     const Eigen::VectorXcd& lambda = modes.lambda;

@@ -36,10 +36,26 @@ struct LinearizationOptions {
 
 const char* ToString(LinearizationOptions::Method method);
 
+// Which stage of the solver reached the fixed point: the direct iteration (options.method),
+// globalized Newton from its best iterate, or continuation in the road roughness.
+enum class FixedPointStage { kDirect, kNewton, kContinuation };
+const char* ToString(FixedPointStage stage);
+
 struct EquivalentLinearSolution {
   bool converged = false;
-  int iterations = 0;             // fixed-point map evaluations
-  double residual = 0;            // final max relative change of (C_f, K_f, C_r, K_r)
+  FixedPointStage stage = FixedPointStage::kDirect;
+  int iterations = 0;             // fixed-point map evaluations, all stages
+  int jacobian_evaluations = 0;   // dG/dx, for the Newton steps
+  int continuation_steps = 0;     // roughness steps of the continuation (0 without it)
+  // sigma_z / z_u per axle, z_u = (A/(beta+gamma))^(1/n) the bound of the true hysteretic
+  // displacement: at the linear start (C = A; the larger axle's) and at the solution. The
+  // closure holds sigma_z below about 0.63 z_u however strong the excitation.
+  double initial_saturation = 0;
+  double front_saturation = 0;
+  double rear_saturation = 0;
+  // Final change of (C_f, K_f, C_r, K_r) on the physical scale: per axle
+  // max(|dC| sigma_v, |dK| sigma_z) / (|C| sigma_v + |K| sigma_z) (docs/method.md §5).
+  double residual = 0;
   std::vector<double> residual_history;
   // How the Riccati equation was solved, one count per iteration (control/riccati.h): the
   // cold start by eigenvectors (or Schur), the rest by chord steps in the previous closed

@@ -171,10 +171,10 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
                : method == "newton" ? LinearizationOptions::Method::kNewton
                                     : LinearizationOptions::Method::kDamped;
     o.tolerance = l.NumberOr("tolerance", o.tolerance);
-    o.max_iterations = l.IntegerOr("max_iterations", o.max_iterations);
+    o.max_iterations = l.IntegerOr("max_iterations", o.max_iterations, NumberRule::Count(1, 100000));
     o.damping = l.NumberOr("damping", o.damping);
     o.anderson_mixing = l.NumberOr("anderson_mixing", o.anderson_mixing);
-    o.anderson_depth = l.IntegerOr("anderson_depth", o.anderson_depth);
+    o.anderson_depth = l.IntegerOr("anderson_depth", o.anderson_depth, NumberRule::Count(1, 10));
     l.Finish();
     if (std::string why; !o.IsValid(&why)) l.Reject(why);
   }

@@ -1,6 +1,7 @@
 #include "spec/json_reader.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <cstdio>
@@ -92,6 +93,18 @@ double CheckNumber(const nlohmann::json& value, const std::string& path, const N
   if (!value.is_number()) Fail(path, value, rule.Describe() + ", found " + TypeName(value));
   const double x = value.get<double>();
   if (!rule.Admits(x)) Fail(path, value, rule.Describe());
+  // An integer literal beyond 2^53 has no exact double: 2^53 + 1 would be read as 2^53 and
+  // two seeds would silently give the same run.
+  constexpr std::uint64_t kExact = std::uint64_t{1} << 53;
+  const bool inexact =
+      value.is_number_unsigned()  ? value.get<std::uint64_t>() > kExact
+      : value.is_number_integer() ? std::abs(value.get<std::int64_t>()) > std::int64_t(kExact)
+                                  : false;
+  if (inexact) {
+    Fail(path, value,
+         rule.Describe() + "; integers beyond 2^53 = 9007199254740992 are not exactly "
+                           "representable");
+  }
   return x;
 }
 

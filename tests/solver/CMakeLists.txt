@@ -1,2 +1,3 @@
 halfcar_add_test(statistical_linearization_test)
 halfcar_add_test(sensitivity_test)
+halfcar_add_test(design_campaign_test)

@@ -4,6 +4,8 @@
 
 #include "control/riccati.h"
 #include "base/errors.h"
+#include "linearization/gaussian_bouc_wen.h"
+#include "support/design_campaign.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -46,7 +48,12 @@ TEST(StatisticalLinearization, AndersonBeatsDampedIterationToTheSameFixedPoint) 
   ASSERT_TRUE(anderson.converged && damped.converged);
   EXPECT_LE(2 * anderson.iterations, damped.iterations)
       << anderson.iterations << " vs " << damped.iterations;
-  EXPECT_NEAR(anderson.front.K, damped.front.K, 1e-9 * std::abs(damped.front.K));
+  // Convergence is tested on the rate scale |C| sigma_v + |K| sigma_z (docs/method.md §5), so
+  // K is known to that scale over sigma_z: here about 200 |K|.
+  const GaussianStrokeStatistics& st = damped.response.front_stroke;
+  const double k_scale = std::abs(damped.front.K) +
+                         std::abs(damped.front.C) * st.velocity_std / st.z_std;
+  EXPECT_NEAR(anderson.front.K, damped.front.K, 1e-9 * k_scale);
   EXPECT_NEAR(anderson.rear.C, damped.rear.C, 1e-9);
   // One cold Riccati solve, every later one warm from the previous iterate, and the cheap
   // routes (eigenvectors cold, chord warm) suffice on this well-conditioned design.
@@ -133,6 +140,73 @@ TEST(StatisticalLinearization, PassiveAndPlainLqrAreSpecialCases) {
   // Plain LQR is worse than preview LQR in its own index.
   const EquivalentLinearSolution preview = SolveEquivalentLinearization(testing::SeedDesign());
   EXPECT_GT(lqr.response.performance_index, preview.response.performance_index);
+}
+
+}  // namespace
+}  // namespace halfcar
+
+namespace halfcar {
+namespace {
+
+// Campaign designs (tests/support/design_campaign.h) that exercise each stage.
+TEST(StatisticalLinearizationStages, StrongHysteresisOnARoughRoadIsReachedByContinuation) {
+  // Initial sigma_z 4.3 times the front spring's bound: Anderson and Newton leave C > 0.
+  const Design d = testing::CampaignDesign(testing::kCampaignSeed, 7);
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  EXPECT_GT(s.initial_saturation, 4.0);
+  EXPECT_EQ(s.stage, FixedPointStage::kContinuation);
+  EXPECT_GE(s.continuation_steps, 2);
+  EXPECT_LE(s.residual, 1e-10);
+  EXPECT_GT(s.front.C, 0.0);
+  EXPECT_GT(s.rear.C, 0.0);
+  // The closure's ceiling, well inside the true bound.
+  EXPECT_LT(s.front_saturation, 0.65);
+  EXPECT_LT(s.rear_saturation, 0.65);
+  // A fixed point by a second route: the map re-applied at the solution's statistics.
+  const LinearizedHysteresis f = LinearizeBoucWen(d.vehicle.front.bouc_wen, s.response.front_stroke);
+  EXPECT_NEAR(f.C, s.front.C, 1e-8 * std::abs(s.front.C));
+}
+
+TEST(StatisticalLinearizationStages, NearlyLinearHysteresisConvergesOnTheRateScale) {
+  // n > 1 at low excitation: the closure's K_f is about -3e-9 1/s, where the Riccati split
+  // is undecidable; K sits on its floor and the relative test on K would never pass.
+  const Design d = testing::CampaignDesign(testing::kCampaignSeed, 142);
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  EXPECT_LE(s.residual, 1e-10);
+  const GaussianStrokeStatistics& st = s.response.front_stroke;
+  const double rate = std::abs(s.front.C) * st.velocity_std;
+  EXPECT_NEAR(s.front.K, -1e-6 * rate / st.z_std, 1e-8 * rate / st.z_std);
+  // K z is a millionth of C v: the floor cannot move the responses by more than that.
+  EXPECT_LE(std::abs(s.front.K) * st.z_std, 1.01e-6 * rate);
+  const LinearizedHysteresis f = LinearizeBoucWen(d.vehicle.front.bouc_wen, st);
+  EXPECT_GT(f.K, s.front.K);  // the closure's own K is smaller still
+}
+
+TEST(StatisticalLinearizationStages, SaturatedHysteresisIsATypedPhysicalFailure) {
+  // Initial sigma_z 1.57 m against a 10 mm bound: no stage solves it.
+  const Design d = testing::CampaignDesign(2, 1840);
+  try {
+    SolveEquivalentLinearization(d);
+    FAIL() << "expected a saturation failure";
+  } catch (const SolverError& e) {
+    EXPECT_EQ(e.reason(), SolverFailure::kSaturated);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the hysteretic displacement saturates"), std::string::npos) << what;
+    EXPECT_NE(what.find("(A/(beta+gamma))^(1/n) = 0.00998 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("use `simulate`"), std::string::npos) << what;
+  }
+}
+
+TEST(StatisticalLinearizationStages, TheBudgetCoversAllStages) {
+  const Design d = testing::CampaignDesign(testing::kCampaignSeed, 7);
+  LinearizationOptions o;
+  o.max_iterations = 30;  // the continuation needs more
+  try {
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d, o);
+    FAIL() << "converged in " << s.iterations;
+  } catch (const SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("in 30 iterations"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

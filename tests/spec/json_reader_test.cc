@@ -326,3 +326,29 @@ TEST(ReadJsonFile, ReadsAWellFormedFile) {
 
 }  // namespace
 }  // namespace halfcar
+
+namespace halfcar {
+namespace {
+
+// 2^53 + 1 has no double: read as 2^53 it would make two seeds one.
+TEST(ObjectReader, IntegersBeyondTwoToThe53AreRejectedNotRounded) {
+  const nlohmann::json object = nlohmann::json::parse(
+      R"({"exact": 9007199254740992, "over": 9007199254740993, "negative": -9007199254740993,
+          "huge": 18446744073709551615})");
+  ObjectReader r(object, "/monte_carlo");
+  const NumberRule seeds = NumberRule::Count(-9007199254740992.0, 9007199254740992.0);
+  EXPECT_EQ(r.Number("exact", seeds), 9007199254740992.0);
+  for (const char* key : {"over", "negative"}) {
+    const std::string what = ErrorOf([&] { r.Number(key, NumberRule::Count(-1e19, 1e19)); });
+    EXPECT_NE(what.find(std::string("/monte_carlo/") + key), std::string::npos) << what;
+    EXPECT_NE(what.find("integers beyond 2^53 = 9007199254740992 are not exactly representable"),
+              std::string::npos)
+        << what;
+  }
+  // Under a narrower rule the rule's own range is the message.
+  const std::string what = ErrorOf([&] { r.Number("huge", NumberRule::Count(1, 100000)); });
+  EXPECT_NE(what.find("expected an integer in [1, 100000]"), std::string::npos) << what;
+}
+
+}  // namespace
+}  // namespace halfcar
