@@ -74,6 +74,21 @@ MapValue EvaluateMap(const Design& d, const Coefficients& x, const Eigen::Matrix
   return v;
 }
 
+// sigma_v, sigma_z and the rate |C| sigma_v + |K| sigma_z of one axle (0 front, 1 rear);
+// `usable` is false where the statistics vanish.
+struct RateScale {
+  double sv, sz, rate;
+  bool usable;
+};
+RateScale AxleRateScale(const Coefficients& x, const Eigen::Matrix4d& stroke_covariance,
+                        int axle) {
+  const int c = 2 * axle, k = c + 1;
+  const double sv = std::sqrt(std::max(stroke_covariance(c, c), 0.0));
+  const double sz = std::sqrt(std::max(stroke_covariance(k, k), 0.0));
+  const double rate = std::abs(x[c]) * sv + std::abs(x[k]) * sz;
+  return {sv, sz, rate, rate > 0.0 && std::isfinite(rate)};
+}
+
 // The change f of (C_f, K_f, C_r, K_r) on the scale of what the coefficients do: per axle,
 // dz/dt = C v + K z changes by at most |dC| sigma_v + |dK| sigma_z against a rate of size
 // |C| sigma_v + |K| sigma_z. A relative test on K alone never passes when the hysteretic
@@ -84,11 +99,9 @@ double PhysicalChange(const Coefficients& x, const Coefficients& f,
   double change = 0.0;
   for (int axle = 0; axle < 2; ++axle) {
     const int c = 2 * axle, k = c + 1;
-    const double sv = std::sqrt(std::max(stroke_covariance(c, c), 0.0));
-    const double sz = std::sqrt(std::max(stroke_covariance(k, k), 0.0));
-    const double rate = std::abs(x[c]) * sv + std::abs(x[k]) * sz;
-    if (rate > 0.0 && std::isfinite(rate)) {
-      change = std::max(change, std::max(std::abs(f[c]) * sv, std::abs(f[k]) * sz) / rate);
+    const RateScale r = AxleRateScale(x, stroke_covariance, axle);
+    if (r.usable) {
+      change = std::max(change, std::max(std::abs(f[c]) * r.sv, std::abs(f[k]) * r.sz) / r.rate);
     } else {
       for (int i : {c, k}) {
         change = std::max(change, std::abs(f[i]) / std::max(std::abs(x[i]), 1e-12));
@@ -98,7 +111,8 @@ double PhysicalChange(const Coefficients& x, const Coefficients& f,
   return change;
 }
 
-// K must stay negative: K >= 0 leaves the hysteretic mode marginal or unstable.
+// K must stay negative (K >= 0 leaves the hysteretic mode marginal or unstable) and C
+// positive (docs/method.md §5: C = E[dg/dv] >= 0 for the true process).
 bool Admissible(const Coefficients& x) {
   return x.allFinite() && x[1] < 0.0 && x[3] < 0.0 && x[0] > 0.0 && x[2] > 0.0;
 }
@@ -244,19 +258,11 @@ Eigen::Vector2d SaturationRatios(const Design& d, const Iterate& p) {
 // function: per axle sigma_v / rate on C and sigma_z / rate on K.
 Coefficients PhysicalWeights(const Iterate& p) {
   Coefficients w;
-  const Eigen::Matrix4d& cov = p.value->stroke_covariance;
   for (int axle = 0; axle < 2; ++axle) {
     const int c = 2 * axle, k = c + 1;
-    const double sv = std::sqrt(std::max(cov(c, c), 0.0));
-    const double sz = std::sqrt(std::max(cov(k, k), 0.0));
-    const double rate = std::abs(p.x[c]) * sv + std::abs(p.x[k]) * sz;
-    if (rate > 0.0 && std::isfinite(rate)) {
-      w[c] = sv / rate;
-      w[k] = sz / rate;
-    } else {
-      w[c] = 1.0 / std::max(std::abs(p.x[c]), 1e-12);
-      w[k] = 1.0 / std::max(std::abs(p.x[k]), 1e-12);
-    }
+    const RateScale r = AxleRateScale(p.x, p.value->stroke_covariance, axle);
+    w[c] = r.usable ? r.sv / r.rate : 1.0 / std::max(std::abs(p.x[c]), 1e-12);
+    w[k] = r.usable ? r.sz / r.rate : 1.0 / std::max(std::abs(p.x[k]), 1e-12);
   }
   return w;
 }

@@ -6,6 +6,9 @@
 // Solved by Anderson acceleration (or plain relaxation) with the Riccati equation warm-started
 // from the previous iterate: chord steps in the modal basis of the previous closed loop
 // (which the response computation has already decomposed), Newton–Kleinman if they stall.
+// When the iteration stalls or leaves C > 0, K < 0: globalized Newton from its best iterate,
+// then continuation in the road roughness; a design none of them solves with sigma_z beyond
+// the Bouc–Wen bound is reported as saturated (docs/method.md §5, §11).
 #include <string>
 #include <vector>
 
