@@ -35,8 +35,21 @@ std::vector<std::string> SplitCells(const std::string& line) {
   throw InputError(where + ": " + value + " is not allowed (expected " + expected + ")");
 }
 
+// A cell or header as the message shows it: cut at 40 characters, bytes outside printable
+// ASCII as \xNN, so that a binary file still gives one readable line.
 std::string Quote(const std::string& s) {
-  return "\"" + (s.size() > 40 ? s.substr(0, 37) + "..." : s) + "\"";
+  std::string shown;
+  for (unsigned char c : s.size() > 40 ? s.substr(0, 37) : s) {
+    if (c >= 0x20 && c < 0x7f) {
+      shown += static_cast<char>(c);
+    } else {
+      static const char kHex[] = "0123456789abcdef";
+      shown += "\\x";
+      shown += kHex[c >> 4];
+      shown += kHex[c & 15];
+    }
+  }
+  return "\"" + shown + (s.size() > 40 ? "..." : "") + "\"";
 }
 
 bool ParseDouble(const std::string& text, double* value) {
@@ -114,6 +127,10 @@ LoopData ParseLoopCsv(std::istream& in, const std::string& source, const LoopCol
     ++line_number;
     const std::string t = Trim(line);
     if (t.empty() || t[0] == '#') continue;
+    if (loop.size() == kMaxLoopSamples) {
+      FailAt(source, line_number, 0, "more than " + std::to_string(kMaxLoopSamples) + " samples",
+             "a loop of at most that many; decimate the recording");
+    }
     const std::vector<std::string> cells = SplitCells(t);
     if (cells.size() != header.size()) {
       FailAt(source, line_number, std::min(cells.size(), header.size()) + 1,

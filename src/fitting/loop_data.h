@@ -28,12 +28,16 @@ struct LoopData {
 
 // Fewest samples accepted in a loop; fewer cannot resolve a hysteresis cycle.
 inline constexpr size_t kMinLoopSamples = 20;
+// Most samples accepted: a few cycles at 1 kHz are 10^4; beyond 10^6 the file is a whole
+// recording, read to fail early instead of fitting for hours.
+inline constexpr size_t kMaxLoopSamples = 1000000;
 
 // Parses CSV text. `source` names the input in errors, which read
 //   loop1.csv:17:3: "abc" is not allowed (expected a finite number in column "F")
 // Checks: header has the named columns, every row has all cells, every needed cell is a
 // finite number, time strictly increases, and the displacement covers at least one full
-// cycle (out and back, see CountDisplacementReversals) in at least kMinLoopSamples samples.
+// cycle (out and back, see CountDisplacementReversals) in kMinLoopSamples to kMaxLoopSamples
+// samples.
 LoopData ParseLoopCsv(std::istream& in, const std::string& source, const LoopColumns& columns);
 
 // Opens `file` and parses it; a missing file is an InputError naming it.

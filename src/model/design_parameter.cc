@@ -1,5 +1,7 @@
 #include "model/design_parameter.h"
 
+#include "model/bouc_wen.h"
+
 namespace halfcar {
 
 namespace {
@@ -137,6 +139,33 @@ const char* UnitOf(DesignField field) {
     case DesignField::kWeightControlForce: return "1/N²";
   }
   return "?";
+}
+
+NumberRule RangeOf(DesignField field) {
+  const auto open_above_zero = [](double upper) { return NumberRule{0.0, upper, true, false}; };
+  switch (field) {
+    case DesignField::kSprungMass: return NumberRule::Closed(1.0, 1e6);
+    case DesignField::kPitchInertia: return NumberRule::Closed(1e-2, 1e8);
+    case DesignField::kCgDistance: return open_above_zero(50.0);
+    case DesignField::kUnsprungMass: return NumberRule::Closed(1e-2, 1e5);
+    case DesignField::kTyreStiffness: return NumberRule::Closed(1e2, 1e9);
+    case DesignField::kDamping: return NumberRule::Closed(0.0, 1e7);
+    case DesignField::kStiffness: return open_above_zero(1e9);
+    case DesignField::kAlpha: return NumberRule::Closed(0.0, 1.0);
+    case DesignField::kBoucWenA: return open_above_zero(1e3);
+    // beta and gamma scale |z|^n, so their size goes with n (1e40 m^-20 is a 1 cm bound at
+    // n = 20); the limit only keeps beta + gamma and the closure's moments finite.
+    case DesignField::kBoucWenBeta: return NumberRule::Closed(-1e100, 1e100);
+    case DesignField::kBoucWenGamma: return NumberRule::Closed(-1e100, 1e100);
+    case DesignField::kBoucWenN: return NumberRule::Closed(1.0, kMaxBoucWenExponent);
+    case DesignField::kRoughness: return open_above_zero(0.1);
+    case DesignField::kSpeed: return open_above_zero(150.0);
+    case DesignField::kPreviewDistance: return NumberRule::Closed(0.0, 500.0);
+    case DesignField::kWeightTyreDeflection: return NumberRule::Closed(0.0, 1e10);
+    case DesignField::kWeightSuspensionStroke: return NumberRule::Closed(0.0, 1e10);
+    case DesignField::kWeightControlForce: return NumberRule::Closed(1e-16, 1e6);
+  }
+  return NumberRule::Any();
 }
 
 }  // namespace halfcar

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "base/number_rule.h"
 #include "model/design.h"
 
 namespace halfcar {
@@ -39,5 +40,11 @@ std::vector<DesignParameter> AllDesignParameters();
 std::string Describe(DesignParameter parameter);
 // The field's SI unit, for axis labels ("N s/m", "-" for dimensionless).
 const char* UnitOf(DesignField field);
+
+// The values a spec may give the field (docs/spec.md, "Ranges"): every road vehicle from a
+// scale model to a 100 t truck, with margin. The bounds keep the numerics in the double range
+// (a mass of 1e-300 kg or a weight of 1e300 leaves the Riccati solver nothing to work with);
+// inside them a design that still has no equivalent-linear solution fails with a reason.
+NumberRule RangeOf(DesignField field);
 
 }  // namespace halfcar

@@ -4,19 +4,19 @@
 #include <filesystem>
 #include <set>
 
+#include "model/design_parameter.h"
 #include "model/iso8608_road_class.h"
 
 namespace halfcar {
 
 namespace {
 
-
 BoucWenParameters ReadBoucWen(ObjectReader r) {
   BoucWenParameters p;
-  p.A = r.Number("A", NumberRule::Positive());
-  p.beta = r.Number("beta", NumberRule::Any());
-  p.gamma = r.Number("gamma", NumberRule::Any());
-  p.n = r.Number("n", NumberRule::Closed(1.0, kMaxBoucWenExponent));
+  p.A = r.Number("A", RangeOf(DesignField::kBoucWenA));
+  p.beta = r.Number("beta", RangeOf(DesignField::kBoucWenBeta));
+  p.gamma = r.Number("gamma", RangeOf(DesignField::kBoucWenGamma));
+  p.n = r.Number("n", RangeOf(DesignField::kBoucWenN));
   r.Finish();
   // The law saturates (bounded z) only if beta + gamma > 0; gamma < |beta| breaks the
   // Gaussian closure's physical meaning but is still a valid law, so only require
@@ -42,9 +42,9 @@ void ReadSpringFromFit(ObjectReader& r, const std::string& base_dir, AxleParamet
   const std::string where = file.string() + "#";
   ObjectReader root(fit, where);
   ObjectReader suspension = root.Object("suspension");
-  a->stiffness = suspension.Number("stiffness", NumberRule::Positive());
-  a->alpha = suspension.Number("alpha", NumberRule::Closed(0.0, 1.0));
-  a->damping = suspension.Number("damping", NumberRule::NonNegative());
+  a->stiffness = suspension.Number("stiffness", RangeOf(DesignField::kStiffness));
+  a->alpha = suspension.Number("alpha", RangeOf(DesignField::kAlpha));
+  a->damping = suspension.Number("damping", RangeOf(DesignField::kDamping));
   suspension.Finish();
   a->bouc_wen = ReadBoucWen(root.Object("bouc_wen"));
 }
@@ -54,16 +54,16 @@ void ReadSpringFromFit(ObjectReader& r, const std::string& base_dir, AxleParamet
 // measured spring).
 AxleParameters ReadAxle(ObjectReader r, const std::string& base_dir) {
   AxleParameters a;
-  a.cg_distance = r.Number("cg_distance", NumberRule::Positive());
-  a.unsprung_mass = r.Number("unsprung_mass", NumberRule::Positive());
-  a.tyre_stiffness = r.Number("tyre_stiffness", NumberRule::Positive());
+  a.cg_distance = r.Number("cg_distance", RangeOf(DesignField::kCgDistance));
+  a.unsprung_mass = r.Number("unsprung_mass", RangeOf(DesignField::kUnsprungMass));
+  a.tyre_stiffness = r.Number("tyre_stiffness", RangeOf(DesignField::kTyreStiffness));
   const bool from_fit = r.Has("from_fit");
   if (from_fit) ReadSpringFromFit(r, base_dir, &a);
-  if (!from_fit || r.Has("damping")) a.damping = r.Number("damping", NumberRule::NonNegative());
-  if (!from_fit || r.Has("stiffness")) a.stiffness = r.Number("stiffness", NumberRule::Positive());
-  if (!from_fit || r.Has("alpha")) a.alpha = r.Number("alpha", NumberRule::Closed(0.0, 1.0));
+  if (!from_fit || r.Has("damping")) a.damping = r.Number("damping", RangeOf(DesignField::kDamping));
+  if (!from_fit || r.Has("stiffness")) a.stiffness = r.Number("stiffness", RangeOf(DesignField::kStiffness));
+  if (!from_fit || r.Has("alpha")) a.alpha = r.Number("alpha", RangeOf(DesignField::kAlpha));
   if (!from_fit || r.Has("bouc_wen")) a.bouc_wen = ReadBoucWen(r.Object("bouc_wen"));
-  if (r.Has("rattle_space")) a.rattle_space = r.Number("rattle_space", NumberRule::Positive());
+  if (r.Has("rattle_space")) a.rattle_space = r.Number("rattle_space", NumberRule{0.0, 10.0, true, false});
   r.Finish();
   return a;
 }
@@ -104,9 +104,9 @@ std::vector<BodyPoint> ReadPoints(ObjectReader& v, const VehicleParameters& vehi
 
 AxleWeights ReadWeights(ObjectReader r) {
   AxleWeights w;
-  w.tyre_deflection = r.Number("tyre_deflection", NumberRule::NonNegative());
-  w.suspension_stroke = r.Number("suspension_stroke", NumberRule::NonNegative());
-  w.control_force = r.Number("control_force", NumberRule::Positive());
+  w.tyre_deflection = r.Number("tyre_deflection", RangeOf(DesignField::kWeightTyreDeflection));
+  w.suspension_stroke = r.Number("suspension_stroke", RangeOf(DesignField::kWeightSuspensionStroke));
+  w.control_force = r.Number("control_force", RangeOf(DesignField::kWeightControlForce));
   r.Finish();
   return w;
 }
@@ -118,8 +118,8 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
   Design& d = spec.design;
   {
     ObjectReader v = root.Object("vehicle");
-    d.vehicle.sprung_mass = v.Number("sprung_mass", NumberRule::Positive());
-    d.vehicle.pitch_inertia = v.Number("pitch_inertia", NumberRule::Positive());
+    d.vehicle.sprung_mass = v.Number("sprung_mass", RangeOf(DesignField::kSprungMass));
+    d.vehicle.pitch_inertia = v.Number("pitch_inertia", RangeOf(DesignField::kPitchInertia));
     d.vehicle.front = ReadAxle(v.Object("front"), base_dir);
     d.vehicle.rear = ReadAxle(v.Object("rear"), base_dir);
     if (v.Has("points")) d.vehicle.points = ReadPoints(v, d.vehicle);
@@ -142,9 +142,9 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
           r.Choice("iso8608_class", {"A", "B", "C", "D", "E", "F", "G", "H"});
       d.road.roughness = *Iso8608Roughness(d.road.iso8608_class);
     } else {
-      d.road.roughness = r.Number("roughness", NumberRule::Positive());
+      d.road.roughness = r.Number("roughness", RangeOf(DesignField::kRoughness));
     }
-    d.road.speed = r.Number("speed", NumberRule::Positive());
+    d.road.speed = r.Number("speed", RangeOf(DesignField::kSpeed));
     r.Finish();
   }
   {
@@ -153,7 +153,7 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
     d.control.law = law == "passive" ? ControlLaw::kPassive : ControlLaw::kPreviewLqr;
     // Preview and weights are validated whenever present, so that switching a spec to
     // passive needs no other edit; they are required only by preview_lqr.
-    d.control.preview_distance = c.NumberOr("preview_distance", 0.0, NumberRule::NonNegative());
+    d.control.preview_distance = c.NumberOr("preview_distance", 0.0, RangeOf(DesignField::kPreviewDistance));
     d.control.wheelbase_preview = c.BooleanOr("wheelbase_preview", true);
     if (d.control.law == ControlLaw::kPreviewLqr || c.Has("weights")) {
       ObjectReader w = c.Object("weights");

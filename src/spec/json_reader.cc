@@ -257,31 +257,109 @@ void ObjectReader::Reject(const std::string& why) const {
   throw AtPath(path, rest);
 }
 
+namespace {
+
+// Deeper than any spec needs (a study nests about 6 levels); the limit keeps recursive walks
+// over the document (file references, rendering) far from the stack's end.
+constexpr int kMaxJsonDepth = 64;
+
+// A spec, even one listing a 10^5-point sweep, is a few MiB.
+constexpr size_t kMaxJsonFileBytes = size_t{256} << 20;
+
+// nlohmann's message after its "[json.exception.…] " prefix.
+std::string WithoutPrefix(const std::string& what) {
+  const auto pos = what.find("] ");
+  return pos == std::string::npos ? what : what.substr(pos + 2);
+}
+
+// "line L, column C" of byte `offset` in `text`, counted as nlohmann counts them (1-based).
+std::string LineColumn(std::string_view text, size_t offset) {
+  offset = std::min(offset, text.size());
+  size_t line = 1, column = 1;
+  for (size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// A SAX pass that only records where the parser gave up. The DOM parser's out-of-range error
+// (a number beyond the double range) carries no position; the SAX event does.
+class ErrorPosition final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  size_t offset = 0;
+  std::string token;
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const nlohmann::detail::exception&) override {
+    offset = position;
+    token = last_token;
+    return false;
+  }
+};
+
+}  // namespace
+
+nlohmann::json ParseJsonText(std::string_view text, const std::string& source) {
+  const auto depth_limit = [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+    if (depth >= kMaxJsonDepth) {  // `depth` counts the containers around this event
+      throw InputError(source + ": malformed JSON: nested deeper than " +
+                       std::to_string(kMaxJsonDepth) + " levels (a spec needs fewer than 10)");
+    }
+    return true;
+  };
+  try {
+    return nlohmann::json::parse(text, depth_limit);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann's text already reads "parse error at line 3, column 5: ...".
+    throw InputError(source + ": malformed JSON: " + WithoutPrefix(e.what()));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // out_of_range.406: a number such as 1e999 that no double holds.
+    ErrorPosition where;
+    nlohmann::json::sax_parse(text, &where);
+    const size_t start = where.offset >= where.token.size() ? where.offset - where.token.size() : 0;
+    throw InputError(source + ": malformed JSON: " + WithoutPrefix(e.what()) + " at " +
+                     LineColumn(text, start) + " (numbers must be finite doubles)");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": malformed JSON: " + WithoutPrefix(e.what()));
+  }
+}
+
 nlohmann::json ReadJsonFile(const std::string& file) {
-  // A directory opens as a stream but fails on the first read, inside the parser.
+  // A directory opens as a stream but fails on the first read.
   std::error_code ignored;
   if (std::filesystem::is_directory(file, ignored)) {
     throw InputError(file + ": cannot open file (a directory, not a JSON file)");
   }
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open file (missing or unreadable)");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::ios_base::failure& e) {
-    throw InputError(file + ": cannot read file (" + e.what() + ")");
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
-    auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw InputError(file + ": malformed JSON: " + what);
-  } catch (const nlohmann::json::exception& e) {
-    // e.g. out_of_range.406 for 1e999: JSON numbers here must be finite doubles.
-    std::string what = e.what();
-    auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw InputError(file + ": malformed JSON: " + what + " (numbers must be finite)");
+  // Read in blocks up to a cap, so that a device or a runaway pipe cannot exhaust memory.
+  std::string text;
+  char block[65536];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    text.append(block, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxJsonFileBytes) {
+      throw InputError(file + ": too large for a spec (more than " +
+                       std::to_string(kMaxJsonFileBytes >> 20) + " MiB)");
+    }
   }
+  if (in.bad()) throw InputError(file + ": cannot read file");
+  return ParseJsonText(text, file);
 }
 
 std::string ResolveSpecPath(const std::string& name, const std::string& base_dir) {

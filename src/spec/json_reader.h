@@ -79,7 +79,13 @@ class ObjectReader {
 // Checks a JSON value as a number under `rule` (not NaN, not Inf, in range).
 double CheckNumber(const nlohmann::json& value, const std::string& path, const NumberRule& rule);
 
-// Parses a file; a missing file or a syntax error is an InputError naming the file.
+// Parses JSON text; a syntax error, a number beyond the double range or nesting deeper than 64
+// levels is an InputError that names `source` and, where the parser knows it, the line and
+// column.
+nlohmann::json ParseJsonText(std::string_view text, const std::string& source);
+
+// Reads and parses a file; a missing or unreadable file, or one beyond 256 MiB, is an
+// InputError naming it.
 nlohmann::json ReadJsonFile(const std::string& file);
 
 // A file named in a spec: absolute as written, else relative to `base_dir` (the spec file's

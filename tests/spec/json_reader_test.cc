@@ -309,13 +309,36 @@ TEST(ReadJsonFile, SyntaxErrorNamesFileLineAndColumn) {
   std::filesystem::remove(file);
 }
 
-TEST(ReadJsonFile, OverflowingNumberIsMalformed) {
-  const std::string file = testing::WriteTempFile("overflow.json", R"({"roughness": 1e999})");
+TEST(ReadJsonFile, OverflowingNumberIsMalformedAtItsLineAndColumn) {
+  // The number starts at the 9th character of line 2; a string holding the same digits
+  // earlier in the file must not mislead the position.
+  const std::string file = testing::WriteTempFile(
+      "overflow.json", "{\"note\": \"1e999\",\n  \"a\": [1e999]}");
   const std::string message = ErrorOf([&] { ReadJsonFile(file); });
-  EXPECT_EQ(message.rfind(file + ": malformed JSON: ", 0), 0u) << message;
-  EXPECT_NE(message.find("1e999"), std::string::npos) << message;
-  EXPECT_NE(message.find("(numbers must be finite)"), std::string::npos) << message;
+  EXPECT_EQ(message, file + ": malformed JSON: number overflow parsing '1e999' at line 2, "
+                            "column 9 (numbers must be finite doubles)");
+  EXPECT_EQ(ErrorOf([] { ParseJsonText("-2e400", "x.json"); }),
+            "x.json: malformed JSON: number overflow parsing '-2e400' at line 1, column 1 "
+            "(numbers must be finite doubles)");
   std::filesystem::remove(file);
+}
+
+TEST(ParseJsonText, NestingIsLimitedBeforeAnyRecursiveWalk) {
+  const std::string deep = std::string(65, '[') + std::string(65, ']');
+  EXPECT_EQ(ErrorOf([&] { ParseJsonText(deep, "deep.json"); }),
+            "deep.json: malformed JSON: nested deeper than 64 levels (a spec needs fewer than 10)");
+  const std::string fine = std::string(64, '[') + std::string(64, ']');
+  EXPECT_NO_THROW(ParseJsonText(fine, "fine.json"));
+  // A million levels fail the same way instead of exhausting the stack.
+  EXPECT_NE(ErrorOf([] { ParseJsonText(std::string(1000000, '['), "m.json"); }).find("nested"),
+            std::string::npos);
+}
+
+TEST(ParseJsonText, ByteOrderMarkIsSkippedAndTruncationIsASyntaxError) {
+  EXPECT_EQ(ParseJsonText("\xEF\xBB\xBF{\"a\": 1}", "bom.json"), json::parse(R"({"a": 1})"));
+  EXPECT_EQ(ErrorOf([] { ParseJsonText("{\"a\": [1, 2", "cut.json"); })
+                .rfind("cut.json: malformed JSON: parse error at line 1, column 12: ", 0),
+            0u);
 }
 
 TEST(ReadJsonFile, ReadsAWellFormedFile) {
