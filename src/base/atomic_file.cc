@@ -1,5 +1,7 @@
 #include "base/atomic_file.h"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -18,13 +20,18 @@ void WriteFileAtomically(const std::string& file, const std::string& text) {
   const fs::path temp = target.string() + ".partial";
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(file + ": cannot write file");
+    if (!out) {
+      throw InputError(file + ": cannot write file (" + std::strerror(errno) + ")");
+    }
+    errno = 0;
     out << text;
     out.flush();
-    if (!out) {
-      out.close();
+    const int error = errno;
+    out.close();
+    // A full disk shows at the flush or the close; either way the target is left as it was.
+    if (out.fail()) {
       fs::remove(temp);
-      throw InputError(file + ": write failed");
+      throw InputError(file + ": write failed (" + std::strerror(error ? error : errno) + ")");
     }
   }
   std::error_code ec;

@@ -5,11 +5,37 @@
 
 namespace halfcar {
 
+// `text` on one line: control characters (a newline in a JSON key or a file name, say) as
+// \n, \r, \t or \xNN, so that every message stays the one line the CLI promises.
+inline std::string OneLine(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c != 0x7f) {
+      out += ch;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      static const char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
 // Bad input: malformed or out-of-range spec, missing file, bad CSV. The message is one line
 // naming where (JSON path, file:line:column or CLI option), the value and what is allowed.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(OneLine(what)) {}
+  explicit InputError(const char* what) : InputError(std::string(what)) {}
 
   // "<pointer>: <rest>" about the value at a JSON Pointer of the spec ("" the document
   // itself, written "/"), which pointer() then returns.
@@ -55,7 +81,7 @@ inline const char* ToString(SolverFailure reason) {
 class SolverError : public std::runtime_error {
  public:
   explicit SolverError(const std::string& what, SolverFailure reason = SolverFailure::kNumerical)
-      : std::runtime_error(what), reason_(reason) {}
+      : std::runtime_error(OneLine(what)), reason_(reason) {}
   SolverFailure reason() const { return reason_; }
 
  private:

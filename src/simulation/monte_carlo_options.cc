@@ -23,7 +23,7 @@ int MonteCarloOptions::transient_steps() const {
 
 bool MonteCarloOptions::IsValid(std::string* why,
                                 const std::function<bool(std::string_view)>& given) const {
-  if (!CheckSetting("realizations", realizations, NumberRule::Count(2, 1e7), why) ||
+  if (!CheckSetting("realizations", realizations, NumberRule::Count(2, 1e6), why) ||
       !CheckSetting("duration", duration, {0.0, 1e6, true, false}, why) ||
       !CheckSetting("time_step", time_step, {0.0, 0.1, true, false}, why) ||
       !CheckSetting("transient", transient, NumberRule::NonNegative(), why) ||
@@ -42,8 +42,11 @@ bool MonteCarloOptions::IsValid(std::string* why,
   std::ostringstream s;
   s.precision(12);
   const double ratio = duration / time_step;
-  if (std::abs(ratio - std::round(ratio)) > 1e-6 * std::max(1.0, ratio) || ratio > 2e9) {
-    s << "a step dividing duration = " << duration << " s into at most 2e9 whole steps";
+  // A realization keeps its road inputs for the whole run (about 64 B per step and thread), so
+  // the step count is what bounds the memory: 2e7 steps are about 1.3 GB per thread.
+  if (std::abs(ratio - std::round(ratio)) > 1e-6 * std::max(1.0, ratio) || ratio > kMaxSteps) {
+    s << "a step dividing duration = " << duration << " s into at most " << kMaxSteps
+      << " whole steps (a realization's road inputs are kept in memory, about 64 B per step)";
     return fail("time_step", time_step, s.str());
   }
   if (!(transient < duration - time_step * 0.5)) {

@@ -31,7 +31,9 @@ struct MonteCarloOptions {
   int steps() const;           // duration / time_step
   int transient_steps() const; // first step that enters the statistics
 
-  // Ranges of every field and their couplings: time_step divides duration into at most 2e9
+  // Most time steps in one realization (duration / time_step).
+  static constexpr double kMaxSteps = 2e7;
+  // Ranges of every field and their couplings: time_step divides duration into at most 2e7
   // whole steps, at least one step follows the transient, and the road cut-off lies below the
   // Nyquist frequency of the time step. On failure *why names the field by its spec key
   // ("transient: 100 is not allowed (expected ...)"). A coupling blames the field `given`

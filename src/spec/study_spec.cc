@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +17,34 @@
 namespace halfcar {
 
 namespace {
+
+// "(at most N ...)": why a study's evaluations are limited and what to do instead.
+std::string EvaluationLimitText() {
+  return "(a study may ask for at most " + std::to_string(kMaxStudyEvaluations) +
+         " evaluations: each is kept in memory while it runs, about 50 kB; split it into "
+         "several studies)";
+}
+
+// The most evaluations the study can ask for: the sweep's designs, or the optimizers' budgets.
+double EvaluationsAtMost(const StudySpec& spec) {
+  switch (spec.kind) {
+    case StudyKind::kSweep: {
+      double designs = spec.grid ? 1.0 : static_cast<double>(spec.variables.front().values.size());
+      if (spec.grid) {
+        for (const auto& v : spec.variables) designs *= static_cast<double>(v.values.size());
+      }
+      return designs;
+    }
+    case StudyKind::kOptimize:
+      return double(spec.optimizer.max_evaluations) *
+             double(spec.for_each ? spec.for_each->values.size() : 1);
+    case StudyKind::kPareto:
+      return spec.pareto.method == ParetoMethod::kNsga2
+                 ? double(spec.pareto.points) * (double(spec.pareto.generations) + 1.0)
+                 : double(spec.pareto.points) * double(spec.pareto.optimizer.max_evaluations);
+  }
+  return 0;
+}
 
 
 const std::vector<std::string> kDesignBlocks = {"vehicle", "road", "control", "linearization"};
@@ -77,6 +107,10 @@ StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
   }
   if (spec.kind == StudyKind::kSweep) {
     v.values = NumberArray(r, "values");
+    if (v.values.size() > kMaxStudyEvaluations) {
+      throw AtPath(r.PathOf("values"), std::to_string(v.values.size()) + " values are too many " +
+                                           EvaluationLimitText());
+    }
     for (size_t i = 0; i < v.values.size(); ++i) {
       CheckDesignAccepts(spec, v.path, v.values[i], r.PathOf("values") + "/" + std::to_string(i));
     }
@@ -454,6 +488,12 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   }
   s.Finish();
   root.Finish();
+  if (const double n = EvaluationsAtMost(spec); n > double(kMaxStudyEvaluations)) {
+    std::ostringstream count;
+    count << std::setprecision(6) << n;
+    throw AtPath("/study", "up to " + count.str() + " evaluations are too many " +
+                               EvaluationLimitText());
+  }
   return spec;
 }
 

@@ -63,6 +63,10 @@ struct MonteCarloFigures {
   std::string psd_figure;            // file stem of the road PSD figure (empty: none)
 };
 
+// Most evaluations one study may ask for (sweep designs, optimizer budgets): every record is
+// kept in memory while the study runs (about 50 kB each), so 10^5 stay within a few GB.
+inline constexpr size_t kMaxStudyEvaluations = 100000;
+
 struct StudySpec {
   std::string name;
   StudyKind kind = StudyKind::kSweep;

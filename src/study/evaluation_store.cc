@@ -2,6 +2,10 @@
 
 #include <sqlite3.h>
 
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+
 #include "base/errors.h"
 #include "base/version.h"
 
@@ -42,31 +46,138 @@ std::string Text(sqlite3_stmt* stmt, int column) {
 // halfcar (whose solver may give other numbers) is never reused, only recomputed.
 std::string Key(const std::string& design) { return std::string(kVersion) + "\n" + design; }
 
+// The layout this code writes (PRAGMA user_version): 2 added the checksum column.
+constexpr int kSchemaVersion = 2;
+
+// FNV-1a over a record's fields: SQLite checks its pages' structure, not their content, so a
+// flipped byte inside a stored number would otherwise come back as a wrong result.
+std::int64_t Checksum(const std::string& key, const StoredEvaluation& e) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto mix = [&](const void* data, size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) h = (h ^ bytes[i]) * 0x100000001b3ULL;
+  };
+  const std::uint64_t sizes[3] = {key.size(), e.reason.size(), e.output.size()};
+  mix(sizes, sizeof sizes);
+  mix(key.data(), key.size());
+  mix(e.reason.data(), e.reason.size());
+  mix(e.output.data(), e.output.size());
+  const unsigned char ok = e.ok ? 1 : 0;
+  mix(&ok, 1);
+  mix(&e.wall_time, sizeof e.wall_time);
+  std::int64_t signed_h;
+  std::memcpy(&signed_h, &h, sizeof h);
+  return signed_h;
+}
+
+int UserVersion(sqlite3* db, const std::string& file) {
+  Statement s(db, "PRAGMA user_version", file);
+  return sqlite3_step(s.get()) == SQLITE_ROW ? sqlite3_column_int(s.get(), 0) : 0;
+}
+
+// "" if the database's pages are sound; what is wrong otherwise.
+std::string IntegrityProblem(sqlite3* db) {
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db, "PRAGMA quick_check", -1, &stmt, nullptr) != SQLITE_OK) {
+    return sqlite3_errmsg(db);
+  }
+  std::string problem;
+  const int rc = sqlite3_step(stmt);
+  if (rc == SQLITE_ROW) {
+    const unsigned char* text = sqlite3_column_text(stmt, 0);
+    const std::string first = text ? reinterpret_cast<const char*>(text) : "";
+    if (first != "ok") problem = first;
+  } else {
+    problem = sqlite3_errmsg(db);
+  }
+  sqlite3_finalize(stmt);
+  return problem;
+}
+
+// The first of <file>.damaged, <file>.damaged.2, ... that does not exist.
+std::filesystem::path SetAsideName(const std::string& file) {
+  std::filesystem::path candidate = file + ".damaged";
+  for (int i = 2; std::filesystem::exists(candidate); ++i) {
+    candidate = file + ".damaged." + std::to_string(i);
+  }
+  return candidate;
+}
+
 }  // namespace
 
 EvaluationStore::EvaluationStore(const std::string& file) : file_(file) {
-  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
+  std::string problem = Open();
+  if (problem.empty()) return;
+  // A damaged store (truncated, overwritten, not a database) is moved aside with its journal
+  // and a new one begun: its records are recomputed, none is trusted.
+  namespace fs = std::filesystem;
+  const fs::path aside = SetAsideName(file_);
+  std::error_code ec;
+  fs::rename(file_, aside, ec);
+  if (ec) {
+    throw InputError(file_ + ": the evaluation store is damaged (" + problem +
+                     ") and cannot be moved aside (" + ec.message() + ")");
+  }
+  for (const char* suffix : {"-wal", "-shm"}) fs::remove(file_ + suffix, ec);
+  recovery_ = "the evaluation store was damaged (" + problem + "); set aside as " +
+              aside.filename().string() + ", its evaluations are recomputed";
+  if (problem = Open(); !problem.empty()) {
+    throw InputError(file_ + ": cannot open the evaluation store: " + problem);
+  }
+}
+
+std::string EvaluationStore::Open() {
+  if (sqlite3_open_v2(file_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
                       nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
-    throw InputError(file + ": cannot open the evaluation store: " + message);
+    throw InputError(file_ + ": cannot open the evaluation store: " + message);
   }
-  try {
-    sqlite3_busy_timeout(db_, 5000);
-    // WAL: a killed writer never leaves a half-applied transaction; NORMAL synchronous is
-    // durable against process death (not power loss), which is what resuming needs.
-    Exec(db_, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", file_);
-    Exec(db_,
-         "CREATE TABLE IF NOT EXISTS evaluations ("
-         " design TEXT PRIMARY KEY, ok INTEGER NOT NULL, reason TEXT NOT NULL,"
-         " output TEXT NOT NULL, wall_time REAL NOT NULL)",
-         file_);
-  } catch (...) {
+  const auto close = [&] {
     sqlite3_close(db_);
     db_ = nullptr;
+  };
+  sqlite3_busy_timeout(db_, 5000);
+  // WAL: a killed writer never leaves a half-applied transaction; NORMAL synchronous is
+  // durable against process death (not power loss), which is what resuming needs. A file
+  // that is not a database fails here ("file is not a database").
+  char* error = nullptr;
+  if (sqlite3_exec(db_, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", nullptr, nullptr,
+                   &error) != SQLITE_OK) {
+    const int code = sqlite3_errcode(db_);
+    const std::string message = error ? error : sqlite3_errmsg(db_);
+    sqlite3_free(error);
+    close();
+    if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) return message;
+    throw InputError(file_ + ": cannot open the evaluation store: " + message);
+  }
+  if (std::string problem = IntegrityProblem(db_); !problem.empty()) {
+    close();
+    return problem;
+  }
+  try {
+    // One write transaction, so that a process opening the store at the same time sees either
+    // no table or the whole layout, never an unversioned one it would take for an old layout.
+    // A sound store of this layout needs no write (a reader may open it while a run writes).
+    if (UserVersion(db_, file_) == kSchemaVersion) return "";
+    Exec(db_, "BEGIN IMMEDIATE", file_);
+    if (UserVersion(db_, file_) != kSchemaVersion) {
+      // A new file, or an older layout whose records carry no checksum: recomputed.
+      Exec(db_, "DROP TABLE IF EXISTS evaluations", file_);
+      Exec(db_,
+           "CREATE TABLE evaluations ("
+           " design TEXT PRIMARY KEY, ok INTEGER NOT NULL, reason TEXT NOT NULL,"
+           " output TEXT NOT NULL, wall_time REAL NOT NULL, checksum INTEGER NOT NULL)",
+           file_);
+      Exec(db_, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str(), file_);
+    }
+    Exec(db_, "COMMIT", file_);
+  } catch (...) {
+    close();
     throw;
   }
+  return "";
 }
 
 EvaluationStore::~EvaluationStore() {
@@ -80,7 +191,8 @@ EvaluationStore::~EvaluationStore() {
 
 std::optional<StoredEvaluation> EvaluationStore::Find(const std::string& design) const {
   std::lock_guard lock(mutex_);
-  Statement s(db_, "SELECT ok, reason, output, wall_time FROM evaluations WHERE design = ?",
+  Statement s(db_,
+              "SELECT ok, reason, output, wall_time, checksum FROM evaluations WHERE design = ?",
               file_);
   const std::string key = Key(design);
   sqlite3_bind_text(s.get(), 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
@@ -92,6 +204,10 @@ std::optional<StoredEvaluation> EvaluationStore::Find(const std::string& design)
   e.reason = Text(s.get(), 1);
   e.output = Text(s.get(), 2);
   e.wall_time = sqlite3_column_double(s.get(), 3);
+  if (sqlite3_column_int64(s.get(), 4) != Checksum(key, e)) {
+    ++damaged_records_;  // recomputed, and overwritten when the new result is stored
+    return std::nullopt;
+  }
   return e;
 }
 
@@ -117,8 +233,8 @@ void EvaluationStore::WriteLocked(const std::string& design, const StoredEvaluat
     open_transaction_ = true;
   }
   Statement s(db_,
-              "INSERT OR REPLACE INTO evaluations (design, ok, reason, output, wall_time)"
-              " VALUES (?, ?, ?, ?, ?)",
+              "INSERT OR REPLACE INTO evaluations (design, ok, reason, output, wall_time, checksum)"
+              " VALUES (?, ?, ?, ?, ?, ?)",
               file_);
   const std::string key = Key(design);
   sqlite3_bind_text(s.get(), 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
@@ -126,6 +242,7 @@ void EvaluationStore::WriteLocked(const std::string& design, const StoredEvaluat
   sqlite3_bind_text(s.get(), 3, e.reason.data(), static_cast<int>(e.reason.size()), SQLITE_STATIC);
   sqlite3_bind_text(s.get(), 4, e.output.data(), static_cast<int>(e.output.size()), SQLITE_STATIC);
   sqlite3_bind_double(s.get(), 5, e.wall_time);
+  sqlite3_bind_int64(s.get(), 6, Checksum(key, e));
   if (sqlite3_step(s.get()) != SQLITE_DONE) {
     throw InputError(file_ + ": cannot write the evaluation store: " + sqlite3_errmsg(db_));
   }
@@ -136,6 +253,11 @@ void EvaluationStore::CommitLocked() {
   // Cleared first: a failed COMMIT leaves SQLite to roll the transaction back.
   open_transaction_ = false;
   Exec(db_, "COMMIT", file_);
+}
+
+long long EvaluationStore::damaged_records() const {
+  std::lock_guard lock(mutex_);
+  return damaged_records_;
 }
 
 long long EvaluationStore::Count() const {

@@ -22,14 +22,16 @@ struct StoredEvaluation {
 
 class EvaluationStore {
  public:
-  // Opens (creating if needed) the database file. Throws InputError if it cannot be opened or
-  // is not an evaluation store.
+  // Opens (creating if needed) the database file. A damaged file (not a database, truncated,
+  // failing SQLite's quick_check) is renamed <file>.damaged[.N] and a new store begun; a store
+  // of an older layout is emptied. Throws InputError if the file cannot be opened at all.
   explicit EvaluationStore(const std::string& file);
   ~EvaluationStore();
   EvaluationStore(const EvaluationStore&) = delete;
   EvaluationStore& operator=(const EvaluationStore&) = delete;
 
-  // Thread-safe. Find and Count see buffered records too.
+  // Thread-safe. Find and Count see buffered records too. A record whose checksum does not
+  // match its content is not returned (and is counted in damaged_records).
   std::optional<StoredEvaluation> Find(const std::string& design) const;
   // Writes and commits one record (its own transaction).
   void Put(const std::string& design, const StoredEvaluation& evaluation);
@@ -40,12 +42,21 @@ class EvaluationStore {
   long long Count() const;
 
   const std::string& file() const { return file_; }
+  // What was done to a damaged store on opening ("" if it was sound), for the run's log.
+  const std::string& recovery() const { return recovery_; }
+  // Records found with a wrong checksum so far (they were recomputed).
+  long long damaged_records() const;
 
  private:
   std::string file_;
   sqlite3* db_ = nullptr;
   bool open_transaction_ = false;
+  std::string recovery_;
+  mutable long long damaged_records_ = 0;
   mutable std::mutex mutex_;
+
+  // Opens file_ as a sound store: "" on success; what is damaged if the file is not one.
+  std::string Open();
 
   void WriteLocked(const std::string& design, const StoredEvaluation& evaluation);
   void CommitLocked();

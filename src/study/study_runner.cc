@@ -8,6 +8,7 @@
 #include "study/design_evaluator.h"
 #include "study/evaluation_store.h"
 #include "study/optimize_study.h"
+#include "study/output_lock.h"
 #include "study/pareto_study.h"
 #include "study/study_problem.h"
 #include "study/study_writer.h"
@@ -29,7 +30,12 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   if (ec || !fs::is_directory(dir)) {
     throw InputError("--out: " + dir.string() + " cannot be created as a directory (" + ec.message() + ")");
   }
+  const OutputDirectoryLock lock(dir.string());
   EvaluationStore store((dir / "evaluations.sqlite").string());
+  std::vector<std::string> store_warnings;
+  if (!store.recovery().empty()) {
+    store_warnings.push_back("evaluations.sqlite: " + store.recovery());
+  }
   const long stored_before = store.Count();
   const int threads = options.threads > 0 ? options.threads : spec.threads;
 
@@ -63,6 +69,11 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   result.repeated = evaluator.repeated();
   result.failed = evaluator.failed();
   result.warnings = writer.warnings();
+  if (store.damaged_records() > 0) {
+    store_warnings.push_back("evaluations.sqlite: " + std::to_string(store.damaged_records()) +
+                             " stored records failed their checksum and were recomputed");
+  }
+  result.warnings.insert(result.warnings.begin(), store_warnings.begin(), store_warnings.end());
   summary["evaluations"] = {{"requested", result.evaluations},
                             {"computed", result.computed},
                             {"from_store", result.from_store},

@@ -1,3 +1,4 @@
 halfcar_add_test(parallel_for_test)
 halfcar_add_test(number_rule_test)
 halfcar_add_test(task_executor_test)
+halfcar_add_test(errors_test)

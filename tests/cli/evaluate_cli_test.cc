@@ -109,28 +109,29 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unknown_key", [] { return With("/road/roughnes", 1e-5).dump(); },
                  "/road/roughnes: unknown key (not part of the spec; check spelling)"},
         BadInput{"wrong_type", [] { return With("/vehicle/sprung_mass", "730").dump(); },
-                 "/vehicle/sprung_mass: \"730\" is not allowed (expected a finite number > 0, "
+                 "/vehicle/sprung_mass: \"730\" is not allowed (expected a finite number in [1, 1000000], "
                  "found a string)"},
         BadInput{"zero_mass", [] { return With("/vehicle/front/unsprung_mass", 0).dump(); },
-                 "/vehicle/front/unsprung_mass: 0 is not allowed (expected a finite number > 0)"},
+                 "/vehicle/front/unsprung_mass: 0 is not allowed (expected a finite number in [0.01, 100000])"},
         BadInput{"negative_inertia", [] { return With("/vehicle/pitch_inertia", -1).dump(); },
-                 "/vehicle/pitch_inertia: -1 is not allowed (expected a finite number > 0)"},
+                 "/vehicle/pitch_inertia: -1 is not allowed (expected a finite number in [0.01, 100000000])"},
         BadInput{"zero_stiffness", [] { return With("/vehicle/rear/tyre_stiffness", 0).dump(); },
-                 "/vehicle/rear/tyre_stiffness: 0 is not allowed (expected a finite number > 0)"},
+                 "/vehicle/rear/tyre_stiffness: 0 is not allowed (expected a finite number in [100, 1000000000])"},
         BadInput{"zero_speed", [] { return With("/road/speed", 0).dump(); },
-                 "/road/speed: 0 is not allowed (expected a finite number > 0)"},
+                 "/road/speed: 0 is not allowed (expected a finite number in (0, 150])"},
         BadInput{"negative_roughness", [] { return With("/road/roughness", -1e-5).dump(); },
-                 "/road/roughness: -1e-05 is not allowed (expected a finite number > 0)"},
+                 "/road/roughness: -1e-05 is not allowed (expected a finite number in (0, 0.1])"},
         BadInput{"zero_control_weight",
                  [] { return With("/control/weights/rear/control_force", 0).dump(); },
                  "/control/weights/rear/control_force: 0 is not allowed (expected a finite "
-                 "number > 0)"},
+                 "number in [1e-16, 1000000])"},
         BadInput{"negative_damping", [] { return With("/vehicle/front/damping", -5).dump(); },
-                 "/vehicle/front/damping: -5 is not allowed (expected a finite number >= 0)"},
+                 "/vehicle/front/damping: -5 is not allowed (expected a finite number in [0, "
+                 "10000000])"},
         BadInput{"negative_state_weight",
                  [] { return With("/control/weights/front/tyre_deflection", -1).dump(); },
                  "/control/weights/front/tyre_deflection: -1 is not allowed (expected a finite "
-                 "number >= 0)"},
+                 "number in [0, 10000000000])"},
         BadInput{"alpha_above_one", [] { return With("/vehicle/rear/alpha", 1.5).dump(); },
                  "/vehicle/rear/alpha: 1.5 is not allowed (expected a finite number in [0, 1])"},
         BadInput{"huge_exponent", [] { return With("/vehicle/rear/bouc_wen/n", 1e9).dump(); },
@@ -140,7 +141,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "/vehicle/front/bouc_wen/n: 0.5 is not allowed (expected a finite number in "
                  "[1, 20])"},
         BadInput{"negative_preview", [] { return With("/control/preview_distance", -2).dump(); },
-                 "/control/preview_distance: -2 is not allowed (expected a finite number >= 0)"},
+                 "/control/preview_distance: -2 is not allowed (expected a finite number in [0, 500])"},
         BadInput{"mixing_above_one",
                  [] { return With("/linearization/anderson_mixing", 1.5).dump(); },
                  "/linearization/anderson_mixing: 1.5 is not allowed (expected a finite number "
@@ -159,10 +160,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "/road: neither \"roughness\" (c [m]) nor \"iso8608_class\" (\"A\" ... \"H\") "
                  "is given: exactly one is required"},
         BadInput{"zero_rattle_space", [] { return With("/vehicle/front/rattle_space", 0).dump(); },
-                 "/vehicle/front/rattle_space: 0 is not allowed (expected a finite number > 0)"},
+                 "/vehicle/front/rattle_space: 0 is not allowed (expected a finite number in (0, 10])"},
         BadInput{"negative_rattle_space",
                  [] { return With("/vehicle/rear/rattle_space", -0.01).dump(); },
-                 "/vehicle/rear/rattle_space: -0.01 is not allowed (expected a finite number > 0)"},
+                 "/vehicle/rear/rattle_space: -0.01 is not allowed (expected a finite number in (0, 10])"},
         BadInput{"duplicate_point",
                  [] {
                    return With("/vehicle/points", json::parse(R"([{"name": "driver", "x": 0.3},
@@ -241,9 +242,11 @@ TEST(EvaluateCli, OverflowingNumberIsRejectedAsMalformed) {
   const std::string spec = WriteTempFile("infinite.json", text);
   const auto r = RunHalfcar("evaluate " + spec);
   EXPECT_EQ(r.exit_code, 2);
+  // The one-line file: the column is the number's offset in it, plus one.
+  const std::string column = std::to_string(text.find("1e999") + 1);
   EXPECT_EQ(r.err, "halfcar evaluate: error: " + spec +
-                       ": malformed JSON: number overflow parsing '1e999' (numbers must be "
-                       "finite)\n");
+                       ": malformed JSON: number overflow parsing '1e999' at line 1, column " +
+                       column + " (numbers must be finite doubles)\n");
 }
 
 TEST(EvaluateCli, MissingFileIsNamed) {

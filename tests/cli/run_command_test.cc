@@ -13,6 +13,7 @@
 
 #include "spec/json_reader.h"
 #include "study/evaluation_store.h"
+#include "study/output_lock.h"
 #include "support/study_builders.h"
 
 namespace halfcar {
@@ -94,9 +95,9 @@ using Table = testing::CsvRows;
 
 using testing::ReadCsv;
 
-// Same rows, same variables, same status; the response metrics (/rms, /performance_index)
-// equal to within the fixed point's tolerance. (A fresh computation of the same design is
-// not bit-reproducible across processes: the last digits of the fixed point vary, ~1e-12.)
+// The same table bit for bit, apart from how long each evaluation took and where its row came
+// from: a design's result depends on nothing but the design (not on the process, the thread,
+// the order of evaluation or whether it was computed before being stored).
 void ExpectSameResults(const Table& a, const Table& b) {
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a[0], b[0]);
@@ -104,13 +105,8 @@ void ExpectSameResults(const Table& a, const Table& b) {
   for (size_t r = 1; r < a.size(); ++r) {
     ASSERT_EQ(a[r].size(), b[r].size()) << r;
     for (size_t k = 0; k < header.size(); ++k) {
-      const std::string& h = header[k];
-      if (h == "evaluation" || h == "/road/speed" || h == "/control/preview_distance" || h == "status") {
-        EXPECT_EQ(a[r][k], b[r][k]) << "row " << r << " " << h;
-      } else if (h.rfind("/rms/", 0) == 0 || h == "/performance_index") {
-        const double x = std::stod(a[r][k]), y = std::stod(b[r][k]);
-        EXPECT_NEAR(x, y, 1e-9 * std::abs(y)) << "row " << r << " " << h;
-      }
+      if (header[k] == "wall_time" || header[k] == "source") continue;
+      EXPECT_EQ(a[r][k], b[r][k]) << "row " << r << " " << header[k];
     }
   }
 }
@@ -179,6 +175,113 @@ TEST(RunCommand, AKilledRunResumesWithoutRepeatingStoredEvaluations) {
     for (auto& row : *t) row.resize(row.size() - 1);
   }
   EXPECT_EQ(again, before);
+}
+
+
+// A small sweep (12 designs), written to `dir`.
+fs::path SmallSweep(const fs::path& dir) {
+  const nlohmann::json study = {
+      {"kind", "sweep"},
+      {"threads", 1},
+      {"variables", {{{"path", "/road/speed"}, {"values", {10, 15, 20, 25}}},
+                     {{"path", "/control/preview_distance"}, {"values", {0.0, 1.0, 2.0}}}}}};
+  return Write(dir, "small.json", testing::StudyWith(study, "small"));
+}
+
+TEST(RunCommand, ASecondRunOnTheSameDirectoryIsRefusedNamingTheHolder) {
+  const fs::path dir = testing::FreshDir("cli_lock");
+  const fs::path file = SmallSweep(dir), out = dir / "out";
+  fs::create_directories(out);
+  {
+    const OutputDirectoryLock holder(out.string());  // as a running `halfcar run` holds it
+    const Outcome refused = RunCli(file.string() + " --quiet --no-plots -o " + out.string(), dir);
+    EXPECT_EQ(refused.exit_code, 2);
+    EXPECT_EQ(refused.err.rfind("halfcar run: error: " + out.string() +
+                                    ": in use by another halfcar run (pid " +
+                                    std::to_string(::getpid()) + " on ",
+                                0),
+              0u)
+        << refused.err;
+    EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
+    EXPECT_FALSE(fs::exists(out / "evaluations.sqlite"));  // refused before touching the store
+  }
+  // Released (as at the holder's exit, even by kill -9): the run goes ahead.
+  EXPECT_EQ(RunCli(file.string() + " --quiet --no-plots -o " + out.string(), dir).exit_code, 0);
+}
+
+TEST(RunCommand, ADamagedStoreIsSetAsideAndTheResultsAreThoseOfAFreshRun) {
+  const fs::path dir = testing::FreshDir("cli_damaged");
+  const fs::path file = SmallSweep(dir);
+  const fs::path clean = dir / "clean", damaged = dir / "damaged";
+  ASSERT_EQ(RunCli(file.string() + " --quiet --no-plots -o " + clean.string(), dir).exit_code, 0);
+  // A store cut short (say, copied off a full disk) and one overwritten by something else.
+  for (const bool truncate : {true, false}) {
+    fs::remove_all(damaged);
+    fs::create_directories(damaged);
+    fs::copy_file(clean / "evaluations.sqlite", damaged / "evaluations.sqlite");
+    if (truncate) {
+      fs::resize_file(damaged / "evaluations.sqlite", fs::file_size(damaged / "evaluations.sqlite") / 3);
+    } else {
+      std::ofstream(damaged / "evaluations.sqlite", std::ios::binary) << std::string(9000, 'x');
+    }
+    const Outcome o = RunCli(file.string() + " --no-plots -o " + damaged.string(), dir);
+    ASSERT_EQ(o.exit_code, 0) << o.err;
+    EXPECT_NE(o.err.find("halfcar run: warning: evaluations.sqlite: the evaluation store was "
+                         "damaged ("),
+              std::string::npos)
+        << o.err;
+    EXPECT_NE(o.err.find("set aside as evaluations.sqlite.damaged, its evaluations are recomputed"),
+              std::string::npos)
+        << o.err;
+    EXPECT_TRUE(fs::exists(damaged / "evaluations.sqlite.damaged"));
+    const nlohmann::json summary = ReadJsonFile((damaged / "summary.json").string());
+    EXPECT_EQ(summary["evaluations"]["computed"], 12);
+    ExpectSameResults(ReadCsv(clean / "evaluations.csv"), ReadCsv(damaged / "evaluations.csv"));
+  }
+}
+
+// A small tmpfs as the output directory (root only; elsewhere the test says so and skips).
+class FullDisk : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::FreshDir("cli_full");
+    mount_ = dir_ / "small";
+    fs::create_directories(mount_);
+    const std::string command = "mount -t tmpfs -o size=" + std::to_string(kBytes) + " tmpfs " +
+                                mount_.string() + " 2>/dev/null";
+    mounted_ = std::system(command.c_str()) == 0;
+    if (!mounted_) GTEST_SKIP() << "cannot mount a tmpfs here (needs root): not tested";
+  }
+  void TearDown() override {
+    if (mounted_) std::system(("umount " + mount_.string()).c_str());
+  }
+  static constexpr int kBytes = 48 * 1024;  // room for the lock and the store's first pages
+  fs::path dir_, mount_;
+  bool mounted_ = false;
+};
+
+TEST_F(FullDisk, AFullDiskIsOneMessageAndNoPartialOutputs) {
+  const fs::path file = SmallSweep(dir_);
+  const Outcome o = RunCli(file.string() + " --quiet --no-plots -o " + mount_.string(), dir_);
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  const bool says_why = o.err.find("No space left on device") != std::string::npos ||
+                        o.err.find("database or disk is full") != std::string::npos;
+  EXPECT_TRUE(says_why) << o.err;
+  EXPECT_FALSE(fs::exists(mount_ / "summary.json"));
+  for (const auto& entry : fs::directory_iterator(mount_)) {
+    EXPECT_NE(entry.path().extension(), ".partial") << "left behind: " << entry.path();
+  }
+}
+
+TEST_F(FullDisk, AReadOnlyDirectoryIsOneMessage) {
+  ASSERT_EQ(std::system(("mount -o remount,ro " + mount_.string()).c_str()), 0);
+  const fs::path file = SmallSweep(dir_);
+  const Outcome o = RunCli(file.string() + " --quiet --no-plots -o " + mount_.string(), dir_);
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  EXPECT_NE(o.err.find("Read-only file system"), std::string::npos) << o.err;
 }
 
 }  // namespace

@@ -101,6 +101,20 @@ TEST(LoopData, FewerThanALoopOfSamplesIsRejected) {
   EXPECT_NE(ErrorOf("").find("rig.csv:1: an empty file"), std::string::npos);
 }
 
+TEST(LoopData, ARecordingBeyondAMillionSamplesFailsAtTheFirstExtraLine) {
+  // Header on line 2 (after the comment), samples from line 3: sample kMaxLoopSamples + 1 is
+  // on line kMaxLoopSamples + 3, and nothing after it is read.
+  const std::string text = GoodCsv(static_cast<int>(kMaxLoopSamples) + 5);
+  EXPECT_EQ(ErrorOf(text), "rig.csv:" + std::to_string(kMaxLoopSamples + 3) +
+                               ": more than 1000000 samples is not allowed (expected a loop of "
+                               "at most that many; decimate the recording)");
+}
+
+TEST(LoopData, NonPrintableBytesAreShownEscaped) {
+  const std::string message = ErrorOf("time_s,x_m,F\xff\x01\n");
+  EXPECT_NE(message.find("\"F\\xff\\x01\""), std::string::npos) << message;
+}
+
 TEST(LoopData, ReversalCountIgnoresSmallNoise) {
   std::vector<double> x;
   for (int i = 0; i < 400; ++i) x.push_back(std::sin(2 * M_PI * i / 200.0) + 0.01 * ((i % 2) ? 1 : -1));

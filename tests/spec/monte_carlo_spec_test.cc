@@ -55,7 +55,7 @@ TEST(MonteCarloSpec, ReadsEveryKey) {
 
 TEST(MonteCarloSpec, ErrorsNameThePathTheValueAndTheRule) {
   EXPECT_EQ(ErrorOf({{"realizations", 1}}),
-            "/monte_carlo/realizations: 1 is not allowed (expected an integer in [2, 10000000])");
+            "/monte_carlo/realizations: 1 is not allowed (expected an integer in [2, 1000000])");
   EXPECT_EQ(ErrorOf({{"actuator", "semi"}}),
             "/monte_carlo/actuator: \"semi\" is not allowed (expected one of \"active\", "
             "\"semi_active_clipped\")");

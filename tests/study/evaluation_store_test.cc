@@ -1,6 +1,8 @@
 #include "study/evaluation_store.h"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -65,8 +67,8 @@ TEST(EvaluationStore, RecordsOfAnotherProgramVersionAreNotReused) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db,
-                         "INSERT INTO evaluations VALUES ('0.0.1\ne', 1, '', '{\"old\":1}', 1.0);"
-                         "INSERT INTO evaluations VALUES ('e', 1, '', '{\"older\":1}', 1.0);",
+                         "INSERT INTO evaluations VALUES ('0.0.1\ne', 1, '', '{\"old\":1}', 1.0, 0);"
+                         "INSERT INTO evaluations VALUES ('e', 1, '', '{\"older\":1}', 1.0, 0);",
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
@@ -113,15 +115,96 @@ TEST(EvaluationStore, ClosingCommitsBufferedRecords) {
   EXPECT_EQ(EvaluationStore(file.string()).Count(), 1);
 }
 
-TEST(EvaluationStore, ANonDatabaseFileIsAnInputError) {
-  const fs::path file = TempFile("d.sqlite");
-  {
-    std::FILE* f = std::fopen(file.c_str(), "w");
-    std::fputs("this is not a database, just some text that is long enough to matter\n", f);
-    std::fclose(f);
+std::string FileText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A store of `count` records, closed (so its WAL is checkpointed into the main file).
+void FillStore(const fs::path& file, int count) {
+  EvaluationStore store(file.string());
+  for (int i = 0; i < count; ++i) {
+    store.Buffer("design " + std::to_string(i),
+                 {true, "", "{\"rms\": " + std::to_string(0.001 * i) + "}", 0.5});
   }
-  EXPECT_THROW(EvaluationStore(file.string()), InputError);
+}
+
+TEST(EvaluationStore, ANonDatabaseFileIsSetAsideAndANewStoreBegun) {
+  const fs::path file = TempFile("d.sqlite");
+  fs::remove(file.string() + ".damaged");
+  const std::string junk = "this is not a database, just some text that is long enough to matter\n";
+  std::ofstream(file, std::ios::binary) << junk;
+  EvaluationStore store(file.string());
+  EXPECT_EQ(store.recovery(),
+            "the evaluation store was damaged (file is not a database); set aside as "
+            "d.sqlite.damaged, its evaluations are recomputed");
+  EXPECT_EQ(FileText(file.string() + ".damaged"), junk);  // kept for inspection, untouched
+  EXPECT_EQ(store.Count(), 0);
+  store.Put("a", {true, "", "{}", 0});
+  EXPECT_TRUE(store.Find("a"));
+  // A path that cannot be opened at all is still an error.
   EXPECT_THROW(EvaluationStore("/nonexistent_dir_halfcar/x.sqlite"), InputError);
+}
+
+TEST(EvaluationStore, ATruncatedStoreIsSetAsideNotRead) {
+  const fs::path file = TempFile("t.sqlite");
+  for (const char* s : {".damaged", ".damaged.2"}) fs::remove(file.string() + s);
+  FillStore(file, 2000);
+  const auto size = fs::file_size(file);
+  ASSERT_GT(size, 40000u);  // several pages, so that half of them are missing below
+  fs::resize_file(file, size / 2);
+  EvaluationStore store(file.string());
+  EXPECT_NE(store.recovery().find("the evaluation store was damaged ("), std::string::npos);
+  EXPECT_NE(store.recovery().find("set aside as t.sqlite.damaged,"), std::string::npos)
+      << store.recovery();
+  EXPECT_EQ(store.Count(), 0);
+  EXPECT_FALSE(store.Find("design 1"));
+}
+
+TEST(EvaluationStore, ARecordWhoseContentChangedIsNotReturned) {
+  const fs::path file = TempFile("c.sqlite");
+  FillStore(file, 3);
+  {
+    // One digit of a stored result changed behind the store's back.
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db,
+                           "UPDATE evaluations SET output = replace(output, '0.002', '0.003') "
+                           "WHERE design LIKE '%design 2'",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    EXPECT_EQ(sqlite3_changes(db), 1);
+    sqlite3_close(db);
+  }
+  EvaluationStore store(file.string());
+  EXPECT_EQ(store.recovery(), "");  // the file itself is sound
+  EXPECT_TRUE(store.Find("design 1"));
+  EXPECT_FALSE(store.Find("design 2"));
+  EXPECT_EQ(store.damaged_records(), 1);
+  // Storing the recomputed result replaces the damaged record.
+  store.Put("design 2", {true, "", "{\"rms\": 0.002}", 0.5});
+  EXPECT_EQ(store.Find("design 2")->output, "{\"rms\": 0.002}");
+}
+
+TEST(EvaluationStore, AStoreOfTheOlderLayoutIsEmptiedNotMisread) {
+  const fs::path file = TempFile("o.sqlite");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db,
+                           "CREATE TABLE evaluations (design TEXT PRIMARY KEY, ok INTEGER NOT NULL,"
+                           " reason TEXT NOT NULL, output TEXT NOT NULL, wall_time REAL NOT NULL);"
+                           "INSERT INTO evaluations VALUES ('x', 1, '', '{}', 0);",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  EvaluationStore store(file.string());
+  EXPECT_EQ(store.Count(), 0);
+  store.Put("x", {true, "", "{}", 0});
+  EXPECT_EQ(EvaluationStore(file.string()).Count(), 1);  // reopened: the new layout stays
 }
 
 }  // namespace
