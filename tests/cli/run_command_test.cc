@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -282,6 +283,33 @@ TEST_F(FullDisk, AReadOnlyDirectoryIsOneMessage) {
   EXPECT_EQ(o.exit_code, 2) << o.err;
   EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
   EXPECT_NE(o.err.find("Read-only file system"), std::string::npos) << o.err;
+}
+
+
+// A design's result is a function of the design alone: the same sweep in another process, in
+// the reverse order and on two threads instead of one gives every row bit for bit.
+TEST(RunCommand, ResultsDoNotDependOnProcessOrderOrThreads) {
+  const fs::path dir = testing::FreshDir("cli_determinism");
+  const auto sweep = [&](const std::string& name, bool reversed, int threads) {
+    std::vector<double> speeds = {10, 15, 20, 25}, distances = {0.0, 1.0, 2.0};
+    if (reversed) {
+      std::reverse(speeds.begin(), speeds.end());
+      std::reverse(distances.begin(), distances.end());
+    }
+    const nlohmann::json study = {
+        {"kind", "sweep"},
+        {"threads", threads},
+        {"variables", {{{"path", "/road/speed"}, {"values", speeds}},
+                       {{"path", "/control/preview_distance"}, {"values", distances}}}}};
+    const fs::path file = Write(dir, name + ".json", testing::StudyWith(study, name));
+    EXPECT_EQ(RunCli(file.string() + " --quiet --no-plots -o " + (dir / name).string(), dir).exit_code, 0);
+    Table rows = ReadCsv(dir / name / "evaluations.csv");
+    // Rows keyed by the variables (columns 1 and 2), without the evaluation number (column 0).
+    for (auto& row : rows) row[0] = "";
+    std::sort(rows.begin() + 1, rows.end());
+    return rows;
+  };
+  ExpectSameResults(sweep("forward", false, 1), sweep("reversed", true, 2));
 }
 
 }  // namespace
