@@ -43,6 +43,10 @@ SimulateInput ReadInput(const SimulateOptions& options) {
   in.design = std::move(parsed.design);
   in.monte_carlo = parsed.monte_carlo;
   if (options.threads > 0) in.monte_carlo.threads = options.threads;
+  if (const std::string problem = in.monte_carlo.HistoryLimitProblem();
+      !options.histories_dir.empty() && !problem.empty()) {
+    throw InputError("--histories: " + problem);
+  }
   return in;
 }
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "base/errors.h"
 #include "fitting/bouc_wen_fit.h"
 #include "report/evaluation_report.h"
 #include "report/fit_report.h"
@@ -44,6 +45,10 @@ SimulationSpec ReadSimulationSpec(const nlohmann::json& spec, const std::string&
 SimulationRun SimulateDocument(const SimulationSpec& parsed, const nlohmann::json& spec,
                                bool histories, const MonteCarloProgressCallback& progress) {
   SimulationRun run;
+  if (const std::string problem = parsed.monte_carlo.HistoryLimitProblem();
+      histories && !problem.empty()) {
+    throw InputError("histories: " + problem);
+  }
   if (histories) run.first.emplace();
   const DesignSpec& d = parsed.design;
   const DesignSimulation simulation = SimulateDesign(

@@ -21,6 +21,15 @@ int MonteCarloOptions::transient_steps() const {
   return static_cast<int>(std::ceil(transient / time_step - 1e-9));
 }
 
+std::string MonteCarloOptions::HistoryLimitProblem() const {
+  if (steps() <= kMaxHistorySteps) return "";
+  std::ostringstream s;
+  s << "a realization of " << steps() << " steps is too long to keep its time histories (at most "
+    << kMaxHistorySteps << " steps, about 1 kB each in memory); shorten monte_carlo.duration "
+    << "or leave the histories out";
+  return s.str();
+}
+
 bool MonteCarloOptions::IsValid(std::string* why,
                                 const std::function<bool(std::string_view)>& given) const {
   if (!CheckSetting("realizations", realizations, NumberRule::Count(2, 1e6), why) ||

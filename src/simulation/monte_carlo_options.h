@@ -33,6 +33,11 @@ struct MonteCarloOptions {
 
   // Most time steps in one realization (duration / time_step).
   static constexpr double kMaxSteps = 2e7;
+  // Most steps whose time histories realization 0 may keep (`simulate --histories`): about
+  // 1 kB per step in memory and 260 B in the CSV files, so 2e6 steps are about 2 GB.
+  static constexpr double kMaxHistorySteps = 2e6;
+  // "" if realization 0's histories may be kept; otherwise why not (for "<option>: ...").
+  std::string HistoryLimitProblem() const;
   // Ranges of every field and their couplings: time_step divides duration into at most 2e7
   // whole steps, at least one step follows the transient, and the road cut-off lies below the
   // Nyquist frequency of the time step. On failure *why names the field by its spec key

@@ -28,6 +28,20 @@ fs::path WriteSpec(const std::string& name, const nlohmann::json& monte_carlo) {
   return dir;
 }
 
+// Histories are kept in memory (about 1 kB per step): a realization too long for them is
+// refused before anything runs, and without --histories the same spec is allowed.
+TEST(SimulateCommand, HistoriesOfATooLongRealizationAreRefusedUpFront) {
+  const fs::path dir = WriteSpec("long_histories", {{"realizations", 2}, {"duration", 3000}});
+  const auto r = RunHalfcarMerged("simulate " + (dir / "spec.json").string() + " --histories " +
+                                  (dir / "hist").string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.output,
+            "halfcar simulate: error: --histories: a realization of 3000000 steps is too long to "
+            "keep its time histories (at most 2e+06 steps, about 1 kB each in memory); shorten "
+            "monte_carlo.duration or leave the histories out\n");
+  EXPECT_FALSE(fs::exists(dir / "hist"));
+}
+
 TEST(SimulateCommand, WritesResultAndHistories) {
   const fs::path dir = WriteSpec("ok", {{"realizations", 2}, {"duration", 6}, {"transient", 1},
                                         {"seed", 9}, {"threads", 2}});
