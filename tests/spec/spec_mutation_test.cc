@@ -213,7 +213,10 @@ struct Tally {
   void Check(InputReader reader, const std::string& text, const std::string& what) {
     const ReaderOutcome outcome = ReadLikeTheCli(reader, text, kStudies);
     ++exits[outcome.exit_code];
-    if (std::getenv("HALFCAR_MUTATION_LOG") && outcome.exit_code == 3) std::cout << outcome.message << "\n";
+    // HALFCAR_MUTATION_LOG=1 lists the numerical failures, to see which ones mutants reach.
+    if (std::getenv("HALFCAR_MUTATION_LOG") && outcome.exit_code == 3) {
+      std::cout << outcome.message << "\n";
+    }
     const std::string violation = ContractViolation(outcome);
     EXPECT_EQ(violation, "") << what << "\n--- input (first 400 bytes) ---\n"
                              << text.substr(0, 400);
