@@ -30,13 +30,6 @@ using nlohmann::json;
 
 const std::string kStudies = std::string(HALFCAR_SOURCE_DIR) + "/studies";
 
-std::string FileText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Every JSON Pointer of `value` (containers and leaves), depth first.
 void Pointers(const json& value, const std::string& at, std::vector<std::string>* out) {
   out->push_back(at);
@@ -224,7 +217,7 @@ struct Tally {
 };
 
 TEST(SpecMutation, DesignSpecsEvaluateOrFailCleanly) {
-  const json seed = json::parse(FileText(kStudies + "/seed_vehicle.json"));
+  const json seed = json::parse(ReadWholeFile(kStudies + "/seed_vehicle.json"));
   Mutator mutate(101);
   Tally tally;
   for (int i = 0; i < 300; ++i) {
@@ -249,7 +242,7 @@ TEST(SpecMutation, StudySpecsValidateOrFailCleanly) {
   Tally tally;
   for (const char* name : {"seed_paper", "comfort_vs_road_holding", "preview_per_speed",
                            "iso_comfort_vs_road_holding", "driver_comfort_iso_weighted"}) {
-    const json study = json::parse(FileText(kStudies + "/" + name + ".json"));
+    const json study = json::parse(ReadWholeFile(kStudies + "/" + name + ".json"));
     for (int i = 0; i < 80; ++i) {
       tally.Check(InputReader::kStudy, mutate.MutateJson(study), std::string(name) + " mutant");
     }
@@ -267,7 +260,7 @@ TEST(SpecMutation, StudySpecsValidateOrFailCleanly) {
 }
 
 TEST(SpecMutation, FitSpecsAndLoopFilesReadOrFailCleanly) {
-  const json fit = json::parse(FileText(kStudies + "/fit_example.json"));
+  const json fit = json::parse(ReadWholeFile(kStudies + "/fit_example.json"));
   Mutator mutate(303);
   Tally tally;
   for (int i = 0; i < 150; ++i) tally.Check(InputReader::kFit, mutate.MutateJson(fit), "fit mutant");
@@ -275,7 +268,7 @@ TEST(SpecMutation, FitSpecsAndLoopFilesReadOrFailCleanly) {
   for (int i = 0; i < 50; ++i) {
     tally.Check(InputReader::kFit, mutate.MutateText(fit.dump(1)), "fit text mutant");
   }
-  const std::string loop = FileText(std::string(HALFCAR_SOURCE_DIR) + "/data/fit/loop_5mm_0.5Hz.csv");
+  const std::string loop = ReadWholeFile(std::string(HALFCAR_SOURCE_DIR) + "/data/fit/loop_5mm_0.5Hz.csv");
   for (int i = 0; i < 150; ++i) {
     tally.Check(InputReader::kLoopCsv, mutate.MutateCsvCell(loop), "loop cell mutant");
   }
@@ -289,7 +282,7 @@ TEST(SpecMutation, FitSpecsAndLoopFilesReadOrFailCleanly) {
 
 // The same contract through the real process: exit code, stderr lines, no signal.
 TEST(SpecMutation, TheExecutableKeepsTheContractOnMutants) {
-  const json seed = json::parse(FileText(kStudies + "/seed_vehicle.json"));
+  const json seed = json::parse(ReadWholeFile(kStudies + "/seed_vehicle.json"));
   Mutator mutate(404);
   for (int i = 0; i < 16; ++i) {
     const std::string text = i % 2 ? mutate.MutateJson(seed) : mutate.MutateText(seed.dump(1));
