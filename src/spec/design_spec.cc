@@ -33,7 +33,7 @@ void ReadSpringFromFit(ObjectReader& r, const std::string& base_dir, AxleParamet
   namespace fs = std::filesystem;
   const std::string name = r.String("from_fit");
   const fs::path file = ResolveSpecPath(name, base_dir);
-  if (name.empty() || !fs::is_regular_file(file)) {
+  if (name.empty() || !IsRegularFile(file.string())) {
     Fail(r.PathOf("from_fit"), name,
              "a fit result file (halfcar fit -o) relative to the spec; " + file.string() +
                  " does not exist");

@@ -106,7 +106,7 @@ std::vector<LoopData> ReadLoops(const FitSpec& spec) {
   std::vector<LoopData> loops;
   for (size_t i = 0; i < spec.loops.size(); ++i) {
     const LoopSource& source = spec.loops[i];
-    if (!std::filesystem::is_regular_file(source.path)) {
+    if (!IsRegularFile(source.path)) {
       Fail("/loops/" + std::to_string(i) + "/file", source.file,
                "an existing CSV file relative to the spec; " + source.path + " does not exist");
     }

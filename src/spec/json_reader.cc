@@ -368,4 +368,11 @@ std::string ResolveSpecPath(const std::string& name, const std::string& base_dir
   return (std::filesystem::path(base_dir) / given).string();
 }
 
+bool IsRegularFile(const std::string& path) {
+  // The system calls would read a name only up to a NUL and so find another file.
+  if (path.find('\0') != std::string::npos) return false;
+  std::error_code ignored;
+  return std::filesystem::is_regular_file(path, ignored);
+}
+
 }  // namespace halfcar

@@ -92,4 +92,8 @@ nlohmann::json ReadJsonFile(const std::string& file);
 // directory; "" for the current directory).
 std::string ResolveSpecPath(const std::string& name, const std::string& base_dir);
 
+// Whether `path` names an existing regular file. Never throws: a name the file system rejects
+// (too long, a NUL byte) is simply not a file.
+bool IsRegularFile(const std::string& path);
+
 }  // namespace halfcar

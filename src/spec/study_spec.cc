@@ -438,7 +438,7 @@ nlohmann::json MergeDesignBlocks(ObjectReader& root, const std::string& base_dir
   if (root.Has("base")) {
     const std::string base = root.String("base");
     const fs::path file = ResolveSpecPath(base, base_dir);
-    if (!fs::is_regular_file(file)) {
+    if (!IsRegularFile(file.string())) {
       Fail("/base", base, "a design spec file relative to the study; " + file.string() +
                                   " does not exist");
     }

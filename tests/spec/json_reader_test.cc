@@ -323,6 +323,18 @@ TEST(ReadJsonFile, OverflowingNumberIsMalformedAtItsLineAndColumn) {
   std::filesystem::remove(file);
 }
 
+// Found by fuzzing the fit spec (fuzz/corpus/fit/regression_file_name_too_long.json): a file
+// name beyond the system's limit made std::filesystem throw, which ended as an internal error.
+TEST(IsRegularFile, NamesTheSystemRejectsAreNoFileInsteadOfAnError) {
+  const std::string good = testing::WriteTempFile("exists.json", "{}");
+  EXPECT_TRUE(IsRegularFile(good));
+  EXPECT_FALSE(IsRegularFile(good + std::string(5000, 'x')));  // ENAMETOOLONG
+  // With a NUL the system would see only the part before it, which exists.
+  EXPECT_FALSE(IsRegularFile(good + std::string(1, '\0') + "rest"));
+  EXPECT_FALSE(IsRegularFile(std::filesystem::temp_directory_path().string()));  // a directory
+  std::filesystem::remove(good);
+}
+
 TEST(ParseJsonText, NestingIsLimitedBeforeAnyRecursiveWalk) {
   const std::string deep = std::string(65, '[') + std::string(65, ']');
   EXPECT_EQ(ErrorOf([&] { ParseJsonText(deep, "deep.json"); }),
