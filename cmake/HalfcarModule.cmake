@@ -59,6 +59,29 @@ function(halfcar_add_module name)
           FILES_MATCHING PATTERN "*.h" PATTERN "tools" EXCLUDE)
 endfunction()
 
+# Where plugins live, relative to the install prefix and, in the build tree, to the build
+# directory (optimization/nsga2_backend.cc looks there).
+set(HALFCAR_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/halfcar)
+
+# halfcar_add_plugin(<name> SOURCES <files> [HEADERS_OF <modules>] [LIBRARIES <targets>]):
+# the loadable module halfcar_<name>.so in <build>/${HALFCAR_PLUGIN_DIR} and the install tree.
+# It links no halfcar library (the host hands it what it needs through a C interface) but may
+# include the headers of HEADERS_OF; the layer table lists it as module plugins/<name>.
+function(halfcar_add_plugin name)
+  cmake_parse_arguments(M "" "" "SOURCES;HEADERS_OF;LIBRARIES" ${ARGN})
+  set(target halfcar_${name})
+  add_library(${target} MODULE ${M_SOURCES})
+  set_target_properties(${target} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${HALFCAR_PLUGIN_DIR})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PRIVATE ${M_LIBRARIES})
+  halfcar_set_warnings(${target})
+  set_property(GLOBAL APPEND PROPERTY HALFCAR_MODULES plugins/${name})
+  set_property(GLOBAL PROPERTY HALFCAR_MODULE_DEPENDS_plugins/${name} "${M_HEADERS_OF}")
+  set_property(GLOBAL PROPERTY HALFCAR_MODULE_LIBRARIES_plugins/${name} "${M_LIBRARIES}")
+  install(TARGETS ${target} LIBRARY DESTINATION ${HALFCAR_PLUGIN_DIR})
+endfunction()
+
 # Writes <build>/layers.json: {"modules": {name: {"depends": [...], "libraries": [...]}}}.
 function(halfcar_write_layer_table)
   get_property(modules GLOBAL PROPERTY HALFCAR_MODULES)

@@ -42,3 +42,6 @@ install(TARGETS halfcar_python LIBRARY DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}
         COMPONENT python)
 list(TRANSFORM sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/halfcar/)
 install(FILES ${sources} DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}/halfcar COMPONENT python)
+# The NSGA-II plugin next to the extension, where an installed package looks for it first.
+install(TARGETS halfcar_nsga2 LIBRARY DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}/halfcar
+        COMPONENT python)

@@ -17,7 +17,7 @@ function(halfcar_fast_complex_division)
 endfunction()
 
 foreach(module base numerics model linearization control response solver road simulation
-               optimization fitting spec report study distributed cli)
+               optimization plugins/nsga2 fitting spec report study distributed cli)
   add_subdirectory(${module})
 endforeach()
 halfcar_write_layer_table()

@@ -1,5 +1,5 @@
 #pragma once
-// The two kinds of failure a user can meet, and the exit codes the CLI gives them.
+// The kinds of failure a user can meet, and the exit codes the CLI gives them.
 #include <stdexcept>
 #include <string>
 
@@ -55,6 +55,13 @@ class InputError : public std::runtime_error {
   bool has_pointer_ = false;
 };
 
+// halfcar itself is incomplete: a plugin missing or from another version. The message names
+// what is missing, where it was looked for, and the remedy.
+class InstallationError : public std::runtime_error {
+ public:
+  explicit InstallationError(const std::string& what) : std::runtime_error(OneLine(what)) {}
+};
+
 // A numerical method could not deliver: no stabilizing Riccati solution, unstable closed
 // loop, fixed point not converged. The message says what failed and with which residual.
 // Why: the iteration limit, a physical obstruction (no Gaussian equivalent exists), no
@@ -90,5 +97,6 @@ class SolverError : public std::runtime_error {
 
 inline constexpr int kExitInputError = 2;
 inline constexpr int kExitSolverError = 3;
+inline constexpr int kExitInstallationError = 4;
 
 }  // namespace halfcar

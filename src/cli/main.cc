@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
     } catch (const SolverError& e) {
       if (root) std::cerr << "halfcar " << name << ": solver failed: " << e.what() << "\n";
       return kExitSolverError;
+    } catch (const InstallationError& e) {
+      if (root) std::cerr << "halfcar " << name << ": installation error: " << e.what() << "\n";
+      return kExitInstallationError;
     } catch (const std::exception& e) {
       if (root) std::cerr << "halfcar " << name << ": internal error: " << e.what() << "\n";
       return 1;

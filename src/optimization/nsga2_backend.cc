@@ -1,24 +1,28 @@
 #include "optimization/nsga2_backend.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
-#include <pagmo/algorithm.hpp>
-#include <pagmo/algorithms/nsga2.hpp>
-#include <pagmo/batch_evaluators/member_bfe.hpp>
-#include <pagmo/bfe.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
-
+#include "base/errors.h"
 #include "optimization/evaluation_tracker.h"
+#include "optimization/nsga2_plugin_abi.h"
 
 namespace halfcar::internal {
 namespace {
 
-// pagmo's view of the problem: unit box, objectives in minimize sense. Infeasible designs
+// The problem as the plugin sees it: unit box, objectives in minimize sense. Infeasible designs
 // get every objective 1e20 (1 + violation) and failed ones 1e30, so that any feasible design
 // dominates them and less violation dominates more (pagmo's NSGA-II has no constraints).
 struct Nsga2Context {
@@ -32,78 +36,142 @@ struct Nsga2Context {
   double best_first = NAN;
 };
 
-struct Nsga2Problem {
-  std::shared_ptr<Nsga2Context> context;
-
-  // The objective values pagmo minimizes for one decision vector and its evaluation.
-  pagmo::vector_double Fitness(const pagmo::vector_double& decision,
-                               const ProblemEvaluation& evaluation) const {
-    const Problem& problem = *context->problem;
-    const size_t count = problem.objectives.size();
-    pagmo::vector_double values(count, 1e30);
-    bool feasible = false;
-    if (evaluation.ok) {
-      const double violation = MaxViolation(context->inequalities, evaluation.metrics);
-      feasible = violation <= context->constraint_tolerance;
-      const Eigen::VectorXd objectives = MinimizeSenseObjectives(problem, evaluation.metrics);
-      for (size_t k = 0; k < count; ++k) {
-        values[k] = feasible ? objectives[k] : 1e20 * (1 + violation);
-      }
+// The objective values the plugin minimizes for one decision vector and its evaluation.
+std::vector<double> Fitness(Nsga2Context& context, const std::vector<double>& decision,
+                            const ProblemEvaluation& evaluation) {
+  const Problem& problem = *context.problem;
+  const size_t count = problem.objectives.size();
+  std::vector<double> values(count, 1e30);
+  bool feasible = false;
+  if (evaluation.ok) {
+    const double violation = MaxViolation(context.inequalities, evaluation.metrics);
+    feasible = violation <= context.constraint_tolerance;
+    const Eigen::VectorXd objectives = MinimizeSenseObjectives(problem, evaluation.metrics);
+    for (size_t k = 0; k < count; ++k) {
+      values[k] = feasible ? objectives[k] : 1e20 * (1 + violation);
     }
-    std::lock_guard<std::mutex> lock(context->mutex);
-    ++context->evaluations;
-    if (!evaluation.ok) ++context->failed;
-    if (feasible && !(values[0] >= context->best_first)) context->best_first = values[0];
-    context->evaluated[decision] = evaluation;
-    if (context->progress) {
-      const double best = problem.objectives[0].maximize ? -context->best_first
-                                                         : context->best_first;
-      context->progress(context->evaluations, best, !std::isnan(best));
-    }
-    return values;
   }
-
-  pagmo::vector_double fitness(const pagmo::vector_double& decision) const {
-    const Problem& problem = *context->problem;
-    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(decision.data(),
-                                                                decision.size());
-    return Fitness(decision, SafeEvaluate(problem, FromUnit(problem, u)));
+  std::lock_guard<std::mutex> lock(context.mutex);
+  ++context.evaluations;
+  if (!evaluation.ok) ++context.failed;
+  if (feasible && !(values[0] >= context.best_first)) context.best_first = values[0];
+  context.evaluated[decision] = evaluation;
+  if (context.progress) {
+    const double best = problem.objectives[0].maximize ? -context.best_first
+                                                       : context.best_first;
+    context.progress(context.evaluations, best, !std::isnan(best));
   }
+  return values;
+}
 
-  // A whole population (the initial one, each generation's offspring) as one batch: spread
-  // over threads or ranks by EvaluateBatch, taken in population order.
-  pagmo::vector_double batch_fitness(const pagmo::vector_double& decisions) const {
-    const Problem& problem = *context->problem;
+// HalfcarNsga2Request::batch_objectives: a whole population (the initial one, each
+// generation's offspring) as one batch, spread over threads or ranks by EvaluateBatch and
+// taken in population order. An exception stays with the host (Nsga2Host::error).
+struct Nsga2Host {
+  Nsga2Context* context = nullptr;
+  std::exception_ptr error;
+};
+
+int BatchObjectives(void* opaque, const double* decisions, size_t count, double* values) {
+  Nsga2Host& host = *static_cast<Nsga2Host*>(opaque);
+  try {
+    const Problem& problem = *host.context->problem;
     const size_t n = problem.variables.size();
-    const size_t count = n == 0 ? 0 : decisions.size() / n;
     std::vector<Eigen::VectorXd> xs;
     xs.reserve(count);
     for (size_t i = 0; i < count; ++i) {
       xs.push_back(FromUnit(problem, Eigen::Map<const Eigen::VectorXd>(
-                                         decisions.data() + i * n, static_cast<Eigen::Index>(n))));
+                                         decisions + i * n, static_cast<Eigen::Index>(n))));
     }
     const std::vector<ProblemEvaluation> results = EvaluateBatch(problem, xs);
-    pagmo::vector_double fitnesses;
-    fitnesses.reserve(count * problem.objectives.size());
     for (size_t i = 0; i < count; ++i) {
-      const pagmo::vector_double decision(decisions.begin() + static_cast<long>(i * n),
-                                          decisions.begin() + static_cast<long>((i + 1) * n));
-      const pagmo::vector_double f = Fitness(decision, CheckedEvaluation(problem, results[i]));
-      fitnesses.insert(fitnesses.end(), f.begin(), f.end());
+      const std::vector<double> decision(decisions + i * n, decisions + (i + 1) * n);
+      const std::vector<double> f =
+          Fitness(*host.context, decision, CheckedEvaluation(problem, results[i]));
+      std::copy(f.begin(), f.end(), values + i * f.size());
     }
-    return fitnesses;
+    return 0;
+  } catch (...) {
+    host.error = std::current_exception();
+    return 1;
   }
+}
 
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    const size_t n = context->problem->variables.size();
-    return {pagmo::vector_double(n, 0.0), pagmo::vector_double(n, 1.0)};
+// The plugin's entry point, loaded once per process and kept (pagmo's thread pools outlive
+// any one run). Looked for in $HALFCAR_PLUGIN_DIR alone when that is set; otherwise next to
+// the executable or Python extension holding this code, in the install tree's plugin
+// directory relative to it, in the build tree's when it lives in the build tree, and in the
+// configured install prefix's.
+std::vector<std::filesystem::path> PluginCandidates() {
+  namespace fs = std::filesystem;
+  const char* name = "halfcar_nsga2.so";
+  if (const char* dir = std::getenv("HALFCAR_PLUGIN_DIR"); dir != nullptr && *dir != '\0') {
+    return {fs::path(dir) / name};
   }
+  std::vector<fs::path> candidates;
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&PluginCandidates), &info) != 0 &&
+      info.dli_fname != nullptr && *info.dli_fname != '\0') {
+    std::error_code ec;
+    fs::path self = fs::canonical(fs::path(info.dli_fname), ec);
+    if (ec) self = fs::path(info.dli_fname);
+    const fs::path here = self.parent_path();
+    candidates.push_back(here / name);
+    candidates.push_back((here / HALFCAR_RELATIVE_PLUGIN_DIR / name).lexically_normal());
+    const std::string build = HALFCAR_BUILD_DIR "/";
+    if (self.string().compare(0, build.size(), build) == 0) {
+      candidates.insert(candidates.begin(), fs::path(HALFCAR_BUILD_PLUGIN_DIR) / name);
+    }
+  }
+  candidates.push_back(fs::path(HALFCAR_INSTALL_PLUGIN_DIR) / name);
+  return candidates;
+}
 
-  pagmo::vector_double::size_type get_nobj() const { return context->problem->objectives.size(); }
-  std::string get_name() const { return "halfcar design problem"; }
+struct Plugin {
+  HalfcarNsga2EvolveFunction evolve = nullptr;
+  std::string error;  // why there is none
 };
 
+Plugin LoadPlugin() {
+  Plugin plugin;
+  std::ostringstream tried;
+  for (const std::filesystem::path& path : PluginCandidates()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      tried << (tried.tellp() > 0 ? ", " : "") << path.string();
+      continue;
+    }
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      plugin.error = "cannot load the NSGA-II plugin " + path.string() + ": " + dlerror();
+      return plugin;
+    }
+    auto abi = reinterpret_cast<HalfcarNsga2AbiFunction>(dlsym(handle, "halfcar_nsga2_abi"));
+    auto evolve =
+        reinterpret_cast<HalfcarNsga2EvolveFunction>(dlsym(handle, "halfcar_nsga2_evolve"));
+    if (abi == nullptr || evolve == nullptr || std::string(abi()) != HALFCAR_NSGA2_ABI) {
+      plugin.error = "the NSGA-II plugin " + path.string() + " is not " HALFCAR_NSGA2_ABI
+                     " (built from another version of halfcar); reinstall halfcar";
+      dlclose(handle);
+      return plugin;
+    }
+    plugin.evolve = evolve;
+    return plugin;
+  }
+  plugin.error = "the NSGA-II plugin halfcar_nsga2.so is not installed (looked for " +
+                 tried.str() + "); reinstall halfcar or set HALFCAR_PLUGIN_DIR to its directory";
+  return plugin;
+}
+
+const Plugin& LoadedPlugin() {
+  static const Plugin plugin = LoadPlugin();  // thread-safe, once per process
+  if (plugin.evolve == nullptr) throw InstallationError(plugin.error);
+  return plugin;
+}
+
 }  // namespace
+
+void RequireNsga2Plugin() { LoadedPlugin(); }
 
 Nsga2Outcome RunNsga2(const Problem& problem, const ParetoOptions& options,
                       ProgressCallback progress) {
@@ -112,21 +180,35 @@ Nsga2Outcome RunNsga2(const Problem& problem, const ParetoOptions& options,
   context->inequalities = MakeInequalities(problem);
   context->constraint_tolerance = options.optimizer.constraint_tolerance;
   context->progress = std::move(progress);
+  const Plugin& plugin = LoadedPlugin();
   // pagmo's NSGA-II needs a population that is a multiple of 4 and at least 8.
   const int population_size = std::max(8, (options.points + 3) / 4 * 4);
-  pagmo::problem udp{Nsga2Problem{context}};
-  // The initial population and every generation's offspring are evaluated as batches.
-  const pagmo::bfe batch{pagmo::member_bfe{}};
-  pagmo::population population(udp, batch,
-                               static_cast<pagmo::population::size_type>(population_size),
-                               options.seed);
-  pagmo::nsga2 nsga2(static_cast<unsigned>(options.generations), 0.95, 10., 0.01, 50.,
-                     options.seed);
-  nsga2.set_bfe(batch);
-  pagmo::algorithm algorithm{nsga2};
-  population = algorithm.evolve(population);
+  Nsga2Host host{context.get(), nullptr};
+  HalfcarNsga2Request request{};
+  request.variables = static_cast<int>(problem.variables.size());
+  request.objectives = static_cast<int>(problem.objectives.size());
+  request.population = population_size;
+  request.generations = options.generations;
+  request.seed = static_cast<unsigned>(options.seed);
+  // pagmo's defaults: SBX crossover 0.95 with distribution index 10, polynomial mutation
+  // 0.01 with index 50.
+  request.crossover_probability = 0.95;
+  request.crossover_distribution = 10.;
+  request.mutation_probability = 0.01;
+  request.mutation_distribution = 50.;
+  request.host = &host;
+  request.batch_objectives = &BatchObjectives;
+  std::vector<double> final_decisions(static_cast<size_t>(population_size) *
+                                      problem.variables.size());
+  char error[512] = "";
+  const int status = plugin.evolve(&request, final_decisions.data(), error, sizeof error);
+  if (host.error) std::rethrow_exception(host.error);
+  if (status != 0) throw std::runtime_error(std::string("NSGA-II (pagmo2): ") + error);
   Nsga2Outcome outcome;
-  for (const pagmo::vector_double& decision : population.get_x()) {
+  const size_t n = problem.variables.size();
+  for (int i = 0; i < population_size; ++i) {
+    const std::vector<double> decision(final_decisions.begin() + static_cast<long>(i * n),
+                                       final_decisions.begin() + static_cast<long>((i + 1) * n));
     const auto it = context->evaluated.find(decision);
     if (it == context->evaluated.end() || !it->second.ok) continue;
     if (MaxViolation(context->inequalities, it->second.metrics) >
@@ -140,6 +222,5 @@ Nsga2Outcome RunNsga2(const Problem& problem, const ParetoOptions& options,
   outcome.failed = context->failed;
   return outcome;
 }
-
 
 }  // namespace halfcar::internal

@@ -22,6 +22,10 @@ struct Nsga2Outcome {
   int failed = 0;
 };
 
+// Loads the plugin on first use (once per process); throws InstallationError when it is
+// missing or from another version.
+void RequireNsga2Plugin();
+
 // Population: options.points rounded up to a multiple of 4 (at least 8), as pagmo requires;
 // options.generations generations from options.seed.
 Nsga2Outcome RunNsga2(const Problem& problem, const ParetoOptions& options,

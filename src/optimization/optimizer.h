@@ -138,4 +138,8 @@ struct ParetoResult {
 ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& options,
                                 ProgressCallback progress = {});
 
+// Throws InstallationError when `method` needs a plugin that cannot be loaded (NSGA-II:
+// halfcar_nsga2.so, pagmo2), so that a study can refuse before it creates any file.
+void RequireParetoMethod(ParetoMethod method);
+
 }  // namespace halfcar

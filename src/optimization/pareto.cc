@@ -385,6 +385,10 @@ bool ParetoOptions::IsValid(std::string* why) const {
   return true;
 }
 
+void RequireParetoMethod(ParetoMethod method) {
+  if (method == ParetoMethod::kNsga2) internal::RequireNsga2Plugin();
+}
+
 ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& options,
                                 ProgressCallback progress) {
   if (const std::string error = CheckProblem(problem); !error.empty()) throw InputError(error);

@@ -6,6 +6,7 @@
 #include "base/errors.h"
 #include "base/version.h"
 #include "study/design_evaluator.h"
+#include "optimization/optimizer.h"
 #include "study/evaluation_store.h"
 #include "study/optimize_study.h"
 #include "study/output_lock.h"
@@ -23,6 +24,7 @@ std::string DefaultOutputDirectory(const StudySpec& spec) {
 RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
+  if (spec.kind == StudyKind::kPareto) RequireParetoMethod(spec.pareto.method);
   const fs::path dir = options.out_dir.empty() ? fs::path(DefaultOutputDirectory(spec))
                                                : fs::path(options.out_dir);
   std::error_code ec;

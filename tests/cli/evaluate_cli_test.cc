@@ -52,6 +52,26 @@ TEST(EvaluateCli, PassiveLawNeedsNoWeightsAndOmitsPerformanceIndex) {
   EXPECT_EQ(doc["rms"]["front"]["control_force"].get<double>(), 0.0);
 }
 
+// Start-up is dominated by what the dynamic linker loads and initialises: pagmo2 alone (with
+// boost serialization and TBB) was about 26 ms of a 45 ms `halfcar evaluate`. The executable
+// must not load it; NSGA-II loads it as a plugin when a study needs it.
+TEST(EvaluateCli, TheExecutableLoadsNoLibraryOnlyAPluginNeeds) {
+  // With LD_TRACE_LOADED_OBJECTS the dynamic linker lists what it would load (as ldd does)
+  // instead of running the program.
+  const std::string command =
+      std::string("LD_TRACE_LOADED_OBJECTS=1 ") + HALFCAR_BINARY + " --help 2>&1";
+  std::string loaded;
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[4096];
+  while (fgets(buffer, sizeof buffer, pipe)) loaded += buffer;
+  pclose(pipe);
+  ASSERT_NE(loaded.find("libstdc++"), std::string::npos) << loaded;
+  EXPECT_EQ(loaded.find("libpagmo"), std::string::npos) << loaded;
+  EXPECT_EQ(loaded.find("libboost_serialization"), std::string::npos) << loaded;
+  EXPECT_EQ(loaded.find("libtbb"), std::string::npos) << loaded;
+}
+
 TEST(EvaluateCli, HelpExplainsTheCommand) {
   const auto r = RunHalfcar("evaluate --help");
   EXPECT_EQ(r.exit_code, 0);

@@ -92,6 +92,47 @@ TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
   EXPECT_EQ(missing.exit_code, 2);
 }
 
+// NSGA-II is a plugin (halfcar_nsga2.so, the only part linking pagmo2). Without it an NSGA-II
+// study is refused before it creates any file, with where it was looked for; with it, the
+// same study runs (the plugin found through the build tree, as an installed binary finds its
+// own through its install tree).
+TEST(RunCommand, Nsga2WithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
+  const fs::path dir = testing::FreshDir("cli_nsga2_plugin");
+  nlohmann::json study = nlohmann::json::parse(R"({
+    "kind": "pareto",
+    "variables": [{"path": "/control/preview_distance", "lower": 0, "upper": 3, "initial": 1}],
+    "objectives": [{"metric": "/rms/body/heave_acceleration"}, {"metric": "/rms/front/tyre_deflection"}],
+    "pareto": {"method": "nsga2", "points": 8, "generations": 2, "seed": 3}})");
+  const fs::path file = Write(dir, "nsga2.json", testing::StudyWith(study, "nsga2"));
+  const fs::path empty = dir / "no_plugins";
+  fs::create_directories(empty);
+  ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
+  const Outcome missing = RunCli(file.string() + " --quiet -o " + (dir / "without").string(), dir);
+  ::unsetenv("HALFCAR_PLUGIN_DIR");
+  EXPECT_EQ(missing.exit_code, 4) << missing.err;
+  EXPECT_EQ(missing.err.rfind("halfcar run: installation error: the NSGA-II plugin "
+                              "halfcar_nsga2.so is not installed (looked for " +
+                                  (empty / "halfcar_nsga2.so").string() + ")",
+                              0),
+            0u)
+      << missing.err;
+  EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
+  EXPECT_FALSE(fs::exists(dir / "without" / "evaluations.sqlite"));
+
+  // A file of that name that is no plugin of this version is refused as such.
+  std::ofstream(empty / "halfcar_nsga2.so") << "not a shared object";
+  ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
+  const Outcome broken = RunCli(file.string() + " --quiet -o " + (dir / "broken").string(), dir);
+  ::unsetenv("HALFCAR_PLUGIN_DIR");
+  EXPECT_EQ(broken.exit_code, 4) << broken.err;
+  EXPECT_NE(broken.err.find("cannot load the NSGA-II plugin"), std::string::npos) << broken.err;
+  EXPECT_EQ(std::count(broken.err.begin(), broken.err.end(), '\n'), 1) << broken.err;
+
+  const Outcome found = RunCli(file.string() + " --quiet -o " + (dir / "with").string(), dir);
+  EXPECT_EQ(found.exit_code, 0) << found.err;
+  EXPECT_TRUE(fs::exists(dir / "with" / "pareto.csv"));
+}
+
 using Table = testing::CsvRows;
 
 using testing::ReadCsv;
