@@ -15,6 +15,7 @@ find_package(NLopt REQUIRED)
 find_package(Pagmo REQUIRED)
 find_package(SQLite3 REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)
 
 # MPI is optional (docs/parallel.md): found, it is used unless HALFCAR_WITH_MPI=OFF; without it
 # halfcar builds and runs as one process.

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config gfortran
   libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev
-  liblapack-dev libblas-dev libslicot-dev
+  liblapack-dev libblas-dev libslicot-dev libfftw3-dev
   coinor-libipopt-dev libnlopt-cxx-dev libceres-dev libpagmo-dev
   libsqlite3-dev gnuplot-nox
   libopenmpi-dev openmpi-bin

@@ -4,6 +4,8 @@
 // Note: many sources swap the names beta and gamma; here gamma multiplies |v| z |z|^(n-1).
 // The restoring force of a suspension spring is alpha k s + (1 - alpha) k z.
 
+#include <cmath>
+
 namespace halfcar {
 
 struct BoucWenParameters {
@@ -19,7 +21,29 @@ struct BoucWenParameters {
 inline constexpr double kMaxBoucWenExponent = 20.0;
 
 // dz/dt of the Bouc–Wen law for hysteretic displacement z [m] and stroke velocity v [m/s].
-double BoucWenRate(const BoucWenParameters& p, double z, double v);
+// Inline, with |z|^n by multiplication for n = 1, 2, 3, 4: a simulation evaluates it twice per
+// RK4 stage, where the call and std::pow were an eighth of the integration. (x * x is pow's
+// correctly rounded x^2; for n = 3, 4 the products differ from pow in the last bit.)
+inline double BoucWenRate(const BoucWenParameters& p, double z, double v) {
+  const double abs_z = z < 0.0 ? -z : z;
+  // |z|^(n-1) z is written as |z|^n sgn(z) so that n = 1 needs no 0^0.
+  double abs_z_n;
+  if (p.n == 1.0) {
+    abs_z_n = abs_z;
+  } else if (p.n == 2.0) {
+    abs_z_n = abs_z * abs_z;
+  } else if (p.n == 3.0) {
+    abs_z_n = abs_z * abs_z * abs_z;
+  } else if (p.n == 4.0) {
+    const double square = abs_z * abs_z;
+    abs_z_n = square * square;
+  } else {
+    abs_z_n = std::pow(abs_z, p.n);
+  }
+  const double sign_z = (z > 0.0) - (z < 0.0);
+  const double abs_v = v < 0.0 ? -v : v;
+  return p.A * v - p.beta * abs_z_n * v - p.gamma * abs_v * abs_z_n * sign_z;
+}
 
 // Ultimate hysteretic displacement (dz/ds -> 0 on loading): z_u = (A / (beta + gamma))^(1/n).
 // Returns +inf when beta + gamma <= 0 (no saturation).

@@ -1,5 +1,7 @@
 #include "model/half_car_model.h"
 
+#include <stdexcept>
+
 #include "model/bouc_wen.h"
 #include "numerics/dual.h"
 
@@ -139,18 +141,82 @@ LinearHalfCarTangent BuildLinearHalfCarTangent(const VehicleParameters& vehicle,
   return t;
 }
 
+namespace {
+
+struct AxleStates {
+  int tyre, stroke, wheel_vel, body_vel, z;
+};
+constexpr AxleStates kAxleStates[2] = {
+    {state::kFrontTyreDeflection, state::kFrontStroke, state::kFrontWheelVelocity,
+     state::kFrontBodyVelocity, state::kFrontHysteretic},
+    {state::kRearTyreDeflection, state::kRearStroke, state::kRearWheelVelocity,
+     state::kRearBodyVelocity, state::kRearHysteretic}};
+
+}  // namespace
+
 NonlinearHalfCar::NonlinearHalfCar(const VehicleParameters& vehicle) : vehicle_(vehicle) {
   FillMechanicalRows(VehicleOf(vehicle_), A_, G_, D_);
+  // Rate's pattern; any other nonzero of the mechanical rows would be dropped silently.
+  StateMatrix pattern = StateMatrix::Zero();
+  InputMatrix g_pattern = InputMatrix::Zero(), d_pattern = InputMatrix::Zero();
+  for (int i = 0; i < 2; ++i) {
+    const AxleStates& a = kAxleStates[i];
+    pattern(a.tyre, a.wheel_vel) = pattern(a.stroke, a.body_vel) = pattern(a.stroke, a.wheel_vel) = 1;
+    d_pattern(a.tyre, i) = 1;
+    const int wheel_columns[5] = {a.tyre, a.stroke, a.wheel_vel, a.body_vel, a.z};
+    for (int k = 0; k < 5; ++k) {
+      pattern(a.wheel_vel, wheel_columns[k]) = 1;
+      terms_[i].wheel[k] = A_(a.wheel_vel, wheel_columns[k]);
+    }
+    g_pattern(a.wheel_vel, i) = 1;
+    terms_[i].wheel[5] = G_(a.wheel_vel, i);
+    const int body_columns[4] = {a.stroke, a.wheel_vel, a.body_vel, a.z};
+    for (int j = 0; j < 2; ++j) {
+      const int row = kAxleStates[j].body_vel;
+      for (int k = 0; k < 4; ++k) {
+        pattern(row, body_columns[k]) = 1;
+        terms_[i].body[j][k] = A_(row, body_columns[k]);
+      }
+      g_pattern(row, i) = 1;
+      terms_[i].body[j][4] = G_(row, i);
+    }
+  }
+  bool covered = ((A_.array() != 0.0) && (pattern.array() == 0.0)).count() == 0 &&
+                 ((G_.array() != 0.0) && (g_pattern.array() == 0.0)).count() == 0 &&
+                 ((D_.array() != 0.0) && (d_pattern.array() == 0.0)).count() == 0;
+  for (int i = 0; i < 2; ++i) {  // the kinematic rows Rate writes with unit coefficients
+    const AxleStates& a = kAxleStates[i];
+    covered = covered && A_(a.tyre, a.wheel_vel) == 1.0 && D_(a.tyre, i) == -1.0 &&
+              A_(a.stroke, a.body_vel) == 1.0 && A_(a.stroke, a.wheel_vel) == -1.0;
+  }
+  if (!covered) throw std::logic_error("NonlinearHalfCar: mechanical rows outside Rate's pattern");
 }
 
 StateVector NonlinearHalfCar::Rate(const StateVector& x, const Eigen::Vector2d& u,
                                    const Eigen::Vector2d& road_velocity) const {
-  using namespace state;
-  StateVector dx = A_ * x + G_ * u + D_ * road_velocity;
-  dx(kFrontHysteretic) = BoucWenRate(vehicle_.front.bouc_wen, x(kFrontHysteretic),
-                                     x(kFrontBodyVelocity) - x(kFrontWheelVelocity));
-  dx(kRearHysteretic) = BoucWenRate(vehicle_.rear.bouc_wen, x(kRearHysteretic),
-                                    x(kRearBodyVelocity) - x(kRearWheelVelocity));
+  // The mechanical rows written out over their nonzeros (FillMechanicalRows: tyre' = y' - h',
+  // stroke' = body v - wheel v; wheel and body accelerations from the suspension forces).
+  StateVector dx;
+  double body[2] = {0.0, 0.0};
+  for (int i = 0; i < 2; ++i) {
+    const AxleStates& a = kAxleStates[i];
+    const AxleTerms& t = terms_[i];
+    dx(a.tyre) = x(a.wheel_vel) - road_velocity(i);
+    dx(a.stroke) = x(a.body_vel) - x(a.wheel_vel);
+    dx(a.wheel_vel) = t.wheel[0] * x(a.tyre) + t.wheel[1] * x(a.stroke) +
+                      t.wheel[2] * x(a.wheel_vel) + t.wheel[3] * x(a.body_vel) +
+                      t.wheel[4] * x(a.z) + t.wheel[5] * u(i);
+    for (int j = 0; j < 2; ++j) {
+      body[j] += t.body[j][0] * x(a.stroke) + t.body[j][1] * x(a.wheel_vel) +
+                 t.body[j][2] * x(a.body_vel) + t.body[j][3] * x(a.z) + t.body[j][4] * u(i);
+    }
+  }
+  dx(state::kFrontBodyVelocity) = body[0];
+  dx(state::kRearBodyVelocity) = body[1];
+  dx(state::kFrontHysteretic) = BoucWenRate(vehicle_.front.bouc_wen, x(state::kFrontHysteretic),
+                                            x(state::kFrontBodyVelocity) - x(state::kFrontWheelVelocity));
+  dx(state::kRearHysteretic) = BoucWenRate(vehicle_.rear.bouc_wen, x(state::kRearHysteretic),
+                                           x(state::kRearBodyVelocity) - x(state::kRearWheelVelocity));
   return dx;
 }
 

@@ -1,4 +1,5 @@
 # Random road realizations by the spectral representation, sampled fast; Welch PSD.
 halfcar_add_module(road
   SOURCES spectral_series.cc road_profile.cc psd_estimate.cc
-  DEPENDS model)
+  DEPENDS model
+  LIBRARIES PkgConfig::FFTW3)

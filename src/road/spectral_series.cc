@@ -3,19 +3,89 @@
 #include <cmath>
 #include <complex>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
-#include <unsupported/Eigen/FFT>
+#include <fftw3.h>
 
 namespace halfcar {
 
+// An unnormalized M-point inverse DFT, y_j = sum_b F_b e^{+2 pi i b j / M}, by FFTW (about 3x
+// Eigen's kissfft at the M = 40000 of the default road, where it was 40 % of a realization).
+// The buffers come from fftw_malloc, so every plan sees the same alignment and picks the same
+// codelets: the bits do not depend on where the allocator happened to put an array. FFTW's
+// planner is not thread-safe; planning (FFTW_ESTIMATE: no timing, so deterministic) is
+// serialized, execution is not.
+namespace {
+
+std::mutex& FftwPlannerMutex() {
+  static std::mutex planner;  // guards every fftw_plan_* and fftw_destroy_plan
+  return planner;
+}
+
+class InverseFft {
+ public:
+  InverseFft() = default;
+  InverseFft(const InverseFft&) = delete;
+  InverseFft& operator=(const InverseFft&) = delete;
+  ~InverseFft() { Release(); }
+
+  // Spectrum and signal of size m, planned on first use of that size.
+  void Resize(long m) {
+    if (m == size_) return;
+    Release();
+    spectrum_ = fftw_alloc_complex(static_cast<size_t>(m));
+    signal_ = fftw_alloc_complex(static_cast<size_t>(m));
+    if (spectrum_ == nullptr || signal_ == nullptr) throw std::bad_alloc();
+    std::lock_guard<std::mutex> lock(FftwPlannerMutex());
+    plan_ = fftw_plan_dft_1d(static_cast<int>(m), spectrum_, signal_, FFTW_BACKWARD, FFTW_ESTIMATE);
+    if (plan_ == nullptr) throw std::runtime_error("FFTW could not plan an inverse DFT");
+    size_ = m;
+  }
+  std::complex<double>* spectrum() { return reinterpret_cast<std::complex<double>*>(spectrum_); }
+  // Output buffer k (k = 0, 1, ...; kept between calls): every buffer comes from fftw_malloc,
+  // so all share the planned arrays' alignment, as fftw_execute_dft requires.
+  const std::complex<double>* signal(size_t k) const {
+    return reinterpret_cast<const std::complex<double>*>(signals_[k]);
+  }
+  void Reserve(size_t buffers) {
+    while (signals_.size() < buffers) {
+      signals_.push_back(fftw_alloc_complex(static_cast<size_t>(size_)));
+      if (signals_.back() == nullptr) throw std::bad_alloc();
+    }
+  }
+  // The transform of spectrum() into signal buffer k.
+  void Execute(size_t k) { fftw_execute_dft(plan_, spectrum_, signals_[k]); }
+
+ private:
+  void Release() {
+    if (plan_ != nullptr) {
+      std::lock_guard<std::mutex> lock(FftwPlannerMutex());
+      fftw_destroy_plan(plan_);
+    }
+    fftw_free(spectrum_);
+    fftw_free(signal_);
+    for (fftw_complex* buffer : signals_) fftw_free(buffer);
+    signals_.clear();
+    plan_ = nullptr;
+    spectrum_ = signal_ = nullptr;
+    size_ = 0;
+  }
+  fftw_plan plan_ = nullptr;
+  fftw_complex* spectrum_ = nullptr;
+  fftw_complex* signal_ = nullptr;  // the planned output array
+  std::vector<fftw_complex*> signals_;
+  long size_ = 0;
+};
+
+}  // namespace
+
 struct SpectralSamplingWorkspace::Buffers {
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> spectrum, signal;  // M-point transform
+  InverseFft fft;  // M-point transform
   Eigen::MatrixXcd base, centred, coef;                  // N x channels coefficients
   Eigen::MatrixXd bessel;                                // (order + 1) x N
-  Eigen::VectorXd x, power, tau, previous;
+  Eigen::VectorXd x, tau;
 };
 
 namespace {
@@ -103,12 +173,45 @@ Eigen::MatrixXd SamplePhasor(const SpectralSeries& s, double t0, double h, Eigen
   return y;
 }
 
+// y(j) = sum_q T_q(tau_j) g_q(idx + j) for L consecutive samples, the Chebyshev polynomials
+// by T_{q+1} = 2 tau T_q - T_{q-1} (T_0 = 1, T_1 = tau), real parts into y1 and imaginary
+// parts into y2 (when not null). Written as 0 + sum, the value the record's zeros plus the
+// sum had (a -0 sum stays +0).
+template <int L>
+void SumOrders(const InverseFft& fft, Eigen::Index pairs, Eigen::Index pair, int order, long idx,
+               const double* tau, double* y1, double* y2) {
+  double t_q[L], t_previous[L], sum1[L], sum2[L];
+  for (int l = 0; l < L; ++l) {
+    t_q[l] = 1.0;
+    t_previous[l] = 0.0;
+    sum1[l] = 0.0;
+    sum2[l] = 0.0;
+  }
+  for (int q = 0; q <= order; ++q) {
+    const cd* g = fft.signal(static_cast<size_t>(q * pairs + pair)) + idx;
+    for (int l = 0; l < L; ++l) {
+      sum1[l] += t_q[l] * g[l].real();
+      sum2[l] += t_q[l] * g[l].imag();
+      const double next = q == 0 ? tau[l] : 2.0 * tau[l] * t_q[l] - t_previous[l];
+      t_previous[l] = t_q[l];
+      t_q[l] = next;
+    }
+  }
+  for (int l = 0; l < L; ++l) y1[l] = 0.0 + sum1[l];
+  if (y2 != nullptr) {
+    for (int l = 0; l < L; ++l) y2[l] = 0.0 + sum2[l];
+  }
+}
+
 void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
                SpectralSamplingWorkspace& workspace, Eigen::MatrixXd& y) {
   const long m = FftSize(s, h);
   const Eigen::Index n = s.size(), channels = s.coefficient.cols();
-  y.setZero(count, channels);
-  if (count == 0 || n == 0) return;
+  y.resize(count, channels);  // every sample is written below (SumOrders)
+  if (count == 0 || n == 0) {
+    y.setZero();
+    return;
+  }
   const double max_offset = s.offset.cwiseAbs().maxCoeff();
   // Blocks with |delta| * half length <= 1 keep the Taylor series short (<= 15 terms).
   Eigen::Index block = count;
@@ -118,12 +221,9 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
       block = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(max_block));
     }
   }
-  Eigen::FFT<double>& fft = workspace.buffers().fft;
-  fft.SetFlag(Eigen::FFT<double>::Unscaled);
-  std::vector<cd>& spectrum = workspace.buffers().spectrum;
-  std::vector<cd>& signal = workspace.buffers().signal;
-  spectrum.resize(static_cast<size_t>(m));
-  signal.resize(static_cast<size_t>(m));
+  InverseFft& fft = workspace.buffers().fft;
+  fft.Resize(m);
+  cd* spectrum = fft.spectrum();
   // Coefficients at t0: X e^{i w' t0}.
   SpectralSamplingWorkspace::Buffers& buffers = workspace.buffers();
   Eigen::MatrixXcd& base = buffers.base;
@@ -131,12 +231,8 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
   for (Eigen::Index k = 0; k < n; ++k) {
     base.row(k) = s.coefficient.row(k) * std::polar(1.0, s.frequency(k) * t0);
   }
-  Eigen::VectorXd& power = buffers.power;  // T_q
   Eigen::VectorXd& tau = buffers.tau;
-  Eigen::VectorXd& previous = buffers.previous;  // T_{q-1}
-  power.resize(block);
   tau.resize(block);
-  previous.resize(block);
   for (Eigen::Index start = 0; start < count; start += block) {
     const Eigen::Index len = std::min(block, count - start);
     const double centre = static_cast<double>(start) + 0.5 * static_cast<double>(len - 1);
@@ -158,14 +254,18 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
     }
     for (Eigen::Index j = 0; j < len; ++j) {
       tau(j) = (static_cast<double>(j + start) - centre) / half;
-      power(j) = 1.0;  // T_0
-      previous(j) = 0.0;
     }
     Eigen::MatrixXcd& coef = buffers.coef;
     Eigen::MatrixXd& bessel = buffers.bessel;
     coef.resize(n, channels);
     bessel.resize(order + 1, n);
     for (Eigen::Index k = 0; k < n; ++k) BesselSequence(std::abs(x(k)), order, bessel.col(k).data());
+    // Every order's transforms first, then one pass over the block's samples summing the
+    // orders there: y_c(j) = sum_q T_q(tau_j) g_q(j mod M). Accumulating each order over the
+    // whole record in turn streamed the record through memory order + 1 times (it was most
+    // of the sampling time); the sum over q runs in the same order, so the bits are the same.
+    const Eigen::Index pairs = (channels + 1) / 2;
+    fft.Reserve(static_cast<size_t>((order + 1) * pairs));
     for (int q = 0; q <= order; ++q) {
       // Order q of e^{i x tau} = sum_q eps_q i^q J_q(x) T_q(tau), J_q(-x) = (-1)^q J_q(x).
       const cd iq = q % 4 == 0 ? cd(1, 0) : q % 4 == 1 ? cd(0, 1) : q % 4 == 2 ? cd(-1, 0) : cd(0, -1);
@@ -173,44 +273,44 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
         const double sign = (x(k) < 0 && q % 2 == 1) ? -1.0 : 1.0;
         coef.row(k) = centred.row(k) * (iq * ((q == 0 ? 1.0 : 2.0) * sign * bessel(q, k)));
       }
-      for (Eigen::Index c0 = 0; c0 < channels; c0 += 2) {
-        const bool pair = c0 + 1 < channels;
-        std::fill(spectrum.begin(), spectrum.end(), cd(0.0, 0.0));
+      for (Eigen::Index pair = 0; pair < pairs; ++pair) {
+        const Eigen::Index c0 = 2 * pair;
+        const bool both = c0 + 1 < channels;
+        std::fill(spectrum, spectrum + m, cd(0.0, 0.0));
         // Hermitian halves: Re ifft(F) = ifft(H) with H_b = F_b/2, H_{M-b} = conj(F_b)/2.
         for (Eigen::Index k = 0; k < n; ++k) {
           const long b = 2 * k + 1;
           const cd f1 = coef(k, c0);
-          const cd f2 = pair ? coef(k, c0 + 1) : cd(0.0, 0.0);
+          const cd f2 = both ? coef(k, c0 + 1) : cd(0.0, 0.0);
           spectrum[b] += 0.5 * (f1 + cd(0.0, 1.0) * f2);
           spectrum[m - b] += 0.5 * (std::conj(f1) + cd(0.0, 1.0) * std::conj(f2));
         }
-        fft.inv(signal, spectrum);
-        // Periodic extension of the M-point result over the block, one period at a time.
-        double* y1 = y.col(c0).data() + start;
-        double* y2 = pair ? y.col(c0 + 1).data() + start : nullptr;
-        const double* pw = power.data();
-        Eigen::Index j = 0;
-        long idx = static_cast<long>(start % m);
-        while (j < len) {
-          const Eigen::Index run = std::min<Eigen::Index>(len - j, m - idx);
-          const cd* g = signal.data() + idx;
-          if (pair) {
-            for (Eigen::Index i = 0; i < run; ++i) {
-              y1[j + i] += pw[j + i] * g[i].real();
-              y2[j + i] += pw[j + i] * g[i].imag();
-            }
-          } else {
-            for (Eigen::Index i = 0; i < run; ++i) y1[j + i] += pw[j + i] * g[i].real();
-          }
-          j += run;
-          idx = 0;
-        }
+        fft.Execute(static_cast<size_t>(q * pairs + pair));
       }
-      // Chebyshev recurrence T_{q+1} = 2 tau T_q - T_{q-1} (T_1 = tau).
-      for (Eigen::Index j = 0; j < len; ++j) {
-        const double next = q == 0 ? tau(j) : 2.0 * tau(j) * power(j) - previous(j);
-        previous(j) = power(j);
-        power(j) = next;
+    }
+    // The periodic extension of the M-point results over the block, with the Chebyshev
+    // recurrence T_{q+1} = 2 tau T_q - T_{q-1} (T_0 = 1, T_1 = tau) carried along each sample.
+    // In runs of samples that do not wrap around M, four samples at a time in registers
+    // (independent lanes the compiler vectorizes); each sample's sum over q runs in the same
+    // order whatever its lane.
+    for (Eigen::Index pair = 0; pair < pairs; ++pair) {
+      const Eigen::Index c0 = 2 * pair;
+      const bool both = c0 + 1 < channels;
+      double* y1 = y.col(c0).data() + start;
+      double* y2 = both ? y.col(c0 + 1).data() + start : nullptr;
+      for (Eigen::Index j0 = 0; j0 < len;) {
+        const long idx = static_cast<long>((start + j0) % m);
+        const Eigen::Index run = std::min<Eigen::Index>(len - j0, m - idx);
+        Eigen::Index i = 0;
+        for (; i + 4 <= run; i += 4) {
+          SumOrders<4>(fft, pairs, pair, order, idx + i, tau.data() + j0 + i, y1 + j0 + i,
+                       both ? y2 + j0 + i : nullptr);
+        }
+        for (; i < run; ++i) {
+          SumOrders<1>(fft, pairs, pair, order, idx + i, tau.data() + j0 + i, y1 + j0 + i,
+                       both ? y2 + j0 + i : nullptr);
+        }
+        j0 += run;
       }
     }
   }

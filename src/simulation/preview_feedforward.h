@@ -26,7 +26,13 @@ class PreviewFeedforward {
   // r per unit road-velocity phasor under wheel i at angular frequency w [rad/s] (10).
   Eigen::VectorXcd PreviewSignal(int wheel, double w) const;
   // u_ff = -R^-1 G' r per unit road-velocity phasor under wheel i (2: front, rear force).
+  // In the closed loop's modes when it has them (a sum of n terms; see the .cc), else as
+  // PreviewSignal does, by an LU solve per frequency.
   Eigen::Vector2cd Control(int wheel, double w) const;
+  // Whether Control takes the modal route (false for a passive or defective closed loop).
+  bool uses_modes() const { return modal_; }
+  // Control by the LU solve regardless (the cross-check of the modal route).
+  Eigen::Vector2cd ControlBySolve(int wheel, double w) const;
 
  private:
   Eigen::MatrixXd AcT_;            // Ac'
@@ -34,6 +40,12 @@ class PreviewFeedforward {
   Eigen::VectorXd Sd_[2];          // S d_i
   Eigen::VectorXd decayed_Sd_[2];  // e^{Ac' T_i} S d_i
   double horizon_[2] = {0, 0};
+  // Modal route: Ac = V diag(lambda) V^-1; control_modes_ = R^-1 G' V^-T (2 x n), and per
+  // wheel modal_Sd_ = V' S d_i.
+  bool modal_ = false;
+  Eigen::VectorXcd lambda_;
+  Eigen::MatrixXcd control_modes_;
+  Eigen::VectorXcd modal_Sd_[2];
 };
 
 }  // namespace halfcar

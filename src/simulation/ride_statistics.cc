@@ -43,8 +43,15 @@ void RideAccumulator::Add(const Eigen::Matrix<double, output::kCount, 1>& o, boo
   if (started_) {
     // First-order hold from the previous sample to this one.
     const Eigen::Vector2d last(last_heave_, last_pitch_), now(heave, pitch);
-    wk_state_ = wk_phi_ * wk_state_ + wk_g0_ * last.transpose() + wk_g1_ * (now - last).transpose();
-    we_state_ = we_phi_ * we_state_ + we_g0_ * last_pitch_ + we_g1_ * (pitch - last_pitch_);
+    // lazyProduct: unrolled, without the general kernel's per-call set-up (once per step).
+    // It is evaluated in place, so into new matrices: the states must not alias the result.
+    const Eigen::Matrix<double, 8, 2> wk_next = wk_phi_.lazyProduct(wk_state_) +
+                                                wk_g0_ * last.transpose() +
+                                                wk_g1_ * (now - last).transpose();
+    const Eigen::Matrix<double, 6, 1> we_next =
+        we_phi_.lazyProduct(we_state_) + we_g0_ * last_pitch_ + we_g1_ * (pitch - last_pitch_);
+    wk_state_ = wk_next;
+    we_state_ = we_next;
   }
   started_ = true;
   last_heave_ = heave;

@@ -34,6 +34,7 @@ THIRD_PARTY = {
     "pagmo": "Pagmo::pagmo",
     "ceres": "Ceres::ceres",
     "mpi.h": "MPI::MPI_CXX",
+    "fftw3.h": "PkgConfig::FFTW3",
 }
 # What the solver core must never reach.
 FORBIDDEN_IN_CORE = {"nlohmann_json::nlohmann_json", "SQLite::SQLite3", "CLI11::CLI11",

@@ -18,6 +18,22 @@ TEST(BoucWen, RateMatchesTheLawTermByTerm) {
   }
 }
 
+// The integer exponents taken by multiplication against the law with std::pow, and an
+// exponent next to each (the general route) against the same.
+TEST(BoucWen, IntegerExponentsMatchThePowerLaw) {
+  for (double n : {1.0, 2.0, 3.0, 4.0, 2.0000001, 3.5}) {
+    const BoucWenParameters p{1.2, 40.0, 90.0, n};
+    for (double z : {-0.02, -1e-3, 0.0, 4e-3, 0.03}) {
+      for (double v : {-0.4, 0.0, 0.25}) {
+        const double zn = std::pow(std::abs(z), n);
+        const double expected = p.A * v - p.beta * zn * v - p.gamma * std::abs(v) * zn * ((z > 0) - (z < 0));
+        EXPECT_NEAR(BoucWenRate(p, z, v), expected, 4e-16 * (std::abs(p.A * v) + p.beta * zn * std::abs(v) + p.gamma * std::abs(v) * zn))
+            << n << " " << z << " " << v;
+      }
+    }
+  }
+}
+
 TEST(BoucWen, SaturatesAtUltimateDisplacementOnLoading) {
   const BoucWenParameters p{1.5, 0.5, 0.5, 2.0};
   const double zu = BoucWenUltimateDisplacement(p);

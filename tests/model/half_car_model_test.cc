@@ -105,13 +105,18 @@ TEST(HalfCarModel, NonlinearRateAgreesWithLinearModelOutsideHysteresisRows) {
   const NonlinearHalfCar nl(v);
   const LinearHalfCar lin = BuildLinearHalfCar(v, {1.5, -0.1}, {1.5, -0.1});
   std::mt19937_64 rng(3);
-  const StateVector x = RandomState(rng);
-  const Eigen::Vector2d u(120, -80), w(0.1, 0.05);
-  const StateVector dn = nl.Rate(x, u, w);
-  const StateVector dl = lin.A * x + lin.G * u + lin.D * w;
-  EXPECT_LT((dn.head(8) - dl.head(8)).norm(), 1e-12 * dl.head(8).norm());
-  const double vf = x(kFrontBodyVelocity) - x(kFrontWheelVelocity);
-  EXPECT_DOUBLE_EQ(dn(kFrontHysteretic), BoucWenRate(v.front.bouc_wen, x(kFrontHysteretic), vf));
+  // Rate sums only the nonzeros of [A G D]; the linear model is the dense product.
+  for (int trial = 0; trial < 20; ++trial) {
+    const StateVector x = RandomState(rng);
+    const Eigen::Vector2d u(120.0 - 13 * trial, -80 + 7.5 * trial), w(0.1, 0.05 - 0.01 * trial);
+    const StateVector dn = nl.Rate(x, u, w);
+    const StateVector dl = lin.A * x + lin.G * u + lin.D * w;
+    for (int r = 0; r < 8; ++r) {
+      EXPECT_NEAR(dn(r), dl(r), 1e-13 * dl.head(8).cwiseAbs().maxCoeff()) << trial << " row " << r;
+    }
+    const double vf = x(kFrontBodyVelocity) - x(kFrontWheelVelocity);
+    EXPECT_DOUBLE_EQ(dn(kFrontHysteretic), BoucWenRate(v.front.bouc_wen, x(kFrontHysteretic), vf));
+  }
 }
 
 TEST(HalfCarModel, BodyAccelerationsInvertTheAxleKinematics) {

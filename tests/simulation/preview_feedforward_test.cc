@@ -47,6 +47,26 @@ TEST(PreviewFeedforward, MatchesQuadratureOfTheKernel) {
   }
 }
 
+// The modal route (n terms per frequency) against the LU solve of (Ac' + i w) r = ..., over
+// the road's band and beyond, for short and long previews and low and high speeds.
+TEST(PreviewFeedforward, ModalRouteMatchesTheSolve) {
+  for (const auto& [distance, speed] : {std::pair{0.5, 20.0}, {2.0, 20.0}, {10.0, 5.0}, {3.0, 40.0}}) {
+    Design design = testing::SeedDesign(distance);
+    design.road.speed = speed;
+    const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+    const PreviewFeedforward ff(lin.gains, lin.model.D);
+    ASSERT_TRUE(ff.uses_modes());
+    for (int wheel = 0; wheel < 2; ++wheel) {
+      double worst = 0;
+      for (double w = 0.0; w <= 2000.0; w = w < 1 ? w + 0.01 : w * 1.05) {
+        const Eigen::Vector2cd modal = ff.Control(wheel, w), solve = ff.ControlBySolve(wheel, w);
+        worst = std::max(worst, (modal - solve).norm() / std::max(solve.norm(), 1e-300));
+      }
+      EXPECT_LT(worst, 1e-10) << distance << " m at " << speed << " m/s, wheel " << wheel;
+    }
+  }
+}
+
 TEST(PreviewFeedforward, NothingIsPreviewedWithoutPreview) {
   Design design = testing::SeedDesign(0.0);
   design.control.wheelbase_preview = false;
