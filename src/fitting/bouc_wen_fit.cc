@@ -19,6 +19,7 @@
 #include "fitting/initial_guess.h"
 #include "fitting/loop_residual.h"
 #include "base/errors.h"
+#include "base/parallel_for.h"
 
 namespace halfcar {
 
@@ -464,8 +465,15 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
 
   FitResult result;
   std::unique_ptr<LocalSolve> best;
-  for (const StartPoint& start : ChooseStarts(loops, options)) {
-    StartSolve solved = SolveStart(loops, options, gauge, start);
+  // The starts are independent local solves: side by side on the machine's threads, then
+  // taken in start order (the first of equal costs wins), so the result does not depend on
+  // how many threads there were.
+  const std::vector<StartPoint> starts = ChooseStarts(loops, options);
+  std::vector<StartSolve> solves(starts.size());
+  ParallelFor(static_cast<long>(starts.size()), 0, [&](long i) {
+    solves[static_cast<size_t>(i)] = SolveStart(loops, options, gauge, starts[static_cast<size_t>(i)]);
+  });
+  for (StartSolve& solved : solves) {
     result.starts.push_back(solved.report);
     result.total_iterations += std::max(solved.report.iterations, 0);
     if (solved.usable && (!best || solved.solve->summary.final_cost < best->summary.final_cost)) {

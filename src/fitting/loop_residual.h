@@ -39,6 +39,35 @@ T SmoothBoucWenRate(const T& A, const T& beta, const T& gamma, const T& n, const
   return A * v - beta * abs_z_n * v - gamma * std::abs(v) * z_abs_z_n1;
 }
 
+// The same for Jets, by the chain rule on the scalar parts: the value is computed exactly as
+// above (same operations, same order, so the same bits), the derivative as one combination of
+// the five inputs' derivative vectors. Jet arithmetic through sqrt, log, exp and two
+// divisions made this 40 % of a fit.
+template <int N>
+ceres::Jet<double, N> SmoothBoucWenRate(const ceres::Jet<double, N>& A,
+                                        const ceres::Jet<double, N>& beta,
+                                        const ceres::Jet<double, N>& gamma,
+                                        const ceres::Jet<double, N>& n,
+                                        const ceres::Jet<double, N>& z, double v, double eps2) {
+  const double abs_z = std::sqrt(z.a * z.a + eps2);
+  const double log_abs_z = std::log(abs_z);
+  const double abs_z_n = std::exp(n.a * log_abs_z);  // |z|^n
+  const double abs_z_n1 = abs_z_n / abs_z;            // |z|^(n-1)
+  const double z_abs_z_n1 = z.a * abs_z_n / abs_z;   // z |z|^(n-1)
+  const double abs_v = std::abs(v);
+  ceres::Jet<double, N> f;
+  f.a = A.a * v - beta.a * abs_z_n * v - gamma.a * abs_v * z_abs_z_n1;
+  // d|z|/dz = z/|z|; d|z|^n = |z|^n (ln|z| dn + n z/|z|^2 dz);
+  // d(z |z|^(n-1)) = z |z|^(n-1) ln|z| dn + |z|^(n-1) (1 + (n-1) z^2/|z|^2) dz.
+  const double z_over_a2 = z.a / (abs_z * abs_z);
+  const double df_dn = -beta.a * v * abs_z_n * log_abs_z - gamma.a * abs_v * z_abs_z_n1 * log_abs_z;
+  const double df_dz = -beta.a * v * n.a * abs_z_n * z_over_a2 -
+                       gamma.a * abs_v * abs_z_n1 * (1.0 + (n.a - 1.0) * z.a * z_over_a2);
+  f.v = v * A.v - (abs_z_n * v) * beta.v - (abs_v * z_abs_z_n1) * gamma.v + df_dn * n.v +
+        df_dz * z.v;
+  return f;
+}
+
 class LoopResidual {
  public:
   explicit LoopResidual(const LoopData& loop) : loop_(loop) {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "base/errors.h"
+#include "base/parallel_for.h"
 #include "fitting/bouc_wen_fit.h"
 #include "report/evaluation_report.h"
 #include "report/fit_report.h"
@@ -70,12 +71,20 @@ FitRun FitDocument(const nlohmann::json& spec_json, const std::string& base_dir,
   if (plots.draw) {
     std::error_code ec;
     if (!plots.dir.empty()) fs::create_directories(plots.dir, ec);
-    for (size_t l = 0; l < loops.size(); ++l) {
+    // One gnuplot process per loop, side by side: drawing them one after the other was a
+    // third of a fit's wall time. Outcomes are taken in loop order.
+    std::vector<PlotOutcome> outcomes(loops.size());
+    ParallelFor(static_cast<long>(loops.size()), 0, [&](long i) {
+      const size_t l = static_cast<size_t>(i);
       const fs::path png =
           fs::path(plots.dir) / (plots.stem + "_loop" + std::to_string(l + 1) + ".png");
-      const PlotOutcome outcome =
-          WriteLoopPlot(loops[l], result.model_force[l], png.string(),
-                        "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file);
+      outcomes[l] = WriteLoopPlot(loops[l], result.model_force[l], png.string(),
+                                  "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file);
+    });
+    for (size_t l = 0; l < loops.size(); ++l) {
+      const PlotOutcome& outcome = outcomes[l];
+      const fs::path png =
+          fs::path(plots.dir) / (plots.stem + "_loop" + std::to_string(l + 1) + ".png");
       if (!outcome.written) {
         plot_warnings.push_back(outcome.message);
       } else if (plots.relative_to) {

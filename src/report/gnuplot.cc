@@ -1,5 +1,8 @@
 #include "report/gnuplot.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -7,12 +10,26 @@ namespace halfcar {
 
 namespace fs = std::filesystem;
 
-bool GnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+bool GnuplotAvailable() {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  const std::string dirs(path);
+  size_t begin = 0;
+  while (begin <= dirs.size()) {
+    const size_t end = std::min(dirs.find(':', begin), dirs.size());
+    // An empty entry is the current directory, as for the shell.
+    const std::string dir = end > begin ? dirs.substr(begin, end - begin) : ".";
+    const std::string candidate = dir + "/gnuplot";
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0) return true;
+    begin = end + 1;
+  }
+  return false;
+}
 
-const char* GnuplotPngTerminal() {
-  static const bool cairo =
-      std::system("gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1") == 0;
-  return cairo ? "pngcairo size 900,650 font ',11'" : "png size 900,650";
+const char* GnuplotPngTerminalLine() {
+  return "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) "
+         "{ set terminal pngcairo size 900,650 font ',11' } else { set terminal png size 900,650 }";
 }
 
 std::string GnuplotQuote(const std::string& text) {

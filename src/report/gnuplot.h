@@ -10,10 +10,12 @@ struct PlotOutcome {
   std::string message;  // why not, when not written
 };
 
-// Whether `gnuplot` is on PATH (checked on every call: PATH may change).
+// Whether `gnuplot` is on PATH (checked on every call, in this process: PATH may change).
 bool GnuplotAvailable();
-// "pngcairo ..." when gnuplot has it (anti-aliased), else the libgd "png" terminal.
-const char* GnuplotPngTerminal();
+// The script line that selects the PNG terminal: pngcairo (anti-aliased) where this gnuplot
+// has it, else the libgd "png" terminal. Decided by gnuplot itself when it runs the script,
+// so no gnuplot process is started only to ask (that probe was 0.1 s of every `halfcar fit`).
+const char* GnuplotPngTerminalLine();
 // 'text' for a gnuplot string literal, and for a POSIX shell word.
 std::string GnuplotQuote(const std::string& text);
 std::string ShellQuote(const std::string& text);

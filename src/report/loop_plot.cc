@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +14,7 @@ namespace fs = std::filesystem;
 PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model_force,
                           const std::string& png_file, const std::string& title) {
   if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + png_file};
-  static int counter = 0;
+  static std::atomic<int> counter{0};  // plots may be drawn side by side
   const fs::path temp_dir = fs::temp_directory_path();
   const std::string tag = "halfcar_fit_" + std::to_string(getpid()) + "_" + std::to_string(counter++);
   const fs::path data = temp_dir / (tag + ".dat");
@@ -28,7 +29,7 @@ PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model
   }
   {
     std::ofstream out(script);
-    out << "set terminal " << GnuplotPngTerminal() << "\n"
+    out << GnuplotPngTerminalLine() << "\n"
         << "set output " << GnuplotQuote(partial) << "\n"
         << "set title " << GnuplotQuote(title) << " noenhanced\n"
         << "set xlabel 'displacement x [mm]'\nset ylabel 'force F [N]'\nset grid\n"

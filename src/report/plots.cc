@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 
 std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file) {
   std::string s;
-  s += "set terminal " + std::string(GnuplotPngTerminal()) + "\n";
+  s += std::string(GnuplotPngTerminalLine()) + "\n";
   s += "set output " + GnuplotQuote(png_file) + "\n";
   s += "set datafile separator ','\n";
   s += "set datafile missing 'NaN'\n";

@@ -38,6 +38,45 @@ TEST(LoopResidual, SmoothRateMatchesModelLawAwayFromZero) {
   }
 }
 
+// The Jet overload (chain rule on scalars) against the generic template in Jet arithmetic:
+// the same value bit for bit, the same derivatives to rounding, and both against central
+// differences in each of the five inputs.
+TEST(LoopResidual, JetRateByTheChainRuleMatchesJetArithmetic) {
+  using J = ceres::Jet<double, 5>;
+  for (double n : {1.0, 1.37, 2.0, 3.2}) {
+    const SharedVector p = Spring(n, 0);
+    for (double z : {-0.008, -1e-7, 0.0, 0.0005, 0.004}) {
+      for (double v : {-0.2, 0.0, 0.3}) {
+        const double in[5] = {p[fit_parameter::kA], p[fit_parameter::kBeta],
+                              p[fit_parameter::kGamma], n, z};
+        J x[5];
+        for (int k = 0; k < 5; ++k) x[k] = J(in[k], k);
+        const double eps2 = 1e-18;
+        const J fast = SmoothBoucWenRate(x[0], x[1], x[2], x[3], x[4], v, eps2);
+        const J generic = SmoothBoucWenRate<J>(x[0], x[1], x[2], x[3], x[4], v, eps2);
+        EXPECT_EQ(fast.a, generic.a) << n << " " << z << " " << v;
+        for (int k = 0; k < 5; ++k) {
+          EXPECT_NEAR(fast.v[k], generic.v[k], 1e-13 * (std::abs(generic.v[k]) + 1.0))
+              << k << ": " << n << " " << z << " " << v;
+          // Near z = 0 the law bends on the scale eps = 1e-9: no difference step resolves it
+          // above round-off, and the comparison with Jet arithmetic above covers it.
+          if (k == 4 && std::abs(z) < 1e-4) continue;
+          double up[5], down[5];
+          std::copy(in, in + 5, up);
+          std::copy(in, in + 5, down);
+          const double h = 1e-6 * std::max(std::abs(in[k]), 1e-6);
+          up[k] += h;
+          down[k] -= h;
+          const double fd = (SmoothBoucWenRate(up[0], up[1], up[2], up[3], up[4], v, eps2) -
+                             SmoothBoucWenRate(down[0], down[1], down[2], down[3], down[4], v, eps2)) /
+                            (2 * h);
+          EXPECT_NEAR(fast.v[k], fd, 1e-5 * (std::abs(fd) + 1.0)) << k << ": " << n << " " << z << " " << v;
+        }
+      }
+    }
+  }
+}
+
 TEST(LoopResidual, TrajectoryMatchesIndependentSimulator) {
   // The simulator integrates with the exact sinusoidal velocity and 20 steps per sample; the
   // residual with piecewise-linear displacement. Bouc–Wen is rate independent, so both give
