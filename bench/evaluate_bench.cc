@@ -21,8 +21,9 @@ using testing::SeedDesign;
 void BM_EvaluateSeedVehicle(benchmark::State& state) {
   const Design d = SeedDesign();
   LinearizationOptions options;
-  options.method = state.range(0) == 0 ? LinearizationOptions::Method::kAnderson
-                                       : LinearizationOptions::Method::kDamped;
+  using M = LinearizationOptions::Method;
+  const M methods[] = {M::kAnderson, M::kDamped, M::kNewton};
+  options.method = methods[state.range(0)];
   int iterations = 0;
   for (auto _ : state) {
     const EquivalentLinearSolution s = SolveEquivalentLinearization(d, options);
@@ -32,9 +33,9 @@ void BM_EvaluateSeedVehicle(benchmark::State& state) {
   state.counters["fixed_point_iterations"] = iterations;
   state.counters["us_per_iteration"] = benchmark::Counter(
       iterations * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.SetLabel(state.range(0) == 0 ? "anderson" : "damped");
+  state.SetLabel(ToString(options.method));
 }
-BENCHMARK(BM_EvaluateSeedVehicle)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluateSeedVehicle)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // Evaluate with the ride measures (two seats, bump stops; ISO 2631-1 weighted accelerations
 // by the augmented spectral route), against BM_EvaluateSeedVehicle/0 in the same run.

@@ -5,6 +5,7 @@ set(python_tests
   Studies    test_studies.py
   Concurrency test_concurrency.py
   Examples   test_examples.py
+  References test_references.py
   Install    test_install.py)
 while(python_tests)
   list(POP_FRONT python_tests name file)
