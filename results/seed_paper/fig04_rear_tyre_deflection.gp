@@ -1,4 +1,4 @@
-set terminal pngcairo size 900,650 font ',11'
+if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 900,650 font ',11' } else { set terminal png size 900,650 }
 set output 'fig04_rear_tyre_deflection.png'
 set datafile separator ','
 set datafile missing 'NaN'
