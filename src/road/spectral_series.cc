@@ -213,7 +213,7 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
     return;
   }
   const double max_offset = s.offset.cwiseAbs().maxCoeff();
-  // Blocks with |delta| * half length <= 1 keep the Taylor series short (<= 15 terms).
+  // Blocks with |delta| * half length <= 1 keep the Jacobi–Anger series short (about 11 terms for 100 s).
   Eigen::Index block = count;
   if (max_offset > 0) {
     const double max_block = 2.0 / (max_offset * h);

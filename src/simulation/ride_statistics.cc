@@ -43,8 +43,8 @@ void RideAccumulator::Add(const Eigen::Matrix<double, output::kCount, 1>& o, boo
   if (started_) {
     // First-order hold from the previous sample to this one.
     const Eigen::Vector2d last(last_heave_, last_pitch_), now(heave, pitch);
-    // lazyProduct: unrolled, without the general kernel's per-call set-up (once per step).
-    // It is evaluated in place, so into new matrices: the states must not alias the result.
+    // Coefficient-wise (lazy) products, evaluated in place: hence new matrices, since the
+    // states must not alias the result.
     const Eigen::Matrix<double, 8, 2> wk_next = wk_phi_.lazyProduct(wk_state_) +
                                                 wk_g0_ * last.transpose() +
                                                 wk_g1_ * (now - last).transpose();
