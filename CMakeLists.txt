@@ -14,6 +14,11 @@ option(HALFCAR_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF
 option(HALFCAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HALFCAR_FUZZ "Build the fuzz/ targets as libFuzzer executables (clang only)" OFF)
 
+# Every shared library halfcar links is on the system's search path. CMake's build-tree
+# RUNPATH (Open MPI's directory and an empty entry, which means the working directory) only
+# made the loader try more places for each library, the working directory among them.
+set(CMAKE_SKIP_BUILD_RPATH ON)
+
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(HalfcarDependencies)

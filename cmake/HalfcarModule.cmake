@@ -36,10 +36,9 @@ function(halfcar_add_module name)
   add_library(${target} STATIC ${M_SOURCES})
   add_library(halfcar::${name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
-  # The Python extension is a shared object that takes in the static libraries.
-  if(HALFCAR_BUILD_PYTHON)
-    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  endif()
+  # The Python extension and the fit plugin are shared objects that take in the static
+  # libraries.
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/src/generated>
@@ -63,21 +62,32 @@ endfunction()
 # directory (optimization/nsga2_backend.cc looks there).
 set(HALFCAR_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/halfcar)
 
-# halfcar_add_plugin(<name> SOURCES <files> [HEADERS_OF <modules>] [LIBRARIES <targets>]):
+# halfcar_add_plugin(<name> SOURCES <files> [HEADERS_OF <modules>] [MODULES <modules>]
+#                    [LIBRARIES <targets>]):
 # the loadable module halfcar_<name>.so in <build>/${HALFCAR_PLUGIN_DIR} and the install tree.
-# It links no halfcar library (the host hands it what it needs through a C interface) but may
-# include the headers of HEADERS_OF; the layer table lists it as module plugins/<name>.
+# A plugin behind a C interface links no halfcar library (the host hands it what it needs) but
+# may include the headers of HEADERS_OF; one that takes halfcar's own types links MODULES.
+# The layer table lists it as module plugins/<name>.
 function(halfcar_add_plugin name)
-  cmake_parse_arguments(M "" "" "SOURCES;HEADERS_OF;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(M "" "" "SOURCES;HEADERS_OF;MODULES;LIBRARIES" ${ARGN})
   set(target halfcar_${name})
   add_library(${target} MODULE ${M_SOURCES})
   set_target_properties(${target} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON
                         LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${HALFCAR_PLUGIN_DIR})
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src
+                             ${PROJECT_BINARY_DIR}/src/generated)
+  foreach(dep IN LISTS M_MODULES)
+    target_link_libraries(${target} PRIVATE halfcar_${dep})
+  endforeach()
   target_link_libraries(${target} PRIVATE ${M_LIBRARIES})
+  # Only the plugin's entry points are exported, and its copies of the static libraries
+  # resolve to themselves rather than to the host's.
+  target_link_options(${target} PRIVATE -Wl,--exclude-libs,ALL)
   halfcar_set_warnings(${target})
   set_property(GLOBAL APPEND PROPERTY HALFCAR_MODULES plugins/${name})
-  set_property(GLOBAL PROPERTY HALFCAR_MODULE_DEPENDS_plugins/${name} "${M_HEADERS_OF}")
+  set(depends ${M_HEADERS_OF} ${M_MODULES})
+  set_property(GLOBAL PROPERTY HALFCAR_MODULE_DEPENDS_plugins/${name} "${depends}")
   set_property(GLOBAL PROPERTY HALFCAR_MODULE_LIBRARIES_plugins/${name} "${M_LIBRARIES}")
   install(TARGETS ${target} LIBRARY DESTINATION ${HALFCAR_PLUGIN_DIR})
 endfunction()

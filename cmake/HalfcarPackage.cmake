@@ -11,5 +11,4 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/halfcarConfigVersion.cmak
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/halfcarConfig.cmake
               ${PROJECT_BINARY_DIR}/halfcarConfigVersion.cmake
-              ${PROJECT_SOURCE_DIR}/cmake/FindSLICOT.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/halfcar)

@@ -42,6 +42,7 @@ install(TARGETS halfcar_python LIBRARY DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}
         COMPONENT python)
 list(TRANSFORM sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/halfcar/)
 install(FILES ${sources} DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}/halfcar COMPONENT python)
-# The NSGA-II plugin next to the extension, where an installed package looks for it first.
-install(TARGETS halfcar_nsga2 LIBRARY DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}/halfcar
+# The plugins (SLICOT, NSGA-II, Ipopt, the fit) next to the extension, where an installed package
+# looks for them first.
+install(TARGETS halfcar_slicot halfcar_nsga2 halfcar_ipopt halfcar_ceres_fit LIBRARY DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}/halfcar
         COMPONENT python)

@@ -16,8 +16,10 @@ function(halfcar_fast_complex_division)
   endif()
 endfunction()
 
-foreach(module base numerics model linearization control response solver road simulation
-               optimization plugins/nsga2 fitting spec report study distributed cli)
+# Each plugin follows the module whose interface it implements.
+foreach(module base numerics model linearization control plugins/slicot response solver road
+               simulation optimization plugins/nsga2 plugins/ipopt fitting plugins/ceres_fit
+               spec report study distributed plugins/mpi cli)
   add_subdirectory(${module})
 endforeach()
 halfcar_write_layer_table()

@@ -1,16 +1,39 @@
 // halfcar: optimization-based design studies of half-car suspensions.
+#include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "cli/command.h"
 #include "base/errors.h"
 #include "base/version.h"
 
+namespace {
+
+// Whether the launcher (if any) numbered this process rank 0, before MPI could say so.
+bool LauncherRankIsZero() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
+    if (const char* rank = std::getenv(name)) return std::string(rank) == "0";
+  }
+  return true;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace halfcar;
   // Joins the MPI job when mpirun or srun started this process; otherwise one rank, no MPI.
-  Cluster cluster(&argc, &argv);
+  std::unique_ptr<Cluster> joined;
+  try {
+    joined = std::make_unique<Cluster>(&argc, &argv);
+  } catch (const InstallationError& e) {
+    // Every rank fails alike (the MPI plugin is missing); rank 0 says so.
+    if (LauncherRankIsZero()) std::cerr << "halfcar: installation error: " << e.what() << "\n";
+    return kExitInstallationError;
+  }
+  const Cluster& cluster = *joined;
   // Every rank sees the same command line and the same errors; rank 0 reports them.
   const bool root = cluster.rank() == 0;
   CLI::App app{

@@ -1,5 +1,5 @@
-# Riccati, Lyapunov, LQR and preview LQR (SLICOT for the Schur methods).
+# Riccati, Lyapunov, LQR and preview LQR (SLICOT for the Schur methods, as the plugin
+# src/plugins/slicot).
 halfcar_add_module(control
-  SOURCES lyapunov.cc riccati.cc preview_lqr.cc
-  DEPENDS numerics model
-  LIBRARIES SLICOT::SLICOT)
+  SOURCES slicot.cc lyapunov.cc riccati.cc preview_lqr.cc
+  DEPENDS numerics model)

@@ -61,9 +61,9 @@ MatrixXd SolveBySchur(const Eigen::Ref<const MatrixXd>& A, const MatrixXd& N,
   std::vector<double> dwork(ldwork);
   double rcond = 0;
   int info = 0;
-  sb02md_("C", "D", "U", "G", "S", &n, a.data(), &n, g.data(), &n, q.data(), &n, &rcond,
-          wr.data(), wi.data(), s.data(), &n2, u.data(), &n2, iwork.data(), dwork.data(),
-          &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1);
+  slicot::sb02md("C", "D", "U", "G", "S", &n, a.data(), &n, g.data(), &n, q.data(), &n, &rcond,
+                 wr.data(), wi.data(), s.data(), &n2, u.data(), &n2, iwork.data(), dwork.data(),
+                 &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1);
   switch (info) {
     case 0:
       break;

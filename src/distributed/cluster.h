@@ -1,8 +1,9 @@
 #pragma once
 // The ranks of an MPI job as halfcar uses them: rank 0 runs the command and spreads its
-// batches of tasks over every rank (ClusterExecutor), the other ranks serve those tasks until
-// rank 0 is done. A process not started by an MPI launcher (mpirun, srun), or a build without
-// MPI, is a cluster of one rank that never initializes MPI.
+// batches of tasks over every rank, the other ranks serve those tasks until rank 0 is done.
+// A process not started by an MPI launcher (mpirun, srun), or a build without MPI, is a
+// cluster of one rank that never loads MPI; a launched one loads the MPI plugin
+// (src/plugins/mpi, distributed/cluster_backend.h).
 #include <memory>
 
 #include "base/task_executor.h"
@@ -15,9 +16,12 @@ struct ClusterAgreement {
   bool root_ok = true;  // rank 0 succeeded
 };
 
+class ClusterBackend;
+
 class Cluster {
  public:
-  // Joins the MPI job (MPI_Init_thread) when an MPI launcher started this process.
+  // Joins the MPI job (MPI_Init_thread) when an MPI launcher started this process; throws
+  // InstallationError when the MPI plugin cannot be loaded then.
   Cluster(int* argc, char*** argv);
   ~Cluster();  // leaves it (MPI_Finalize)
   Cluster(const Cluster&) = delete;
@@ -47,7 +51,7 @@ class Cluster {
   int rank_ = 0;
   int size_ = 1;
   int ranks_on_node_ = 1;
-  bool joined_ = false;
+  std::unique_ptr<ClusterBackend> backend_;  // the joined MPI job, if any
 };
 
 }  // namespace halfcar

@@ -1,4 +1,7 @@
-# Ceres fit of Bouc–Wen parameters to measured force–displacement loops.
+# Bouc–Wen parameters fitted to measured force–displacement loops: data, options, initial
+# guess, quality measures. The Ceres solve itself is the plugin src/plugins/ceres_fit; this
+# module uses only Ceres's header-only Jet (loop_residual.h), so whatever links it loads no
+# Ceres library.
 halfcar_add_module(fitting
   SOURCES loop_data.cc fit_parameters.cc fit_options.cc fit_quality.cc initial_guess.cc
           bouc_wen_fit.cc synthetic_loops.cc

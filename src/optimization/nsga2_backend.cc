@@ -1,21 +1,17 @@
 #include "optimization/nsga2_backend.h"
 
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <exception>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "base/errors.h"
+#include "base/plugin_loader.h"
 #include "optimization/evaluation_tracker.h"
 #include "optimization/nsga2_plugin_abi.h"
 
@@ -98,73 +94,27 @@ int BatchObjectives(void* opaque, const double* decisions, size_t count, double*
 }
 
 // The plugin's entry point, loaded once per process and kept (pagmo's thread pools outlive
-// any one run). Looked for in $HALFCAR_PLUGIN_DIR alone when that is set; otherwise next to
-// the executable or Python extension holding this code, in the install tree's plugin
-// directory relative to it, in the build tree's when it lives in the build tree, and in the
-// configured install prefix's.
-std::vector<std::filesystem::path> PluginCandidates() {
-  namespace fs = std::filesystem;
-  const char* name = "halfcar_nsga2.so";
-  if (const char* dir = std::getenv("HALFCAR_PLUGIN_DIR"); dir != nullptr && *dir != '\0') {
-    return {fs::path(dir) / name};
-  }
-  std::vector<fs::path> candidates;
-  Dl_info info;
-  if (dladdr(reinterpret_cast<void*>(&PluginCandidates), &info) != 0 &&
-      info.dli_fname != nullptr && *info.dli_fname != '\0') {
-    std::error_code ec;
-    fs::path self = fs::canonical(fs::path(info.dli_fname), ec);
-    if (ec) self = fs::path(info.dli_fname);
-    const fs::path here = self.parent_path();
-    candidates.push_back(here / name);
-    candidates.push_back((here / HALFCAR_RELATIVE_PLUGIN_DIR / name).lexically_normal());
-    const std::string build = HALFCAR_BUILD_DIR "/";
-    if (self.string().compare(0, build.size(), build) == 0) {
-      candidates.insert(candidates.begin(), fs::path(HALFCAR_BUILD_PLUGIN_DIR) / name);
-    }
-  }
-  candidates.push_back(fs::path(HALFCAR_INSTALL_PLUGIN_DIR) / name);
-  return candidates;
-}
-
+// any one run); base/plugin_loader.h says where it is looked for.
 struct Plugin {
   HalfcarNsga2EvolveFunction evolve = nullptr;
   std::string error;  // why there is none
 };
 
-Plugin LoadPlugin() {
+Plugin LoadNsga2Plugin() {
+  const OpenedPlugin loaded =
+      OpenPlugin("halfcar_nsga2.so", "the NSGA-II plugin", "halfcar_nsga2_abi", HALFCAR_NSGA2_ABI);
   Plugin plugin;
-  std::ostringstream tried;
-  for (const std::filesystem::path& path : PluginCandidates()) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-      tried << (tried.tellp() > 0 ? ", " : "") << path.string();
-      continue;
-    }
-    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (handle == nullptr) {
-      plugin.error = "cannot load the NSGA-II plugin " + path.string() + ": " + dlerror();
-      return plugin;
-    }
-    auto abi = reinterpret_cast<HalfcarNsga2AbiFunction>(dlsym(handle, "halfcar_nsga2_abi"));
-    auto evolve =
-        reinterpret_cast<HalfcarNsga2EvolveFunction>(dlsym(handle, "halfcar_nsga2_evolve"));
-    if (abi == nullptr || evolve == nullptr || std::string(abi()) != HALFCAR_NSGA2_ABI) {
-      plugin.error = "the NSGA-II plugin " + path.string() + " is not " HALFCAR_NSGA2_ABI
-                     " (built from another version of halfcar); reinstall halfcar";
-      dlclose(handle);
-      return plugin;
-    }
-    plugin.evolve = evolve;
-    return plugin;
+  plugin.error = loaded.error;
+  plugin.evolve =
+      reinterpret_cast<HalfcarNsga2EvolveFunction>(loaded.Symbol("halfcar_nsga2_evolve"));
+  if (loaded.handle != nullptr && plugin.evolve == nullptr) {
+    plugin.error = "the NSGA-II plugin has no halfcar_nsga2_evolve; reinstall halfcar";
   }
-  plugin.error = "the NSGA-II plugin halfcar_nsga2.so is not installed (looked for " +
-                 tried.str() + "); reinstall halfcar or set HALFCAR_PLUGIN_DIR to its directory";
   return plugin;
 }
 
 const Plugin& LoadedPlugin() {
-  static const Plugin plugin = LoadPlugin();  // thread-safe, once per process
+  static const Plugin plugin = LoadNsga2Plugin();  // thread-safe, once per process
   if (plugin.evolve == nullptr) throw InstallationError(plugin.error);
   return plugin;
 }

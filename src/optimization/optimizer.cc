@@ -84,6 +84,10 @@ std::string CheckNloptAlgorithm(const std::string& name) {
   return error;
 }
 
+void RequireOptimizer(const OptimizerOptions& options) {
+  if (options.library == OptimizerLibrary::kIpopt) internal::RequireIpoptPlugin();
+}
+
 OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& options,
                             const Eigen::VectorXd& start_unit, ProgressCallback progress) {
   if (const std::string error = CheckProblem(problem); !error.empty()) throw InputError(error);

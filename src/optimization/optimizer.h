@@ -138,8 +138,10 @@ struct ParetoResult {
 ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& options,
                                 ProgressCallback progress = {});
 
-// Throws InstallationError when `method` needs a plugin that cannot be loaded (NSGA-II:
-// halfcar_nsga2.so, pagmo2), so that a study can refuse before it creates any file.
-void RequireParetoMethod(ParetoMethod method);
+// Throw InstallationError when the optimization needs a plugin that cannot be loaded
+// (halfcar_ipopt.so for Ipopt, halfcar_nsga2.so for NSGA-II), so that a study can refuse
+// before it creates any file.
+void RequireOptimizer(const OptimizerOptions& options);
+void RequireParetoMethod(const ParetoOptions& options);
 
 }  // namespace halfcar

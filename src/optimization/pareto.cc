@@ -385,8 +385,12 @@ bool ParetoOptions::IsValid(std::string* why) const {
   return true;
 }
 
-void RequireParetoMethod(ParetoMethod method) {
-  if (method == ParetoMethod::kNsga2) internal::RequireNsga2Plugin();
+void RequireParetoMethod(const ParetoOptions& options) {
+  if (options.method == ParetoMethod::kNsga2) {
+    internal::RequireNsga2Plugin();
+  } else {
+    RequireOptimizer(options.optimizer);
+  }
 }
 
 ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& options,

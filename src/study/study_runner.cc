@@ -24,7 +24,8 @@ std::string DefaultOutputDirectory(const StudySpec& spec) {
 RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
-  if (spec.kind == StudyKind::kPareto) RequireParetoMethod(spec.pareto.method);
+  if (spec.kind == StudyKind::kPareto) RequireParetoMethod(spec.pareto);
+  if (spec.kind == StudyKind::kOptimize) RequireOptimizer(spec.optimizer);
   const fs::path dir = options.out_dir.empty() ? fs::path(DefaultOutputDirectory(spec))
                                                : fs::path(options.out_dir);
   std::error_code ec;

@@ -2,12 +2,14 @@
 // (exit code 2, one line naming the JSON path, the value and what is allowed, no output file).
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.h"
 #include "support/seed_vehicle.h"
+#include "support/study_builders.h"
 #include "spec/json_reader.h"
 
 namespace halfcar {
@@ -53,8 +55,9 @@ TEST(EvaluateCli, PassiveLawNeedsNoWeightsAndOmitsPerformanceIndex) {
 }
 
 // Start-up is dominated by what the dynamic linker loads and initialises: pagmo2 alone (with
-// boost serialization and TBB) was about 26 ms of a 45 ms `halfcar evaluate`. The executable
-// must not load it; NSGA-II loads it as a plugin when a study needs it.
+// boost serialization and TBB) was about 26 ms of a 45 ms `halfcar evaluate`, and Ipopt,
+// Ceres's sparse back ends, SLICOT with LAPACK and Open MPI most of the rest. The executable
+// loads none of them; each comes as a plugin when a command needs it.
 TEST(EvaluateCli, TheExecutableLoadsNoLibraryOnlyAPluginNeeds) {
   // With LD_TRACE_LOADED_OBJECTS the dynamic linker lists what it would load (as ldd does)
   // instead of running the program.
@@ -70,6 +73,31 @@ TEST(EvaluateCli, TheExecutableLoadsNoLibraryOnlyAPluginNeeds) {
   EXPECT_EQ(loaded.find("libpagmo"), std::string::npos) << loaded;
   EXPECT_EQ(loaded.find("libboost_serialization"), std::string::npos) << loaded;
   EXPECT_EQ(loaded.find("libtbb"), std::string::npos) << loaded;
+  for (const char* library : {"libipopt", "libdmumps", "libceres", "libcholmod", "libspqr",
+                              "libglog", "libslicot", "liblapack", "libblas", "libgfortran",
+                              "libmpi", "libopen-pal", "libhwloc"}) {
+    EXPECT_EQ(loaded.find(library), std::string::npos) << library << " in\n" << loaded;
+  }
+}
+
+// The loader never looks in the working directory (an empty RUNPATH entry, as CMake's build
+// tree once had, means just that): a file there named like a library the executable needs is
+// not loaded in its place.
+TEST(EvaluateCli, LibrariesAreNotLookedForInTheWorkingDirectory) {
+  const std::filesystem::path dir = testing::FreshDir("cli_no_cwd_libraries");
+  for (const char* name : {"libsqlite3.so.0", "libfftw3.so.3", "libstdc++.so.6"}) {
+    std::ofstream(dir / name) << "not a shared object";
+  }
+  const std::string command =
+      "cd '" + dir.string() + "' && " + HALFCAR_BINARY + " --version 2>&1";
+  std::string output;
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[4096];
+  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_EQ(output.rfind("halfcar ", 0), 0u) << output;
 }
 
 TEST(EvaluateCli, HelpExplainsTheCommand) {

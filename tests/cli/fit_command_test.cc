@@ -94,6 +94,29 @@ TEST(FitCommand, BadCsvIsExitTwoWithLocationAndNoOutput) {
   EXPECT_NE(r.output.find("loop0.csv:4:2: 3 samples"), std::string::npos) << r.output;
 }
 
+// The Ceres solve is a plugin (halfcar_ceres_fit.so). Without it a fit is an installation
+// error, exit 4, one line naming where it looked, and no result file; with it (found through
+// the build tree) the same fit runs.
+TEST(FitCommand, WithoutItsPluginIsAnInstallationErrorAndNoOutput) {
+  const fs::path dir = MakeFitDir("fit_cli_plugin");
+  const fs::path empty = dir / "no_plugins";
+  fs::create_directories(empty);
+  const std::string args =
+      "fit " + (dir / "FIT.json").string() + " --no-plots -o " + (dir / "out" / "fit.json").string();
+  ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
+  const auto missing = testing::Run(args);
+  ::unsetenv("HALFCAR_PLUGIN_DIR");
+  EXPECT_EQ(missing.exit_code, 4) << missing.output;
+  EXPECT_EQ(missing.output,
+            "halfcar fit: installation error: the fit plugin halfcar_ceres_fit.so is not "
+            "installed (looked for " + (empty / "halfcar_ceres_fit.so").string() +
+                "); reinstall halfcar or set HALFCAR_PLUGIN_DIR to its directory\n");
+  EXPECT_FALSE(fs::exists(dir / "out" / "fit.json"));
+  const auto found = testing::Run(args);
+  EXPECT_EQ(found.exit_code, 0) << found.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "fit.json"));
+}
+
 TEST(FitCommand, BadSpecIsExitTwoWithJsonPath) {
   const fs::path dir = MakeFitDir("fit_cli_spec");
   std::ofstream(dir / "FIT.json") << R"({"loops": [{"file": "data/none.csv"}], "fixed": {"k": 1}})";

@@ -217,6 +217,16 @@ TEST(MpiSimulate, RealizationsOverRanksGiveTheSameNumbers) {
   }
 }
 
+// The lines of `err` that halfcar wrote (mpirun adds its own).
+std::vector<std::string> HalfcarLines(const std::string& err) {
+  std::istringstream lines(err);
+  std::vector<std::string> ours;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("halfcar", 0) == 0) ours.push_back(line);
+  }
+  return ours;
+}
+
 TEST(MpiRun, BadInputIsReportedOnceWithExitTwo) {
   const fs::path dir = testing::FreshDir("mpi_bad");
   const nlohmann::json study = {
@@ -226,16 +236,39 @@ TEST(MpiRun, BadInputIsReportedOnceWithExitTwo) {
   const CliResult r = RunStudy(file, dir / "out", 3);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   // mpirun adds lines of its own; halfcar says it once.
-  std::istringstream lines(r.err);
-  std::vector<std::string> ours;
-  for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("halfcar", 0) == 0) ours.push_back(line);
-  }
+  const std::vector<std::string> ours = HalfcarLines(r.err);
   ASSERT_EQ(ours.size(), 1u) << r.err;
   EXPECT_EQ(ours[0].rfind("halfcar run: error: /study/variables/0/path: ", 0), 0u) << ours[0];
   const CliResult option = Shell(Mpirun(2) + " run " + file.string() + " --threads-per-rank 0");
   EXPECT_EQ(option.exit_code, 2);
   EXPECT_EQ(option.err.rfind("halfcar: error: --threads", 0), 0u) << option.err;
+}
+
+// MPI is a plugin (halfcar_mpi.so), loaded only by a process an MPI launcher started: one
+// without it under mpirun is an installation error, exit 4, said once (by rank 0), before
+// any file; the same binary without mpirun needs no plugin at all.
+TEST(MpiRun, WithoutTheMpiPluginIsAnInstallationErrorSaidOnce) {
+  const fs::path dir = testing::FreshDir("mpi_no_plugin");
+  const fs::path empty = dir / "no_plugins";
+  fs::create_directories(empty);
+  const nlohmann::json study = {
+      {"kind", "sweep"},
+      {"variables", {{{"path", "/road/speed"}, {"values", {10, 20}}}}}};
+  const fs::path file = Write(dir, "sweep.json", testing::StudyWith(study, "sweep"));
+  const std::string env = "HALFCAR_PLUGIN_DIR=" + empty.string() + " ";
+  const CliResult r = Shell(env + std::string(HALFCAR_MPIEXEC) + " -x HALFCAR_PLUGIN_DIR -n 2 " +
+                            HALFCAR_MPIEXEC_FLAGS + " " + HALFCAR_BINARY + " run " +
+                            file.string() + " --quiet -o " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  const std::vector<std::string> ours = HalfcarLines(r.err);
+  ASSERT_EQ(ours.size(), 1u) << r.err;
+  EXPECT_EQ(ours[0], "halfcar: installation error: the MPI plugin halfcar_mpi.so is not "
+                     "installed (looked for " + (empty / "halfcar_mpi.so").string() +
+                         "); reinstall halfcar or set HALFCAR_PLUGIN_DIR to its directory");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const CliResult alone = Shell(env + HALFCAR_BINARY + " run " + file.string() +
+                                " --quiet --no-plots -o " + (dir / "alone").string());
+  EXPECT_EQ(alone.exit_code, 0) << alone.err;
 }
 
 // Whether `pid` is a process that has not ended (a zombie has).

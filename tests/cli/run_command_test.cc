@@ -133,6 +133,52 @@ TEST(RunCommand, Nsga2WithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
   EXPECT_TRUE(fs::exists(dir / "with" / "pareto.csv"));
 }
 
+// Ipopt is a plugin too (halfcar_ipopt.so): an Ipopt study without it is refused before any
+// file, for an optimization and for the single-objective runs of a Pareto sweep; NLopt needs
+// no plugin and runs.
+TEST(RunCommand, IpoptWithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
+  const fs::path dir = testing::FreshDir("cli_ipopt_plugin");
+  const fs::path empty = dir / "no_plugins";
+  fs::create_directories(empty);
+  const std::string expected =
+      "halfcar run: installation error: the Ipopt plugin halfcar_ipopt.so is not installed "
+      "(looked for " + (empty / "halfcar_ipopt.so").string() +
+      "); reinstall halfcar or set HALFCAR_PLUGIN_DIR to its directory\n";
+  const nlohmann::json optimize = nlohmann::json::parse(R"({
+    "kind": "optimize",
+    "variables": [{"path": "/control/preview_distance", "lower": 0, "upper": 3, "initial": 1}],
+    "objectives": [{"metric": "/rms/body/heave_acceleration"}],
+    "optimizer": {"library": "ipopt", "max_evaluations": 8}})");
+  nlohmann::json pareto = nlohmann::json::parse(R"({
+    "kind": "pareto",
+    "variables": [{"path": "/control/preview_distance", "lower": 0, "upper": 3, "initial": 1}],
+    "objectives": [{"metric": "/rms/body/heave_acceleration"}, {"metric": "/rms/front/tyre_deflection"}],
+    "pareto": {"method": "weighted_sum", "points": 3},
+    "optimizer": {"library": "ipopt", "max_evaluations": 8}})");
+  int index = 0;
+  for (const nlohmann::json& study : {optimize, pareto}) {
+    const std::string name = "study" + std::to_string(index++);
+    const fs::path file = Write(dir, name + ".json", testing::StudyWith(study, name));
+    ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
+    const Outcome missing = RunCli(file.string() + " --quiet -o " + (dir / name).string(), dir);
+    ::unsetenv("HALFCAR_PLUGIN_DIR");
+    EXPECT_EQ(missing.exit_code, 4) << missing.err;
+    EXPECT_EQ(missing.err, expected);
+    EXPECT_FALSE(fs::exists(dir / name)) << name;
+  }
+  const fs::path file = Write(dir, "found.json", testing::StudyWith(optimize, "found"));
+  const Outcome found = RunCli(file.string() + " --quiet --no-plots -o " + (dir / "found").string(), dir);
+  EXPECT_EQ(found.exit_code, 0) << found.err;
+  EXPECT_TRUE(fs::exists(dir / "found" / "summary.json"));
+  nlohmann::json nlopt = optimize;
+  nlopt["optimizer"] = {{"library", "nlopt"}, {"algorithm", "LN_COBYLA"}, {"max_evaluations", 5}};
+  const fs::path nlopt_file = Write(dir, "nlopt.json", testing::StudyWith(nlopt, "nlopt"));
+  ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
+  const Outcome other = RunCli(nlopt_file.string() + " --quiet --no-plots -o " + (dir / "nlopt").string(), dir);
+  ::unsetenv("HALFCAR_PLUGIN_DIR");
+  EXPECT_EQ(other.exit_code, 0) << other.err;
+}
+
 using Table = testing::CsvRows;
 
 using testing::ReadCsv;

@@ -6,7 +6,7 @@ halfcar_add_module() calls (module -> the modules and third-party targets it lin
 module may include its own headers, those of every module it reaches through its links, and
 the headers of the third-party libraries among those links. Everything up to and including
 `solver` must reach none of nlohmann-json, SQLite, CLI11, Ipopt, NLopt, pagmo2 or Ceres, and
-only `distributed` links MPI (so every other module builds without it).
+only the MPI plugin `plugins/mpi` links MPI (so every other module builds without it).
 
 Usage: check_layers.py LAYERS_JSON SRC_DIR      (exit 1 and one line per violation)
        check_layers.py --self-test              (the checker finds planted violations)
@@ -67,8 +67,8 @@ def check(layers, src):
             if bad:
                 problems.append(f"{name}: the solver core links {', '.join(sorted(bad))}")
     for name in modules:
-        if "MPI::MPI_CXX" in modules[name]["libraries"] and name != "distributed":
-            problems.append(f"{name}: links MPI::MPI_CXX, which only `distributed` may link")
+        if "MPI::MPI_CXX" in modules[name]["libraries"] and name != "plugins/mpi":
+            problems.append(f"{name}: links MPI::MPI_CXX, which only the MPI plugin `plugins/mpi` may link")
     for name in modules:
         reached, libs = reach(modules, name)
         folder = src / name
@@ -129,7 +129,7 @@ def self_test():
     if not any("the solver core links Ceres::ceres" in p for p in found_core):
         missing.append("a core module linking Ceres was not reported")
     if not any(p.startswith("spec: links MPI::MPI_CXX") for p in found_mpi):
-        missing.append("a module other than distributed linking MPI was not reported")
+        missing.append("a module other than plugins/mpi linking MPI was not reported")
     for m in missing:
         print("self-test: not reported: " + m)
     return 1 if missing else 0

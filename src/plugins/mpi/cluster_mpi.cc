@@ -6,8 +6,8 @@
 // one writer, and every group of outcomes received together is one transaction). Only that
 // thread calls MPI on rank 0 (MPI_THREAD_SERIALIZED); on the other ranks the main thread
 // does, while their compute threads work.
-#include "distributed/cluster.h"
-
+// Built as the loadable module halfcar_mpi.so, which only distributed/cluster.cc opens, when
+// an MPI launcher started the process.
 #include <mpi.h>
 
 #include <algorithm>
@@ -25,6 +25,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "distributed/cluster_backend.h"
+
 namespace halfcar {
 namespace {
 
@@ -38,15 +40,6 @@ constexpr auto kPoll = std::chrono::microseconds(50);
 constexpr auto kIdlePollMax = std::chrono::microseconds(400);
 // At most this many tasks per message.
 constexpr size_t kMaxChunk = 64;
-
-// Environment variables by which MPI launchers (mpirun, srun with PMI or PMIx) mark the
-// processes they start.
-bool LaunchedByMpiLauncher() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
-    if (std::getenv(name)) return true;
-  }
-  return false;
-}
 
 // ---- messages: little binary records (the ranks run the same build) ------------------------
 
@@ -479,64 +472,70 @@ class ClusterExecutor final : public TaskExecutor {
   std::thread comm_;
 };
 
-}  // namespace
+// ---- the job ---------------------------------------------------------------------------------
 
-// ---- Cluster ---------------------------------------------------------------------------------
-
-Cluster::Cluster(int* argc, char*** argv) {
-  if (!LaunchedByMpiLauncher()) return;
-  int provided = 0;
-  MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided);
-  joined_ = true;
-  int initialized = 0;
-  MPI_Initialized(&initialized);
-  if (!initialized) {
-    // A library linked before MPI (sequential MUMPS defines MPI_Init) took the call.
-    std::fprintf(stderr, "halfcar: MPI_Init did not reach the MPI library; the executable "
-                         "links another library that defines MPI symbols before it\n");
-    std::exit(1);
-  }
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  if (provided < MPI_THREAD_SERIALIZED) {
-    if (rank_ == 0) {
-      std::fprintf(stderr, "halfcar: the MPI library does not provide MPI_THREAD_SERIALIZED\n");
+class MpiCluster final : public ClusterBackend {
+ public:
+  MpiCluster(int* argc, char*** argv) {
+    int provided = 0;
+    MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided);
+    int initialized = 0;
+    MPI_Initialized(&initialized);
+    if (!initialized) {
+      // A library loaded before MPI that defines MPI_Init (sequential MUMPS does) took the call.
+      std::fprintf(stderr, "halfcar: MPI_Init did not reach the MPI library; the process "
+                           "loads another library that defines MPI symbols before it\n");
+      std::exit(1);
     }
-    MPI_Abort(MPI_COMM_WORLD, 1);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    if (provided < MPI_THREAD_SERIALIZED) {
+      if (rank_ == 0) {
+        std::fprintf(stderr, "halfcar: the MPI library does not provide MPI_THREAD_SERIALIZED\n");
+      }
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    MPI_Comm node;
+    MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
+    MPI_Comm_size(node, &ranks_on_node_);
+    MPI_Comm_free(&node);
   }
-  MPI_Comm node;
-  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
-  MPI_Comm_size(node, &ranks_on_node_);
-  MPI_Comm_free(&node);
-}
 
-Cluster::~Cluster() {
-  if (!joined_) return;
-  int finalized = 0;
-  MPI_Finalized(&finalized);
-  if (!finalized) MPI_Finalize();
-}
+  ~MpiCluster() override {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (!finalized) MPI_Finalize();
+  }
 
-int Cluster::DefaultThreadsPerRank() const {
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return std::max(1, hardware / std::max(1, ranks_on_node_));
-}
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  int ranks_on_node() const override { return ranks_on_node_; }
 
-ClusterAgreement Cluster::Agree(bool ok) const {
-  if (size_ == 1) return {ok, ok};
-  int local[2] = {ok ? 1 : 0, rank_ != 0 || ok ? 1 : 0};
-  int all[2] = {0, 0};
-  MPI_Allreduce(local, all, 2, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  return {all[0] == 1, all[1] == 1};
-}
+  ClusterAgreement Agree(bool ok) const override {
+    int local[2] = {ok ? 1 : 0, rank_ != 0 || ok ? 1 : 0};
+    int all[2] = {0, 0};
+    MPI_Allreduce(local, all, 2, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    return {all[0] == 1, all[1] == 1};
+  }
 
-std::unique_ptr<TaskExecutor> Cluster::MakeExecutor(TaskFunction function, int threads) const {
-  if (size_ == 1) return std::make_unique<LocalTaskExecutor>(std::move(function), threads);
-  return std::make_unique<ClusterExecutor>(std::move(function), std::max(1, threads), size_);
-}
+  std::unique_ptr<TaskExecutor> MakeExecutor(TaskFunction function, int threads) const override {
+    return std::make_unique<ClusterExecutor>(std::move(function), std::max(1, threads), size_);
+  }
 
-void Cluster::Serve(TaskFunction function, int threads) const {
-  if (size_ == 1 || rank_ == 0) return;
+  void Serve(TaskFunction function, int threads) const override;
+
+  [[noreturn]] void Abort(int code) const override {
+    MPI_Abort(MPI_COMM_WORLD, code);
+    std::exit(code);
+  }
+
+ private:
+  int rank_ = 0;
+  int size_ = 1;
+  int ranks_on_node_ = 1;
+};
+
+void MpiCluster::Serve(TaskFunction function, int threads) const {
   std::mutex mutex;
   std::condition_variable wake;
   Outcomes finished;
@@ -598,9 +597,15 @@ void Cluster::Serve(TaskFunction function, int threads) const {
   sender.Finish();
 }
 
-void Cluster::Abort(int code) const {
-  if (joined_) MPI_Abort(MPI_COMM_WORLD, code);
-  std::exit(code);
+}  // namespace
+}  // namespace halfcar
+
+extern "C" __attribute__((visibility("default"))) const char* halfcar_mpi_abi(void) {
+  static const std::string abi = halfcar::MpiPluginAbi();
+  return abi.c_str();
 }
 
-}  // namespace halfcar
+extern "C" __attribute__((visibility("default"))) halfcar::ClusterBackend* halfcar_mpi_join(
+    int* argc, char*** argv) {
+  return new halfcar::MpiCluster(argc, argv);
+}

@@ -1,0 +1,34 @@
+#pragma once
+// Plugins: parts of halfcar built as loadable modules (halfcar_<name>.so in lib/halfcar/) so
+// that only the commands that use a heavy library load it and pay for its start-up: pagmo2
+// (NSGA-II), Ipopt, Ceres (the fit). Each plugin exports a function returning its interface
+// version, checked on load, and its entry points.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace halfcar {
+
+// Where `file_name` is looked for, in order: $HALFCAR_PLUGIN_DIR alone when that is set;
+// otherwise the build tree's plugin directory when the calling executable or extension lives
+// in the build tree, its own directory, the install tree's plugin directory relative to it,
+// and the configured install prefix's.
+std::vector<std::filesystem::path> PluginCandidates(const std::string& file_name);
+
+// A plugin opened once and kept for the life of the process (its libraries' thread pools and
+// registries may outlive any one call).
+struct OpenedPlugin {
+  void* handle = nullptr;  // null when it could not be loaded
+  std::string error;       // why not: one line naming the file(s) and the remedy
+  // The symbol `name` of the plugin (null if it has none).
+  void* Symbol(const char* name) const;
+};
+
+// Opens the first candidate for `file_name` that exists and checks that its function
+// `abi_symbol` returns `abi`. `what` names it in messages ("the NSGA-II plugin"). `global`:
+// its symbols and its libraries' join the global scope (RTLD_GLOBAL), for libraries that
+// load components of their own which look there.
+OpenedPlugin OpenPlugin(const std::string& file_name, const std::string& what,
+                        const char* abi_symbol, const std::string& abi, bool global = false);
+
+}  // namespace halfcar

@@ -1,0 +1,86 @@
+// The plugin loader against the build's own SLICOT plugin, a missing file and files that are
+// no plugin of this version. OpenPlugin is not cached, so each case opens afresh.
+#include "base/plugin_loader.h"
+
+#include <dlfcn.h>
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "control/slicot_plugin_abi.h"
+#include "support/study_builders.h"
+
+namespace halfcar {
+namespace {
+
+namespace fs = std::filesystem;
+
+// HALFCAR_PLUGIN_DIR set for the lifetime of the object.
+class PluginDir {
+ public:
+  explicit PluginDir(const fs::path& dir) { ::setenv("HALFCAR_PLUGIN_DIR", dir.c_str(), 1); }
+  ~PluginDir() { ::unsetenv("HALFCAR_PLUGIN_DIR"); }
+};
+
+OpenedPlugin OpenSlicot(const std::string& abi = HALFCAR_SLICOT_ABI) {
+  return OpenPlugin("halfcar_slicot.so", "the SLICOT plugin", "halfcar_slicot_abi", abi);
+}
+
+TEST(PluginLoader, TheBuildTreeIsSearchedFirstForAnExecutableInIt) {
+  const std::vector<fs::path> candidates = PluginCandidates("halfcar_slicot.so");
+  ASSERT_GE(candidates.size(), 3u);
+  EXPECT_EQ(candidates.front(), fs::path(HALFCAR_TEST_PLUGIN_DIR) / "halfcar_slicot.so");
+  const OpenedPlugin plugin = OpenSlicot();
+  ASSERT_NE(plugin.handle, nullptr) << plugin.error;
+  EXPECT_TRUE(plugin.error.empty());
+  EXPECT_NE(plugin.Symbol("halfcar_slicot_sb02md"), nullptr);
+  // Opened locally: SLICOT's own symbols do not join the process's global scope.
+  EXPECT_EQ(dlsym(RTLD_DEFAULT, "sb02md_"), nullptr);
+  EXPECT_EQ(plugin.Symbol("no_such_symbol"), nullptr);
+}
+
+TEST(PluginLoader, TheDirectoryInTheEnvironmentIsTheOnlyPlaceLookedIn) {
+  const fs::path dir = testing::FreshDir("plugin_loader_env");
+  const PluginDir env(dir);
+  EXPECT_EQ(PluginCandidates("halfcar_slicot.so"),
+            std::vector<fs::path>{dir / "halfcar_slicot.so"});
+  const OpenedPlugin missing = OpenSlicot();
+  EXPECT_EQ(missing.handle, nullptr);
+  EXPECT_EQ(missing.error, "the SLICOT plugin halfcar_slicot.so is not installed (looked for " +
+                               (dir / "halfcar_slicot.so").string() +
+                               "); reinstall halfcar or set HALFCAR_PLUGIN_DIR to its directory");
+  fs::copy_file(fs::path(HALFCAR_TEST_PLUGIN_DIR) / "halfcar_slicot.so", dir / "halfcar_slicot.so");
+  const OpenedPlugin found = OpenSlicot();
+  EXPECT_NE(found.handle, nullptr) << found.error;
+}
+
+TEST(PluginLoader, AFileThatIsNoPluginOfThisVersionIsRefusedAsSuch) {
+  const fs::path dir = testing::FreshDir("plugin_loader_bad");
+  const PluginDir env(dir);
+  std::ofstream(dir / "halfcar_slicot.so") << "not a shared object";
+  const OpenedPlugin garbage = OpenSlicot();
+  EXPECT_EQ(garbage.handle, nullptr);
+  EXPECT_EQ(garbage.error.rfind("cannot load the SLICOT plugin " +
+                                    (dir / "halfcar_slicot.so").string() + ": ",
+                                0),
+            0u)
+      << garbage.error;
+  // A real plugin, but another one's interface (or another version's).
+  fs::remove(dir / "halfcar_slicot.so");
+  fs::copy_file(fs::path(HALFCAR_TEST_PLUGIN_DIR) / "halfcar_slicot.so", dir / "halfcar_slicot.so");
+  const OpenedPlugin other = OpenSlicot("halfcar-slicot-abi-0");
+  EXPECT_EQ(other.handle, nullptr);
+  EXPECT_EQ(other.error, "the SLICOT plugin " + (dir / "halfcar_slicot.so").string() +
+                             " is not halfcar-slicot-abi-0 (built from another version of "
+                             "halfcar); reinstall halfcar");
+  const OpenedPlugin no_version =
+      OpenPlugin("halfcar_slicot.so", "the SLICOT plugin", "halfcar_nsga2_abi", "x");
+  EXPECT_EQ(no_version.handle, nullptr);
+  EXPECT_NE(no_version.error.find("is not x (built from another version"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace halfcar
