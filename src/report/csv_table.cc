@@ -41,6 +41,17 @@ void WriteCsv(const std::string& file, const CsvTable& table) {
   WriteFileAtomically(file, table.ToText());
 }
 
+CsvWriter::CsvWriter(const std::string& file, const std::vector<std::string>& header)
+    : out_(file) {
+  WriteRow(header);
+}
+
+void CsvWriter::WriteRow(const std::vector<std::string>& row) {
+  line_.clear();
+  AppendRow(line_, row);
+  out_.Append(line_);
+}
+
 CsvView ParseCsvView(std::string_view text, const std::string& where) {
   CsvView view;
   std::vector<std::string_view> row;

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/atomic_file.h"
 #include "base/number_text.h"
 
 namespace halfcar {
@@ -21,6 +22,19 @@ struct CsvTable {
 
 // Written atomically (no half-written file after a crash).
 void WriteCsv(const std::string& file, const CsvTable& table);
+
+// The same file row by row, for tables too long to hold as text (a study's evaluations):
+// the header now, each row as it comes, nothing at `file` until Commit.
+class CsvWriter {
+ public:
+  CsvWriter(const std::string& file, const std::vector<std::string>& header);
+  void WriteRow(const std::vector<std::string>& row);
+  void Commit() { out_.Commit(); }
+
+ private:
+  AtomicFileWriter out_;
+  std::string line_;
+};
 
 // A CSV text split in place, for reading large tables without a string per field: the
 // fields are views of the text, or of `unquoted` for quoted fields. Valid while the text and

@@ -111,7 +111,7 @@ class DesignEvaluator::BatchSink final : public TaskSink {
     ++evaluator_.computed_;
     {
       std::lock_guard lock(evaluator_.mutex_);
-      evaluator_.computed_here_.insert(o.key);
+      evaluator_.computed_here_[static_cast<size_t>(evaluator_.DesignIdLocked(o.key))] = true;
     }
     const std::string key = o.key;  // `o` is moved into the call
     evaluator_.Complete(key, std::move(o));
@@ -349,7 +349,14 @@ void DesignEvaluator::RecordLocked(const DesignOutcome& outcome, const std::vect
                                    std::vector<long> position) {
   ProblemEvaluation e = Metrics(outcome);
   if (!e.ok) ++failed_;
-  rows_.push_back({std::move(position), outcome.key, fixed_values_, values, std::move(e)});
+  rows_.push_back({std::move(position), DesignIdLocked(outcome.key), fixed_values_, values,
+                   std::move(e)});
+}
+
+long DesignEvaluator::DesignIdLocked(const std::string& key) {
+  const auto [it, inserted] = design_ids_.emplace(key, static_cast<long>(design_ids_.size()));
+  if (inserted) computed_here_.push_back(false);
+  return it->second;
 }
 
 std::vector<EvaluationRecord> DesignEvaluator::records() const {
@@ -361,14 +368,15 @@ std::vector<EvaluationRecord> DesignEvaluator::records() const {
                    [](const Row* a, const Row* b) { return a->position < b->position; });
   // The source follows the row order: the first row of a design computed in this run is
   // "computed", a first row of a design found in the store "store", any later one "repeat".
-  std::set<std::string> seen;
+  std::vector<bool> seen(design_ids_.size(), false);
   std::vector<EvaluationRecord> out;
   out.reserve(sorted.size());
   for (const Row* row : sorted) {
     EvaluationSource source = EvaluationSource::kRepeat;
-    if (seen.insert(row->key).second) {
-      source = computed_here_.count(row->key) ? EvaluationSource::kComputed
-                                              : EvaluationSource::kStore;
+    const auto design = static_cast<size_t>(row->design);
+    if (!seen[design]) {
+      seen[design] = true;
+      source = computed_here_[design] ? EvaluationSource::kComputed : EvaluationSource::kStore;
     }
     out.push_back({static_cast<long>(out.size()), row->fixed, row->values, row->evaluation, source});
   }

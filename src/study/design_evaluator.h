@@ -17,6 +17,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -122,7 +123,7 @@ class DesignEvaluator {
   };
   struct Row {
     std::vector<long> position;  // lexicographic: the row order
-    std::string key;
+    long design = 0;             // DesignIdLocked of its key
     std::vector<double> fixed, values;
     ProblemEvaluation evaluation;
   };
@@ -154,12 +155,16 @@ class DesignEvaluator {
   std::condition_variable settled_;
   std::vector<Row> rows_;
   Stream main_;
-  std::set<std::string> computed_here_;
+  // Each distinct design's key once (rows refer to it by number): the rows of a long sweep
+  // hold their metrics and nothing of the size of a design.
+  std::unordered_map<std::string, long> design_ids_;
+  std::vector<bool> computed_here_;  // by design number: computed in this run
   std::map<std::string, std::shared_ptr<Pending>> pending_;
   std::atomic<long> computed_{0}, failed_{0};
   static thread_local Stream* stream_;
 
   Stream& CurrentStreamLocked();
+  long DesignIdLocked(const std::string& key);
   // Positions of `count` rows: first_order, ... in the current stream's prefix, or its next
   // `count` sequence numbers.
   std::vector<std::vector<long>> ReservePositions(long count, long first_order);

@@ -81,14 +81,17 @@ nlohmann::json StudyWriter::MetricsJson(const ProblemEvaluation& e) const {
 
 void StudyWriter::WriteEvaluations() {
   const auto records = evaluator_.records();
-  CsvTable t;
-  t.header.push_back("evaluation");
-  for (const auto& p : evaluator_.fixed_paths()) t.header.push_back(p);
-  for (const auto& p : evaluator_.variable_paths()) t.header.push_back(p);
-  for (const auto& m : evaluator_.metric_names()) t.header.push_back(m);
-  for (const char* h : {"status", "reason", "wall_time", "source"}) t.header.push_back(h);
+  std::vector<std::string> header{"evaluation"};
+  for (const auto& p : evaluator_.fixed_paths()) header.push_back(p);
+  for (const auto& p : evaluator_.variable_paths()) header.push_back(p);
+  for (const auto& m : evaluator_.metric_names()) header.push_back(m);
+  for (const char* h : {"status", "reason", "wall_time", "source"}) header.push_back(h);
+  // Row by row: a long study's table as text (or as a table of fields) would be the largest
+  // thing in memory, far larger than the records it comes from.
+  CsvWriter csv(File("evaluations.csv"), header);
+  std::vector<std::string> row;
   for (const auto& r : records) {
-    std::vector<std::string> row{std::to_string(r.order)};
+    row.assign({std::to_string(r.order)});
     for (double v : r.fixed) row.push_back(FormatNumber(v));
     for (double v : r.values) row.push_back(FormatNumber(v));
     for (Eigen::Index i = 0; i < r.evaluation.metrics.size(); ++i) {
@@ -98,9 +101,9 @@ void StudyWriter::WriteEvaluations() {
     row.push_back(r.evaluation.reason);
     row.push_back(FormatNumber(r.evaluation.wall_time));
     row.push_back(ToString(r.source));
-    t.AddRow(std::move(row));
+    csv.WriteRow(row);
   }
-  WriteCsv(File("evaluations.csv"), t);
+  csv.Commit();
 }
 
 // ---- sweep ---------------------------------------------------------------------------------

@@ -1,5 +1,7 @@
 #include "study/sweep_study.h"
 
+#include <algorithm>
+
 #include "optimization/optimizer.h"
 #include "study/progress.h"
 #include "study/sweep.h"
@@ -12,8 +14,21 @@ SweepStudyResult RunSweepStudy(const StudySpec& spec, const StudyProblem& proble
   SweepStudyResult r;
   r.points = SweepPoints(spec);
   Progress report("sweep", static_cast<long>(r.points.size()), progress);
-  evaluator.EvaluateBatch(r.points, threads, 0,
-                          [&](long done) { report.Update(done, evaluator.failed()); });
+  // In chunks: a batch holds every design document, task and full output of its points until
+  // it is recorded (about 30 kB a design), so one batch of all points made memory grow with
+  // the sweep; between chunks only the rows' metrics stay (the outputs are in the store).
+  // Chunks are many times the workers, so that the few idle at a chunk's end cost little.
+  TaskExecutor* executor = evaluator.executor();
+  const long workers = executor ? long(executor->ranks()) * executor->threads_per_rank()
+                                : std::max(threads, 1);
+  const long chunk = std::max(kSweepChunk, 32 * workers);
+  const long total = static_cast<long>(r.points.size());
+  for (long first = 0; first < total; first += chunk) {
+    const long end = std::min(total, first + chunk);
+    const std::vector<std::vector<double>> part(r.points.begin() + first, r.points.begin() + end);
+    evaluator.EvaluateBatch(part, threads, first,
+                            [&](long done) { report.Update(first + done, evaluator.failed()); });
+  }
   report.Finish(static_cast<long>(r.points.size()), evaluator.failed());
   r.records = evaluator.records();
 

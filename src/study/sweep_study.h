@@ -19,7 +19,12 @@ struct SweepStudyResult {
   std::optional<MonteCarloPoints> monte_carlo;
 };
 
-// Points are evaluated on `threads` threads; `want_road_psd` as in RunMonteCarloPoints.
+// Points per batch at least (more with many ranks and threads): what a sweep holds in memory
+// besides its rows' metrics.
+inline constexpr long kSweepChunk = 512;
+
+// Points are evaluated on `threads` threads, in batches of kSweepChunk or more, with the same
+// records as one batch of all; `want_road_psd` as in RunMonteCarloPoints.
 SweepStudyResult RunSweepStudy(const StudySpec& spec, const StudyProblem& problem,
                                DesignEvaluator& evaluator, EvaluationStore& store, int threads,
                                bool want_road_psd, bool progress);

@@ -6,3 +6,4 @@ halfcar_add_test(plugin_loader_test)
 target_compile_definitions(plugin_loader_test PRIVATE
   HALFCAR_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${HALFCAR_PLUGIN_DIR}")
 add_dependencies(plugin_loader_test halfcar_slicot)
+halfcar_add_test(atomic_file_test)

@@ -1,6 +1,9 @@
 #include "report/csv_table.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <cstdlib>
 #include <limits>
 #include <string>
@@ -8,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
+#include "support/study_builders.h"
 
 namespace halfcar {
 namespace {
@@ -31,6 +35,23 @@ TEST(CsvTable, QuotesFieldsThatNeedIt) {
             "/rms/front/tyre_deflection,reason\n"
             "0.004,\"closed loop unstable, max Re = 0.1\"\n"
             "1,\"said \"\"no\"\" then stopped\"\n");
+}
+
+// Row by row, the same bytes as the table's text.
+TEST(CsvWriter, WritesWhatToTextWould) {
+  const std::filesystem::path dir = testing::FreshDir("csv_writer");
+  CsvTable t;
+  t.header = {"a", "b,c", "d"};
+  t.AddRow({"1", "say \"hi\"", "x\ny"});
+  t.AddRow({FormatNumber(0.1), FormatNumber(std::nan("")), ""});
+  CsvWriter writer((dir / "t.csv").string(), t.header);
+  for (const auto& row : t.rows) writer.WriteRow(row);
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
+  writer.Commit();
+  std::ifstream in(dir / "t.csv", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), t.ToText());
 }
 
 TEST(ParseCsv, ReadsBackWhatToTextWrites) {

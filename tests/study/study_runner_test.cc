@@ -1,5 +1,7 @@
 #include "study/study_runner.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -10,6 +12,7 @@
 #include "base/errors.h"
 #include "spec/json_reader.h"
 #include "spec/design_spec.h"
+#include "study/sweep_study.h"
 #include "support/study_builders.h"
 
 namespace halfcar {
@@ -93,6 +96,46 @@ TEST(RunStudy, SweepFigureHoldsTheClosedFormAndRerunComputesNothing) {
   EXPECT_EQ(second.computed, 0);
   EXPECT_EQ(second.from_store, 6);
   EXPECT_EQ(ReadCsv(dir / "stroke.csv"), fig);
+}
+
+// A sweep longer than one batch (kSweepChunk points) is evaluated in batches: every row in
+// sweep order, each against the closed form, and a design met again in a later batch is a
+// repeat of the first, as in one batch of all.
+TEST(RunStudy, ASweepOfManyBatchesKeepsTheOrderAndTheRepeats) {
+  const auto dir = testing::FreshDir("runner_sweep_batches");
+  nlohmann::json doc = QuarterCarSweep();
+  std::vector<double> dampings;
+  for (int i = 0; i < 350; ++i) dampings.push_back(600 + 10 * i);
+  dampings[330] = dampings[3];  // row 660 repeats row 6, one batch later
+  doc["study"]["variables"][0]["values"] = dampings;
+  doc["study"].erase("figures");
+  ASSERT_GT(2 * dampings.size(), static_cast<size_t>(kSweepChunk));
+  RunOptions options;
+  options.out_dir = dir.string();
+  options.plots = false;
+  options.progress = false;
+  options.threads = 2;
+  const RunResult r = RunStudy(ParseStudySpec(doc, ""), options);
+  EXPECT_EQ(r.evaluations, 700);
+  EXPECT_EQ(r.computed, 698);
+  EXPECT_EQ(r.repeated, 2);
+  const auto rows = ReadCsv(dir / "evaluations.csv");
+  ASSERT_EQ(rows.size(), 701u);
+  const auto& header = rows[0];
+  const size_t stroke =
+      std::find(header.begin(), header.end(), "/rms/front/suspension_stroke") - header.begin();
+  const size_t source = std::find(header.begin(), header.end(), "source") - header.begin();
+  ASSERT_LT(stroke, header.size());
+  for (size_t i = 0; i < 700; ++i) {
+    const auto& row = rows[i + 1];
+    ASSERT_EQ(row[0], std::to_string(i));
+    const double damping = dampings[i / 2], speed = i % 2 == 0 ? 10 : 20;
+    EXPECT_EQ(std::stod(row[1]), damping);
+    EXPECT_EQ(std::stod(row[2]), speed);
+    const double expected = StrokeRms(damping, speed);
+    EXPECT_NEAR(std::stod(row[stroke]), expected, 1e-8 * expected) << i;
+    EXPECT_EQ(row[source], i == 660 || i == 661 ? "repeat" : "computed") << i;
+  }
 }
 
 TEST(RunStudy, MetricPointersAreCheckedAgainstTheEvaluateOutput) {
