@@ -1,0 +1,127 @@
+#!/usr/bin/python3
+"""Whole `halfcar` processes: start-up time and peak resident memory.
+
+startup: the median wall time of N runs (default 15) of each command, one after another,
+    `/bin/true` beside them for scale. With --against OTHER (another halfcar executable, e.g.
+    one built from an earlier commit) each round runs both, alternately, so that the machine's
+    drift falls on both alike; the table then gives both medians and their ratio.
+memory: the peak resident set (ru_maxrss of the finished child) of one evaluate, a Monte Carlo
+    of 200 realizations x 100 s and of 20 x 100 s (statistics are streamed, so memory must not
+    grow with realizations), and sweeps of 2,000 and 10,000 designs (their outputs go to the
+    store, not to memory).
+
+Usage: /usr/bin/python3 bench/process_bench.py [startup|memory|all] [--build build]
+           [--runs 15] [--against OTHER_HALFCAR]
+"""
+import argparse
+import json
+import os
+import pathlib
+import shutil
+import statistics
+import subprocess
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def run(argv, cwd):
+    """Wall time [s] and peak RSS [kB] of one process (its output discarded)."""
+    start = time.perf_counter()
+    child = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(child.pid, 0)
+    elapsed = time.perf_counter() - start
+    err = child.stderr.read().decode()
+    child.stderr.close()
+    child.returncode = os.waitstatus_to_exitcode(status)
+    if child.returncode != 0:
+        raise SystemExit(f"{' '.join(map(str, argv))}: exit {child.returncode}: {err.strip()}")
+    return elapsed, usage.ru_maxrss
+
+
+def startup(halfcar, against, runs, scratch):
+    seed = str(ROOT / "studies" / "seed_vehicle.json")
+    commands = {
+        "halfcar --help": ["--help"],
+        "halfcar evaluate studies/seed_vehicle.json": ["evaluate", seed, "-o", str(scratch / "e.json")],
+    }
+    exes = {"this": halfcar}
+    if against:
+        exes["against"] = against
+    times = {(name, which): [] for name in commands for which in exes}
+    true_times = []
+    for _ in range(runs):
+        true_times.append(run(["/bin/true"], scratch)[0])
+        for name, args in commands.items():
+            for which, exe in exes.items():
+                times[(name, which)].append(run([exe] + args, scratch)[0])
+    print(f"median of {runs} whole processes [ms]; /bin/true {1e3 * statistics.median(true_times):.2f}")
+    header = "| command | this |" + (" against | ratio |" if against else "")
+    print(header)
+    print("|---|---|" + ("---|---|" if against else ""))
+    for name in commands:
+        this = 1e3 * statistics.median(times[(name, "this")])
+        line = f"| `{name}` | {this:.2f} |"
+        if against:
+            other = 1e3 * statistics.median(times[(name, "against")])
+            line += f" {other:.2f} | {other / this:.2f} |"
+        print(line)
+
+
+def memory(halfcar, scratch):
+    seed = json.loads((ROOT / "studies" / "seed_vehicle.json").read_text())
+
+    def spec(name, extra):
+        doc = dict(seed)
+        doc.update(extra)
+        path = scratch / f"{name}.json"
+        path.write_text(json.dumps(doc))
+        return str(path)
+
+    def sweep(name, a, b):
+        values = lambda n, lo, hi: [lo + (hi - lo) * i / (n - 1) for i in range(n)]
+        return spec(name, {"name": name, "study": {"kind": "sweep", "variables": [
+            {"path": "/control/preview_distance", "values": values(a, 0.0, 3.0)},
+            {"path": "/road/speed", "values": values(b, 10.0, 30.0)}]}})
+
+    cases = [
+        ("evaluate", ["evaluate", str(ROOT / "studies" / "seed_vehicle.json"), "-o", str(scratch / "e.json")]),
+        ("simulate 200 x 100 s", ["simulate", spec("mc200", {"monte_carlo": {"realizations": 200, "duration": 100}}),
+                                  "-o", str(scratch / "s200.json"), "--quiet"]),
+        ("simulate 20 x 100 s", ["simulate", spec("mc20", {"monte_carlo": {"realizations": 20, "duration": 100}}),
+                                 "-o", str(scratch / "s20.json"), "--quiet"]),
+        ("sweep of 2,000 designs", ["run", sweep("sweep2000", 40, 50), "-o", str(scratch / "w2000"),
+                                    "--quiet", "--no-plots"]),
+        ("sweep of 10,000 designs", ["run", sweep("sweep10000", 100, 100), "-o", str(scratch / "w10000"),
+                                     "--quiet", "--no-plots"]),
+    ]
+    print("| run | wall [s] | peak RSS [MB] |")
+    print("|---|---|---|")
+    for name, args in cases:
+        elapsed, rss = run([halfcar] + args, scratch)
+        print(f"| {name} | {elapsed:.2f} | {rss / 1024:.1f} |", flush=True)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("what", nargs="?", default="all", choices=["startup", "memory", "all"])
+    parser.add_argument("--build", default=str(ROOT / "build"))
+    parser.add_argument("--runs", type=int, default=15)
+    parser.add_argument("--against", help="another halfcar executable, run alternately")
+    args = parser.parse_args()
+    halfcar = str(pathlib.Path(args.build) / "src" / "halfcar")
+    if not os.access(halfcar, os.X_OK):
+        raise SystemExit(f"--build: {halfcar} is not an executable (build first)")
+    scratch = pathlib.Path(tempfile.mkdtemp(prefix="halfcar_process_bench_"))
+    try:
+        if args.what in ("startup", "all"):
+            startup(halfcar, args.against, args.runs, scratch)
+        if args.what in ("memory", "all"):
+            memory(halfcar, scratch)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
