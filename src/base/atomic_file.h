@@ -22,7 +22,9 @@ class AtomicFileWriter {
   AtomicFileWriter(const AtomicFileWriter&) = delete;
   AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
 
-  void Append(std::string_view text) { out_.write(text.data(), static_cast<std::streamsize>(text.size())); }
+  void Append(std::string_view text) {
+    out_.write(text.data(), static_cast<std::streamsize>(text.size()));
+  }
   // Flushes, closes and renames over `file`; throws InputError when a write failed (a full
   // disk shows here at the latest), leaving the target as it was.
   void Commit();

@@ -55,9 +55,9 @@ int BartelsStewart::Solve(bool transposed, Eigen::MatrixXd& a, Eigen::MatrixXd& 
   double sep = 0.0, ferr = 0.0;
   int info = 0;
   scale = 1.0;
-  slicot::sb03md("C", "X", "N", transposed ? "T" : "N", &n_, a.data(), &n_, u_.data(), &n_, c.data(),
-                 &n_, &scale, &sep, &ferr, wr_.data(), wi_.data(), iwork_.data(), dwork_.data(),
-                 &ldwork, &info, 1, 1, 1, 1);
+  slicot::sb03md("C", "X", "N", transposed ? "T" : "N", &n_, a.data(), &n_, u_.data(), &n_,
+                 c.data(), &n_, &scale, &sep, &ferr, wr_.data(), wi_.data(), iwork_.data(),
+                 dwork_.data(), &ldwork, &info, 1, 1, 1, 1);
   return info;
 }
 

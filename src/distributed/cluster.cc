@@ -12,6 +12,7 @@
 namespace halfcar {
 namespace {
 
+#ifdef HALFCAR_WITH_MPI
 // Environment variables by which MPI launchers (mpirun, srun with PMI or PMIx) mark the
 // processes they start.
 bool LaunchedByMpiLauncher() {
@@ -21,7 +22,6 @@ bool LaunchedByMpiLauncher() {
   return false;
 }
 
-#ifdef HALFCAR_WITH_MPI
 // The plugin's entry point. Opened with RTLD_GLOBAL: Open MPI loads its own components,
 // which look for the MPI library's symbols in the global scope.
 HalfcarMpiJoinFunction MpiJoin() {
@@ -29,7 +29,9 @@ HalfcarMpiJoinFunction MpiJoin() {
                                          MpiPluginAbi(), /*global=*/true);
   if (plugin.handle == nullptr) throw InstallationError(plugin.error);
   const auto join = reinterpret_cast<HalfcarMpiJoinFunction>(plugin.Symbol("halfcar_mpi_join"));
-  if (join == nullptr) throw InstallationError("the MPI plugin has no halfcar_mpi_join; reinstall halfcar");
+  if (join == nullptr) {
+    throw InstallationError("the MPI plugin has no halfcar_mpi_join; reinstall halfcar");
+  }
   return join;
 }
 #endif
@@ -43,8 +45,6 @@ Cluster::Cluster([[maybe_unused]] int* argc, [[maybe_unused]] char*** argv) {
   rank_ = backend_->rank();
   size_ = backend_->size();
   ranks_on_node_ = backend_->ranks_on_node();
-#else
-  (void)&LaunchedByMpiLauncher;
 #endif
 }
 

@@ -7,6 +7,7 @@
 // build, which its interface version, this version of halfcar and the compiler that built
 // it, checks on load.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "base/version.h"
