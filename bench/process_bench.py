@@ -5,13 +5,15 @@ startup: the median wall time of N runs (default 15) of each command, one after 
     `/bin/true` beside them for scale. With --against OTHER (another halfcar executable, e.g.
     one built from an earlier commit) each round runs both, alternately, so that the machine's
     drift falls on both alike; the table then gives both medians and their ratio.
+study: `halfcar run studies/seed_paper.json` (what scripts/main.sh runs after the build), the
+    median of --study-runs whole runs (default 3), alternately with --against if given.
 memory: the peak resident set (ru_maxrss of the finished child) of one evaluate, a Monte Carlo
     of 200 realizations x 100 s and of 20 x 100 s (statistics are streamed, so memory must not
     grow with realizations), and sweeps of 2,000 and 10,000 designs (their outputs go to the
     store, not to memory).
 
-Usage: /usr/bin/python3 bench/process_bench.py [startup|memory|all] [--build build]
-           [--runs 15] [--against OTHER_HALFCAR]
+Usage: /usr/bin/python3 bench/process_bench.py [startup|study|memory|all] [--build build]
+           [--runs 15] [--study-runs 3] [--against OTHER_HALFCAR]
 """
 import argparse
 import json
@@ -69,6 +71,27 @@ def startup(halfcar, against, runs, scratch):
         print(line)
 
 
+def study(halfcar, against, runs, scratch):
+    spec = str(ROOT / "studies" / "seed_paper.json")
+    exes = {"this": halfcar}
+    if against:
+        exes["against"] = against
+    times = {which: [] for which in exes}
+    for _ in range(runs):
+        for which, exe in exes.items():
+            out = scratch / f"seed_paper_{which}"
+            shutil.rmtree(out, ignore_errors=True)
+            times[which].append(run([exe, "run", spec, "--out", str(out), "--quiet"], scratch)[0])
+    this = statistics.median(times["this"])
+    line = f"| `halfcar run studies/seed_paper.json` (median of {runs}) | {this:.2f} s |"
+    if against:
+        other = statistics.median(times["against"])
+        line += f" {other:.2f} s | {other / this:.2f} |"
+    print("| command | this |" + (" against | ratio |" if against else ""))
+    print("|---|---|" + ("---|---|" if against else ""))
+    print(line)
+
+
 def memory(halfcar, scratch):
     seed = json.loads((ROOT / "studies" / "seed_vehicle.json").read_text())
 
@@ -105,9 +128,11 @@ def memory(halfcar, scratch):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("what", nargs="?", default="all", choices=["startup", "memory", "all"])
+    parser.add_argument("what", nargs="?", default="all",
+                        choices=["startup", "study", "memory", "all"])
     parser.add_argument("--build", default=str(ROOT / "build"))
     parser.add_argument("--runs", type=int, default=15)
+    parser.add_argument("--study-runs", type=int, default=3)
     parser.add_argument("--against", help="another halfcar executable, run alternately")
     args = parser.parse_args()
     halfcar = str(pathlib.Path(args.build) / "src" / "halfcar")
@@ -117,6 +142,8 @@ def main():
     try:
         if args.what in ("startup", "all"):
             startup(halfcar, args.against, args.runs, scratch)
+        if args.what in ("study", "all"):
+            study(halfcar, args.against, args.study_runs, scratch)
         if args.what in ("memory", "all"):
             memory(halfcar, scratch)
     finally:
