@@ -30,15 +30,16 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 def run(argv, cwd):
     """Wall time [s] and peak RSS [kB] of one process (its output discarded)."""
-    start = time.perf_counter()
-    child = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(child.pid, 0)
-    elapsed = time.perf_counter() - start
-    err = child.stderr.read().decode()
-    child.stderr.close()
-    child.returncode = os.waitstatus_to_exitcode(status)
-    if child.returncode != 0:
-        raise SystemExit(f"{' '.join(map(str, argv))}: exit {child.returncode}: {err.strip()}")
+    with tempfile.TemporaryFile() as err:  # a file, not a pipe: no child blocks on it
+        start = time.perf_counter()
+        child = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.DEVNULL, stderr=err)
+        _, status, usage = os.wait4(child.pid, 0)
+        elapsed = time.perf_counter() - start
+        code = child.returncode = os.waitstatus_to_exitcode(status)
+        if code != 0:
+            err.seek(0)
+            message = err.read().decode(errors="replace").strip()
+            raise SystemExit(f"{' '.join(map(str, argv))}: exit {code}: {message}")
     return elapsed, usage.ru_maxrss
 
 

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <stdexcept>
 
 #include "base/errors.h"
 
@@ -19,7 +20,6 @@ AtomicFileWriter::AtomicFileWriter(std::string file)
   }
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw InputError(file_ + ": cannot write file (" + std::strerror(errno) + ")");
-  errno = 0;
 }
 
 AtomicFileWriter::~AtomicFileWriter() {
@@ -31,22 +31,27 @@ AtomicFileWriter::~AtomicFileWriter() {
 
 void AtomicFileWriter::Commit() {
   namespace fs = std::filesystem;
-  out_.flush();
-  const int error = errno;
-  out_.close();
+  if (committed_) throw std::logic_error("AtomicFileWriter::Commit: " + file_ + " already committed");
+  committed_ = true;
+  std::error_code ec;
   // A full disk shows at a write, the flush or the close; either way the target is left as
   // it was.
-  if (out_.fail()) {
-    fs::remove(temp_);
-    committed_ = true;
-    throw InputError(file_ + ": write failed (" + std::strerror(error ? error : errno) + ")");
+  if (error_ == 0) {
+    errno = 0;
+    out_.flush();
+    if (!out_) error_ = errno;
   }
-  std::error_code ec;
+  out_.close();
+  if (out_.fail()) {
+    fs::remove(temp_, ec);
+    throw InputError(file_ + ": write failed (" +
+                     (error_ != 0 ? std::strerror(error_) : "the stream failed") + ")");
+  }
   fs::rename(temp_, file_, ec);
-  committed_ = true;
   if (ec) {
-    fs::remove(temp_);
-    throw InputError(file_ + ": cannot move result into place: " + ec.message());
+    const std::string why = ec.message();
+    fs::remove(temp_, ec);
+    throw InputError(file_ + ": cannot move result into place: " + why);
   }
 }
 

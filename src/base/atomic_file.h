@@ -1,6 +1,7 @@
 #pragma once
 // Output files appear whole or not at all: written to "<file>.partial", then renamed over
 // the target, so a crash, a kill or a full disk never leaves a half-written result.
+#include <cerrno>
 #include <fstream>
 #include <string>
 #include <string_view>
@@ -24,15 +25,17 @@ class AtomicFileWriter {
 
   void Append(std::string_view text) {
     out_.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out_ && error_ == 0) error_ = errno;  // the first failure's reason, for Commit
   }
   // Flushes, closes and renames over `file`; throws InputError when a write failed (a full
-  // disk shows here at the latest), leaving the target as it was.
+  // disk shows here at the latest), leaving the target as it was. Once only.
   void Commit();
 
  private:
   std::string file_, temp_;
   std::ofstream out_;
   bool committed_ = false;
+  int error_ = 0;
 };
 
 }  // namespace halfcar

@@ -37,6 +37,8 @@ const Routines& Loaded() {
 
 }  // namespace
 
+void RequirePlugin() { Loaded(); }
+
 void sb02md(const char* dico, const char* hinv, const char* uplo, const char* scal,
             const char* sort, const int* n, double* a, const int* lda, double* g,
             const int* ldg, double* q, const int* ldq, double* rcond, double* wr, double* wi,

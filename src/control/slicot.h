@@ -8,6 +8,11 @@
 
 namespace halfcar::slicot {
 
+// Loads the plugin (once per process); throws InstallationError when it is missing or from
+// another version. A study calls it before it creates any file: its designs would otherwise
+// fail one by one (and be stored as failed) wherever a fast route falls back to SLICOT.
+void RequirePlugin();
+
 // Continuous/discrete algebraic Riccati equation by the Schur vector method (Laub).
 void sb02md(const char* dico, const char* hinv, const char* uplo, const char* scal,
             const char* sort, const int* n, double* a, const int* lda, double* g,

@@ -32,8 +32,6 @@ HalfcarFitSolveFunction LoadedFitPlugin() {
 
 }  // namespace
 
-void RequireFitPlugin() { LoadedFitPlugin(); }
-
 std::vector<double> ModelForce(const LoopData& loop, const SharedVector& p, double initial_z) {
   LoopResidual residual(loop);
   std::vector<double> force(loop.size());
@@ -56,6 +54,7 @@ FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& optio
     case FitPluginStatus::kSolverError:
       throw SolverError(error, static_cast<SolverFailure>(reason));
     case FitPluginStatus::kInvalidArgument: throw std::invalid_argument(error);
+    case FitPluginStatus::kInstallationError: throw InstallationError(error);
     case FitPluginStatus::kOtherError: break;
   }
   throw std::runtime_error(std::string("fit: ") + error);

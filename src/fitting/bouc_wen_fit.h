@@ -55,10 +55,6 @@ struct FitResult {
 // when the fit plugin (halfcar_ceres_fit.so, which holds the Ceres solve) cannot be loaded.
 FitResult FitBoucWen(const std::vector<LoopData>& loops, const FitOptions& options);
 
-// Loads the fit plugin (once per process); throws InstallationError when it is missing or
-// from another version, so that a command can refuse before it writes anything.
-void RequireFitPlugin();
-
 // Model force of `loop` for parameters `p` and initial z (the fit's discretization).
 std::vector<double> ModelForce(const LoopData& loop, const SharedVector& p, double initial_z);
 

@@ -28,6 +28,7 @@ enum class FitPluginStatus : int {
   kSolverError = 2,
   kInvalidArgument = 3,
   kOtherError = 4,
+  kInstallationError = 5,
 };
 
 extern "C" {

@@ -12,6 +12,7 @@
 #include "study/output_lock.h"
 #include "study/pareto_study.h"
 #include "study/study_problem.h"
+#include "control/slicot.h"
 #include "study/study_writer.h"
 #include "study/sweep_study.h"
 
@@ -24,6 +25,9 @@ std::string DefaultOutputDirectory(const StudySpec& spec) {
 RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
+  // Every plugin the study can need, before any file: a design must not fail (and be stored
+  // as failed) because halfcar is incompletely installed.
+  slicot::RequirePlugin();
   if (spec.kind == StudyKind::kPareto) RequireParetoMethod(spec.pareto);
   if (spec.kind == StudyKind::kOptimize) RequireOptimizer(spec.optimizer);
   const fs::path dir = options.out_dir.empty() ? fs::path(DefaultOutputDirectory(spec))

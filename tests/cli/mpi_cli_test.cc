@@ -20,6 +20,7 @@
 #include "cli/cli_runner.h"
 #include "spec/json_reader.h"
 #include "study/evaluation_store.h"
+#include "support/plugin_dir.h"
 #include "support/study_builders.h"
 
 namespace halfcar {
@@ -249,16 +250,16 @@ TEST(MpiRun, BadInputIsReportedOnceWithExitTwo) {
 // any file; the same binary without mpirun needs no plugin at all.
 TEST(MpiRun, WithoutTheMpiPluginIsAnInstallationErrorSaidOnce) {
   const fs::path dir = testing::FreshDir("mpi_no_plugin");
-  const fs::path empty = dir / "no_plugins";
-  fs::create_directories(empty);
+  const fs::path empty = testing::PluginDirWithout(dir / "no_plugins", "halfcar_mpi.so", HALFCAR_BINARY);
   const nlohmann::json study = {
       {"kind", "sweep"},
       {"variables", {{{"path", "/road/speed"}, {"values", {10, 20}}}}}};
   const fs::path file = Write(dir, "sweep.json", testing::StudyWith(study, "sweep"));
-  const std::string env = "HALFCAR_PLUGIN_DIR=" + empty.string() + " ";
-  const CliResult r = Shell(env + std::string(HALFCAR_MPIEXEC) + " -x HALFCAR_PLUGIN_DIR -n 2 " +
-                            HALFCAR_MPIEXEC_FLAGS + " " + HALFCAR_BINARY + " run " +
-                            file.string() + " --quiet -o " + (dir / "out").string());
+  // Each rank runs `env` with the variable, then halfcar: no launcher-specific option.
+  const std::string env = "env HALFCAR_PLUGIN_DIR=" + empty.string() + " ";
+  const CliResult r = Shell(std::string(HALFCAR_MPIEXEC) + " -n 2 " + HALFCAR_MPIEXEC_FLAGS + " " +
+                            env + HALFCAR_BINARY + " run " + file.string() + " --quiet -o " +
+                            (dir / "out").string());
   EXPECT_EQ(r.exit_code, 4) << r.err;
   const std::vector<std::string> ours = HalfcarLines(r.err);
   ASSERT_EQ(ours.size(), 1u) << r.err;

@@ -15,6 +15,7 @@
 #include "spec/json_reader.h"
 #include "study/evaluation_store.h"
 #include "study/output_lock.h"
+#include "support/plugin_dir.h"
 #include "support/study_builders.h"
 
 namespace halfcar {
@@ -104,8 +105,7 @@ TEST(RunCommand, Nsga2WithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
     "objectives": [{"metric": "/rms/body/heave_acceleration"}, {"metric": "/rms/front/tyre_deflection"}],
     "pareto": {"method": "nsga2", "points": 8, "generations": 2, "seed": 3}})");
   const fs::path file = Write(dir, "nsga2.json", testing::StudyWith(study, "nsga2"));
-  const fs::path empty = dir / "no_plugins";
-  fs::create_directories(empty);
+  const fs::path empty = testing::PluginDirWithout(dir / "no_plugins", "halfcar_nsga2.so", HALFCAR_BINARY);
   ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
   const Outcome missing = RunCli(file.string() + " --quiet -o " + (dir / "without").string(), dir);
   ::unsetenv("HALFCAR_PLUGIN_DIR");
@@ -138,8 +138,7 @@ TEST(RunCommand, Nsga2WithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
 // no plugin and runs.
 TEST(RunCommand, IpoptWithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
   const fs::path dir = testing::FreshDir("cli_ipopt_plugin");
-  const fs::path empty = dir / "no_plugins";
-  fs::create_directories(empty);
+  const fs::path empty = testing::PluginDirWithout(dir / "no_plugins", "halfcar_ipopt.so", HALFCAR_BINARY);
   const std::string expected =
       "halfcar run: installation error: the Ipopt plugin halfcar_ipopt.so is not installed "
       "(looked for " + (empty / "halfcar_ipopt.so").string() +
@@ -177,6 +176,24 @@ TEST(RunCommand, IpoptWithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
   const Outcome other = RunCli(nlopt_file.string() + " --quiet --no-plots -o " + (dir / "nlopt").string(), dir);
   ::unsetenv("HALFCAR_PLUGIN_DIR");
   EXPECT_EQ(other.exit_code, 0) << other.err;
+}
+
+// SLICOT is needed only where a fast Riccati or Lyapunov route fails, but a study needs it
+// up front: otherwise its designs would fail one by one, and be stored as failed.
+TEST(RunCommand, AStudyWithoutTheSlicotPluginIsAnInstallationErrorBeforeAnyFile) {
+  const fs::path dir = testing::FreshDir("cli_slicot_plugin");
+  const fs::path plugins = testing::PluginDirWithout(dir / "plugins", "halfcar_slicot.so", HALFCAR_BINARY);
+  const nlohmann::json sweep = nlohmann::json::parse(R"({
+    "kind": "sweep", "variables": [{"path": "/road/speed", "values": [10, 20]}]})");
+  const fs::path file = Write(dir, "sweep.json", testing::StudyWith(sweep, "sweep"));
+  ::setenv("HALFCAR_PLUGIN_DIR", plugins.c_str(), 1);
+  const Outcome missing = RunCli(file.string() + " --quiet -o " + (dir / "out").string(), dir);
+  ::unsetenv("HALFCAR_PLUGIN_DIR");
+  EXPECT_EQ(missing.exit_code, 4) << missing.err;
+  EXPECT_EQ(missing.err, "halfcar run: installation error: the SLICOT plugin halfcar_slicot.so "
+                         "is not installed (looked for " + (plugins / "halfcar_slicot.so").string() +
+                             "); reinstall halfcar or set HALFCAR_PLUGIN_DIR to its directory\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 using Table = testing::CsvRows;

@@ -4,6 +4,9 @@
 add_executable(cluster_executor_test cluster_executor_test.cc)
 target_link_libraries(cluster_executor_test PRIVATE halfcar_distributed GTest::gtest)
 halfcar_set_warnings(cluster_executor_test)
+if(HALFCAR_WITH_MPI)
+  add_dependencies(cluster_executor_test halfcar_mpi)  # its Cluster loads the MPI plugin under mpirun
+endif()
 add_test(NAME ClusterExecutor.OneProcess COMMAND cluster_executor_test)
 if(HALFCAR_WITH_MPI)
   foreach(ranks 2 3)

@@ -539,6 +539,9 @@ extern "C" __attribute__((visibility("default"))) int halfcar_fit_solve(
     halfcar::CopyMessage(e.what(), error, error_size);
     *reason = static_cast<int>(e.reason());
     return static_cast<int>(FitPluginStatus::kSolverError);
+  } catch (const halfcar::InstallationError& e) {
+    halfcar::CopyMessage(e.what(), error, error_size);
+    return static_cast<int>(FitPluginStatus::kInstallationError);
   } catch (const std::invalid_argument& e) {
     halfcar::CopyMessage(e.what(), error, error_size);
     return static_cast<int>(FitPluginStatus::kInvalidArgument);
