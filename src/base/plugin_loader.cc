@@ -38,7 +38,8 @@ void* OpenedPlugin::Symbol(const char* name) const {
 }
 
 OpenedPlugin OpenPlugin(const std::string& file_name, const std::string& what,
-                        const char* abi_symbol, const std::string& abi, bool global) {
+                        const char* abi_symbol, const std::string& abi,
+                        const std::vector<std::string>& entry_points, bool global) {
   OpenedPlugin plugin;
   std::ostringstream tried;
   for (const std::filesystem::path& path : PluginCandidates(file_name)) {
@@ -59,6 +60,13 @@ OpenedPlugin OpenPlugin(const std::string& file_name, const std::string& what,
                      " (built from another version of halfcar); reinstall halfcar";
       dlclose(handle);
       return plugin;
+    }
+    for (const std::string& entry : entry_points) {
+      if (dlsym(handle, entry.c_str()) == nullptr) {
+        plugin.error = what + " " + path.string() + " has no " + entry + "; reinstall halfcar";
+        dlclose(handle);
+        return plugin;
+      }
     }
     plugin.handle = handle;
     return plugin;

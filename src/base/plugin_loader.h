@@ -25,10 +25,12 @@ struct OpenedPlugin {
 };
 
 // Opens the first candidate for `file_name` that exists and checks that its function
-// `abi_symbol` returns `abi`. `what` names it in messages ("the NSGA-II plugin"). `global`:
-// its symbols and its libraries' join the global scope (RTLD_GLOBAL), for libraries that
-// load components of their own which look there.
+// `abi_symbol` returns `abi` and that it has every one of `entry_points`, so that Symbol of
+// any of them is then never null. `what` names it in messages ("the NSGA-II plugin").
+// `global`: its symbols and its libraries' join the global scope (RTLD_GLOBAL), for libraries
+// that load components of their own which look there.
 OpenedPlugin OpenPlugin(const std::string& file_name, const std::string& what,
-                        const char* abi_symbol, const std::string& abi, bool global = false);
+                        const char* abi_symbol, const std::string& abi,
+                        const std::vector<std::string>& entry_points, bool global = false);
 
 }  // namespace halfcar

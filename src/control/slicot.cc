@@ -19,17 +19,13 @@ struct Routines {
 
 const Routines& Loaded() {
   static const Routines routines = [] {
-    const OpenedPlugin loaded = OpenPlugin("halfcar_slicot.so", "the SLICOT plugin",
-                                           "halfcar_slicot_abi", HALFCAR_SLICOT_ABI);
-    Routines r;
-    r.error = loaded.error;
-    r.sb02md = reinterpret_cast<HalfcarSb02mdFunction>(loaded.Symbol("halfcar_slicot_sb02md"));
-    r.sb03md = reinterpret_cast<HalfcarSb03mdFunction>(loaded.Symbol("halfcar_slicot_sb03md"));
-    if (loaded.handle != nullptr && (r.sb02md == nullptr || r.sb03md == nullptr)) {
-      r.sb02md = nullptr;
-      r.error = "the SLICOT plugin lacks its routines; reinstall halfcar";
-    }
-    return r;
+    const OpenedPlugin loaded =
+        OpenPlugin("halfcar_slicot.so", "the SLICOT plugin", "halfcar_slicot_abi",
+                   HALFCAR_SLICOT_ABI, {"halfcar_slicot_sb02md", "halfcar_slicot_sb03md"});
+    return Routines{
+        reinterpret_cast<HalfcarSb02mdFunction>(loaded.Symbol("halfcar_slicot_sb02md")),
+        reinterpret_cast<HalfcarSb03mdFunction>(loaded.Symbol("halfcar_slicot_sb03md")),
+        loaded.error};
   }();
   if (routines.sb02md == nullptr) throw InstallationError(routines.error);
   return routines;

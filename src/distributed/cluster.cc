@@ -26,13 +26,9 @@ bool LaunchedByMpiLauncher() {
 // which look for the MPI library's symbols in the global scope.
 HalfcarMpiJoinFunction MpiJoin() {
   const OpenedPlugin plugin = OpenPlugin("halfcar_mpi.so", "the MPI plugin", "halfcar_mpi_abi",
-                                         MpiPluginAbi(), /*global=*/true);
+                                         MpiPluginAbi(), {"halfcar_mpi_join"}, /*global=*/true);
   if (plugin.handle == nullptr) throw InstallationError(plugin.error);
-  const auto join = reinterpret_cast<HalfcarMpiJoinFunction>(plugin.Symbol("halfcar_mpi_join"));
-  if (join == nullptr) {
-    throw InstallationError("the MPI plugin has no halfcar_mpi_join; reinstall halfcar");
-  }
-  return join;
+  return reinterpret_cast<HalfcarMpiJoinFunction>(plugin.Symbol("halfcar_mpi_join"));
 }
 #endif
 

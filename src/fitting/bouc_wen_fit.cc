@@ -17,14 +17,10 @@ namespace {
 HalfcarFitSolveFunction LoadedFitPlugin() {
   static const auto plugin = [] {
     const OpenedPlugin loaded = OpenPlugin("halfcar_ceres_fit.so", "the fit plugin",
-                                           "halfcar_fit_abi", FitPluginAbi());
-    std::pair<HalfcarFitSolveFunction, std::string> p{
+                                           "halfcar_fit_abi", FitPluginAbi(), {"halfcar_fit_solve"});
+    return std::pair<HalfcarFitSolveFunction, std::string>{
         reinterpret_cast<HalfcarFitSolveFunction>(loaded.Symbol("halfcar_fit_solve")),
         loaded.error};
-    if (loaded.handle != nullptr && p.first == nullptr) {
-      p.second = "the fit plugin has no halfcar_fit_solve; reinstall halfcar";
-    }
-    return p;
   }();
   if (plugin.first == nullptr) throw InstallationError(plugin.second);
   return plugin.first;

@@ -126,15 +126,12 @@ struct Plugin {
 
 const Plugin& LoadedPlugin() {
   static const Plugin plugin = [] {
-    const OpenedPlugin loaded =
-        OpenPlugin("halfcar_ipopt.so", "the Ipopt plugin", "halfcar_ipopt_abi", HALFCAR_IPOPT_ABI);
-    Plugin p;
-    p.error = loaded.error;
-    p.solve = reinterpret_cast<HalfcarIpoptSolveFunction>(loaded.Symbol("halfcar_ipopt_solve"));
-    if (loaded.handle != nullptr && p.solve == nullptr) {
-      p.error = "the Ipopt plugin has no halfcar_ipopt_solve; reinstall halfcar";
-    }
-    return p;
+    const OpenedPlugin loaded = OpenPlugin("halfcar_ipopt.so", "the Ipopt plugin",
+                                           "halfcar_ipopt_abi", HALFCAR_IPOPT_ABI,
+                                           {"halfcar_ipopt_solve"});
+    return Plugin{
+        reinterpret_cast<HalfcarIpoptSolveFunction>(loaded.Symbol("halfcar_ipopt_solve")),
+        loaded.error};
   }();
   if (plugin.solve == nullptr) throw InstallationError(plugin.error);
   return plugin;

@@ -101,16 +101,11 @@ struct Plugin {
 };
 
 Plugin LoadNsga2Plugin() {
-  const OpenedPlugin loaded =
-      OpenPlugin("halfcar_nsga2.so", "the NSGA-II plugin", "halfcar_nsga2_abi", HALFCAR_NSGA2_ABI);
-  Plugin plugin;
-  plugin.error = loaded.error;
-  plugin.evolve =
-      reinterpret_cast<HalfcarNsga2EvolveFunction>(loaded.Symbol("halfcar_nsga2_evolve"));
-  if (loaded.handle != nullptr && plugin.evolve == nullptr) {
-    plugin.error = "the NSGA-II plugin has no halfcar_nsga2_evolve; reinstall halfcar";
-  }
-  return plugin;
+  const OpenedPlugin loaded = OpenPlugin("halfcar_nsga2.so", "the NSGA-II plugin",
+                                         "halfcar_nsga2_abi", HALFCAR_NSGA2_ABI,
+                                         {"halfcar_nsga2_evolve"});
+  return {reinterpret_cast<HalfcarNsga2EvolveFunction>(loaded.Symbol("halfcar_nsga2_evolve")),
+          loaded.error};
 }
 
 const Plugin& LoadedPlugin() {

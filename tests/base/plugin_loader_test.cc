@@ -7,6 +7,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -25,8 +27,10 @@ class PluginDir {
   ~PluginDir() { ::unsetenv("HALFCAR_PLUGIN_DIR"); }
 };
 
-OpenedPlugin OpenSlicot(const std::string& abi = HALFCAR_SLICOT_ABI) {
-  return OpenPlugin("halfcar_slicot.so", "the SLICOT plugin", "halfcar_slicot_abi", abi);
+OpenedPlugin OpenSlicot(const std::string& abi = HALFCAR_SLICOT_ABI,
+                        const std::vector<std::string>& entry_points = {"halfcar_slicot_sb02md"}) {
+  return OpenPlugin("halfcar_slicot.so", "the SLICOT plugin", "halfcar_slicot_abi", abi,
+                    entry_points);
 }
 
 TEST(PluginLoader, TheBuildTreeIsSearchedFirstForAnExecutableInIt) {
@@ -76,8 +80,13 @@ TEST(PluginLoader, AFileThatIsNoPluginOfThisVersionIsRefusedAsSuch) {
   EXPECT_EQ(other.error, "the SLICOT plugin " + (dir / "halfcar_slicot.so").string() +
                              " is not halfcar-slicot-abi-0 (built from another version of "
                              "halfcar); reinstall halfcar");
+  // The right interface without an entry point the host needs, named with the file.
+  const OpenedPlugin no_entry = OpenSlicot(HALFCAR_SLICOT_ABI, {"halfcar_slicot_sb02md", "sb99zz"});
+  EXPECT_EQ(no_entry.handle, nullptr);
+  EXPECT_EQ(no_entry.error, "the SLICOT plugin " + (dir / "halfcar_slicot.so").string() +
+                                " has no sb99zz; reinstall halfcar");
   const OpenedPlugin no_version =
-      OpenPlugin("halfcar_slicot.so", "the SLICOT plugin", "halfcar_nsga2_abi", "x");
+      OpenPlugin("halfcar_slicot.so", "the SLICOT plugin", "halfcar_nsga2_abi", "x", {});
   EXPECT_EQ(no_version.handle, nullptr);
   EXPECT_NE(no_version.error.find("is not x (built from another version"), std::string::npos);
 }
