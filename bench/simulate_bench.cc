@@ -57,8 +57,8 @@ void BM_InputsOnly100s(benchmark::State& state) {
     std::mt19937_64 rng = RealizationGenerator(1, i++);
     const RoadProfile road(s.design.road, s.options.road, rng);
     BuildRealizationInputs(road, ff, delay, s.options.time_step, s.options.steps(),
-                           SeriesSampling::kAuto, workspace.sampling, workspace.inputs);
-    benchmark::DoNotOptimize(workspace.inputs.samples.data());
+                           SeriesSampling::kAuto, workspace.sampling, workspace.inputs[0]);
+    benchmark::DoNotOptimize(workspace.inputs[0].samples.data());
   }
 }
 BENCHMARK(BM_InputsOnly100s)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -82,6 +82,30 @@ void BM_IntegrationOnly100s(benchmark::State& state) {
 // Argument 0: the plain integration; 1: with the ride measures (ISO 2631-1 filters, two body
 // points, bump-stop and lift-off counting).
 BENCHMARK(BM_IntegrationOnly100s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Four realizations side by side, as a Monte Carlo worker runs them (SimulateRealizations), with
+// the ride measures; sim_s_per_s counts all four.
+void BM_IntegrationOf4SideBySide100s(benchmark::State& state) {
+  const Setup& s = Shared();
+  const NonlinearHalfCar model(s.design.vehicle);
+  const PreviewFeedforward ff(s.linear.gains, model.road_matrix());
+  std::vector<RealizationInputs> in;
+  for (int i = 0; i < kLanes; ++i) {
+    std::mt19937_64 rng = RealizationGenerator(1, static_cast<std::uint64_t>(i));
+    const RoadProfile road(s.design.road, s.options.road, rng);
+    in.push_back(BuildRealizationInputs(road, ff, s.design.vehicle.wheelbase() / s.design.road.speed,
+                                        s.options.time_step, s.options.steps()));
+  }
+  const SimulationSettings settings{s.options.steps(), s.options.transient_steps(),
+                                    Actuator::kActive, s.design.road.speed};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        SimulateRealizations(model, s.linear.gains.feedback, {&in[0], &in[1], &in[2], &in[3]}, settings));
+  }
+  state.counters["sim_s_per_s"] = benchmark::Counter(
+      s.options.duration * kLanes * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_IntegrationOf4SideBySide100s)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The whole Monte Carlo run on one thread: 8 realizations of 100 s, pooled.
 void BM_MonteCarlo8x100sOneThread(benchmark::State& state) {

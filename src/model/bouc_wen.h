@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "numerics/lanes.h"
+
 namespace halfcar {
 
 struct BoucWenParameters {
@@ -20,14 +22,16 @@ struct BoucWenParameters {
 // range not far above n = 300.
 inline constexpr double kMaxBoucWenExponent = 20.0;
 
-// dz/dt of the Bouc–Wen law for hysteretic displacement z [m] and stroke velocity v [m/s].
-// Inline, with |z|^n by multiplication for n = 1, 2, 3, 4: a simulation evaluates it twice per
-// RK4 stage, where the call and std::pow were an eighth of the integration. (x * x is pow's
-// correctly rounded x^2; for n = 3, 4 the products differ from pow in the last bit.)
-inline double BoucWenRate(const BoucWenParameters& p, double z, double v) {
-  const double abs_z = z < 0.0 ? -z : z;
+// dz/dt of the Bouc–Wen law for hysteretic displacement z [m] and stroke velocity v [m/s];
+// T = double, or Lanes (numerics/lanes.h) for four simulations at once, bit for bit as four
+// doubles. Inline, with |z|^n by multiplication for n = 1, 2, 3, 4: a simulation evaluates it
+// twice per RK4 stage, where the call and std::pow were an eighth of the integration. (x * x
+// is pow's correctly rounded x^2; for n = 3, 4 the products differ from pow in the last bit.)
+template <typename T>
+HALFCAR_LANES_INLINE T BoucWenRate(const BoucWenParameters& p, const T& z, const T& v) {
+  const T abs_z = Abs(z);
   // |z|^(n-1) z is written as |z|^n sgn(z) so that n = 1 needs no 0^0.
-  double abs_z_n;
+  T abs_z_n;
   if (p.n == 1.0) {
     abs_z_n = abs_z;
   } else if (p.n == 2.0) {
@@ -35,14 +39,12 @@ inline double BoucWenRate(const BoucWenParameters& p, double z, double v) {
   } else if (p.n == 3.0) {
     abs_z_n = abs_z * abs_z * abs_z;
   } else if (p.n == 4.0) {
-    const double square = abs_z * abs_z;
+    const T square = abs_z * abs_z;
     abs_z_n = square * square;
   } else {
-    abs_z_n = std::pow(abs_z, p.n);
+    abs_z_n = Pow(abs_z, p.n);
   }
-  const double sign_z = (z > 0.0) - (z < 0.0);
-  const double abs_v = v < 0.0 ? -v : v;
-  return p.A * v - p.beta * abs_z_n * v - p.gamma * abs_v * abs_z_n * sign_z;
+  return p.A * v - p.beta * abs_z_n * v - p.gamma * Abs(v) * abs_z_n * Sign(z);
 }
 
 // Ultimate hysteretic displacement (dz/ds -> 0 on loading): z_u = (A / (beta + gamma))^(1/n).

@@ -141,19 +141,6 @@ LinearHalfCarTangent BuildLinearHalfCarTangent(const VehicleParameters& vehicle,
   return t;
 }
 
-namespace {
-
-struct AxleStates {
-  int tyre, stroke, wheel_vel, body_vel, z;
-};
-constexpr AxleStates kAxleStates[2] = {
-    {state::kFrontTyreDeflection, state::kFrontStroke, state::kFrontWheelVelocity,
-     state::kFrontBodyVelocity, state::kFrontHysteretic},
-    {state::kRearTyreDeflection, state::kRearStroke, state::kRearWheelVelocity,
-     state::kRearBodyVelocity, state::kRearHysteretic}};
-
-}  // namespace
-
 NonlinearHalfCar::NonlinearHalfCar(const VehicleParameters& vehicle) : vehicle_(vehicle) {
   FillMechanicalRows(VehicleOf(vehicle_), A_, G_, D_);
   // Rate's pattern; any other nonzero of the mechanical rows would be dropped silently.
@@ -194,29 +181,8 @@ NonlinearHalfCar::NonlinearHalfCar(const VehicleParameters& vehicle) : vehicle_(
 
 StateVector NonlinearHalfCar::Rate(const StateVector& x, const Eigen::Vector2d& u,
                                    const Eigen::Vector2d& road_velocity) const {
-  // The mechanical rows written out over their nonzeros (FillMechanicalRows: tyre' = y' - h',
-  // stroke' = body v - wheel v; wheel and body accelerations from the suspension forces).
   StateVector dx;
-  double body[2] = {0.0, 0.0};
-  for (int i = 0; i < 2; ++i) {
-    const AxleStates& a = kAxleStates[i];
-    const AxleTerms& t = terms_[i];
-    dx(a.tyre) = x(a.wheel_vel) - road_velocity(i);
-    dx(a.stroke) = x(a.body_vel) - x(a.wheel_vel);
-    dx(a.wheel_vel) = t.wheel[0] * x(a.tyre) + t.wheel[1] * x(a.stroke) +
-                      t.wheel[2] * x(a.wheel_vel) + t.wheel[3] * x(a.body_vel) +
-                      t.wheel[4] * x(a.z) + t.wheel[5] * u(i);
-    for (int j = 0; j < 2; ++j) {
-      body[j] += t.body[j][0] * x(a.stroke) + t.body[j][1] * x(a.wheel_vel) +
-                 t.body[j][2] * x(a.body_vel) + t.body[j][3] * x(a.z) + t.body[j][4] * u(i);
-    }
-  }
-  dx(state::kFrontBodyVelocity) = body[0];
-  dx(state::kRearBodyVelocity) = body[1];
-  dx(state::kFrontHysteretic) = BoucWenRate(vehicle_.front.bouc_wen, x(state::kFrontHysteretic),
-                                            x(state::kFrontBodyVelocity) - x(state::kFrontWheelVelocity));
-  dx(state::kRearHysteretic) = BoucWenRate(vehicle_.rear.bouc_wen, x(state::kRearHysteretic),
-                                           x(state::kRearBodyVelocity) - x(state::kRearWheelVelocity));
+  Rate(x.data(), u.data(), road_velocity.data(), dx.data());
   return dx;
 }
 

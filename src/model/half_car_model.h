@@ -12,7 +12,9 @@
 // Road input w' = [hf', hr'] [m/s] enters only the tyre-deflection rows, with coefficient -1.
 #include <Eigen/Core>
 
+#include "model/bouc_wen.h"
 #include "model/vehicle.h"
+#include "numerics/lanes.h"
 
 namespace halfcar {
 
@@ -72,6 +74,10 @@ class NonlinearHalfCar {
   // dx/dt for control u [N] and road velocity [hf', hr'] [m/s].
   StateVector Rate(const StateVector& x, const Eigen::Vector2d& u,
                    const Eigen::Vector2d& road_velocity) const;
+  // The same on arrays: x and dx of state::kSize, u and road_velocity of 2; T = double, or
+  // Lanes for four simulations at once (the same bits as four doubles).
+  template <typename T>
+  HALFCAR_LANES_INLINE void Rate(const T* x, const T* u, const T* road_velocity, T* dx) const;
 
   const VehicleParameters& vehicle() const { return vehicle_; }
   // Rows 0-7 of the system matrix; rows 8-9 are zero.
@@ -80,6 +86,15 @@ class NonlinearHalfCar {
   const InputMatrix& road_matrix() const { return D_; }
 
  private:
+  struct AxleStates {
+    int tyre, stroke, wheel_vel, body_vel, z;
+  };
+  static constexpr AxleStates kAxleStates[2] = {
+      {state::kFrontTyreDeflection, state::kFrontStroke, state::kFrontWheelVelocity,
+       state::kFrontBodyVelocity, state::kFrontHysteretic},
+      {state::kRearTyreDeflection, state::kRearStroke, state::kRearWheelVelocity,
+       state::kRearBodyVelocity, state::kRearHysteretic}};
+
   VehicleParameters vehicle_;
   StateMatrix A_;
   InputMatrix G_, D_;
@@ -92,6 +107,37 @@ class NonlinearHalfCar {
   };
   AxleTerms terms_[2] = {};
 };
+
+template <typename T>
+HALFCAR_LANES_INLINE void NonlinearHalfCar::Rate(const T* x, const T* u, const T* road_velocity,
+                                                 T* dx) const {
+  // The mechanical rows written out over their nonzeros (FillMechanicalRows: tyre' = y' - h',
+  // stroke' = body v - wheel v; wheel and body accelerations from the suspension forces).
+  // Sums as balanced trees (TreeSum): the simulation's speed is bound by these chains.
+  T body[2][10];  // body row j: the five terms of each axle
+  for (int i = 0; i < 2; ++i) {
+    const AxleStates& a = kAxleStates[i];
+    const AxleTerms& t = terms_[i];
+    dx[a.tyre] = x[a.wheel_vel] - road_velocity[i];
+    dx[a.stroke] = x[a.body_vel] - x[a.wheel_vel];
+    const T wheel[6] = {t.wheel[0] * x[a.tyre],     t.wheel[1] * x[a.stroke],
+                        t.wheel[2] * x[a.wheel_vel], t.wheel[3] * x[a.body_vel],
+                        t.wheel[4] * x[a.z],         t.wheel[5] * u[i]};
+    dx[a.wheel_vel] = TreeSum(wheel);
+    for (int j = 0; j < 2; ++j) {
+      const T from[5] = {x[a.stroke], x[a.wheel_vel], x[a.body_vel], x[a.z], u[i]};
+      for (int k = 0; k < 5; ++k) body[j][5 * i + k] = t.body[j][k] * from[k];
+    }
+  }
+  dx[state::kFrontBodyVelocity] = TreeSum(body[0]);
+  dx[state::kRearBodyVelocity] = TreeSum(body[1]);
+  dx[state::kFrontHysteretic] =
+      BoucWenRate(vehicle_.front.bouc_wen, x[state::kFrontHysteretic],
+                  T(x[state::kFrontBodyVelocity] - x[state::kFrontWheelVelocity]));
+  dx[state::kRearHysteretic] =
+      BoucWenRate(vehicle_.rear.bouc_wen, x[state::kRearHysteretic],
+                  T(x[state::kRearBodyVelocity] - x[state::kRearWheelVelocity]));
+}
 
 // Heave at the centre of gravity and pitch (positive nose up) from the body motion above the
 // front and rear axles (y2 = yc + a theta, y4 = yc - b theta). One definition for numbers

@@ -1,13 +1,17 @@
 #include "road/spectral_series.h"
 
 #include <cmath>
+#include <algorithm>
 #include <complex>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
 
 #include <fftw3.h>
+
+#include "numerics/lanes.h"
 
 namespace halfcar {
 
@@ -82,7 +86,9 @@ class InverseFft {
 }  // namespace
 
 struct SpectralSamplingWorkspace::Buffers {
-  InverseFft fft;  // M-point transform
+  InverseFft fft;  // M/2-point transform (M even), else M-point
+  std::vector<std::complex<double>> twiddle;  // e^{2 pi i j / M}, j < M/2, for M = twiddle_m
+  long twiddle_m = 0;
   Eigen::MatrixXcd base, centred, coef;                  // N x channels coefficients
   Eigen::MatrixXd bessel;                                // (order + 1) x N
   Eigen::VectorXd x, tau;
@@ -173,41 +179,152 @@ Eigen::MatrixXd SamplePhasor(const SpectralSeries& s, double t0, double h, Eigen
   return y;
 }
 
-// y(j) = sum_q T_q(tau_j) g_q(idx + j) for L consecutive samples, the Chebyshev polynomials
-// by T_{q+1} = 2 tau T_q - T_{q-1} (T_0 = 1, T_1 = tau), real parts into y1 and imaginary
-// parts into y2 (when not null). Written as 0 + sum, the value the record's zeros plus the
-// sum had (a -0 sum stays +0).
-template <int L>
-void SumOrders(const InverseFft& fft, Eigen::Index pairs, Eigen::Index pair, int order, long idx,
-               const double* tau, double* y1, double* y2) {
-  double t_q[L], t_previous[L], sum1[L], sum2[L];
-  for (int l = 0; l < L; ++l) {
-    t_q[l] = 1.0;
-    t_previous[l] = 0.0;
-    sum1[l] = 0.0;
-    sum2[l] = 0.0;
+// Y(j) = sum_q T_q(tau_j) g_q(idx + j) for consecutive samples, the Chebyshev polynomials by
+// T_{q+1} = 2 tau T_q - T_{q-1} (T_0 = 1, T_1 = tau), into re and im. SumOrdersLanes: eight
+// samples, two to a Lanes with their real and imaginary parts side by side as g holds them
+// (tau and T_q repeated in each pair of lanes); SumOrdersOne: one sample. The same operations
+// in the same order either way.
+template <int kPairs>
+HALFCAR_LANES_INLINE void SumOrdersLanes(const InverseFft& fft, Eigen::Index pairs,
+                                         Eigen::Index pair, int order, long idx,
+                                         const double* tau, double (*re)[8], double (*im)[8]) {
+  // Pairs p = pair .. pair + kPairs - 1 share the Chebyshev values of the same samples.
+  constexpr int kVectors = 4;
+  Lanes t_q[kVectors], t_previous[kVectors], sum[kPairs][kVectors], tau2[kVectors], two_tau[kVectors];
+  for (int v = 0; v < kVectors; ++v) {
+    t_q[v] = Broadcast(1.0);
+    t_previous[v] = Broadcast(0.0);
+    for (int p = 0; p < kPairs; ++p) sum[p][v] = Broadcast(0.0);
+    tau2[v] = Lanes{tau[2 * v], tau[2 * v], tau[2 * v + 1], tau[2 * v + 1]};
+    two_tau[v] = 2.0 * tau2[v];
   }
   for (int q = 0; q <= order; ++q) {
-    const cd* g = fft.signal(static_cast<size_t>(q * pairs + pair)) + idx;
-    for (int l = 0; l < L; ++l) {
-      sum1[l] += t_q[l] * g[l].real();
-      sum2[l] += t_q[l] * g[l].imag();
-      const double next = q == 0 ? tau[l] : 2.0 * tau[l] * t_q[l] - t_previous[l];
-      t_previous[l] = t_q[l];
-      t_q[l] = next;
+    const double* g[kPairs];
+    for (int p = 0; p < kPairs; ++p) {
+      g[p] = reinterpret_cast<const double*>(fft.signal(static_cast<size_t>(q * pairs + pair + p)) + idx);
+    }
+    for (int v = 0; v < kVectors; ++v) {
+      for (int p = 0; p < kPairs; ++p) {
+        Lanes gv;
+        std::memcpy(&gv, g[p] + 4 * v, sizeof gv);
+        sum[p][v] += t_q[v] * gv;
+      }
+      const Lanes next = q == 0 ? tau2[v] : two_tau[v] * t_q[v] - t_previous[v];
+      t_previous[v] = t_q[v];
+      t_q[v] = next;
     }
   }
-  for (int l = 0; l < L; ++l) y1[l] = 0.0 + sum1[l];
-  if (y2 != nullptr) {
-    for (int l = 0; l < L; ++l) y2[l] = 0.0 + sum2[l];
+  for (int p = 0; p < kPairs; ++p) {
+    for (int l = 0; l < 2 * kVectors; ++l) {
+      re[p][l] = sum[p][l / 2][2 * (l % 2)];
+      im[p][l] = sum[p][l / 2][2 * (l % 2) + 1];
+    }
   }
 }
+
+HALFCAR_LANES_INLINE void SumOrdersOne(const InverseFft& fft, Eigen::Index pairs,
+                                       Eigen::Index pair, int order, long idx, double tau,
+                                       double* re, double* im) {
+  double t_q = 1.0, t_previous = 0.0, sum1 = 0.0, sum2 = 0.0;
+  for (int q = 0; q <= order; ++q) {
+    const cd g = fft.signal(static_cast<size_t>(q * pairs + pair))[idx];
+    sum1 += t_q * g.real();
+    sum2 += t_q * g.imag();
+    const double next = q == 0 ? tau : (2.0 * tau) * t_q - t_previous;
+    t_previous = t_q;
+    t_q = next;
+  }
+  *re = sum1;
+  *im = sum2;
+}
+
+// What SumBlock reads and writes: the periodic extension of the transforms over one block,
+// channel pair by channel pair.
+struct BlockSum {
+  const InverseFft* fft;
+  long m;                // DFT size M: y has period M
+  const cd* twiddle;     // e^{2 pi i j / M}, j < M/2, when the transforms have M/2 points
+  Eigen::Index pairs, channels, start, len;
+  int order;
+  const double* tau;
+  Eigen::MatrixXd* y;
+};
+
+// The Chebyshev recurrence carried along each sample, eight samples at a time (Lanes) in runs
+// of consecutive transform indices; each sample's sum over q runs in the same order whatever
+// its position. A record longer than M reads each transform once per period: the samples are
+// visited chunk of the period by chunk, every period's samples of a chunk in turn, so that the
+// chunk's (order + 1) transforms stay in cache (the whole set, 7.5 MB at the default road,
+// does not, and streaming it once per period made this memory-bound). With M/2-point
+// transforms, y at index i < M/2 is w^i Y(i) and at i + M/2 it is -w^i Y(i).
+HALFCAR_LANES_INLINE void SumBlock(const BlockSum& b) {
+  constexpr long kChunk = 1024;  // (order + 1) x 2 x 16 kB: within the L2 cache for order <= 14
+  const long half = b.twiddle ? b.m / 2 : b.m;  // transform size
+  const long s0 = static_cast<long>(b.start % b.m);
+  double re[2][8], im[2][8];
+  // Written as 0 + value: the record's zeros plus the sum (a -0 stays +0).
+  auto store = [&](Eigen::Index pair, long j, long k, double sign, const double* r,
+                   const double* i, long n) {
+    const Eigen::Index c0 = 2 * pair;
+    double* y1 = b.y->col(c0).data() + b.start;
+    double* y2 = c0 + 1 < b.channels ? b.y->col(c0 + 1).data() + b.start : nullptr;
+    for (long l = 0; l < n; ++l) {
+      double yr = r[l], yi = i[l];
+      if (b.twiddle) {
+        const cd w = b.twiddle[k + l];
+        const double wr = sign * w.real(), wi = sign * w.imag();
+        yr = r[l] * wr - i[l] * wi;
+        yi = r[l] * wi + i[l] * wr;
+      }
+      y1[j + l] = 0.0 + yr;
+      if (y2) y2[j + l] = 0.0 + yi;
+    }
+  };
+  // Two channel pairs at a time where there are two (four channels: the simulation's inputs).
+  for (Eigen::Index pair = 0; pair < b.pairs;) {
+    const int group = b.pairs - pair >= 2 ? 2 : 1;
+    for (long i0 = 0; i0 < b.m;) {
+      // Chunks end at M/2 too, so that each reads one run of transform indices.
+      const long i1 = std::min(i0 + kChunk, i0 < half ? half : b.m);
+      const double sign = i0 < half ? 1.0 : -1.0;
+      const long k0 = i0 < half ? i0 : i0 - half;  // transform index of i0
+      // Block sample j has index (s0 + j) mod M: in [i0, i1) for j in [base + i0, base + i1)
+      // with base = p M - s0, p = 0, 1, ...
+      for (long base = -s0; base < static_cast<long>(b.len); base += b.m) {
+        const long j_lo = std::max(base + i0, 0L), j_hi = std::min<long>(base + i1, b.len);
+        const long k = k0 + (j_lo - base - i0);
+        long i = 0;
+        for (; j_lo + i + 8 <= j_hi; i += 8) {
+          if (group == 2) {
+            SumOrdersLanes<2>(*b.fft, b.pairs, pair, b.order, k + i, b.tau + j_lo + i, re, im);
+          } else {
+            SumOrdersLanes<1>(*b.fft, b.pairs, pair, b.order, k + i, b.tau + j_lo + i, re, im);
+          }
+          for (int p = 0; p < group; ++p) store(pair + p, j_lo + i, k + i, sign, re[p], im[p], 8);
+        }
+        for (; j_lo + i < j_hi; ++i) {
+          for (int p = 0; p < group; ++p) {
+            SumOrdersOne(*b.fft, b.pairs, pair + p, b.order, k + i, b.tau[j_lo + i], re[p], im[p]);
+            store(pair + p, j_lo + i, k + i, sign, re[p], im[p], 1);
+          }
+        }
+      }
+      i0 = i1;
+    }
+    pair += group;
+  }
+}
+
+HALFCAR_BASELINE_VARIANT void SumBlockBaseline(const BlockSum& b) { SumBlock(b); }
+#ifdef HALFCAR_HAVE_AVX2_VARIANTS
+HALFCAR_AVX2_VARIANT void SumBlockAvx2(const BlockSum& b) { SumBlock(b); }
+#endif
 
 void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
                SpectralSamplingWorkspace& workspace, Eigen::MatrixXd& y) {
   const long m = FftSize(s, h);
   const Eigen::Index n = s.size(), channels = s.coefficient.cols();
-  y.resize(count, channels);  // every sample is written below (SumOrders)
+  y.resize(count, channels);  // every sample is written below (SumBlock)
   if (count == 0 || n == 0) {
     y.setZero();
     return;
@@ -221,11 +338,23 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
       block = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(max_block));
     }
   }
-  InverseFft& fft = workspace.buffers().fft;
-  fft.Resize(m);
-  cd* spectrum = fft.spectrum();
-  // Coefficients at t0: X e^{i w' t0}.
+  // Only odd bins b = 2k + 1 are nonzero, so for even M the M-point inverse DFT is
+  // y_i = w^i Y_(i mod M/2) with Y the M/2-point inverse DFT of F_(2k+1), w^i = e^(2 pi i i / M),
+  // and w^(i + M/2) = -w^i: half the transform's work and memory.
+  const bool folded = m % 2 == 0;
+  const long size = folded ? m / 2 : m;
   SpectralSamplingWorkspace::Buffers& buffers = workspace.buffers();
+  InverseFft& fft = buffers.fft;
+  fft.Resize(size);
+  cd* spectrum = fft.spectrum();
+  if (folded && buffers.twiddle_m != m) {
+    buffers.twiddle.resize(static_cast<size_t>(size));
+    for (long i = 0; i < size; ++i) {
+      buffers.twiddle[static_cast<size_t>(i)] = std::polar(1.0, 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(m));
+    }
+    buffers.twiddle_m = m;
+  }
+  // Coefficients at t0: X e^{i w' t0}.
   Eigen::MatrixXcd& base = buffers.base;
   base.resize(n, channels);
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -276,43 +405,30 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
       for (Eigen::Index pair = 0; pair < pairs; ++pair) {
         const Eigen::Index c0 = 2 * pair;
         const bool both = c0 + 1 < channels;
-        std::fill(spectrum, spectrum + m, cd(0.0, 0.0));
-        // Hermitian halves: Re ifft(F) = ifft(H) with H_b = F_b/2, H_{M-b} = conj(F_b)/2.
+        std::fill(spectrum, spectrum + size, cd(0.0, 0.0));
+        // Hermitian halves: Re ifft(F) = ifft(H) with H_b = F_b/2, H_{M-b} = conj(F_b)/2; the
+        // odd bin b = 2k + 1 is bin k of the M/2-point transform.
         for (Eigen::Index k = 0; k < n; ++k) {
           const long b = 2 * k + 1;
           const cd f1 = coef(k, c0);
           const cd f2 = both ? coef(k, c0 + 1) : cd(0.0, 0.0);
-          spectrum[b] += 0.5 * (f1 + cd(0.0, 1.0) * f2);
-          spectrum[m - b] += 0.5 * (std::conj(f1) + cd(0.0, 1.0) * std::conj(f2));
+          spectrum[folded ? k : b] += 0.5 * (f1 + cd(0.0, 1.0) * f2);
+          spectrum[folded ? size - 1 - k : m - b] += 0.5 * (std::conj(f1) + cd(0.0, 1.0) * std::conj(f2));
         }
         fft.Execute(static_cast<size_t>(q * pairs + pair));
       }
     }
-    // The periodic extension of the M-point results over the block, with the Chebyshev
-    // recurrence T_{q+1} = 2 tau T_q - T_{q-1} (T_0 = 1, T_1 = tau) carried along each sample.
-    // In runs of samples that do not wrap around M, four samples at a time in registers
-    // (independent lanes the compiler vectorizes); each sample's sum over q runs in the same
-    // order whatever its lane.
-    for (Eigen::Index pair = 0; pair < pairs; ++pair) {
-      const Eigen::Index c0 = 2 * pair;
-      const bool both = c0 + 1 < channels;
-      double* y1 = y.col(c0).data() + start;
-      double* y2 = both ? y.col(c0 + 1).data() + start : nullptr;
-      for (Eigen::Index j0 = 0; j0 < len;) {
-        const long idx = static_cast<long>((start + j0) % m);
-        const Eigen::Index run = std::min<Eigen::Index>(len - j0, m - idx);
-        Eigen::Index i = 0;
-        for (; i + 4 <= run; i += 4) {
-          SumOrders<4>(fft, pairs, pair, order, idx + i, tau.data() + j0 + i, y1 + j0 + i,
-                       both ? y2 + j0 + i : nullptr);
-        }
-        for (; i < run; ++i) {
-          SumOrders<1>(fft, pairs, pair, order, idx + i, tau.data() + j0 + i, y1 + j0 + i,
-                       both ? y2 + j0 + i : nullptr);
-        }
-        j0 += run;
-      }
+    const BlockSum sum{&fft, m, folded ? buffers.twiddle.data() : nullptr, pairs, channels, start, len,
+                       order, tau.data(), &y};
+#ifdef HALFCAR_HAVE_AVX2_VARIANTS
+    if (UseAvx2Variants()) {
+      SumBlockAvx2(sum);
+    } else {
+      SumBlockBaseline(sum);
     }
+#else
+    SumBlockBaseline(sum);
+#endif
   }
 }
 

@@ -11,6 +11,8 @@
 // sampling error of the statistics (the dt-halving test checks this). An adaptive or
 // implicit scheme buys nothing here: the excitation is broadband up to the cut-off, so the
 // step is set by the road, not by stiffness.
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "control/preview_lqr.h"
@@ -77,5 +79,15 @@ RealizationResult SimulateRealization(const NonlinearHalfCar& model,
                                       const RealizationInputs& inputs,
                                       const SimulationSettings& settings,
                                       TimeHistory* history = nullptr);
+
+// Up to kLanes (numerics/lanes.h) realizations of the same model, gains and settings at once,
+// one per SIMD lane: each result is bit for bit what SimulateRealization gives it alone,
+// whatever the other lanes hold and on any instruction set (numerics/lanes.h). The inputs have the same time
+// step and at least 2 steps + 1 rows. `history` (optional) receives the first realization's.
+// Throws SolverError for the first in order whose state became non-finite.
+std::vector<RealizationResult> SimulateRealizations(
+    const NonlinearHalfCar& model, const Eigen::Ref<const Eigen::MatrixXd>& feedback,
+    const std::vector<const RealizationInputs*>& inputs, const SimulationSettings& settings,
+    TimeHistory* history = nullptr);
 
 }  // namespace halfcar

@@ -4,8 +4,11 @@
 #include <atomic>
 #include <cstring>
 #include <chrono>
+#include <cmath>
 #include <exception>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -15,36 +18,95 @@
 
 namespace halfcar {
 
-RealizationResult RunRealization(const Design& design, const EquivalentLinearSolution& linear,
-                                 const MonteCarloOptions& options, int index,
-                                 FirstRealization* first, SeriesSampling method,
-                                 SeriesSampling* used, RealizationWorkspace* workspace) {
+namespace {
+
+// Workspaces kept from one Monte Carlo run to the next: a run's worker threads are new each
+// time, and a new workspace page-faults its buffers in afresh (about 35 MB at the defaults,
+// 15 % of an 8-realization run). At most one per hardware thread is kept.
+class WorkspacePool {
+ public:
+  std::unique_ptr<RealizationWorkspace> Acquire() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) return std::make_unique<RealizationWorkspace>();
+    std::unique_ptr<RealizationWorkspace> w = std::move(free_.back());
+    free_.pop_back();
+    return w;
+  }
+  void Release(std::unique_ptr<RealizationWorkspace> w) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.size() < std::max(1u, std::thread::hardware_concurrency())) free_.push_back(std::move(w));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<RealizationWorkspace>> free_;
+};
+
+WorkspacePool& Workspaces() {
+  static WorkspacePool pool;
+  return pool;
+}
+
+}  // namespace
+
+int RealizationsPerBatch(const MonteCarloOptions& options) {
+  // The sampled inputs, 4 doubles per half step, of every realization of a batch.
+  const double bytes_each = 64.0 * static_cast<double>(options.steps());
+  const double fit = std::floor(kBatchInputBytes / bytes_each);
+  return static_cast<int>(std::clamp(fit, 1.0, static_cast<double>(kLanes)));
+}
+
+std::vector<RealizationResult> RunRealizations(const Design& design,
+                                               const EquivalentLinearSolution& linear,
+                                               const MonteCarloOptions& options, int index,
+                                               int count, FirstRealization* first,
+                                               SeriesSampling method, SeriesSampling* used,
+                                               RealizationWorkspace* workspace) {
+  if (count < 1 || count > kLanes) {
+    throw std::invalid_argument("RunRealizations: 1 to " + std::to_string(kLanes) + " realizations");
+  }
   RealizationWorkspace local;
   RealizationWorkspace& w = workspace ? *workspace : local;
-  std::mt19937_64 rng = RealizationGenerator(options.seed, static_cast<std::uint64_t>(index));
-  const RoadProfile road(design.road, options.road, rng);
   const NonlinearHalfCar model(design.vehicle);
   const PreviewFeedforward feedforward(linear.gains, model.road_matrix());
   const double delay = design.vehicle.wheelbase() / design.road.speed;
   const int steps = options.steps();
-  BuildRealizationInputs(road, feedforward, delay, options.time_step, steps, method, w.sampling,
-                         w.inputs);
-  const RealizationInputs& inputs = w.inputs;
-  if (used) *used = inputs.sampling;
+  std::vector<const RealizationInputs*> inputs;
+  std::optional<RoadProfile> first_road;
+  for (int l = 0; l < count; ++l) {
+    std::mt19937_64 rng =
+        RealizationGenerator(options.seed, static_cast<std::uint64_t>(index + l));
+    const RoadProfile road(design.road, options.road, rng);
+    RealizationInputs& in = w.inputs[static_cast<size_t>(l)];
+    BuildRealizationInputs(road, feedforward, delay, options.time_step, steps, method,
+                           w.sampling, in);
+    if (l == 0 && used) *used = in.sampling;
+    if (l == 0 && first) first_road = road;
+    inputs.push_back(&in);
+  }
   const SimulationSettings settings{steps, options.transient_steps(), options.actuator,
                                     design.road.speed};
-  if (first == nullptr) return SimulateRealization(model, linear.gains.feedback, inputs, settings);
-  RealizationResult r =
-      SimulateRealization(model, linear.gains.feedback, inputs, settings, &first->history);
-  Eigen::MatrixXcd coef(road.frequency().size(), 2);
-  coef.col(0) = road.DisplacementCoefficients(0.0);
-  coef.col(1) = road.DisplacementCoefficients(delay);
-  const Eigen::MatrixXd h =
-      SampleSpectralSeries(road.Series(coef), 0.0, options.time_step, steps + 1);
-  first->road_front = h.col(0);
-  first->road_rear = h.col(1);
-  first->inputs = inputs.samples;
+  std::vector<RealizationResult> r =
+      SimulateRealizations(model, linear.gains.feedback, inputs, settings,
+                           first ? &first->history : nullptr);
+  if (first) {
+    Eigen::MatrixXcd coef(first_road->frequency().size(), 2);
+    coef.col(0) = first_road->DisplacementCoefficients(0.0);
+    coef.col(1) = first_road->DisplacementCoefficients(delay);
+    const Eigen::MatrixXd h =
+        SampleSpectralSeries(first_road->Series(coef), 0.0, options.time_step, steps + 1);
+    first->road_front = h.col(0);
+    first->road_rear = h.col(1);
+    first->inputs = inputs[0]->samples;
+  }
   return r;
+}
+
+RealizationResult RunRealization(const Design& design, const EquivalentLinearSolution& linear,
+                                 const MonteCarloOptions& options, int index,
+                                 FirstRealization* first, SeriesSampling method,
+                                 SeriesSampling* used, RealizationWorkspace* workspace) {
+  return RunRealizations(design, linear, options, index, 1, first, method, used, workspace)[0];
 }
 
 MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolution& linear,
@@ -71,21 +133,32 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   std::mutex error_mutex;
   SeriesSampling sampling = SeriesSampling::kAuto;
 
+  // Realizations kLanes at a time, side by side in SIMD lanes (SimulateRealizations): each
+  // one's numbers are the same in any batch, so the thread count does not change them.
+  const int batch_size = RealizationsPerBatch(options);
   auto worker = [&]() {
-    RealizationWorkspace workspace;
+    std::unique_ptr<RealizationWorkspace> leased = Workspaces().Acquire();
+    RealizationWorkspace& workspace = *leased;
+    struct Return {
+      std::unique_ptr<RealizationWorkspace>& w;
+      ~Return() { Workspaces().Release(std::move(w)); }
+    } give_back{leased};
     for (;;) {
-      const int i = next.fetch_add(1);
+      const int i = next.fetch_add(batch_size);
       if (i >= R || failed.load()) return;
+      const int count = std::min(batch_size, R - i);
       try {
-        per[i] = RunRealization(design, linear, options, i, i == 0 ? first : nullptr,
-                                SeriesSampling::kAuto, i == 0 ? &sampling : nullptr, &workspace);
+        std::vector<RealizationResult> batch =
+            RunRealizations(design, linear, options, i, count, i == 0 ? first : nullptr,
+                            SeriesSampling::kAuto, i == 0 ? &sampling : nullptr, &workspace);
+        for (int l = 0; l < count; ++l) per[static_cast<size_t>(i + l)] = std::move(batch[static_cast<size_t>(l)]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
         failed = true;
         return;
       }
-      done.fetch_add(1);
+      done.fetch_add(count);
     }
   };
   std::vector<std::thread> pool;
@@ -122,34 +195,45 @@ void CheckOptions(const MonteCarloOptions& options) {
   }
 }
 
+// Realizations a task starting at `index` simulates.
+int TaskRealizations(const MonteCarloOptions& options, int index) {
+  return std::min(RealizationsPerBatch(options), options.realizations - index);
+}
+
 // Collects the realizations' mean squares by index.
 class RealizationSink final : public TaskSink {
  public:
   RealizationSink(Eigen::MatrixXd& mean_squares, Eigen::MatrixXd& ride,
                   std::vector<TaskOutcome>& failures, SeriesSampling& sampling,
-                  const std::vector<int>& indices, std::atomic<int>& done)
+                  const std::vector<int>& indices, const MonteCarloOptions& options,
+                  std::atomic<int>& done)
       : mean_squares_(mean_squares), ride_(ride), failures_(failures), sampling_(sampling),
-        indices_(indices), done_(done) {}
+        indices_(indices), options_(options), done_(done) {}
 
   void Deliver(size_t task, TaskOutcome outcome) override {
-    const int i = indices_[task];
+    const int first = indices_[task], count = TaskRealizations(options_, first);
     const size_t bytes = sizeof(double) * output::kCount;
     const size_t ride_bytes = sizeof(double) * static_cast<size_t>(ride_.cols());
-    if (outcome.ok() && outcome.output.size() == bytes + ride_bytes + 1) {
-      Eigen::VectorXd row(output::kCount), ride(ride_.cols());
-      std::memcpy(row.data(), outcome.output.data(), bytes);
-      std::memcpy(ride.data(), outcome.output.data() + bytes, ride_bytes);
-      mean_squares_.row(i) = row.transpose();
-      ride_.row(i) = ride.transpose();
-      if (i == 0) sampling_ = static_cast<SeriesSampling>(outcome.output[bytes + ride_bytes]);
+    const size_t each = bytes + ride_bytes + 1;
+    if (outcome.ok() && outcome.output.size() == each * static_cast<size_t>(count)) {
+      for (int l = 0; l < count; ++l) {
+        const char* part = outcome.output.data() + each * static_cast<size_t>(l);
+        const int i = first + l;
+        Eigen::VectorXd row(output::kCount), ride(ride_.cols());
+        std::memcpy(row.data(), part, bytes);
+        std::memcpy(ride.data(), part + bytes, ride_bytes);
+        mean_squares_.row(i) = row.transpose();
+        ride_.row(i) = ride.transpose();
+        if (i == 0) sampling_ = static_cast<SeriesSampling>(part[bytes + ride_bytes]);
+      }
     } else {
       if (outcome.ok()) {
         outcome.failure = TaskFailure::kOther;
-        outcome.reason = "realization " + std::to_string(i) + ": malformed result";
+        outcome.reason = "realizations from " + std::to_string(first) + ": malformed result";
       }
-      failures_[static_cast<size_t>(i)] = std::move(outcome);
+      failures_[static_cast<size_t>(first)] = std::move(outcome);
     }
-    ++done_;
+    done_ += count;
   }
 
  private:
@@ -158,6 +242,7 @@ class RealizationSink final : public TaskSink {
   std::vector<TaskOutcome>& failures_;
   SeriesSampling& sampling_;
   const std::vector<int>& indices_;
+  const MonteCarloOptions& options_;
   std::atomic<int>& done_;
 };
 
@@ -168,19 +253,25 @@ TaskFunction MakeRealizationTaskFunction(const Design& design,
                                          const MonteCarloOptions& options) {
   CheckOptions(options);
   return [design, linear, options](const Task& task, int) {
-    // Each thread keeps its buffers and FFT plans from one realization to the next.
+    // Each thread keeps its buffers and FFT plans from one batch to the next.
     thread_local RealizationWorkspace workspace;
     TaskOutcome outcome;
     try {
       const int index = std::stoi(task.input);
+      if (index < 0 || index >= options.realizations) {
+        throw std::invalid_argument("realization index " + task.input + " out of range");
+      }
       SeriesSampling used = SeriesSampling::kAuto;
-      const RealizationResult r = RunRealization(design, linear, options, index, nullptr,
-                                                 SeriesSampling::kAuto, &used, &workspace);
-      outcome.output.assign(reinterpret_cast<const char*>(r.mean_square.data()),
-                            sizeof(double) * output::kCount);
-      outcome.output.append(reinterpret_cast<const char*>(r.ride.data()),
-                            sizeof(double) * static_cast<size_t>(r.ride.size()));
-      outcome.output.push_back(static_cast<char>(used));
+      const std::vector<RealizationResult> batch =
+          RunRealizations(design, linear, options, index, TaskRealizations(options, index),
+                          nullptr, SeriesSampling::kAuto, &used, &workspace);
+      for (const RealizationResult& r : batch) {
+        outcome.output.append(reinterpret_cast<const char*>(r.mean_square.data()),
+                              sizeof(double) * output::kCount);
+        outcome.output.append(reinterpret_cast<const char*>(r.ride.data()),
+                              sizeof(double) * static_cast<size_t>(r.ride.size()));
+        outcome.output.push_back(static_cast<char>(used));
+      }
     } catch (const SolverError& e) {
       outcome.failure = TaskFailure::kSolver;
       outcome.reason = e.what();
@@ -207,8 +298,8 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   std::atomic<int> done{0};
 
   // Realization 0 with histories runs here, next to the batch of the others.
-  std::vector<int> indices;
-  for (int i = first ? 1 : 0; i < R; ++i) indices.push_back(i);
+  std::vector<int> indices;  // first realization of each task
+  for (int i = first ? 1 : 0; i < R; i += RealizationsPerBatch(options)) indices.push_back(i);
   std::vector<Task> tasks;
   for (int i : indices) tasks.push_back({0, false, std::to_string(i), {}});
   std::exception_ptr first_error;
@@ -227,7 +318,7 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
     });
   }
   RealizationSink sink(result.mean_squares, result.ride_samples, failures, sampling, indices,
-                       done);
+                       options, done);
   std::exception_ptr batch_error;
   std::thread batch([&] {
     try {

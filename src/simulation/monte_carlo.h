@@ -4,7 +4,9 @@
 // gains of the converged equivalent-linear model, pooled into rms estimates with their
 // sampling uncertainty. Realization i draws its road from seed_seq{seed, i} and results are
 // combined in index order, so the numbers do not depend on the thread count.
+#include <array>
 #include <functional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -52,10 +54,11 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
                                FirstRealization* first = nullptr);
 
 // Realizations as tasks (base/task_executor.h), for spreading them over the ranks of an MPI
-// job. Task input: the realization index (decimal); output: its mean squares (output::kCount
-// doubles, bytes as in memory), its ride values (RideColumns::count() doubles) and the road
-// sampling route used (one byte). Every
-// rank builds the function from the same design, solution and options.
+// job. Task input: the first realization index i (decimal); the task simulates realizations
+// i .. min(i + RealizationsPerBatch, R) - 1 side by side. Output, per realization in turn: its mean squares
+// (output::kCount doubles, bytes as in memory), its ride values (RideColumns::count() doubles)
+// and the road sampling route used (one byte). Every rank builds the function from the same
+// design, solution and options.
 TaskFunction MakeRealizationTaskFunction(const Design& design,
                                          const EquivalentLinearSolution& linear,
                                          const MonteCarloOptions& options);
@@ -75,7 +78,7 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
 // page-faulted in afresh for every realization).
 struct RealizationWorkspace {
   SpectralSamplingWorkspace sampling;
-  RealizationInputs inputs;
+  std::array<RealizationInputs, kLanes> inputs;  // one per realization of a batch
 };
 
 // One realization (what each worker runs): road, inputs, integration. `workspace` (optional)
@@ -86,5 +89,22 @@ RealizationResult RunRealization(const Design& design, const EquivalentLinearSol
                                  SeriesSampling method = SeriesSampling::kAuto,
                                  SeriesSampling* used = nullptr,
                                  RealizationWorkspace* workspace = nullptr);
+
+// Realizations a worker simulates side by side: kLanes, fewer where their sampled inputs
+// (64 B per step each) would pass kBatchInputBytes: 1 beyond about 2e6 steps (2000 s at 1 ms).
+// The results do not depend on it.
+inline constexpr double kBatchInputBytes = 256.0 * 1024 * 1024;
+int RealizationsPerBatch(const MonteCarloOptions& options);
+
+// Realizations index .. index + count - 1 (count 1 to kLanes) side by side
+// (SimulateRealizations): each result the same as RunRealization's. `first` and `used` refer
+// to realization `index`. Throws SolverError for the first in order that diverged.
+std::vector<RealizationResult> RunRealizations(const Design& design,
+                                               const EquivalentLinearSolution& linear,
+                                               const MonteCarloOptions& options, int index,
+                                               int count, FirstRealization* first = nullptr,
+                                               SeriesSampling method = SeriesSampling::kAuto,
+                                               SeriesSampling* used = nullptr,
+                                               RealizationWorkspace* workspace = nullptr);
 
 }  // namespace halfcar

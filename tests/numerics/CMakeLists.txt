@@ -1,2 +1,3 @@
 halfcar_add_test(anderson_test)
 halfcar_add_test(modal_decomposition_test)
+halfcar_add_test(lanes_test)

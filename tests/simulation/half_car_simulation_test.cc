@@ -4,10 +4,16 @@
 
 #include <cmath>
 #include <complex>
+#include <iostream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/LU>
 
+#include "base/errors.h"
 #include "solver/statistical_linearization.h"
 #include "simulation/monte_carlo.h"
 #include "support/seed_vehicle.h"
@@ -124,6 +130,114 @@ TEST(HalfCarSimulation, HalvingTheTimeStepChangesLessThanTheSamplingError) {
     }
     EXPECT_LT(worst, 0.02 * s.standard_error(c)) << c;
   }
+}
+
+
+// Inputs of realizations 0..3 of `design` as a Monte Carlo samples them.
+std::vector<RealizationInputs> FourRealizations(const Design& design,
+                                                const EquivalentLinearSolution& lin,
+                                                const MonteCarloOptions& opt) {
+  const NonlinearHalfCar model(design.vehicle);
+  const PreviewFeedforward ff(lin.gains, model.road_matrix());
+  std::vector<RealizationInputs> in;
+  for (int i = 0; i < kLanes; ++i) {
+    std::mt19937_64 rng = RealizationGenerator(opt.seed, static_cast<std::uint64_t>(i));
+    const RoadProfile road(design.road, opt.road, rng);
+    in.push_back(BuildRealizationInputs(road, ff, design.vehicle.wheelbase() / design.road.speed,
+                                        opt.time_step, opt.steps()));
+  }
+  return in;
+}
+
+void ExpectSameBits(const RealizationResult& a, const RealizationResult& b, const char* what) {
+  EXPECT_EQ(a.samples, b.samples) << what;
+  EXPECT_TRUE(a.mean_square == b.mean_square) << what;
+  EXPECT_TRUE(a.ride == b.ride) << what;
+}
+
+// Realizations side by side in SIMD lanes: each lane's result is, bit for bit, the realization
+// integrated alone, in any lane position, beside any others, with either actuator law and on
+// either instruction set; the histories of the first are those of it alone.
+TEST(SimulateRealizations, EachLaneGivesTheBitsOfItsRealizationAlone) {
+  Design design = testing::SeedDesign(2.0);
+  design.vehicle.points = {{"driver", 0.3}, {"rear_passenger", -0.8}};
+  design.vehicle.front.rattle_space = 0.003;  // small, so that the bump-stop counts run
+  design.vehicle.rear.rattle_space = 0.003;
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  const NonlinearHalfCar model(design.vehicle);
+  MonteCarloOptions opt;
+  opt.duration = 3;
+  opt.transient = 0.5;
+  const std::vector<RealizationInputs> in = FourRealizations(design, lin, opt);
+  for (Actuator actuator : {Actuator::kActive, Actuator::kSemiActiveClipped}) {
+    SimulationSettings settings{opt.steps(), opt.transient_steps(), actuator, design.road.speed};
+    std::vector<RealizationResult> alone;
+    std::vector<TimeHistory> histories(kLanes);
+    for (int i = 0; i < kLanes; ++i) {
+      alone.push_back(SimulateRealization(model, lin.gains.feedback, in[i], settings, &histories[i]));
+    }
+    const RideColumns c{static_cast<int>(design.vehicle.points.size())};
+    EXPECT_GT(alone[0].ride(c.BumpStopHitsPerKm(0)) + alone[1].ride(c.BumpStopHitsPerKm(0)), 0.0);
+    // Different roads give different numbers: lanes do not merely repeat one another.
+    EXPECT_NE(alone[0].mean_square(0), alone[1].mean_square(0));
+
+    TimeHistory history;
+    const std::vector<RealizationResult> all =
+        SimulateRealizations(model, lin.gains.feedback, {&in[0], &in[1], &in[2], &in[3]}, settings,
+                             &history);
+    const std::vector<RealizationResult> reversed =
+        SimulateRealizations(model, lin.gains.feedback, {&in[3], &in[2], &in[1], &in[0]}, settings);
+    const std::vector<RealizationResult> two =
+        SimulateRealizations(model, lin.gains.feedback, {&in[2], &in[1]}, settings);
+    for (int i = 0; i < kLanes; ++i) {
+      ExpectSameBits(all[i], alone[i], "in order");
+      ExpectSameBits(reversed[kLanes - 1 - i], alone[i], "reversed");
+    }
+    ExpectSameBits(two[0], alone[2], "first of two");
+    ExpectSameBits(two[1], alone[1], "second of two");
+    EXPECT_TRUE(history.outputs == histories[0].outputs);
+    EXPECT_TRUE(history.demanded_force == histories[0].demanded_force);
+    EXPECT_TRUE(history.time == histories[0].time);
+
+    ForceBaselineVariants(true);
+    const std::vector<RealizationResult> baseline =
+        SimulateRealizations(model, lin.gains.feedback, {&in[0], &in[1], &in[2], &in[3]}, settings);
+    ForceBaselineVariants(false);
+    for (int i = 0; i < kLanes; ++i) ExpectSameBits(baseline[i], alone[i], "baseline");
+  }
+  std::cout << "SimulateRealizations ran on " << ActiveVariants() << " against baseline\n";
+}
+
+TEST(SimulateRealizations, ADivergingRealizationIsReportedWithItsTime) {
+  const Design design = testing::SeedDesign(2.0);
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  const NonlinearHalfCar model(design.vehicle);
+  MonteCarloOptions opt;
+  opt.duration = 2;
+  opt.transient = 0.5;
+  std::vector<RealizationInputs> in = FourRealizations(design, lin, opt);
+  in[2].samples(1000, input::kFrontRoadVelocity) = std::numeric_limits<double>::quiet_NaN();
+  const SimulationSettings settings{opt.steps(), opt.transient_steps(), Actuator::kActive,
+                                    design.road.speed};
+  for (bool baseline : {false, true}) {
+    ForceBaselineVariants(baseline);
+    const SimulationSettings& s = settings;
+    try {
+      SimulateRealizations(model, lin.gains.feedback, {&in[0], &in[1], &in[2], &in[3]}, s);
+      ADD_FAILURE() << "no error";
+    } catch (const SolverError& e) {
+      // Half step 1000 is the first stage of step 500, t = 0.5 s.
+      EXPECT_NE(std::string(e.what()).find("diverged at t = 0.5 s"), std::string::npos) << e.what();
+    }
+    // The others alone, and beside each other, are unaffected.
+    EXPECT_NO_THROW(SimulateRealizations(model, lin.gains.feedback, {&in[0], &in[3]}, s));
+  }
+  ForceBaselineVariants(false);
+  EXPECT_THROW(SimulateRealization(model, lin.gains.feedback, in[2], settings), SolverError);
+  EXPECT_THROW(SimulateRealizations(model, lin.gains.feedback, {}, settings), std::invalid_argument);
+  EXPECT_THROW(SimulateRealizations(model, lin.gains.feedback,
+                                    {&in[0], &in[1], &in[2], &in[3], &in[0]}, settings),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -96,22 +96,51 @@ TEST(MonteCarlo, StrongHysteresisSeparatesZFromTheEquivalentLinearValue) {
   }
 }
 
+// Realizations run kLanes at a time; 7 of them make a full batch and a partial one. Any thread
+// count, the task route (in batches that start at 1 when realization 0 runs apart for its
+// histories) and each realization alone give the same bits.
 TEST(MonteCarlo, SameSeedGivesIdenticalNumbersForAnyThreadCount) {
-  const Design design = testing::SeedDesign(2.0);
+  Design design = testing::SeedDesign(2.0);
+  design.vehicle.front.rattle_space = 0.003;
   const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
   MonteCarloOptions opt;
-  opt.realizations = 3;
+  opt.realizations = 7;
   opt.duration = 4;
   opt.transient = 1;
   opt.threads = 1;
   const MonteCarloResult one = RunMonteCarlo(design, lin, opt);
-  opt.threads = 2;
-  const MonteCarloResult two = RunMonteCarlo(design, lin, opt);
-  EXPECT_EQ(two.threads, 2);
-  EXPECT_EQ(one.mean_squares, two.mean_squares);
+  for (int threads : {2, 3}) {
+    opt.threads = threads;
+    const MonteCarloResult more = RunMonteCarlo(design, lin, opt);
+    EXPECT_EQ(more.threads, threads);
+    EXPECT_TRUE(one.mean_squares == more.mean_squares) << threads;
+    EXPECT_TRUE(one.ride_samples == more.ride_samples) << threads;
+  }
+  for (int i = 0; i < opt.realizations; ++i) {
+    const RealizationResult alone = RunRealization(design, lin, opt, i);
+    EXPECT_TRUE(one.mean_squares.row(i) == alone.mean_square.transpose()) << i;
+    EXPECT_TRUE(one.ride_samples.row(i) == alone.ride.transpose()) << i;
+  }
+  for (bool with_first : {false, true}) {
+    LocalTaskExecutor executor(MakeRealizationTaskFunction(design, lin, opt), 2);
+    FirstRealization first;
+    const MonteCarloResult tasks =
+        RunMonteCarlo(design, lin, opt, executor, nullptr, with_first ? &first : nullptr);
+    EXPECT_TRUE(one.mean_squares == tasks.mean_squares) << with_first;
+    EXPECT_TRUE(one.ride_samples == tasks.ride_samples) << with_first;
+  }
   opt.seed = 2;
   const MonteCarloResult other = RunMonteCarlo(design, lin, opt);
   EXPECT_NE(one.mean_squares, other.mean_squares);
+}
+
+TEST(MonteCarlo, LongRecordsRunInSmallerBatches) {
+  MonteCarloOptions opt;  // 100 s at 1 ms: 6.4 MB of inputs a realization
+  EXPECT_EQ(RealizationsPerBatch(opt), kLanes);
+  opt.duration = 1500;  // 1.5e6 steps: 96 MB each, two fit in 256 MB
+  EXPECT_EQ(RealizationsPerBatch(opt), 2);
+  opt.duration = 20000;  // 2e7 steps: 1.28 GB, alone
+  EXPECT_EQ(RealizationsPerBatch(opt), 1);
 }
 
 TEST(MonteCarlo, FftAndPhasorRoadSamplingGiveTheSameRealization) {
