@@ -58,7 +58,7 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   switch (spec.kind) {
     case StudyKind::kSweep:
       summary.update(writer.WriteSweep(RunSweepStudy(spec, problem, evaluator, store, threads,
-                                                     writer.RoadPsdMissing(), options.progress)));
+                                                     writer.RoadPsdWanted(), options.progress)));
       break;
     case StudyKind::kOptimize:
       summary.update(writer.WriteOptimize(RunOptimizeStudy(spec, problem, evaluator, options.progress)));

@@ -49,9 +49,10 @@ void StudyWriter::Plot(const PlotSpec& plot, const std::string& png) {
   if (!outcome.written) warnings_.push_back(outcome.message);
 }
 
-bool StudyWriter::RoadPsdMissing() const {
-  return spec_.monte_carlo && !spec_.monte_carlo->psd_figure.empty() &&
-         !fs::exists(dir_ / (spec_.monte_carlo->psd_figure + ".csv"));
+bool StudyWriter::RoadPsdWanted() const {
+  // Always redrawn (one realization): a file left by an earlier run may be of another design
+  // or program version.
+  return spec_.monte_carlo && !spec_.monte_carlo->psd_figure.empty();
 }
 
 nlohmann::json StudyWriter::DesignSpecAt(const std::vector<double>& values,

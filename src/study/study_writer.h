@@ -37,8 +37,8 @@ class StudyWriter {
   // summary.json.
   void WriteSummary(const nlohmann::json& summary);
 
-  // Whether the sweep's road PSD figure still has to be made (it is kept across resumes).
-  bool RoadPsdMissing() const;
+  // Whether the sweep makes a road PSD figure (drawn again on every run, resumes included).
+  bool RoadPsdWanted() const;
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:

@@ -328,5 +328,36 @@ TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
   EXPECT_EQ(ReadCsv(std::filesystem::path(options.out_dir) / "stroke_mc.csv"), rows);
 }
 
+// The road PSD figure is drawn again on every run: a rerun into the same folder after the road
+// changed shows the new road (a file kept from the first run would show the old one).
+TEST(RunStudy, TheRoadPsdFigureFollowsTheDesignOnARerun) {
+  nlohmann::json doc = testing::SeedSpec();
+  doc["name"] = "psd";
+  doc["monte_carlo"] = {{"realizations", 2}, {"duration", 4}, {"transient", 1}, {"seed", 7}};
+  doc["study"] = nlohmann::json::parse(R"({
+    "kind": "sweep",
+    "variables": [{"path": "/control/preview_distance", "values": [0]}],
+    "monte_carlo": {"x": "/road/speed", "x_values": [20], "series": "/control/preview_distance",
+                    "series_values": [0], "psd_figure": "road_psd",
+                    "figures": [{"name": "stroke_mc", "y": "/rms/front/suspension_stroke"}]}})");
+  RunOptions options;
+  options.out_dir = testing::FreshDir("runner_psd").string();
+  options.plots = false;
+  options.progress = false;
+  const std::filesystem::path psd = std::filesystem::path(options.out_dir) / "road_psd.csv";
+  RunStudy(ParseStudySpec(doc, ""), options);
+  const auto first = ReadCsv(psd);
+  RunStudy(ParseStudySpec(doc, ""), options);
+  EXPECT_EQ(ReadCsv(psd), first);  // the same design: the same draws
+  const double roughness = doc["road"]["roughness"].get<double>();
+  doc["road"]["roughness"] = 4 * roughness;
+  RunStudy(ParseStudySpec(doc, ""), options);
+  const auto second = ReadCsv(psd);
+  ASSERT_EQ(second.size(), first.size());
+  // Column 2, the simulated displacement PSD at a frequency in the band: 4 times the roughness.
+  const size_t row = first.size() / 8;
+  EXPECT_NEAR(std::stod(second[row][2]) / std::stod(first[row][2]), 4.0, 1e-7) << first[row][0];
+}
+
 }  // namespace
 }  // namespace halfcar
