@@ -16,6 +16,17 @@ function(halfcar_fast_complex_division)
   endif()
 endfunction()
 
+# The SIMD lane kernels (numerics/lanes.h) promise the same bits on every instruction set and in
+# every lane: no contraction of a * b + c into a fused multiply-add, even where the build flags
+# (-march=native, other architectures) would allow one.
+check_cxx_compiler_flag(-ffp-contract=off HALFCAR_HAVE_FP_CONTRACT_OFF)
+function(halfcar_exact_lanes)
+  if(HALFCAR_HAVE_FP_CONTRACT_OFF)
+    set_property(SOURCE ${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} APPEND
+                 PROPERTY COMPILE_OPTIONS -ffp-contract=off)
+  endif()
+endfunction()
+
 # Each plugin follows the module whose interface it implements.
 foreach(module base numerics model linearization control plugins/slicot response solver road
                simulation optimization plugins/nsga2 plugins/ipopt fitting plugins/ceres_fit

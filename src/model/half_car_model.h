@@ -144,12 +144,12 @@ HALFCAR_LANES_INLINE void NonlinearHalfCar::Rate(const T* x, const T* u, const T
 // (the simulation's accelerations) and for rows of the closed-loop matrices (the linear
 // model's output map), so both compute bit for bit the same.
 template <typename T>
-auto HeaveFromAxles(const VehicleParameters& vehicle, const T& front, const T& rear) {
+HALFCAR_LANES_INLINE auto HeaveFromAxles(const VehicleParameters& vehicle, const T& front, const T& rear) {
   const double a = vehicle.front.cg_distance, b = vehicle.rear.cg_distance;
   return (b * front + a * rear) / (a + b);
 }
 template <typename T>
-auto PitchFromAxles(const VehicleParameters& vehicle, const T& front, const T& rear) {
+HALFCAR_LANES_INLINE auto PitchFromAxles(const VehicleParameters& vehicle, const T& front, const T& rear) {
   return (front - rear) / vehicle.wheelbase();
 }
 

@@ -61,6 +61,14 @@ bool UseAvx2Variants();
 void ForceBaselineVariants(bool force);
 // "avx2" or "baseline": what UseAvx2Variants chooses now.
 const char* ActiveVariants();
+// Forces the baseline variants while it lives (tests).
+class ScopedBaselineVariants {
+ public:
+  ScopedBaselineVariants() { ForceBaselineVariants(true); }
+  ~ScopedBaselineVariants() { ForceBaselineVariants(false); }
+  ScopedBaselineVariants(const ScopedBaselineVariants&) = delete;
+  ScopedBaselineVariants& operator=(const ScopedBaselineVariants&) = delete;
+};
 
 HALFCAR_LANES_INLINE Lanes Broadcast(double v) { return Lanes{v, v, v, v}; }
 

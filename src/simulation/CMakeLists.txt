@@ -5,3 +5,4 @@ halfcar_add_module(simulation
           ride_statistics.cc
   DEPENDS solver road
   LIBRARIES Threads::Threads)
+halfcar_exact_lanes(half_car_simulation.cc ride_statistics.cc)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -196,9 +197,13 @@ std::vector<RealizationResult> SimulateRealizations(
   b.transient_steps = settings.transient_steps;
   b.clipped = settings.actuator == Actuator::kSemiActiveClipped;
   b.ride_wanted = settings.ride;
-  const RideFilters filters(model.vehicle(), b.dt);
-  BasicRideAccumulator<Lanes> ride(filters);
-  b.ride = &ride;
+  std::optional<RideFilters> filters;
+  std::optional<BasicRideAccumulator<Lanes>> ride;
+  if (settings.ride) {
+    filters.emplace(model.vehicle(), b.dt);
+    ride.emplace(*filters);
+  }
+  b.ride = ride ? &*ride : nullptr;
   b.history = history;
   if (history) {
     history->time.resize(settings.steps + 1);
@@ -230,7 +235,7 @@ std::vector<RealizationResult> SimulateRealizations(
     for (int c = 0; c < output::kCount; ++c) {
       r.mean_square(c) = b.sum[c][l] / static_cast<double>(std::max(b.kept, 1L));
     }
-    if (settings.ride) r.ride = ride.Values(settings.speed, l);
+    if (settings.ride) r.ride = ride->Values(settings.speed, l);
   }
   return results;
 }

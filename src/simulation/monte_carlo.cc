@@ -43,8 +43,9 @@ class WorkspacePool {
 };
 
 WorkspacePool& Workspaces() {
-  static WorkspacePool pool;
-  return pool;
+  // Never destroyed: at exit it would lock mutexes of statics already gone.
+  static WorkspacePool* pool = new WorkspacePool;
+  return *pool;
 }
 
 }  // namespace

@@ -29,14 +29,22 @@ RideFilters::RideFilters(const VehicleParameters& vehicle, double time_step)
     we_g1[i] = we.Gamma1(i);
     we_c[i] = we.C(i);
   }
+  // The entries Add skips are zero in exact arithmetic (the exponential of a block lower
+  // triangular matrix); the matrix exponential's solve may leave rounding there, which is set
+  // to zero. Anything larger means the realization is not the cascade Add assumes.
+  const double wk_scale = wk.Phi.cwiseAbs().maxCoeff(), we_scale = we.Phi.cwiseAbs().maxCoeff();
   bool structured = true;
+  auto settle = [&structured](double& entry, double scale) {
+    if (std::abs(entry) > 1e-12 * scale) structured = false;
+    entry = 0.0;
+  };
   for (int i = 0; i < 8; ++i) {
-    for (int k = RowEnd(i); k < 8; ++k) structured = structured && wk_phi[i][k] == 0.0;
-    if (i < 4) structured = structured && wk_c[i] == 0.0;
+    for (int k = RowEnd(i); k < 8; ++k) settle(wk_phi[i][k], wk_scale);
+    if (i < 4) settle(wk_c[i], wk.C.cwiseAbs().maxCoeff());
   }
   for (int i = 0; i < 6; ++i) {
-    for (int k = RowEnd(i); k < 6; ++k) structured = structured && we_phi[i][k] == 0.0;
-    if (i < 4) structured = structured && we_c[i] == 0.0;
+    for (int k = RowEnd(i); k < 6; ++k) settle(we_phi[i][k], we_scale);
+    if (i < 4) settle(we_c[i], we.C.cwiseAbs().maxCoeff());
   }
   if (!structured) throw std::logic_error("RideFilters: ISO 2631-1 filter not in cascade form");
   const AxleParameters* axles[2] = {&vehicle.front, &vehicle.rear};

@@ -42,7 +42,7 @@ struct RideColumns {
 // spaces and the tyre deflections at lift-off.
 // The filters are cascades of second-order sections, so Phi is block lower triangular with 2 x 2
 // blocks and C reads the last two sections' states (Wk: 4..7, We: 4..5): the constructor checks
-// that the entries Add skips are exact zeros.
+// that the entries Add skips are zero to rounding and sets them to zero.
 struct RideFilters {
   RideFilters(const VehicleParameters& vehicle, double time_step);
   // One past the last column of Phi's row i that can be nonzero.
@@ -77,7 +77,7 @@ class alignas(kLaneAlignment) BasicRideAccumulator {
 
  private:
   const RideFilters& f_;
-  T wk_state_[8][2] = {};  // heave, pitch
+  alignas(kLaneAlignment) T wk_state_[8][2] = {};  // heave, pitch
   T we_state_[6] = {};
   T last_heave_{}, last_pitch_{};
   bool started_ = false, last_kept_ = false;
@@ -91,6 +91,8 @@ class RideAccumulator {
  public:
   RideAccumulator(const VehicleParameters& vehicle, double time_step)
       : filters_(vehicle, time_step), accumulator_(filters_) {}
+  RideAccumulator(const RideAccumulator&) = delete;  // accumulator_ refers to filters_
+  RideAccumulator& operator=(const RideAccumulator&) = delete;
   void Add(const Eigen::Matrix<double, output::kCount, 1>& o, bool kept) {
     accumulator_.Add(o.data(), kept);
   }

@@ -2,7 +2,11 @@
 
 #include <random>
 
+#include <cstring>
+
 #include <gtest/gtest.h>
+
+#include "numerics/lanes.h"
 
 #include "support/seed_vehicle.h"
 
@@ -116,6 +120,38 @@ TEST(HalfCarModel, NonlinearRateAgreesWithLinearModelOutsideHysteresisRows) {
     }
     const double vf = x(kFrontBodyVelocity) - x(kFrontWheelVelocity);
     EXPECT_DOUBLE_EQ(dn(kFrontHysteretic), BoucWenRate(v.front.bouc_wen, x(kFrontHysteretic), vf));
+  }
+}
+
+// Rate on Lanes (four states side by side) gives each lane the bits of Rate on doubles, for
+// integer and non-integer Bouc–Wen exponents, with z of either sign and zero.
+TEST(HalfCarModel, RateOnLanesIsRateOnEachLane) {
+  for (double n : {1.0, 2.0, 1.7}) {
+    VehicleParameters v = testing::SeedDesign().vehicle;
+    v.front.bouc_wen.n = v.rear.bouc_wen.n = n;
+    const NonlinearHalfCar nl(v);
+    std::mt19937_64 rng(11);
+    StateVector x[kLanes];
+    for (int l = 0; l < kLanes; ++l) x[l] = RandomState(rng);
+    x[2](kFrontHysteretic) = 0.0;
+    x[3](kRearHysteretic) = -x[3](kRearHysteretic);
+    const Eigen::Vector2d u[kLanes] = {{120, -80}, {-3, 4}, {0, 0}, {55.5, 1e3}};
+    const Eigen::Vector2d w[kLanes] = {{0.1, 0.05}, {-0.2, 0}, {0, -0.3}, {1e-3, 2e-3}};
+    Lanes xl[kSize], ul[2], wl[2], dl[kSize];
+    for (int l = 0; l < kLanes; ++l) {
+      for (int i = 0; i < kSize; ++i) xl[i][l] = x[l](i);
+      for (int i = 0; i < 2; ++i) {
+        ul[i][l] = u[l](i);
+        wl[i][l] = w[l](i);
+      }
+    }
+    nl.Rate(xl, ul, wl, dl);
+    for (int l = 0; l < kLanes; ++l) {
+      const StateVector d = nl.Rate(x[l], u[l], w[l]);
+      for (int i = 0; i < kSize; ++i) {
+        EXPECT_EQ(std::memcmp(&dl[i][l], &d(i), sizeof(double)), 0) << "n " << n << " lane " << l << " row " << i;
+      }
+    }
   }
 }
 

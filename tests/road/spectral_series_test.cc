@@ -50,21 +50,23 @@ TEST(SpectralSeries, FftSplitsIntoBlocksWhenTheJitterIsLarge) {
 }
 
 // The FFT route sums its orders eight samples at a time in SIMD lanes, the rest one by one:
-// the baseline and AVX2 variants give the same bits, and a sample's value does not depend on
-// whether it fell in a group of eight: 9003 samples past M = 4000 leave runs of every remainder.
-TEST(SpectralSeries, FftGivesTheSameBitsOnEveryInstructionSetAndGrouping) {
+// the baseline and AVX2 variants give the same bits, and both agree with direct evaluation.
+TEST(SpectralSeries, FftGivesTheSameBitsOnEveryInstructionSet) {
   // M = 4000 (even: M/2-point transforms and the twiddle) and M = 1125 = 3^2 5^3 (odd: M-point).
   const double h = 1e-3;
   for (const SpectralSeries& s : {RandomSeries(200, 2 * M_PI * 100 / 200, 0.05, 3, 3),
                                   RandomSeries(50, 4 * M_PI / (1125 * h), 0.05, 3, 4)}) {
     ASSERT_TRUE(FftSamplingApplies(s, h));
     const Eigen::MatrixXd fast = SampleSpectralSeries(s, 0.25, h, 9003, SeriesSampling::kFft);
-    ForceBaselineVariants(true);
-    const Eigen::MatrixXd baseline = SampleSpectralSeries(s, 0.25, h, 9003, SeriesSampling::kFft);
-    ForceBaselineVariants(false);
-    EXPECT_TRUE(fast == baseline) << "on " << ActiveVariants();
+    Eigen::MatrixXd baseline = fast;
+    if (UseAvx2Variants()) {  // else the baseline variant is the only one
+      ScopedBaselineVariants baseline_only;
+      baseline = SampleSpectralSeries(s, 0.25, h, 9003, SeriesSampling::kFft);
+    }
+    EXPECT_TRUE(fast == baseline);
     const Eigen::MatrixXd ref = SampleSpectralSeries(s, 0.25, h, 9003, SeriesSampling::kDirect);
     EXPECT_LT((fast - ref).cwiseAbs().maxCoeff(), 1e-10 * Scale(s)) << s.size();
+    EXPECT_LT((baseline - ref).cwiseAbs().maxCoeff(), 1e-10 * Scale(s)) << s.size();
   }
 }
 

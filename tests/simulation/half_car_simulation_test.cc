@@ -6,6 +6,7 @@
 #include <complex>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -199,13 +200,15 @@ TEST(SimulateRealizations, EachLaneGivesTheBitsOfItsRealizationAlone) {
     EXPECT_TRUE(history.demanded_force == histories[0].demanded_force);
     EXPECT_TRUE(history.time == histories[0].time);
 
-    ForceBaselineVariants(true);
-    const std::vector<RealizationResult> baseline =
-        SimulateRealizations(model, lin.gains.feedback, {&in[0], &in[1], &in[2], &in[3]}, settings);
-    ForceBaselineVariants(false);
-    for (int i = 0; i < kLanes; ++i) ExpectSameBits(baseline[i], alone[i], "baseline");
+    if (UseAvx2Variants()) {
+      ScopedBaselineVariants baseline_only;
+      const std::vector<RealizationResult> baseline =
+          SimulateRealizations(model, lin.gains.feedback, {&in[0], &in[1], &in[2], &in[3]}, settings);
+      for (int i = 0; i < kLanes; ++i) ExpectSameBits(baseline[i], alone[i], "baseline");
+    }
   }
-  std::cout << "SimulateRealizations ran on " << ActiveVariants() << " against baseline\n";
+  // Without AVX2 only the baseline variant exists, and the comparison above is skipped.
+  std::cout << "SimulateRealizations ran on " << ActiveVariants() << "\n";
 }
 
 TEST(SimulateRealizations, ADivergingRealizationIsReportedWithItsTime) {
@@ -220,7 +223,8 @@ TEST(SimulateRealizations, ADivergingRealizationIsReportedWithItsTime) {
   const SimulationSettings settings{opt.steps(), opt.transient_steps(), Actuator::kActive,
                                     design.road.speed};
   for (bool baseline : {false, true}) {
-    ForceBaselineVariants(baseline);
+    std::optional<ScopedBaselineVariants> baseline_only;
+    if (baseline) baseline_only.emplace();
     const SimulationSettings& s = settings;
     try {
       SimulateRealizations(model, lin.gains.feedback, {&in[0], &in[1], &in[2], &in[3]}, s);
@@ -232,7 +236,6 @@ TEST(SimulateRealizations, ADivergingRealizationIsReportedWithItsTime) {
     // The others alone, and beside each other, are unaffected.
     EXPECT_NO_THROW(SimulateRealizations(model, lin.gains.feedback, {&in[0], &in[3]}, s));
   }
-  ForceBaselineVariants(false);
   EXPECT_THROW(SimulateRealization(model, lin.gains.feedback, in[2], settings), SolverError);
   EXPECT_THROW(SimulateRealizations(model, lin.gains.feedback, {}, settings), std::invalid_argument);
   EXPECT_THROW(SimulateRealizations(model, lin.gains.feedback,

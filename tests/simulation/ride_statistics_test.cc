@@ -4,6 +4,8 @@
 #include "simulation/ride_statistics.h"
 
 #include <cmath>
+#include <deque>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -83,6 +85,57 @@ TEST(RideAccumulator, CountsHitsTimeBeyondAndLiftOffOnASine) {
 
 // The linear vehicle (alpha = 1): every simulated ride measure lies within sampling error of
 // the band-limited linear value (4 standard errors: 20 comparisons at about 1e-4 each).
+// The accumulator on Lanes fed four different signals gives each lane the bits of the
+// accumulator on doubles fed that lane's signal; and with the filters' structural zeros skipped
+// it agrees with the dense discretized filters (Eigen products) at any allowed time step.
+TEST(RideAccumulator, LanesMatchDoublesAndTheDenseFilters) {
+  Design d = testing::SeedDesign();
+  d.vehicle.points = {{"driver", 0.3}, {"rear_passenger", -0.8}};
+  d.vehicle.front.rattle_space = 0.01;
+  d.vehicle.rear.rattle_space = 0.012;
+  for (double dt : {1e-4, 1e-3, 1e-2, 0.05, 0.1}) {
+    const RideFilters filters(d.vehicle, dt);
+    BasicRideAccumulator<Lanes> lanes(filters);
+    std::deque<BasicRideAccumulator<double>> alone;
+    for (int l = 0; l < kLanes; ++l) alone.emplace_back(filters);
+    const DiscreteFilter wk = DiscretizeFirstOrderHold(Iso2631Filter(Iso2631Weighting::kWk), dt);
+    Eigen::VectorXd wk_state = Eigen::VectorXd::Zero(8);
+    double wk_sum = 0, last = 0;
+    const long steps = static_cast<long>(20.0 / dt);
+    for (long n = 0; n <= steps; ++n) {
+      Lanes o[output::kCount] = {};
+      for (int l = 0; l < kLanes; ++l) {
+        const double t = n * dt, f = 0.7 + 1.3 * l;
+        o[output::kHeaveAcceleration][l] = std::sin(2 * M_PI * f * t) + 0.3 * std::cos(5.1 * t * (l + 1));
+        o[output::kPitchAcceleration][l] = 0.5 * std::cos(2 * M_PI * 0.9 * f * t);
+        o[output::kFrontStroke][l] = 0.015 * std::sin(2 * M_PI * 1.1 * f * t);
+        o[output::kRearStroke][l] = 0.013 * std::sin(2 * M_PI * 0.8 * f * t + l);
+        o[output::kFrontTyreDeflection][l] = 0.004 * std::sin(2 * M_PI * f * t);
+      }
+      const bool kept = n >= steps / 4;
+      lanes.Add(o, kept);
+      for (int l = 0; l < kLanes; ++l) {
+        double ol[output::kCount];
+        for (int c = 0; c < output::kCount; ++c) ol[c] = o[c][l];
+        alone[static_cast<size_t>(l)].Add(ol, kept);
+      }
+      // Lane 0's heave through the dense Wk filter.
+      const double heave = o[output::kHeaveAcceleration][0];
+      if (n > 0) wk_state = wk.Phi * wk_state + wk.Gamma0 * last + wk.Gamma1 * (heave - last);
+      last = heave;
+      if (kept) wk_sum += std::pow(wk.C.dot(wk_state), 2);
+    }
+    const RideColumns& c = filters.columns;
+    for (int l = 0; l < kLanes; ++l) {
+      const Eigen::VectorXd a = lanes.Values(20.0, l), b = alone[static_cast<size_t>(l)].Values(20.0);
+      EXPECT_TRUE(a == b) << "dt " << dt << " lane " << l;
+    }
+    const double dense = wk_sum / static_cast<double>(steps - steps / 4 + 1);
+    EXPECT_NEAR(lanes.Values(20.0, 0)(RideColumns::kHeaveWeighted), dense, 1e-12 * dense) << dt;
+    EXPECT_GT(lanes.Values(20.0, 1)(c.BumpStopHitsPerKm(0)), 0.0) << dt;
+  }
+}
+
 TEST(RideStatistics, LinearVehicleAgreesWithTheBandLimitedTheory) {
   Design design = testing::SeedDesign(2.0, 1.0);
   design.vehicle.points = {{"driver", 0.3}, {"rear_seat", -0.9}};
