@@ -55,6 +55,24 @@ using LaneMask = decltype(Lanes{} < Lanes{});
 #endif
 #define HALFCAR_BASELINE_VARIANT __attribute__((flatten))
 
+// Defines `void name(Arg& a)`, running kernel(a) compiled for AVX2 where UseAvx2Variants(), else
+// for the baseline instruction set.
+#ifdef HALFCAR_HAVE_AVX2_VARIANTS
+#define HALFCAR_LANE_KERNEL(name, Arg, kernel)                         \
+  HALFCAR_BASELINE_VARIANT void name##Baseline(Arg& a) { kernel(a); } \
+  HALFCAR_AVX2_VARIANT void name##Avx2(Arg& a) { kernel(a); }         \
+  void name(Arg& a) {                                                  \
+    if (UseAvx2Variants()) {                                           \
+      name##Avx2(a);                                                   \
+    } else {                                                           \
+      name##Baseline(a);                                               \
+    }                                                                  \
+  }
+#else
+#define HALFCAR_LANE_KERNEL(name, Arg, kernel) \
+  HALFCAR_BASELINE_VARIANT void name(Arg& a) { kernel(a); }
+#endif
+
 // Whether the AVX2 variants run: where the processor has AVX2, unless tests force the baseline
 // (to check that both give the same bits).
 bool UseAvx2Variants();

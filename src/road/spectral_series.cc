@@ -315,10 +315,7 @@ HALFCAR_LANES_INLINE void SumBlock(const BlockSum& b) {
   }
 }
 
-HALFCAR_BASELINE_VARIANT void SumBlockBaseline(const BlockSum& b) { SumBlock(b); }
-#ifdef HALFCAR_HAVE_AVX2_VARIANTS
-HALFCAR_AVX2_VARIANT void SumBlockAvx2(const BlockSum& b) { SumBlock(b); }
-#endif
+HALFCAR_LANE_KERNEL(SumBlockOfTerms, const BlockSum, SumBlock)
 
 void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
                SpectralSamplingWorkspace& workspace, Eigen::MatrixXd& y) {
@@ -420,15 +417,7 @@ void SampleFft(const SpectralSeries& s, double t0, double h, Eigen::Index count,
     }
     const BlockSum sum{&fft, m, folded ? buffers.twiddle.data() : nullptr, pairs, channels, start, len,
                        order, tau.data(), &y};
-#ifdef HALFCAR_HAVE_AVX2_VARIANTS
-    if (UseAvx2Variants()) {
-      SumBlockAvx2(sum);
-    } else {
-      SumBlockBaseline(sum);
-    }
-#else
-    SumBlockBaseline(sum);
-#endif
+    SumBlockOfTerms(sum);
   }
 }
 

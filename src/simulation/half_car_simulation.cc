@@ -157,10 +157,7 @@ HALFCAR_LANES_INLINE void Integrate(Batch& b) {
   }
 }
 
-HALFCAR_BASELINE_VARIANT void IntegrateBaseline(Batch& b) { Integrate(b); }
-#ifdef HALFCAR_HAVE_AVX2_VARIANTS
-HALFCAR_AVX2_VARIANT void IntegrateAvx2(Batch& b) { Integrate(b); }
-#endif
+HALFCAR_LANE_KERNEL(IntegrateBatch, Batch, Integrate)
 
 }  // namespace
 
@@ -210,15 +207,7 @@ std::vector<RealizationResult> SimulateRealizations(
     history->outputs.resize(settings.steps + 1, output::kCount);
     history->demanded_force.resize(settings.steps + 1, 2);
   }
-#ifdef HALFCAR_HAVE_AVX2_VARIANTS
-  if (UseAvx2Variants()) {
-    IntegrateAvx2(b);
-  } else {
-    IntegrateBaseline(b);
-  }
-#else
-  IntegrateBaseline(b);
-#endif
+  IntegrateBatch(b);
   for (int l = 0; l < count; ++l) {
     if (b.diverged_step[l] >= 0) {
       std::ostringstream s;
