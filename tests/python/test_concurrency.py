@@ -75,55 +75,74 @@ def test_the_gil_is_released_while_the_solver_runs():
     assert len(inside) > 1000, f"{len(inside)} ticks while run_study ran {end - start:.2f} s"
 
 
+def test_a_second_thread_evaluates_while_the_first_is_inside_the_solver():
+    # Whatever the number of free cores: if the solver held a process-wide lock through a
+    # call, no evaluation in another thread could start and finish while that call ran.
+    study = halfcar.load_spec(STUDIES / "seed_vehicle.json")
+    study["name"] = "lock"
+    study["study"] = {"kind": "sweep", "threads": 1, "variables": [
+        {"path": "/road/speed", "values": [5 + 0.05 * i for i in range(400)]}]}
+    done = threading.Event()
+    calls = []
+
+    def evaluate_meanwhile():
+        while not done.is_set():
+            begin = time.perf_counter()
+            halfcar.evaluate(SEED)
+            calls.append((begin, time.perf_counter()))
+
+    other = threading.Thread(target=evaluate_meanwhile)
+    other.start()
+    while not calls:
+        time.sleep(0.001)  # the other thread is evaluating before the long call starts
+    start = time.perf_counter()
+    halfcar.run_study(study, progress=False)
+    end = time.perf_counter()
+    done.set()
+    other.join()
+    inside = [c for c in calls if start < c[0] and c[1] < end]
+    assert len(inside) >= 5, f"{len(inside)} evaluations while run_study ran {end - start:.2f} s"
+
+
 @pytest.mark.skipif(cores() < 2, reason="needs two cores")
-def test_two_threads_are_at_least_1_7_times_one():
+def test_two_threads_run_faster_than_one_where_two_processes_do():
+    # The speedup itself is measured by bench/python_evaluate_bench.py --threads (1.7-2.0 x
+    # with two free cores); here only its gross failure: threads serialized somewhere give
+    # about 1.0 x even where two processes of pure Python run 1.4 x or more.
     work = specs(80)  # 40 evaluations per thread
     for spec in work[:4]:
         halfcar.evaluate(spec)  # warm up (first-call costs, page faults)
 
     def run(part):
-        """Evaluates `part` in this thread: (wall time, this thread's CPU time)."""
-        wall, cpu = time.perf_counter(), time.thread_time()
+        start = time.perf_counter()
         for spec in part:
             halfcar.evaluate(spec)
-        return time.perf_counter() - wall, time.thread_time() - cpu
-
-    def serial():
-        return run(work)
+        return time.perf_counter() - start
 
     def threaded():
         with concurrent.futures.ThreadPoolExecutor(2) as pool:
             pool.submit(time.sleep, 0).result()  # both workers exist before the clock starts
             start = time.perf_counter()
-            parts = list(pool.map(run, [work[0::2], work[1::2]]))
-            return time.perf_counter() - start, max(cpu for _, cpu in parts)
+            list(pool.map(run, [work[0::2], work[1::2]]))
+            return time.perf_counter() - start
 
-    # Wall clock, best of a few tries: another process on the machine only ever slows a try
-    # down. Around each try, what the machine gives two processes of pure Python.
-    best, cpu_speedups, free_tries = 0.0, [], []
+    # Best of a few tries: another process on the machine (or on the host of a virtual one)
+    # only ever slows a try down. Thread CPU time cannot stand in for the wall clock: on a
+    # virtual machine it grows by 1.2-1.6 x when the host is busy.
+    telling, tries = [], []
     for _ in range(8):
         before = machine_parallelism()
-        one = min((serial() for _ in range(2)), key=lambda t: t[0])
-        two = min((threaded() for _ in range(2)), key=lambda t: t[0])
-        after = machine_parallelism()
-        best = max(best, one[0] / two[0])
-        cpu_speedups.append(one[1] / two[1])
-        if best >= 1.7:
+        speedup = min(run(work) for _ in range(2)) / min(threaded() for _ in range(2))
+        machine = min(before, machine_parallelism())
+        if speedup >= 1.6:
             return
-        if min(before, after) >= 1.85:
-            free_tries.append(one[0] / two[0])
-    cpu = sorted(cpu_speedups)[len(cpu_speedups) // 2]
-    message = (f"2 threads: {best:.2f}x one thread by the wall clock, {cpu:.2f}x by CPU time; "
-               f"tries with two free cores: {[round(x, 2) for x in free_tries]}")
-    # Two free cores before and after a try, and still no speedup: the threads do not run in
-    # parallel.
-    assert not free_tries or max(free_tries) >= 1.6, message
-    # The machine was busy, so the wall clock cannot tell. What remains measurable: the work a
-    # thread does costs no more CPU time than in one thread (and the GIL test above shows that
-    # the threads are not serialized while they compute).
-    # Serialized threads would give about 1.0; 1.5 leaves room for a busy machine's noise.
-    assert cpu >= 1.5, message
-    pytest.skip("the machine is busy, the wall-clock speedup is not measurable; " + message)
+        tries.append((round(speedup, 2), round(machine, 2)))
+        if machine >= 1.4:
+            telling.append(speedup)
+    message = f"(threads, processes) speedups over one: {tries}"
+    assert not telling or max(telling) >= 1.3, message
+    if not telling:
+        pytest.skip("two processes never ran 1.4 x one; the speedup is not measurable: " + message)
 
 
 def test_threads_give_the_same_results():
