@@ -1,5 +1,7 @@
 #include "report/documents.h"
 
+#include <algorithm>
+
 #include <filesystem>
 
 #include "base/errors.h"
@@ -71,10 +73,12 @@ FitRun FitDocument(const nlohmann::json& spec_json, const std::string& base_dir,
   if (plots.draw) {
     std::error_code ec;
     if (!plots.dir.empty()) fs::create_directories(plots.dir, ec);
-    // One gnuplot process per loop, side by side: drawing them one after the other was a
-    // third of a fit's wall time. Outcomes are taken in loop order.
+    // One gnuplot process per loop, all at once (a thread each only waits for its process):
+    // drawing them one after the other was a third of a fit's wall time, and two at a time
+    // left a core idle while the last one drew. Outcomes are taken in loop order.
     std::vector<PlotOutcome> outcomes(loops.size());
-    ParallelFor(static_cast<long>(loops.size()), 0, [&](long i) {
+    const int processes = static_cast<int>(std::min<size_t>(loops.size(), 8));
+    ParallelFor(static_cast<long>(loops.size()), processes, [&](long i) {
       const size_t l = static_cast<size_t>(i);
       const fs::path png =
           fs::path(plots.dir) / (plots.stem + "_loop" + std::to_string(l + 1) + ".png");
