@@ -1,8 +1,10 @@
-"""The GIL is released inside the solver: threads evaluate in parallel; results are plain
-picklable data, so dask.distributed ships them between processes."""
+"""The GIL is released inside the solver and no process-wide lock serializes calls, so threads
+evaluate in parallel (the speedup itself is measured by bench/python_evaluate_bench.py
+--threads: on a shared virtual machine it depends on the host, and a timed test of it failed
+when the host was busy); results are plain picklable data, so dask.distributed ships them
+between processes."""
 import concurrent.futures
 import json
-import os
 import pickle
 import threading
 import time
@@ -23,30 +25,6 @@ def specs(count):
         spec["control"]["preview_distance"] = 0.5 + (i % 7) * 0.5
         out.append(spec)
     return out
-
-
-def cores():
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-
-
-def _spin(_):
-    start = time.perf_counter()
-    sum(range(3_000_000))
-    return time.perf_counter() - start
-
-
-def machine_parallelism():
-    """How much faster two processes finish two pieces of pure-Python work than one process
-    finishes them: about 2 on an idle 2-core machine, less when other work takes a core."""
-    import multiprocessing
-    with multiprocessing.get_context("fork").Pool(2) as pool:
-        pool.map(_spin, range(2))  # start-up
-        start = time.perf_counter()
-        pool.map(_spin, range(2), chunksize=1)
-        two = time.perf_counter() - start
-    start = time.perf_counter()
-    _spin(0), _spin(1)
-    return (time.perf_counter() - start) / two
 
 
 def test_the_gil_is_released_while_the_solver_runs():
@@ -75,74 +53,41 @@ def test_the_gil_is_released_while_the_solver_runs():
     assert len(inside) > 1000, f"{len(inside)} ticks while run_study ran {end - start:.2f} s"
 
 
-def test_a_second_thread_evaluates_while_the_first_is_inside_the_solver():
-    # Whatever the number of free cores: if the solver held a process-wide lock through a
-    # call, no evaluation in another thread could start and finish while that call ran.
+def test_a_second_thread_evaluates_throughout_a_long_call():
+    # Whatever the number of free cores: a lock held through a call (the GIL or one of the
+    # library's own) would stop a second thread's evaluations for as long as the call
+    # computes. Without one they go on all through it, the operating system sharing one core
+    # between the threads if need be; the longest pause is then a scheduling slice, far below
+    # what the long call takes alone.
     study = halfcar.load_spec(STUDIES / "seed_vehicle.json")
     study["name"] = "lock"
     study["study"] = {"kind": "sweep", "threads": 1, "variables": [
         {"path": "/road/speed", "values": [5 + 0.05 * i for i in range(400)]}]}
+    begin = time.perf_counter()
+    halfcar.run_study(study, progress=False)
+    alone = time.perf_counter() - begin
     done = threading.Event()
-    calls = []
+    finished = []
 
     def evaluate_meanwhile():
         while not done.is_set():
-            begin = time.perf_counter()
             halfcar.evaluate(SEED)
-            calls.append((begin, time.perf_counter()))
+            finished.append(time.perf_counter())
 
     other = threading.Thread(target=evaluate_meanwhile)
     other.start()
-    while not calls:
+    while not finished:
         time.sleep(0.001)  # the other thread is evaluating before the long call starts
     start = time.perf_counter()
     halfcar.run_study(study, progress=False)
     end = time.perf_counter()
     done.set()
     other.join()
-    inside = [c for c in calls if start < c[0] and c[1] < end]
-    assert len(inside) >= 5, f"{len(inside)} evaluations while run_study ran {end - start:.2f} s"
-
-
-@pytest.mark.skipif(cores() < 2, reason="needs two cores")
-def test_two_threads_run_faster_than_one_where_two_processes_do():
-    # The speedup itself is measured by bench/python_evaluate_bench.py --threads (1.7-2.0 x
-    # with two free cores); here only its gross failure: threads serialized somewhere give
-    # about 1.0 x even where two processes of pure Python run 1.4 x or more.
-    work = specs(80)  # 40 evaluations per thread
-    for spec in work[:4]:
-        halfcar.evaluate(spec)  # warm up (first-call costs, page faults)
-
-    def run(part):
-        start = time.perf_counter()
-        for spec in part:
-            halfcar.evaluate(spec)
-        return time.perf_counter() - start
-
-    def threaded():
-        with concurrent.futures.ThreadPoolExecutor(2) as pool:
-            pool.submit(time.sleep, 0).result()  # both workers exist before the clock starts
-            start = time.perf_counter()
-            list(pool.map(run, [work[0::2], work[1::2]]))
-            return time.perf_counter() - start
-
-    # Best of a few tries: another process on the machine (or on the host of a virtual one)
-    # only ever slows a try down. Thread CPU time cannot stand in for the wall clock: on a
-    # virtual machine it grows by 1.2-1.6 x when the host is busy.
-    telling, tries = [], []
-    for _ in range(8):
-        before = machine_parallelism()
-        speedup = min(run(work) for _ in range(2)) / min(threaded() for _ in range(2))
-        machine = min(before, machine_parallelism())
-        if speedup >= 1.6:
-            return
-        tries.append((round(speedup, 2), round(machine, 2)))
-        if machine >= 1.4:
-            telling.append(speedup)
-    message = f"(threads, processes) speedups over one: {tries}"
-    assert not telling or max(telling) >= 1.3, message
-    if not telling:
-        pytest.skip("two processes never ran 1.4 x one; the speedup is not measurable: " + message)
+    marks = [start] + [t for t in finished if start < t < end] + [end]
+    pause = max(b - a for a, b in zip(marks, marks[1:]))
+    assert pause < 0.5 * alone, (
+        f"no evaluation finished for {pause:.3f} s of a {end - start:.3f} s call "
+        f"({len(marks) - 2} finished during it; the call alone takes {alone:.3f} s)")
 
 
 def test_threads_give_the_same_results():
