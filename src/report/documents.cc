@@ -1,7 +1,6 @@
 #include "report/documents.h"
 
 #include <algorithm>
-
 #include <filesystem>
 
 #include "base/errors.h"

@@ -1,6 +1,7 @@
 #include "base/parallel_for.h"
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -27,14 +28,28 @@ TEST(ParallelFor, ZeroThreadsMeansAllCoresAndOneThreadRunsInOrder) {
 }
 
 TEST(ParallelFor, RethrowsTheFirstErrorAndStopsHandingOutWork) {
-  std::atomic<long> calls{0};
-  EXPECT_THROW(ParallelFor(100000, 2,
+  // One thread: nothing after the failing index is handed out.
+  long calls = 0;
+  EXPECT_THROW(ParallelFor(100000, 1,
                            [&](long i) {
                              ++calls;
                              if (i == 17) throw std::runtime_error("boom");
                            }),
                std::runtime_error);
-  EXPECT_LT(calls.load(), 100000);
+  EXPECT_EQ(calls, 18);
+  // Two threads: the other one may take a few more indices while the exception is thrown
+  // and caught (the first throw of a process can take a millisecond), but not the rest. Each
+  // of its items takes 1 ms, so the 1,000 allowed give the catch a second; with trivial
+  // items it could finish all 100,000 in that millisecond, and did on a busy machine.
+  std::atomic<long> shared_calls{0};
+  EXPECT_THROW(ParallelFor(100000, 2,
+                           [&](long i) {
+                             ++shared_calls;
+                             if (i == 17) throw std::runtime_error("boom");
+                             std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                           }),
+               std::runtime_error);
+  EXPECT_LT(shared_calls.load(), 1000);
 }
 
 }  // namespace
