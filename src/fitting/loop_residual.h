@@ -134,9 +134,14 @@ class LoopResidual {
   template <typename T>
   int SubstepCount(const T* p, const T& z, size_t interval, double h) const {
     const double n = ScalarPart(p[fit_parameter::kN]);
-    const double rate_jacobian = (std::abs(ScalarPart(p[fit_parameter::kBeta])) + std::abs(ScalarPart(p[fit_parameter::kGamma]))) *
-                                 n * std::pow(std::abs(ScalarPart(z)) + 1e-30, n - 1.0) *
-                                 std::abs(interval_velocity_[interval]);
+    const double saturation = (std::abs(ScalarPart(p[fit_parameter::kBeta])) + std::abs(ScalarPart(p[fit_parameter::kGamma]))) * n;
+    const double speed = std::abs(interval_velocity_[interval]);
+    const double magnitude = std::abs(ScalarPart(z)) + 1e-30;
+    // For n >= 1 and |z| <= 1 the power is at most 1, so this bound of the product below
+    // (each rounding is monotone) settles one step without the pow, the same count as with
+    // it: most intervals of a loop.
+    if (n >= 1.0 && magnitude <= 1.0 && saturation * speed * h / 0.5 <= 1.0) return 1;
+    const double rate_jacobian = saturation * std::pow(magnitude, n - 1.0) * speed;
     const double steps = std::ceil(rate_jacobian * h / 0.5);
     return static_cast<int>(std::clamp(steps, 1.0, 64.0));
   }
