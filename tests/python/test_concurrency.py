@@ -27,13 +27,19 @@ def specs(count):
     return out
 
 
+def long_sweep(name):
+    """A study of 400 seed-vehicle designs on one thread: one C++ call of about 0.3-1 s."""
+    study = halfcar.load_spec(STUDIES / "seed_vehicle.json")
+    study["name"] = name
+    study["study"] = {"kind": "sweep", "threads": 1, "variables": [
+        {"path": "/road/speed", "values": [5 + 0.05 * i for i in range(400)]}]}
+    return study
+
+
 def test_the_gil_is_released_while_the_solver_runs():
     # A Python thread keeps counting while another thread is inside a long C++ call; with the
     # GIL held through the call it would not count at all (true on any number of cores).
-    study = halfcar.load_spec(STUDIES / "seed_vehicle.json")
-    study["name"] = "gil"
-    study["study"] = {"kind": "sweep", "threads": 1, "variables": [
-        {"path": "/road/speed", "values": [5 + 0.05 * i for i in range(400)]}]}
+    study = long_sweep("gil")
     done = threading.Event()
     ticks_during = []
 
@@ -59,10 +65,7 @@ def test_a_second_thread_evaluates_throughout_a_long_call():
     # computes. Without one they go on all through it, the operating system sharing one core
     # between the threads if need be; the longest pause is then a scheduling slice, far below
     # what the long call takes alone.
-    study = halfcar.load_spec(STUDIES / "seed_vehicle.json")
-    study["name"] = "lock"
-    study["study"] = {"kind": "sweep", "threads": 1, "variables": [
-        {"path": "/road/speed", "values": [5 + 0.05 * i for i in range(400)]}]}
+    study = long_sweep("lock")
     begin = time.perf_counter()
     halfcar.run_study(study, progress=False)
     alone = time.perf_counter() - begin
