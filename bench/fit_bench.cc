@@ -1,9 +1,10 @@
 // Fitting 3 loops of 2,000 samples each from the default initial guess (grid initializer),
-// 1 % force noise. Target: <= 1 s. Counters: Ceres iterations of the best start and of all
+// 1 % force noise, and its grid initializer alone. Counters of the fit: Ceres iterations of the best start and of all
 // starts.
 #include <benchmark/benchmark.h>
 
 #include "fitting/bouc_wen_fit.h"
+#include "fitting/initial_guess.h"
 #include "fitting/synthetic_loops.h"
 
 namespace {
@@ -42,6 +43,18 @@ void BM_FitThreeLoops(benchmark::State& state) {
 }
 BENCHMARK(BM_FitThreeLoops)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()
     ->Iterations(3)->Repetitions(3)->ReportAggregatesOnly(true);
+
+// The grid initializer alone (90 shapes, each an integration of z along the three loops and a
+// linear least-squares fit of the rest), on the machine's threads as in a fit.
+void BM_GridInitialGuesses(benchmark::State& state) {
+  const std::vector<LoopData> loops = ExampleLoops();
+  const FitOptions options;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(GridInitialGuesses(loops, options, 2));
+  }
+}
+BENCHMARK(BM_GridInitialGuesses)->Unit(benchmark::kMillisecond)->UseRealTime()
+    ->Iterations(5)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 

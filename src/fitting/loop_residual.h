@@ -12,6 +12,7 @@
 // loop's largest |x|: a change of the law below 1e-9 relative, and finite derivatives.
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include <ceres/jet.h>
@@ -26,6 +27,20 @@ inline double ScalarPart(double x) { return x; }
 template <typename T, int N>
 double ScalarPart(const ceres::Jet<T, N>& x) { return x.a; }
 
+// a^n for a > 0: by multiplication for n = 1, 2, 3, 4 (the grid initializer's shapes and the
+// usual fixed exponents; exact to rounding, where exp(n ln a) carries the error of ln a times
+// n), else exp(n ln a). The log and exp were a quarter of a fit.
+inline double BoucWenPower(double a, double n) {
+  if (n == 1.0) return a;
+  if (n == 2.0) return a * a;
+  if (n == 3.0) return a * a * a;
+  if (n == 4.0) {
+    const double a2 = a * a;
+    return a2 * a2;
+  }
+  return std::exp(n * std::log(a));
+}
+
 // dz/dt of the smoothed Bouc–Wen law (see file comment); eps2 = eps^2.
 template <typename T>
 T SmoothBoucWenRate(const T& A, const T& beta, const T& gamma, const T& n, const T& z,
@@ -34,15 +49,21 @@ T SmoothBoucWenRate(const T& A, const T& beta, const T& gamma, const T& n, const
   using std::log;
   using std::sqrt;
   const T abs_z = sqrt(z * z + eps2);
-  const T abs_z_n = exp(n * log(abs_z));   // |z|^n
+  T abs_z_n;  // |z|^n; in Jet arithmetic by exp and log, which carry the derivative in n
+  if constexpr (std::is_same_v<T, double>) {
+    abs_z_n = BoucWenPower(abs_z, n);
+  } else {
+    abs_z_n = exp(n * log(abs_z));
+  }
   const T z_abs_z_n1 = z * abs_z_n / abs_z;  // z |z|^(n-1)
   return A * v - beta * abs_z_n * v - gamma * std::abs(v) * z_abs_z_n1;
 }
 
 // The same for Jets, by the chain rule on the scalar parts: the value is computed exactly as
-// above (same operations, same order, so the same bits), the derivative as one combination of
-// the five inputs' derivative vectors. Jet arithmetic through sqrt, log, exp and two
-// divisions made this 40 % of a fit.
+// for T = double above (same operations, same order, so the same bits: a cost evaluation and
+// a Jacobian evaluation at one point agree), the derivative as one combination of the five
+// inputs' derivative vectors. Jet arithmetic through sqrt, log, exp and two divisions made
+// this 40 % of a fit.
 template <int N>
 ceres::Jet<double, N> SmoothBoucWenRate(const ceres::Jet<double, N>& A,
                                         const ceres::Jet<double, N>& beta,
@@ -51,7 +72,9 @@ ceres::Jet<double, N> SmoothBoucWenRate(const ceres::Jet<double, N>& A,
                                         const ceres::Jet<double, N>& z, double v, double eps2) {
   const double abs_z = std::sqrt(z.a * z.a + eps2);
   const double log_abs_z = std::log(abs_z);
-  const double abs_z_n = std::exp(n.a * log_abs_z);  // |z|^n
+  // |z|^n as BoucWenPower gives it, without taking the log a second time.
+  const bool integral = n.a == 1.0 || n.a == 2.0 || n.a == 3.0 || n.a == 4.0;
+  const double abs_z_n = integral ? BoucWenPower(abs_z, n.a) : std::exp(n.a * log_abs_z);
   const double abs_z_n1 = abs_z_n / abs_z;            // |z|^(n-1)
   const double z_abs_z_n1 = z.a * abs_z_n / abs_z;   // z |z|^(n-1)
   const double abs_v = std::abs(v);

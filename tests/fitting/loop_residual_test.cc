@@ -38,12 +38,27 @@ TEST(LoopResidual, SmoothRateMatchesModelLawAwayFromZero) {
   }
 }
 
-// The Jet overload (chain rule on scalars) against the generic template in Jet arithmetic:
-// the same value bit for bit, the same derivatives to rounding, and both against central
-// differences in each of the five inputs.
+// |z|^n by multiplication for n = 1..4 against std::pow (a few roundings apart), and exactly
+// exp(n ln a) for any other exponent.
+TEST(LoopResidual, PowerByMultiplicationAgreesWithPow) {
+  for (double a : {1e-9, 3.7e-4, 0.006, 0.5, 1.0, 2.5}) {
+    for (double n : {1.0, 2.0, 3.0, 4.0}) {
+      EXPECT_NEAR(BoucWenPower(a, n), std::pow(a, n), 4e-16 * std::pow(a, n)) << a << " " << n;
+    }
+    EXPECT_EQ(BoucWenPower(a, 1.0), a);
+    for (double n : {0.5, 1.0000001, 1.37, 2.9999999, 4.5}) {
+      EXPECT_EQ(BoucWenPower(a, n), std::exp(n * std::log(a))) << a << " " << n;
+    }
+  }
+}
+
+// The Jet overload (chain rule on scalars): its value bit for bit the double law's (a cost
+// and a Jacobian evaluation at one point agree), and to rounding the generic template's in Jet
+// arithmetic (which takes |z|^n by exp and log for every n); the same derivatives as Jet
+// arithmetic to rounding, and both against central differences in each of the five inputs.
 TEST(LoopResidual, JetRateByTheChainRuleMatchesJetArithmetic) {
   using J = ceres::Jet<double, 5>;
-  for (double n : {1.0, 1.37, 2.0, 3.2}) {
+  for (double n : {1.0, 1.37, 2.0, 3.0, 3.2}) {
     const SharedVector p = Spring(n, 0);
     for (double z : {-0.008, -1e-7, 0.0, 0.0005, 0.004}) {
       for (double v : {-0.2, 0.0, 0.3}) {
@@ -54,7 +69,12 @@ TEST(LoopResidual, JetRateByTheChainRuleMatchesJetArithmetic) {
         const double eps2 = 1e-18;
         const J fast = SmoothBoucWenRate(x[0], x[1], x[2], x[3], x[4], v, eps2);
         const J generic = SmoothBoucWenRate<J>(x[0], x[1], x[2], x[3], x[4], v, eps2);
-        EXPECT_EQ(fast.a, generic.a) << n << " " << z << " " << v;
+        EXPECT_EQ(fast.a, SmoothBoucWenRate(in[0], in[1], in[2], in[3], in[4], v, eps2))
+            << n << " " << z << " " << v;
+        // On the scale of the law's three terms, which cancel in part.
+        const double terms = std::abs(in[0] * v) + (std::abs(in[1]) + std::abs(in[2])) *
+                                                       std::pow(std::abs(z), n) * std::abs(v);
+        EXPECT_NEAR(fast.a, generic.a, 1e-15 * terms) << n << " " << z << " " << v;
         for (int k = 0; k < 5; ++k) {
           EXPECT_NEAR(fast.v[k], generic.v[k], 1e-13 * (std::abs(generic.v[k]) + 1.0))
               << k << ": " << n << " " << z << " " << v;

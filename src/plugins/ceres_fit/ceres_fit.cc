@@ -201,6 +201,12 @@ ceres::Solver::Options SolverOptions(const FitOptions& options) {
   // instructions, for steps the trust region then accepts or shrinks anyway. The bounds still
   // hold: Plus projects every step onto them.
   solver_options.max_num_line_search_step_size_iterations = 0;
+  // gamma and n are correlated to 0.998 in a typical fit: a long, curved valley that
+  // Levenberg–Marquardt follows with ratios of actual to predicted decrease near 0.7, so its
+  // radius grows by 7 % a step. Non-monotonic steps (measured against a reference cost a few
+  // steps back) let it cut across: 32/34 iterations instead of 41/42 for the example's two
+  // starts, to the same minimum (final costs equal to 2e-14 relative).
+  solver_options.use_nonmonotonic_steps = true;
   solver_options.logging_type = ceres::SILENT;
   return solver_options;
 }
