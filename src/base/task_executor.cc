@@ -49,7 +49,19 @@ void LocalTaskExecutor::Run(const std::vector<Task>& tasks, TaskSink& sink) {
     const size_t i = shared[static_cast<size_t>(k)];
     deliver(i, RunTaskSafely(function_, tasks[i], 1));
   });
-  for (size_t i : whole) deliver(i, RunTaskSafely(function_, tasks[i], threads_));
+  // Whole-rank tasks side by side, one thread each, while at least one per thread is left;
+  // the rest one after another with every thread. Never slower than all one after another
+  // (k such tasks of b equal pieces take b rounds instead of k ceil(b / threads)), and much
+  // faster for tasks of few pieces: a Monte Carlo point of 12 realizations is 3 batches,
+  // which kept one of two threads idle a third of the time.
+  const size_t side_by_side = threads_ > 1 ? whole.size() / threads_ * threads_ : 0;
+  ParallelFor(static_cast<long>(side_by_side), threads_, [&](long k) {
+    const size_t i = whole[static_cast<size_t>(k)];
+    deliver(i, RunTaskSafely(function_, tasks[i], 1));
+  });
+  for (size_t k = side_by_side; k < whole.size(); ++k) {
+    deliver(whole[k], RunTaskSafely(function_, tasks[whole[k]], threads_));
+  }
   if (error) std::rethrow_exception(error);
 }
 

@@ -13,8 +13,9 @@ namespace halfcar {
 
 struct Task {
   int kind = 0;             // what the TaskFunction computes (its own numbering)
-  // Runs with all threads of its rank, one such task per rank at a time (a Monte Carlo
-  // point: its realizations are the threads' work); otherwise one thread per task.
+  // Can use all threads of its rank (a Monte Carlo point: its realizations are the threads'
+  // work), and its outcome does not depend on how many it is given: run one such task per rank
+  // at a time with all of them, or side by side with fewer; otherwise one thread per task.
   bool whole_rank = false;
   std::string input;
   std::any local;           // `input` already parsed, for this process only (never sent)
@@ -56,8 +57,9 @@ class TaskExecutor {
   virtual int threads_per_rank() const = 0;
 };
 
-// The threads of this process: one-thread tasks on a pool of `threads` (ParallelFor),
-// whole-rank tasks one after another with all `threads`. Each delivery is flushed at once.
+// The threads of this process: one-thread tasks on a pool of `threads` (ParallelFor), then
+// whole-rank tasks `threads` at a time with one thread each while as many are left, the last
+// (fewer than `threads`) one after another with all `threads`. Each delivery is flushed at once.
 class LocalTaskExecutor final : public TaskExecutor {
  public:
   LocalTaskExecutor(TaskFunction function, int threads);

@@ -69,8 +69,9 @@ MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& sto
       out.points.push_back({x, series, {}});
     }
   }
-  // Stored points are taken as they are; the others are simulated as one batch, each point
-  // with all threads of the rank it runs on.
+  // Stored points are taken as they are; the others are simulated as one batch of whole-rank
+  // tasks (on this process: as many points side by side as threads while that many are left,
+  // the rest each with all threads; LocalTaskExecutor).
   long settled = 0;
   std::vector<Task> tasks;
   std::vector<size_t> task_point;
@@ -86,7 +87,8 @@ MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& sto
   }
   std::vector<TaskOutcome> failures(keys.size());
   PointSink sink(out, store, keys, task_point, failures, report, settled);
-  LocalTaskExecutor here(MakeStudyTaskFunction(spec.base_dir, spec.monte_carlo_options), 1);
+  LocalTaskExecutor here(MakeStudyTaskFunction(spec.base_dir, spec.monte_carlo_options),
+                         spec.monte_carlo_options.threads);
   if (!tasks.empty()) (executor ? *executor : here).Run(tasks, sink);
   // As if the points had run in order: the first failure stops the study.
   for (const TaskOutcome& failure : failures) {

@@ -67,6 +67,7 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
       summary.update(writer.WritePareto(RunParetoStudy(spec, problem, options.progress)));
       break;
   }
+  writer.DrawPlots(threads);
   writer.WriteEvaluations();
 
   RunResult result;

@@ -67,8 +67,11 @@ TaskOutcome Evaluate(const std::string& base_dir, const nlohmann::json& design,
   return o;
 }
 
-TaskOutcome Simulate(const std::string& base_dir, const MonteCarloOptions& options,
-                     const nlohmann::json& design_json) {
+// On at most `threads` threads (what the executor gives the task; the realizations' numbers do
+// not depend on it).
+TaskOutcome Simulate(const std::string& base_dir, MonteCarloOptions options,
+                     const nlohmann::json& design_json, int threads) {
+  if (threads > 0 && (options.threads <= 0 || options.threads > threads)) options.threads = threads;
   TaskOutcome o;
   try {
     const DesignSpec design = ParseDesignSpec(design_json, base_dir);
@@ -96,10 +99,10 @@ TaskOutcome Simulate(const std::string& base_dir, const MonteCarloOptions& optio
 }  // namespace
 
 TaskFunction MakeStudyTaskFunction(std::string base_dir, MonteCarloOptions monte_carlo) {
-  return [base_dir = std::move(base_dir), monte_carlo](const Task& task, int) {
+  return [base_dir = std::move(base_dir), monte_carlo](const Task& task, int threads) {
     nlohmann::json parsed;
     const nlohmann::json& design = DesignOf(task, parsed);
-    if (task.kind == study_task::kSimulate) return Simulate(base_dir, monte_carlo, design);
+    if (task.kind == study_task::kSimulate) return Simulate(base_dir, monte_carlo, design, threads);
     if (task.kind == study_task::kEvaluateGradient) {
       return Evaluate(base_dir, design.at("design"), &design.at("gradient"));
     }

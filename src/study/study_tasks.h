@@ -25,7 +25,8 @@ constexpr int kEvaluateGradient = 3;
 }  // namespace study_task
 
 // `base_dir` resolves relative files in the designs; `monte_carlo` are the simulations'
-// settings, its `threads` the realization threads of one point.
+// settings, its `threads` the most realization threads of one point (a Monte Carlo task uses
+// no more than the executor gives it).
 TaskFunction MakeStudyTaskFunction(std::string base_dir, MonteCarloOptions monte_carlo);
 
 }  // namespace halfcar

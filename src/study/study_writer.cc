@@ -6,6 +6,7 @@
 #include <map>
 
 #include "base/atomic_file.h"
+#include "base/parallel_for.h"
 #include "report/csv_table.h"
 #include "report/simulation_report.h"
 #include "spec/json_pointer.h"
@@ -44,9 +45,21 @@ StudyWriter::StudyWriter(const StudySpec& spec, const StudyProblem& problem,
     : spec_(spec), problem_(problem), evaluator_(evaluator), dir_(std::move(dir)), plots_(plots) {}
 
 void StudyWriter::Plot(const PlotSpec& plot, const std::string& png) {
-  if (!plots_) return;
-  const PlotOutcome outcome = WritePlot(plot, File(png));
-  if (!outcome.written) warnings_.push_back(outcome.message);
+  if (plots_) queued_plots_.push_back({plot, File(png)});
+}
+
+void StudyWriter::DrawPlots(int threads) {
+  // Each figure is its own gnuplot process reading the CSV files already written, into
+  // files of its own name: they can be drawn side by side, outcomes taken in queue order.
+  std::vector<PlotOutcome> outcomes(queued_plots_.size());
+  ParallelFor(static_cast<long>(queued_plots_.size()), threads, [&](long i) {
+    const QueuedPlot& q = queued_plots_[static_cast<size_t>(i)];
+    outcomes[static_cast<size_t>(i)] = WritePlot(q.plot, q.png);
+  });
+  for (const PlotOutcome& outcome : outcomes) {
+    if (!outcome.written) warnings_.push_back(outcome.message);
+  }
+  queued_plots_.clear();
 }
 
 bool StudyWriter::RoadPsdWanted() const {

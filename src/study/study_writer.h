@@ -37,6 +37,10 @@ class StudyWriter {
   // summary.json.
   void WriteSummary(const nlohmann::json& summary);
 
+  // Draws the figures the Write* calls have queued, up to `threads` gnuplot processes at a
+  // time (threads <= 0: one per hardware thread); their warnings follow in queue order. The
+  // paper's study has 12 figures, which drawn one after another were a quarter of its run.
+  void DrawPlots(int threads);
   // Whether the sweep makes a road PSD figure (drawn again on every run, resumes included).
   bool RoadPsdWanted() const;
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -61,6 +65,11 @@ class StudyWriter {
   std::filesystem::path dir_;
   bool plots_;
   std::vector<std::string> warnings_;
+  struct QueuedPlot {
+    PlotSpec plot;
+    std::string png;  // full path
+  };
+  std::vector<QueuedPlot> queued_plots_;
 };
 
 }  // namespace halfcar

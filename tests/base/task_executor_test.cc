@@ -54,11 +54,15 @@ TEST(LocalTaskExecutor, DeliversEveryOutcomeByIndexAndFlushesEach) {
   EXPECT_EQ(none.delivered, 0);
 }
 
-TEST(LocalTaskExecutor, WholeRankTasksRunOneAtATimeWithEveryThread) {
-  std::atomic<int> running{0}, most{0};
+// 6 whole-rank tasks on 4 threads: the first 4 side by side with one thread each, the last 2
+// one at a time with all 4, and nothing else running beside either of those.
+TEST(LocalTaskExecutor, WholeRankTasksRunSideBySideWhileOnePerThreadIsLeft) {
+  std::atomic<int> running{0}, most{0}, most_beside_a_whole{0};
   LocalTaskExecutor executor(
       [&](const Task& task, int threads) {
-        most = std::max(most.load(), ++running);
+        const int now = ++running;
+        most = std::max(most.load(), now);
+        if (threads == 4) most_beside_a_whole = std::max(most_beside_a_whole.load(), now);
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
         --running;
         return Square(task, threads);
@@ -68,10 +72,20 @@ TEST(LocalTaskExecutor, WholeRankTasksRunOneAtATimeWithEveryThread) {
   for (int i = 0; i < 6; ++i) tasks.push_back({0, true, std::to_string(i), {}});
   Collect sink(tasks.size());
   executor.Run(tasks, sink);
-  EXPECT_EQ(most.load(), 1);
+  EXPECT_LE(most.load(), 4);
+  EXPECT_EQ(most_beside_a_whole.load(), 1);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_EQ(sink.outcomes[static_cast<size_t>(i)].output, std::to_string(i * i) + "/4");
+    EXPECT_EQ(sink.outcomes[static_cast<size_t>(i)].output,
+              std::to_string(i * i) + (i < 4 ? "/1" : "/4"));
   }
+  // Fewer whole-rank tasks than threads: each with all of them; one thread: one after another.
+  Collect few(3);
+  executor.Run({tasks.begin(), tasks.begin() + 3}, few);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(few.outcomes[static_cast<size_t>(i)].output, std::to_string(i * i) + "/4");
+  LocalTaskExecutor single(Square, 1);
+  Collect one(tasks.size());
+  single.Run(tasks, one);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(one.outcomes[static_cast<size_t>(i)].output, std::to_string(i * i) + "/1");
 }
 
 TEST(LocalTaskExecutor, WhatTheFunctionThrowsIsAFailedOutcome) {

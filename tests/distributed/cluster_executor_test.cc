@@ -143,12 +143,21 @@ TEST(ClusterExecutor, BatchesFromSeveralThreadsRunSideBySide) {
   EXPECT_EQ(wrong.load(), 0);
 }
 
-TEST(ClusterExecutor, WholeRankTasksRunAloneWithEveryThread) {
+// Over MPI ranks every whole-rank task runs alone on its rank with every thread. In one process
+// (LocalTaskExecutor) they run side by side with one thread each while one per thread is left,
+// and the last (fewer than the threads) alone with every thread.
+TEST(ClusterExecutor, WholeRankTasksRunAloneWithEveryThreadOrOneThreadEach) {
   const auto tasks = Tasks(kWhole, 3 * ranks, 1, true);
   Collect sink(tasks.size());
   executor->Run(tasks, sink);
-  for (const TaskOutcome& o : sink.outcomes) {
-    EXPECT_EQ(o.output, std::to_string(kThreads) + " 1");
+  const size_t side_by_side = ranks == 1 ? tasks.size() / kThreads * kThreads : 0;
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    const std::string& output = sink.outcomes[i].output;
+    if (i < side_by_side) {
+      EXPECT_TRUE(output == "1 1" || output == "1 2") << i << ": " << output;
+    } else {
+      EXPECT_EQ(output, std::to_string(kThreads) + " 1") << i;
+    }
   }
 }
 
