@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev
   liblapack-dev libblas-dev libslicot-dev libfftw3-dev
   coinor-libipopt-dev libnlopt-cxx-dev libceres-dev libpagmo-dev
-  libsqlite3-dev gnuplot-nox
+  libsqlite3-dev libxxhash-dev gnuplot-nox
   libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-jsonschema

@@ -5,3 +5,4 @@ halfcar_add_module(study
           study_writer.cc study_runner.cc
   DEPENDS report
   LIBRARIES SQLite::SQLite3)
+target_include_directories(halfcar_study SYSTEM PRIVATE ${XXHASH_INCLUDE_DIR})

@@ -6,6 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
+// xxHash compiled into this file (no library to link or load): only its 128-bit XXH3.
+#define XXH_INLINE_ALL
+#include <xxhash.h>
+
 #include "base/parallel_for.h"
 #include "simulation/monte_carlo_options.h"
 #include "spec/design_pointer.h"
@@ -354,7 +358,9 @@ void DesignEvaluator::RecordLocked(const DesignOutcome& outcome, const std::vect
 }
 
 long DesignEvaluator::DesignIdLocked(const std::string& key) {
-  const auto [it, inserted] = design_ids_.emplace(key, static_cast<long>(design_ids_.size()));
+  const XXH128_hash_t h = XXH3_128bits(key.data(), key.size());
+  const auto [it, inserted] =
+      design_ids_.emplace(KeyDigest{h.low64, h.high64}, static_cast<long>(design_ids_.size()));
   if (inserted) computed_here_.push_back(false);
   return it->second;
 }

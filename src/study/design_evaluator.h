@@ -11,6 +11,7 @@
 // ask for it at the same moment.
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -155,9 +156,20 @@ class DesignEvaluator {
   std::condition_variable settled_;
   std::vector<Row> rows_;
   Stream main_;
-  // Each distinct design's key once (rows refer to it by number): the rows of a long sweep
-  // hold their metrics and nothing of the size of a design.
-  std::unordered_map<std::string, long> design_ids_;
+  // A 128-bit digest of a design's key (XXH3): what the row numbering of distinct designs
+  // keeps of each, instead of the key itself (about 700 B, half of what a long sweep held per
+  // design). Two keys of one digest would only label a row "repeat" wrongly; at 128 bits that
+  // needs about 2^64 designs.
+  struct KeyDigest {
+    std::uint64_t low = 0, high = 0;
+    bool operator==(const KeyDigest&) const = default;
+  };
+  struct KeyDigestHash {
+    size_t operator()(const KeyDigest& d) const { return static_cast<size_t>(d.low); }
+  };
+  // Each distinct design's number (rows refer to it by number): the rows of a long sweep hold
+  // their metrics and nothing of the size of a design.
+  std::unordered_map<KeyDigest, long, KeyDigestHash> design_ids_;
   std::vector<bool> computed_here_;  // by design number: computed in this run
   std::map<std::string, std::shared_ptr<Pending>> pending_;
   std::atomic<long> computed_{0}, failed_{0};
