@@ -30,7 +30,8 @@ double ScalarPart(const ceres::Jet<T, N>& x) { return x.a; }
 // a^n for a > 0: by multiplication for n = 1, 2, 3, 4 (the grid initializer's shapes and the
 // usual fixed exponents; exact to rounding, where exp(n ln a) carries the error of ln a times
 // n), else exp(n ln a). The log and exp were a quarter of a fit.
-inline double BoucWenPower(double a, double n) {
+// `log_a` = ln a, used only for n other than 1, 2, 3, 4 (the Jet overload below has it anyway).
+inline double BoucWenPower(double a, double n, double log_a) {
   if (n == 1.0) return a;
   if (n == 2.0) return a * a;
   if (n == 3.0) return a * a * a;
@@ -38,7 +39,11 @@ inline double BoucWenPower(double a, double n) {
     const double a2 = a * a;
     return a2 * a2;
   }
-  return std::exp(n * std::log(a));
+  return std::exp(n * log_a);
+}
+inline double BoucWenPower(double a, double n) {
+  const bool integral = n == 1.0 || n == 2.0 || n == 3.0 || n == 4.0;
+  return BoucWenPower(a, n, integral ? 0.0 : std::log(a));
 }
 
 // dz/dt of the smoothed Bouc–Wen law (see file comment); eps2 = eps^2.
@@ -72,9 +77,7 @@ ceres::Jet<double, N> SmoothBoucWenRate(const ceres::Jet<double, N>& A,
                                         const ceres::Jet<double, N>& z, double v, double eps2) {
   const double abs_z = std::sqrt(z.a * z.a + eps2);
   const double log_abs_z = std::log(abs_z);
-  // |z|^n as BoucWenPower gives it, without taking the log a second time.
-  const bool integral = n.a == 1.0 || n.a == 2.0 || n.a == 3.0 || n.a == 4.0;
-  const double abs_z_n = integral ? BoucWenPower(abs_z, n.a) : std::exp(n.a * log_abs_z);
+  const double abs_z_n = BoucWenPower(abs_z, n.a, log_abs_z);  // |z|^n
   const double abs_z_n1 = abs_z_n / abs_z;            // |z|^(n-1)
   const double z_abs_z_n1 = z.a * abs_z_n / abs_z;   // z |z|^(n-1)
   const double abs_v = std::abs(v);

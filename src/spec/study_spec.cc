@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -421,6 +422,34 @@ std::optional<MonteCarloFigures> ReadMonteCarloFigures(ObjectReader& s, const St
   return mc;
 }
 
+// Each figure's files are named after it (NAME.csv, NAME.gp, NAME.png; a Monte Carlo figure
+// also NAME_2se.csv; the road PSD figure NAME.csv and NAME.png): two outputs of one file name
+// would overwrite each other, and the figures, drawn side by side, would race for the files.
+void CheckFigureFileNames(const ObjectReader& s, const StudySpec& spec) {
+  std::map<std::string, std::string> taken = {{"evaluations", "the study's evaluations.csv"}};
+  auto claim = [&](const std::string& stem, const std::string& path, const std::string& name) {
+    const auto [it, fresh] = taken.emplace(stem, path);
+    if (!fresh) {
+      Fail(path, name, "a name whose files no other output has (" + stem + ".csv is also " +
+                           it->second + "'s)");
+    }
+  };
+  for (size_t i = 0; i < spec.figures.size(); ++i) {
+    const std::string& name = spec.figures[i].name;
+    claim(name, s.PathOf("figures") + "/" + std::to_string(i) + "/name", name);
+  }
+  if (!spec.monte_carlo) return;
+  const std::string mc = s.PathOf("monte_carlo");
+  for (size_t i = 0; i < spec.monte_carlo->figures.size(); ++i) {
+    const std::string& name = spec.monte_carlo->figures[i].name;
+    const std::string path = mc + "/figures/" + std::to_string(i) + "/name";
+    claim(name, path, name);
+    claim(name + "_2se", path, name);
+  }
+  const std::string& psd = spec.monte_carlo->psd_figure;
+  if (!psd.empty()) claim(psd, mc + "/psd_figure", psd);
+}
+
 }  // namespace
 
 const char* ToString(StudyKind kind) {
@@ -485,6 +514,7 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   if (spec.kind == StudyKind::kSweep) {
     spec.figures = ReadFigures(s, spec);
     spec.monte_carlo = ReadMonteCarloFigures(s, spec);
+    CheckFigureFileNames(s, spec);
   }
   s.Finish();
   root.Finish();

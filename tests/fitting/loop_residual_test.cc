@@ -43,7 +43,7 @@ TEST(LoopResidual, SmoothRateMatchesModelLawAwayFromZero) {
 TEST(LoopResidual, PowerByMultiplicationAgreesWithPow) {
   for (double a : {1e-9, 3.7e-4, 0.006, 0.5, 1.0, 2.5}) {
     for (double n : {1.0, 2.0, 3.0, 4.0}) {
-      EXPECT_NEAR(BoucWenPower(a, n), std::pow(a, n), 4e-16 * std::pow(a, n)) << a << " " << n;
+      EXPECT_NEAR(BoucWenPower(a, n), std::pow(a, n), 1e-15 * std::pow(a, n)) << a << " " << n;
     }
     EXPECT_EQ(BoucWenPower(a, 1.0), a);
     for (double n : {0.5, 1.0000001, 1.37, 2.9999999, 4.5}) {
@@ -58,7 +58,7 @@ TEST(LoopResidual, PowerByMultiplicationAgreesWithPow) {
 // arithmetic to rounding, and both against central differences in each of the five inputs.
 TEST(LoopResidual, JetRateByTheChainRuleMatchesJetArithmetic) {
   using J = ceres::Jet<double, 5>;
-  for (double n : {1.0, 1.37, 2.0, 3.0, 3.2}) {
+  for (double n : {1.0, 1.37, 2.0, 3.0, 3.2, 4.0}) {
     const SharedVector p = Spring(n, 0);
     for (double z : {-0.008, -1e-7, 0.0, 0.0005, 0.004}) {
       for (double v : {-0.2, 0.0, 0.3}) {

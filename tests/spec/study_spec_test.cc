@@ -137,6 +137,34 @@ TEST(ParseStudySpec, SweepValidation) {
   EXPECT_EQ(ErrorOf(StudyWith(study)).rfind("/study/figures/0/x: \"/road/roughness\"", 0), 0u);
 }
 
+// Outputs are files named after the figures: no two may share one (nor the study's
+// evaluations.csv), across the sweep figures, the Monte Carlo figures (NAME and NAME_2se) and
+// the road PSD figure.
+TEST(ParseStudySpec, FigureFileNamesAreDistinct) {
+  nlohmann::json study = {{"kind", "sweep"},
+                          {"mode", "grid"},
+                          {"variables", {{{"path", "/road/speed"}, {"values", {10, 20}}},
+                                         {{"path", "/control/preview_distance"}, {"values", {0, 1}}}}}};
+  study["figures"] = {{{"name", "f_2se"}, {"x", "/road/speed"}, {"series", "/control/preview_distance"},
+                       {"series_values", {0, 1}}, {"y", "/performance_index"}}};
+  study["monte_carlo"] = {{"x", "/road/speed"}, {"x_values", {10}},
+                          {"series", "/control/preview_distance"}, {"series_values", {0}},
+                          {"figures", {{{"name", "g"}, {"y", "/rms/front/suspension_stroke"}}}}};
+  nlohmann::json doc = StudyWith(study);
+  EXPECT_EQ(ErrorOf(doc), "");
+  doc["study"]["monte_carlo"]["figures"][0]["name"] = "f";  // its f_2se.csv is the sweep figure's
+  const std::string clash = ErrorOf(doc);
+  EXPECT_EQ(clash.rfind("/study/monte_carlo/figures/0/name: \"f\"", 0), 0u) << clash;
+  EXPECT_NE(clash.find("f_2se.csv is also /study/figures/0/name's"), std::string::npos) << clash;
+  doc["study"]["monte_carlo"]["figures"][0]["name"] = "g";
+  doc["study"]["monte_carlo"]["psd_figure"] = "g";
+  EXPECT_EQ(ErrorOf(doc).rfind("/study/monte_carlo/psd_figure: \"g\"", 0), 0u) << ErrorOf(doc);
+  doc["study"]["monte_carlo"]["psd_figure"] = "psd";
+  EXPECT_EQ(ErrorOf(doc), "");
+  doc["study"]["figures"][0]["name"] = "evaluations";
+  EXPECT_NE(ErrorOf(doc).find("the study's evaluations.csv"), std::string::npos) << ErrorOf(doc);
+}
+
 TEST(ParseStudySpec, ShippedStudiesParse) {
   for (const char* name : {"seed_paper.json", "comfort_vs_road_holding.json", "preview_per_speed.json"}) {
     EXPECT_NO_THROW(LoadStudySpec(testing::StudiesDir() + "/" + name)) << name;
