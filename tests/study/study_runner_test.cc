@@ -3,7 +3,10 @@
 #include <algorithm>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 
@@ -101,6 +104,63 @@ TEST(RunStudy, SweepFigureHoldsTheClosedFormAndRerunComputesNothing) {
 // A sweep longer than one batch (kSweepChunk points) is evaluated in batches: every row in
 // sweep order, each against the closed form, and a design met again in a later batch is a
 // repeat of the first, as in one batch of all.
+// Figures are drawn side by side at the end: each PNG is the one its own script draws (what
+// gnuplot makes of the kept .gp file), nothing partial stays behind, and without gnuplot each
+// figure's warning comes in figure order while the study itself stands.
+TEST(RunStudy, FiguresDrawnSideBySideAreEachTheirOwnAndWarnInOrder) {
+  nlohmann::json doc = QuarterCarSweep();
+  nlohmann::json& figures = doc["study"]["figures"];
+  for (const char* name : {"heave", "tyre", "rear_stroke"}) {
+    nlohmann::json f = figures[0];
+    f["name"] = name;
+    figures.push_back(f);
+  }
+  figures[1]["y"] = "/rms/body/heave_acceleration";
+  figures[2]["y"] = "/rms/front/tyre_deflection";
+  figures[3]["y"] = "/rms/rear/suspension_stroke";
+  const StudySpec spec = ParseStudySpec(doc, "");
+  RunOptions options;
+  options.progress = false;
+  options.threads = 4;
+  const std::vector<std::string> names = {"stroke", "heave", "tyre", "rear_stroke"};
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    const auto dir = testing::FreshDir("runner_figures");
+    options.out_dir = dir.string();
+    const RunResult r = RunStudy(spec, options);
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+    const auto again = testing::FreshDir("runner_figures_one_by_one");
+    for (const std::string& name : names) {
+      ASSERT_TRUE(std::filesystem::exists(dir / (name + ".png"))) << name;
+      EXPECT_FALSE(std::filesystem::exists(dir / (name + ".partial.png"))) << name;
+      EXPECT_FALSE(std::filesystem::exists(dir / (name + ".partial.gp"))) << name;
+      // The same script run alone, from the same CSV files, draws the same bytes.
+      for (const std::string& file : {name + ".gp", name + ".csv"}) {
+        std::filesystem::copy_file(dir / file, again / file);
+      }
+      ASSERT_EQ(std::system(("cd '" + again.string() + "' && gnuplot " + name + ".gp").c_str()), 0);
+      std::ifstream a(dir / (name + ".png"), std::ios::binary), b(again / (name + ".png"), std::ios::binary);
+      const std::string bytes_a((std::istreambuf_iterator<char>(a)), {});
+      const std::string bytes_b((std::istreambuf_iterator<char>(b)), {});
+      EXPECT_FALSE(bytes_a.empty()) << name;
+      EXPECT_TRUE(bytes_a == bytes_b) << name;
+    }
+  }
+  const auto dir = testing::FreshDir("runner_figures_no_gnuplot");
+  options.out_dir = dir.string();
+  const char* old_path = std::getenv("PATH");
+  const std::string saved = old_path ? old_path : "";
+  setenv("PATH", "/nonexistent", 1);
+  const RunResult r = RunStudy(spec, options);
+  setenv("PATH", saved.c_str(), 1);
+  EXPECT_EQ(r.evaluations, 6);
+  ASSERT_EQ(r.warnings.size(), names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    EXPECT_NE(r.warnings[i].find("gnuplot not found"), std::string::npos) << r.warnings[i];
+    EXPECT_NE(r.warnings[i].find(names[i] + ".png"), std::string::npos) << r.warnings[i];
+    EXPECT_TRUE(std::filesystem::exists(dir / (names[i] + ".csv"))) << names[i];
+  }
+}
+
 TEST(RunStudy, ASweepOfManyBatchesKeepsTheOrderAndTheRepeats) {
   const auto dir = testing::FreshDir("runner_sweep_batches");
   nlohmann::json doc = QuarterCarSweep();
