@@ -1,5 +1,5 @@
 # Errors and exit codes, numeric ranges and their messages, number text, atomic files, version,
-# the parallel loop, the task executor interface and the plugin loader.
+# the parallel loop, the task executor interface, the progress countdown and the plugin loader.
 halfcar_add_module(base
   SOURCES number_rule.cc number_text.cc atomic_file.cc parallel_for.cc task_executor.cc
           plugin_loader.cc

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/countdown.h"
 #include "base/errors.h"
 
 namespace halfcar {
@@ -128,7 +129,8 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   result.threads = threads;
   result.mean_squares.resize(R, output::kCount);
   std::vector<RealizationResult> per(R);
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> next{0};
+  Countdown done(R);
   std::atomic<bool> failed{false};
   std::exception_ptr error;
   std::mutex error_mutex;
@@ -157,19 +159,19 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
         failed = true;
+        done.Stop();
         return;
       }
-      done.fetch_add(count);
+      done.Add(count);
     }
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   auto elapsed = [&]() { return std::chrono::duration<double>(Clock::now() - start).count(); };
   if (progress) {
-    while (done.load() < R && !failed.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(250));
-      progress({done.load(), R, elapsed()});
-    }
+    // Woken when the run is over: a plain sleep of 250 ms between checks made every run with
+    // progress last a multiple of 250 ms (`halfcar simulate` of 8 or 16 x 100 s: 0.25 s).
+    done.Wait(std::chrono::milliseconds(250), [&](int n) { progress({n, R, elapsed()}); });
   }
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
@@ -207,7 +209,7 @@ class RealizationSink final : public TaskSink {
   RealizationSink(Eigen::MatrixXd& mean_squares, Eigen::MatrixXd& ride,
                   std::vector<TaskOutcome>& failures, SeriesSampling& sampling,
                   const std::vector<int>& indices, const MonteCarloOptions& options,
-                  std::atomic<int>& done)
+                  Countdown& done)
       : mean_squares_(mean_squares), ride_(ride), failures_(failures), sampling_(sampling),
         indices_(indices), options_(options), done_(done) {}
 
@@ -234,7 +236,7 @@ class RealizationSink final : public TaskSink {
       }
       failures_[static_cast<size_t>(first)] = std::move(outcome);
     }
-    done_ += count;
+    done_.Add(count);
   }
 
  private:
@@ -244,7 +246,7 @@ class RealizationSink final : public TaskSink {
   SeriesSampling& sampling_;
   const std::vector<int>& indices_;
   const MonteCarloOptions& options_;
-  std::atomic<int>& done_;
+  Countdown& done_;
 };
 
 }  // namespace
@@ -296,7 +298,7 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   result.ride_samples.resize(R, columns.count());
   SeriesSampling sampling = SeriesSampling::kAuto;
   std::vector<TaskOutcome> failures(static_cast<size_t>(R));
-  std::atomic<int> done{0};
+  Countdown done(R);
 
   // Realization 0 with histories runs here, next to the batch of the others.
   std::vector<int> indices;  // first realization of each task
@@ -315,7 +317,7 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
       } catch (...) {
         first_error = std::current_exception();
       }
-      ++done;
+      done.Add(1);
     });
   }
   RealizationSink sink(result.mean_squares, result.ride_samples, failures, sampling, indices,
@@ -326,15 +328,13 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
       executor.Run(tasks, sink);
     } catch (...) {
       batch_error = std::current_exception();
+      done.Stop();  // its realizations will not all be delivered
     }
   });
   auto elapsed = [&]() { return std::chrono::duration<double>(Clock::now() - start).count(); };
   if (progress) {
-    // The batch ends when every realization has been delivered.
-    while (done.load() < R) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(250));
-      progress({done.load(), R, elapsed()});
-    }
+    // The batch ends when every realization has been delivered (or the executor failed).
+    done.Wait(std::chrono::milliseconds(250), [&](int n) { progress({n, R, elapsed()}); });
   }
   batch.join();
   if (first_thread.joinable()) first_thread.join();

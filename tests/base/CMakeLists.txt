@@ -1,6 +1,7 @@
 halfcar_add_test(parallel_for_test)
 halfcar_add_test(number_rule_test)
 halfcar_add_test(task_executor_test)
+halfcar_add_test(countdown_test)
 halfcar_add_test(errors_test)
 halfcar_add_test(plugin_loader_test)
 target_compile_definitions(plugin_loader_test PRIVATE
