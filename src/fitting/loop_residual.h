@@ -27,10 +27,15 @@ inline double ScalarPart(double x) { return x; }
 template <typename T, int N>
 double ScalarPart(const ceres::Jet<T, N>& x) { return x.a; }
 
-// a^n for a > 0: by multiplication for n = 1, 2, 3, 4 (the grid initializer's shapes and the
-// usual fixed exponents; exact to rounding, where exp(n ln a) carries the error of ln a times
-// n), else exp(n ln a). The log and exp were a quarter of a fit.
-// `log_a` = ln a, used only for n other than 1, 2, 3, 4 (the Jet overload below has it anyway).
+// Exponents whose power is taken by multiplication: the grid initializer's shapes and the
+// usual fixed exponents.
+inline bool IsSmallIntegralExponent(double n) {
+  return n == 1.0 || n == 2.0 || n == 3.0 || n == 4.0;
+}
+
+// a^n for a > 0: by multiplication for n = 1, 2, 3, 4 (exact to rounding, where exp(n ln a)
+// carries the error of ln a times n), else exp(n ln a); `log_a` = ln a is used only then (the
+// Jet overload below has it anyway). The log and exp were a quarter of a fit.
 inline double BoucWenPower(double a, double n, double log_a) {
   if (n == 1.0) return a;
   if (n == 2.0) return a * a;
@@ -42,8 +47,7 @@ inline double BoucWenPower(double a, double n, double log_a) {
   return std::exp(n * log_a);
 }
 inline double BoucWenPower(double a, double n) {
-  const bool integral = n == 1.0 || n == 2.0 || n == 3.0 || n == 4.0;
-  return BoucWenPower(a, n, integral ? 0.0 : std::log(a));
+  return BoucWenPower(a, n, IsSmallIntegralExponent(n) ? 0.0 : std::log(a));
 }
 
 // dz/dt of the smoothed Bouc–Wen law (see file comment); eps2 = eps^2.

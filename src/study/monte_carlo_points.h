@@ -33,8 +33,8 @@ struct MonteCarloPoints {
 
 // Simulates (or takes from `store`) every point of spec.monte_carlo: the missing ones as one
 // batch on `executor` (running MakeStudyTaskFunction; null: on this process's threads, the
-// Monte Carlo block's `threads`), each stored as it completes. With `want_road_psd` realization 0 of the first
-// point is simulated again for its histories. Throws SolverError if a simulation diverges
+// Monte Carlo block's `threads`), each stored as it completes. With `want_road_psd`
+// realization 0 of the first point is simulated again for its histories. Throws SolverError if a simulation diverges
 // (the first such point's error, in point order).
 MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& store,
                                      bool want_road_psd, bool progress,
