@@ -7,13 +7,16 @@ startup: the median wall time of N runs (default 15) of each command, one after 
     drift falls on both alike; the table then gives both medians and their ratio.
 study: `halfcar run studies/seed_paper.json` (what scripts/main.sh runs after the build), the
     median of --study-runs whole runs (default 3), alternately with --against if given.
+fit: `halfcar fit studies/fit_example.json` (3 loops x 2,000 samples, 2 starts), the median of
+    --fit-runs whole runs (default 10) with the default SVG figures, with `--plot-format png` and
+    with `--no-plots`, the three run alternately (and each also by --against if given).
 memory: the peak resident set (ru_maxrss of the finished child) of one evaluate, a Monte Carlo
     of 200 realizations x 100 s and of 20 x 100 s (statistics are streamed, so memory must not
     grow with realizations), and sweeps of 2,000 and 10,000 designs (their outputs go to the
     store, not to memory).
 
-Usage: /usr/bin/python3 bench/process_bench.py [startup|study|memory|all] [--build build]
-           [--runs 15] [--study-runs 3] [--against OTHER_HALFCAR]
+Usage: /usr/bin/python3 bench/process_bench.py [startup|study|fit|memory|all] [--build build]
+           [--runs 15] [--study-runs 3] [--fit-runs 10] [--against OTHER_HALFCAR]
 """
 import argparse
 import json
@@ -93,6 +96,36 @@ def study(halfcar, against, runs, scratch):
     print(line)
 
 
+def fit(halfcar, against, runs, scratch):
+    spec = str(ROOT / "studies" / "fit_example.json")
+    variants = {"SVG figures (default)": [], "`--plot-format png`": ["--plot-format", "png"],
+                "`--no-plots`": ["--no-plots"]}
+    exes = {"this": halfcar}
+    if against:
+        exes["against"] = against
+    times = {(name, which): [] for name in variants for which in exes}
+    for _ in range(runs):
+        for name, extra in variants.items():
+            for which, exe in exes.items():
+                if which == "against" and extra[:1] == ["--plot-format"]:
+                    continue  # an older halfcar may not have the option
+                out = scratch / f"fit_{which}" / "fit.json"
+                shutil.rmtree(out.parent, ignore_errors=True)
+                times[(name, which)].append(run([exe, "fit", spec, "-o", str(out)] + extra, scratch)[0])
+    print(f"`halfcar fit studies/fit_example.json`: median (range) of {runs} whole processes [s]")
+    print("| figures | this |" + (" against | ratio |" if against else ""))
+    print("|---|---|" + ("---|---|" if against else ""))
+    for name in variants:
+        t = times[(name, "this")]
+        line = f"| {name} | {statistics.median(t):.3f} ({min(t):.3f}-{max(t):.3f}) |"
+        o = times.get((name, "against"))
+        if o:
+            line += f" {statistics.median(o):.3f} | {statistics.median(o) / statistics.median(t):.2f} |"
+        elif against:
+            line += " | |"
+        print(line)
+
+
 def memory(halfcar, scratch):
     seed = json.loads((ROOT / "studies" / "seed_vehicle.json").read_text())
 
@@ -130,10 +163,11 @@ def memory(halfcar, scratch):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("what", nargs="?", default="all",
-                        choices=["startup", "study", "memory", "all"])
+                        choices=["startup", "study", "fit", "memory", "all"])
     parser.add_argument("--build", default=str(ROOT / "build"))
     parser.add_argument("--runs", type=int, default=15)
     parser.add_argument("--study-runs", type=int, default=3)
+    parser.add_argument("--fit-runs", type=int, default=10)
     parser.add_argument("--against", help="another halfcar executable, run alternately")
     args = parser.parse_args()
     halfcar = str(pathlib.Path(args.build) / "src" / "halfcar")
@@ -145,6 +179,8 @@ def main():
             startup(halfcar, args.against, args.runs, scratch)
         if args.what in ("study", "all"):
             study(halfcar, args.against, args.study_runs, scratch)
+        if args.what in ("fit", "all"):
+            fit(halfcar, args.against, args.fit_runs, scratch)
         if args.what in ("memory", "all"):
             memory(halfcar, scratch)
     finally:

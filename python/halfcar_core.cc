@@ -319,12 +319,18 @@ py::object Simulate(const py::object& spec, const std::optional<std::string>& fi
 
 py::object Fit(const py::object& spec, const std::optional<std::string>& file,
                const std::optional<std::string>& base_dir,
-               const std::optional<std::string>& plot_dir) {
+               const std::optional<std::string>& plot_dir, const std::string& plot_format) {
   SpecInput in = TakeSpec(spec, file, base_dir);
+  const std::optional<FigureFormat> format = FigureFormatFromName(plot_format);
+  if (!format) {
+    throw py::value_error("plot_format: \"" + plot_format +
+                          "\" is not allowed (expected \"svg\" or \"png\")");
+  }
   FitRun run;
   {
     py::gil_scoped_release release;
     FitPlotOptions plots;
+    plots.format = *format;
     if (plot_dir) {
       plots.draw = true;
       plots.dir = *plot_dir;
@@ -403,7 +409,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("evaluate", &Evaluate, spec, file, base_dir,
         py::arg("gradient") = std::vector<std::string>{});
   m.def("simulate", &Simulate, spec, file, base_dir, py::arg("histories") = false);
-  m.def("fit", &Fit, spec, file, base_dir, py::arg("plot_dir") = py::none());
+  m.def("fit", &Fit, spec, file, base_dir, py::arg("plot_dir") = py::none(),
+        py::arg("plot_format") = "svg");
   m.def("run_study", &RunStudyDocument, py::arg("study"), file, base_dir, py::arg("out_dir"),
         py::arg("threads") = 0, py::arg("progress") = true, py::arg("plots") = false);
   m.def("load_spec", &LoadSpec, py::arg("file"));

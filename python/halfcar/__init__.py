@@ -248,15 +248,16 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, base_dir
     return _read_results(out, out)
 
 
-def fit(fit_spec, *, plot_dir=None, base_dir=None):
+def fit(fit_spec, *, plot_dir=None, plot_format="svg", base_dir=None):
     """Fit Bouc-Wen spring parameters to measured force-displacement loops: ``halfcar fit``.
 
     fit_spec: a fit spec as a dict or the path of its JSON file: ``loops`` (CSV files with
         their time, displacement and force columns), optional ``fixed``, ``initial``,
         ``bounds``, ``loss``, ``starts``, ``max_iterations``. Format: docs/fitting.md; example:
         studies/fit_example.json.
-    plot_dir: draw fit_loop<i>.png (measured against fitted loop) into this directory; the
+    plot_dir: draw fit_loop<i>.svg (measured against fitted loop) into this directory; the
         document names the files as written. None: no plots.
+    plot_format: "svg" (vector, the default) or "png", like ``halfcar fit --plot-format``.
     base_dir: the directory relative loop files resolve against; default: the fit spec's
         directory, or the current directory for a dict.
 
@@ -265,10 +266,13 @@ def fit(fit_spec, *, plot_dir=None, base_dir=None):
     spec takes with ``"from_fit"``). The fit's warnings are also issued as UserWarning.
     Raises SpecError (bad spec, bad CSV: file:line:column) or SolverError (no finite start).
     """
+    if plot_format not in ("svg", "png"):
+        raise ValueError(f"plot_format: {plot_format!r} is not allowed (expected \"svg\" or "
+                         "\"png\")")
     document, file, base = _route(fit_spec, base_dir)
     if plot_dir is not None:
         plot_dir = os.fsdecode(os.fspath(plot_dir))
-    result, messages = _core.fit(document, file, base, plot_dir)
+    result, messages = _core.fit(document, file, base, plot_dir, plot_format)
     for message in messages:
         _warnings.warn("halfcar fit: " + message, UserWarning, stacklevel=2)
     return result

@@ -1,4 +1,5 @@
-// halfcar fit FIT.json [-o FILE] [--plot-dir DIR]: Bouc–Wen parameters from measured loops.
+// halfcar fit FIT.json [-o FILE] [--plot-dir DIR] [--plot-format svg|png]: Bouc–Wen parameters
+// from measured loops.
 #include <filesystem>
 #include <iostream>
 
@@ -15,6 +16,7 @@ struct FitArguments {
   std::string spec_file;
   std::string output;
   std::string plot_dir;
+  std::string plot_format = "svg";
   bool no_plots = false;
 };
 
@@ -26,6 +28,7 @@ int RunFit(const FitArguments& args) {
   plots.draw = !args.no_plots && !(args.output.empty() && args.plot_dir.empty());
   plots.dir = args.plot_dir.empty() ? fs::path(args.output).parent_path().string() : args.plot_dir;
   plots.stem = args.output.empty() ? "fit" : fs::path(args.output).stem().string();
+  plots.format = *FigureFormatFromName(args.plot_format);  // checked by the option
   if (!args.output.empty()) plots.relative_to = fs::path(args.output).parent_path().string();
   const std::string base_dir = fs::path(args.spec_file).parent_path().string();
   const FitRun run = FitDocument(ReadJsonFile(args.spec_file), base_dir, plots);
@@ -45,6 +48,9 @@ Command RegisterFitCommand(CLI::App& parent) {
   app->add_option("-o,--output", args->output, "result JSON file (default: stdout)");
   app->add_option("--plot-dir", args->plot_dir,
                   "directory for the loop plots (default: next to the result file)");
+  app->add_option("--plot-format", args->plot_format,
+                  "loop plot file format: svg (vector, the default) or png")
+      ->check(CLI::IsMember({"svg", "png"}));
   app->add_flag("--no-plots", args->no_plots, "do not draw the loop plots");
   return {app, [args] { return RunFit(*args); }};
 }

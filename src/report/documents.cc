@@ -75,26 +75,28 @@ FitRun FitDocument(const nlohmann::json& spec_json, const std::string& base_dir,
     // One gnuplot process per loop, all at once (a thread each only waits for its process):
     // drawing them one after the other was a third of a fit's wall time, and two at a time
     // left a core idle while the last one drew. Outcomes are taken in loop order.
+    const auto figure = [&](size_t l) {
+      return fs::path(plots.dir) / (plots.stem + "_loop" + std::to_string(l + 1) + "." +
+                                    FileExtension(plots.format));
+    };
     std::vector<PlotOutcome> outcomes(loops.size());
     const int processes = static_cast<int>(std::min<size_t>(loops.size(), 8));
     ParallelFor(static_cast<long>(loops.size()), processes, [&](long i) {
       const size_t l = static_cast<size_t>(i);
-      const fs::path png =
-          fs::path(plots.dir) / (plots.stem + "_loop" + std::to_string(l + 1) + ".png");
-      outcomes[l] = WriteLoopPlot(loops[l], result.model_force[l], png.string(),
-                                  "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file);
+      outcomes[l] = WriteLoopPlot(loops[l], result.model_force[l], figure(l).string(),
+                                  "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file,
+                                  plots.format);
     });
     for (size_t l = 0; l < loops.size(); ++l) {
       const PlotOutcome& outcome = outcomes[l];
-      const fs::path png =
-          fs::path(plots.dir) / (plots.stem + "_loop" + std::to_string(l + 1) + ".png");
+      const fs::path file = figure(l);
       if (!outcome.written) {
         plot_warnings.push_back(outcome.message);
       } else if (plots.relative_to) {
         plot_files[l] =
-            fs::relative(png, plots.relative_to->empty() ? "." : *plots.relative_to).string();
+            fs::relative(file, plots.relative_to->empty() ? "." : *plots.relative_to).string();
       } else {
-        plot_files[l] = png.string();
+        plot_files[l] = file.string();
       }
     }
   }

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "report/gnuplot.h"
 #include "simulation/design_simulation.h"
 #include "spec/design_spec.h"
 
@@ -43,13 +44,14 @@ SimulationRun SimulateDocument(const SimulationSpec& parsed, const nlohmann::jso
                                bool histories,
                                const MonteCarloProgressCallback& progress = nullptr);
 
-// Whether and where `fit` draws its loop plots: <dir>/<stem>_loop<i>.png (dir "" is the
-// current directory), named in the document relative to `relative_to` ("" the current
+// Whether, where and how `fit` draws its loop plots: <dir>/<stem>_loop<i>.svg (or .png; dir ""
+// is the current directory), named in the document relative to `relative_to` ("" the current
 // directory), or as written when that is unset.
 struct FitPlotOptions {
   bool draw = false;
   std::string dir;
   std::string stem = "fit";
+  FigureFormat format = FigureFormat::kSvg;
   std::optional<std::string> relative_to;
 };
 

@@ -32,6 +32,26 @@ const char* GnuplotPngTerminalLine() {
          "{ set terminal pngcairo size 900,650 font ',11' } else { set terminal png size 900,650 }";
 }
 
+const char* GnuplotTerminalLine(FigureFormat format) {
+  switch (format) {
+    case FigureFormat::kSvg:
+      // A white background like the PNG figures', not the viewer's (dark themes hide the axes).
+      return "set terminal svg size 900,650 font ',11' background rgb 'white'";
+    case FigureFormat::kPng: break;
+  }
+  return GnuplotPngTerminalLine();
+}
+
+const char* FileExtension(FigureFormat format) {
+  return format == FigureFormat::kSvg ? "svg" : "png";
+}
+
+std::optional<FigureFormat> FigureFormatFromName(const std::string& name) {
+  if (name == "png") return FigureFormat::kPng;
+  if (name == "svg") return FigureFormat::kSvg;
+  return std::nullopt;
+}
+
 std::string GnuplotQuote(const std::string& text) {
   std::string out = "'";
   for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);

@@ -1,6 +1,7 @@
 #pragma once
-// Running gnuplot for the PNG figures of fits and studies. A missing or failing gnuplot is
+// Running gnuplot for the figures of fits and studies. A missing or failing gnuplot is
 // reported in the outcome, never thrown: the CSV or fit result it illustrates stands.
+#include <optional>
 #include <string>
 
 namespace halfcar {
@@ -10,18 +11,28 @@ struct PlotOutcome {
   std::string message;  // why not, when not written
 };
 
+// The file format of a figure. PNG is a raster image; SVG is vector graphics, which keeps
+// thousands of measured points sharp when zoomed and which gnuplot writes about 3x faster
+// (no rasterizing or zlib compression of a 900 x 650 image).
+enum class FigureFormat { kPng, kSvg };
+const char* FileExtension(FigureFormat format);  // "png", "svg"
+std::optional<FigureFormat> FigureFormatFromName(const std::string& name);  // "png", "svg"
+
 // Whether `gnuplot` is on PATH (checked on every call, in this process: PATH may change).
 bool GnuplotAvailable();
 // The script line that selects the PNG terminal: pngcairo (anti-aliased) where this gnuplot
 // has it, else the libgd "png" terminal. Decided by gnuplot itself when it runs the script,
 // so no gnuplot process is started only to ask (that probe was 0.1 s of every `halfcar fit`).
 const char* GnuplotPngTerminalLine();
+// The script line that selects `format`'s terminal at the figures' size (900 x 650).
+const char* GnuplotTerminalLine(FigureFormat format);
 // 'text' for a gnuplot string literal, and for a POSIX shell word.
 std::string GnuplotQuote(const std::string& text);
 std::string ShellQuote(const std::string& text);
 
 // Runs gnuplot on `script_file` from `working_dir`; the script must draw into `partial_png`,
-// which is renamed to `png` on success so that no half-written image ever has the final name.
+// which is renamed to `png` on success so that no half-written image ever has the final name
+// (the names say png; any format's figure is run the same way).
 PlotOutcome RunGnuplot(const std::string& script_file, const std::string& working_dir,
                        const std::string& partial_png, const std::string& png);
 

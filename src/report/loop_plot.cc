@@ -12,14 +12,15 @@ namespace halfcar {
 namespace fs = std::filesystem;
 
 PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model_force,
-                          const std::string& png_file, const std::string& title) {
-  if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + png_file};
+                          const std::string& file, const std::string& title,
+                          FigureFormat format) {
+  if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + file};
   static std::atomic<int> counter{0};  // plots may be drawn side by side
   const fs::path temp_dir = fs::temp_directory_path();
   const std::string tag = "halfcar_fit_" + std::to_string(getpid()) + "_" + std::to_string(counter++);
   const fs::path data = temp_dir / (tag + ".dat");
   const fs::path script = temp_dir / (tag + ".gp");
-  const std::string partial = png_file + ".partial.png";
+  const std::string partial = file + ".partial." + FileExtension(format);
   {
     std::ofstream out(data);
     out.precision(10);
@@ -29,7 +30,7 @@ PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model
   }
   {
     std::ofstream out(script);
-    out << GnuplotPngTerminalLine() << "\n"
+    out << GnuplotTerminalLine(format) << "\n"
         << "set output " << GnuplotQuote(partial) << "\n"
         << "set title " << GnuplotQuote(title) << " noenhanced\n"
         << "set xlabel 'displacement x [mm]'\nset ylabel 'force F [N]'\nset grid\n"
@@ -38,7 +39,7 @@ PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model
         << " using 1:2 with points pt 7 ps 0.3 lc rgb '#7f7f7f' title 'measured', \\\n"
         << "     '' using 1:3 with lines lw 2 lc rgb '#d62728' title 'fitted'\n";
   }
-  const PlotOutcome outcome = RunGnuplot(script.string(), "", partial, png_file);
+  const PlotOutcome outcome = RunGnuplot(script.string(), "", partial, file);
   std::error_code ec;
   fs::remove(data, ec);
   fs::remove(script, ec);

@@ -1,5 +1,5 @@
 #pragma once
-// PNG plot of measured against fitted force–displacement loops, drawn by gnuplot.
+// Figure (SVG or PNG) of measured against fitted force–displacement loops, drawn by gnuplot.
 #include <string>
 #include <vector>
 
@@ -10,9 +10,10 @@ namespace halfcar {
 
 using PlotOutcome = PlotOutcome;
 
-// Writes `png_file` (via a temporary name, so no partial image remains). A missing or
+// Writes `file` in `format` (via a temporary name, so no partial image remains). A missing or
 // failing gnuplot is reported in the outcome, never thrown: the fit itself stands.
 PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model_force,
-                          const std::string& png_file, const std::string& title);
+                          const std::string& file, const std::string& title,
+                          FigureFormat format);
 
 }  // namespace halfcar

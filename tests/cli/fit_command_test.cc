@@ -60,8 +60,35 @@ TEST(FitCommand, WritesResultWithAllBlocksAndPlots) {
   EXPECT_EQ(j["bouc_wen"]["gamma"], j["parameters"]["gamma"]);
   EXPECT_EQ(j["correlation"]["matrix"].size(), j["correlation"]["parameters"].size());
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-    ASSERT_TRUE(j["loops"][0]["plot"].is_string());
-    EXPECT_TRUE(fs::exists(dir / "out" / j["loops"][0]["plot"].get<std::string>()));
+    for (int l = 0; l < 2; ++l) {
+      const std::string svg = "fit_loop" + std::to_string(l + 1) + ".svg";
+      EXPECT_EQ(j["loops"][l]["plot"], svg);  // SVG by default, relative to the result file
+      EXPECT_TRUE(fs::exists(dir / "out" / svg)) << svg;
+    }
+  }
+}
+
+// --plot-format png draws PNG figures (the same loops, named .png); a format that is neither
+// is bad usage: exit 2, one line naming the option, the value and what is allowed, no result.
+TEST(FitCommand, PlotFormatPngOrSvgOnly) {
+  const fs::path dir = MakeFitDir("fit_cli_format");
+  const std::string spec = (dir / "FIT.json").string();
+  const auto bad = testing::Run("fit " + spec + " --plot-format gif -o " + (dir / "bad.json").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_EQ(bad.output, "halfcar: error: --plot-format: gif not in {svg,png}\n");
+  EXPECT_FALSE(fs::exists(dir / "bad.json"));
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  const auto r = testing::Run("fit " + spec + " --plot-format png -o " + (dir / "png" / "fit.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "png" / "fit.json"));
+  for (int l = 0; l < 2; ++l) {
+    const std::string png = "fit_loop" + std::to_string(l + 1) + ".png";
+    EXPECT_EQ(j["loops"][l]["plot"], png);
+    std::ifstream in(dir / "png" / png, std::ios::binary);
+    char magic[4] = {};
+    in.read(magic, 4);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
+    EXPECT_FALSE(fs::exists(dir / "png" / ("fit_loop" + std::to_string(l + 1) + ".svg")));
   }
 }
 
@@ -85,7 +112,7 @@ TEST(FitCommand, BadCsvIsExitTwoWithLocationAndNoOutput) {
     EXPECT_NE(r.output.find(b.where), std::string::npos) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_FALSE(fs::exists(out));
-    EXPECT_FALSE(fs::exists(dir / "bad_loop1.png"));
+    EXPECT_FALSE(fs::exists(dir / "bad_loop1.svg"));
   }
   // Too short to be a loop.
   std::ofstream(dir / "data" / "loop0.csv") << "time,stroke,load\n0,0,0\n1,1,1\n2,0,0\n";

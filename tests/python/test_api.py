@@ -4,6 +4,7 @@ import json
 import math
 import os
 import pathlib
+import xml.etree.ElementTree
 
 import numpy as np
 import pytest
@@ -199,8 +200,18 @@ def test_fit_is_the_cli_document(cli, tmp_path):
     plots = tuple(f"/loops/{i}/plot" for i in range(3))
     assert_same(plotted, expected, skip=timing + plots + ("/warnings", "/correlation/matrix"))
     for i in range(3):
-        png = tmp_path / f"fit_loop{i + 1}.png"
-        assert plotted["loops"][i]["plot"] == str(png) and png.stat().st_size > 0
+        svg = tmp_path / f"fit_loop{i + 1}.svg"
+        assert plotted["loops"][i]["plot"] == str(svg)
+        root = xml.etree.ElementTree.parse(svg).getroot()  # a whole, well-formed document
+        assert root.tag == "{http://www.w3.org/2000/svg}svg"
+    as_png = halfcar.fit(loaded, base_dir=STUDIES, plot_dir=tmp_path / "png", plot_format="png")
+    assert_same(as_png, plotted, skip=timing + plots + ("/warnings", "/correlation/matrix"))
+    for i in range(3):
+        png = tmp_path / "png" / f"fit_loop{i + 1}.png"
+        assert as_png["loops"][i]["plot"] == str(png)
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(ValueError, match=r"plot_format: 'gif' is not allowed"):
+        halfcar.fit(loaded, base_dir=STUDIES, plot_dir=tmp_path, plot_format="gif")
 
 
 def test_load_spec_merges_base_like_the_cli(cli, tmp_path):

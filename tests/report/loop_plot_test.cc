@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <cmath>
 
@@ -29,7 +30,7 @@ TEST(LoopPlot, WritesPngOrExplainsWhyNot) {
   const LoopData l = Tiny();
   const std::string png = (dir / "loop.png").string();
   fs::remove(png);
-  const PlotOutcome o = WriteLoopPlot(l, l.force, png, "it's a test");
+  const PlotOutcome o = WriteLoopPlot(l, l.force, png, "it's a test", FigureFormat::kPng);
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     EXPECT_FALSE(o.written);
     EXPECT_NE(o.message.find("gnuplot"), std::string::npos);
@@ -43,12 +44,36 @@ TEST(LoopPlot, WritesPngOrExplainsWhyNot) {
   EXPECT_FALSE(fs::exists(png + ".partial.png"));
 }
 
+// The default format: a whole SVG document (its closing tag written), axes with their units,
+// the title as given, both series, and no temporary file left.
+TEST(LoopPlot, WritesSvgWithUnitsOnTheAxes) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  const fs::path dir = fs::temp_directory_path() / "halfcar_loop_plot_test";
+  fs::create_directories(dir);
+  const LoopData l = Tiny();
+  const std::string svg = (dir / "loop.svg").string();
+  fs::remove(svg);
+  const PlotOutcome o = WriteLoopPlot(l, l.force, svg, "loop 1: rig_a.csv", FigureFormat::kSvg);
+  ASSERT_TRUE(o.written) << o.message;
+  std::ifstream in(svg);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.rfind("<?xml", 0), 0u);
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  EXPECT_NE(text.find("</svg>"), std::string::npos);
+  for (const char* label : {"displacement x [mm]", "force F [N]", "loop 1: rig_a.csv", "measured",
+                            "fitted"}) {
+    EXPECT_NE(text.find(label), std::string::npos) << label;
+  }
+  EXPECT_FALSE(fs::exists(svg + ".partial.svg"));
+}
+
 TEST(LoopPlot, MissingGnuplotIsAWarningNotACrash) {
   const char* old_path = std::getenv("PATH");
   const std::string saved = old_path ? old_path : "";
   setenv("PATH", "/nonexistent", 1);
   const LoopData l = Tiny();
-  const PlotOutcome o = WriteLoopPlot(l, l.force, (fs::temp_directory_path() / "never.png").string(), "x");
+  const PlotOutcome o = WriteLoopPlot(l, l.force, (fs::temp_directory_path() / "never.svg").string(), "x",
+                                      FigureFormat::kSvg);
   setenv("PATH", saved.c_str(), 1);
   EXPECT_FALSE(o.written);
   EXPECT_NE(o.message.find("gnuplot not found"), std::string::npos) << o.message;
