@@ -180,16 +180,21 @@ Eigen::MatrixXd SamplePhasor(const SpectralSeries& s, double t0, double h, Eigen
 }
 
 // Y(j) = sum_q T_q(tau_j) g_q(idx + j) for consecutive samples, the Chebyshev polynomials by
-// T_{q+1} = 2 tau T_q - T_{q-1} (T_0 = 1, T_1 = tau), into re and im. SumOrdersLanes: eight
+// T_{q+1} = 2 tau T_q - T_{q-1} (T_0 = 1, T_1 = tau), into re and im. SumOrdersLanes: four
 // samples, two to a Lanes with their real and imaginary parts side by side as g holds them
 // (tau and T_q repeated in each pair of lanes); SumOrdersOne: one sample. The same operations
-// in the same order either way.
+// in the same order either way. Four samples, not eight: with two pairs, eight samples' sums,
+// Chebyshev values and their factors need about 20 vector registers of AVX2's 16, and the
+// spills to the stack made a realization's inputs 12 % slower (bench/simulate_bench
+// BM_InputsOnly100s, 6.4-7.1 against 7.2-7.8 ms in alternating runs, 2026-12-17).
+constexpr int kSumVectors = 2;                 // Lanes per pair in SumOrdersLanes
+constexpr int kSumSamples = 2 * kSumVectors;   // samples per call
 template <int kPairs>
 HALFCAR_LANES_INLINE void SumOrdersLanes(const InverseFft& fft, Eigen::Index pairs,
                                          Eigen::Index pair, int order, long idx,
                                          const double* tau, double (*re)[8], double (*im)[8]) {
   // Pairs p = pair .. pair + kPairs - 1 share the Chebyshev values of the same samples.
-  constexpr int kVectors = 4;
+  constexpr int kVectors = kSumVectors;
   Lanes t_q[kVectors], t_previous[kVectors], sum[kPairs][kVectors], tau2[kVectors], two_tau[kVectors];
   for (int v = 0; v < kVectors; ++v) {
     t_q[v] = Broadcast(1.0);
@@ -294,13 +299,13 @@ HALFCAR_LANES_INLINE void SumBlock(const BlockSum& b) {
         const long j_lo = std::max(base + i0, 0L), j_hi = std::min<long>(base + i1, b.len);
         const long k = k0 + (j_lo - base - i0);
         long i = 0;
-        for (; j_lo + i + 8 <= j_hi; i += 8) {
+        for (; j_lo + i + kSumSamples <= j_hi; i += kSumSamples) {
           if (group == 2) {
             SumOrdersLanes<2>(*b.fft, b.pairs, pair, b.order, k + i, b.tau + j_lo + i, re, im);
           } else {
             SumOrdersLanes<1>(*b.fft, b.pairs, pair, b.order, k + i, b.tau + j_lo + i, re, im);
           }
-          for (int p = 0; p < group; ++p) store(pair + p, j_lo + i, k + i, sign, re[p], im[p], 8);
+          for (int p = 0; p < group; ++p) store(pair + p, j_lo + i, k + i, sign, re[p], im[p], kSumSamples);
         }
         for (; j_lo + i < j_hi; ++i) {
           for (int p = 0; p < group; ++p) {
