@@ -8,8 +8,10 @@ startup: the median wall time of N runs (default 15) of each command, one after 
 study: `halfcar run studies/seed_paper.json` (what scripts/main.sh runs after the build), the
     median of --study-runs whole runs (default 3), alternately with --against if given.
 fit: `halfcar fit studies/fit_example.json` (3 loops x 2,000 samples, 2 starts), the median of
-    --fit-runs whole runs (default 10) with the default SVG figures, with `--plot-format png` and
-    with `--no-plots`, the three run alternately (and each also by --against if given).
+    --fit-runs whole runs (default 10) with the default figures (SVG), with `--plot-format png`
+    and with `--no-plots`, the three run alternately, and each also by --against if given (its
+    default figures are what that build draws by default: PNG before SVG became the default;
+    `--plot-format png` only if it has the option). Every run must have drawn its figures.
 memory: the peak resident set (ru_maxrss of the finished child) of one evaluate, a Monte Carlo
     of 200 realizations x 100 s and of 20 x 100 s (statistics are streamed, so memory must not
     grow with realizations), and sweeps of 2,000 and 10,000 designs (their outputs go to the
@@ -98,20 +100,30 @@ def study(halfcar, against, runs, scratch):
 
 def fit(halfcar, against, runs, scratch):
     spec = str(ROOT / "studies" / "fit_example.json")
-    variants = {"SVG figures (default)": [], "`--plot-format png`": ["--plot-format", "png"],
+    variants = {"default figures": [], "`--plot-format png`": ["--plot-format", "png"],
                 "`--no-plots`": ["--no-plots"]}
     exes = {"this": halfcar}
     if against:
         exes["against"] = against
+
+    def has_format_option(exe):
+        help_text = subprocess.run([exe, "fit", "--help"], capture_output=True, text=True).stdout
+        return "--plot-format" in help_text
+
+    formats = {which: has_format_option(exe) for which, exe in exes.items()}
     times = {(name, which): [] for name in variants for which in exes}
     for _ in range(runs):
         for name, extra in variants.items():
             for which, exe in exes.items():
-                if which == "against" and extra[:1] == ["--plot-format"]:
-                    continue  # an older halfcar may not have the option
+                if extra[:1] == ["--plot-format"] and not formats[which]:
+                    continue
                 out = scratch / f"fit_{which}" / "fit.json"
                 shutil.rmtree(out.parent, ignore_errors=True)
                 times[(name, which)].append(run([exe, "fit", spec, "-o", str(out)] + extra, scratch)[0])
+                drawn = sorted(p.name for p in out.parent.glob("fit_loop1.*"))
+                if (extra != ["--no-plots"]) != bool(drawn):
+                    raise SystemExit(f"{exe} fit {' '.join(extra)}: figures {drawn or 'missing'} "
+                                     "(is gnuplot installed?)")
     print(f"`halfcar fit studies/fit_example.json`: median (range) of {runs} whole processes [s]")
     print("| figures | this |" + (" against | ratio |" if against else ""))
     print("|---|---|" + ("---|---|" if against else ""))

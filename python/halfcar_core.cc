@@ -323,8 +323,8 @@ py::object Fit(const py::object& spec, const std::optional<std::string>& file,
   SpecInput in = TakeSpec(spec, file, base_dir);
   const std::optional<FigureFormat> format = FigureFormatFromName(plot_format);
   if (!format) {
-    throw py::value_error("plot_format: \"" + plot_format +
-                          "\" is not allowed (expected \"svg\" or \"png\")");
+    throw py::value_error("plot_format: '" + plot_format +
+                          "' is not allowed (expected \"svg\" or \"png\")");
   }
   FitRun run;
   {

@@ -255,8 +255,8 @@ def fit(fit_spec, *, plot_dir=None, plot_format="svg", base_dir=None):
         their time, displacement and force columns), optional ``fixed``, ``initial``,
         ``bounds``, ``loss``, ``starts``, ``max_iterations``. Format: docs/fitting.md; example:
         studies/fit_example.json.
-    plot_dir: draw fit_loop<i>.svg (measured against fitted loop) into this directory; the
-        document names the files as written. None: no plots.
+    plot_dir: draw fit_loop<i>.svg (.png with plot_format="png"; measured against fitted
+        loop) into this directory; the document names the files as written. None: no plots.
     plot_format: "svg" (vector, the default) or "png", like ``halfcar fit --plot-format``.
     base_dir: the directory relative loop files resolve against; default: the fit spec's
         directory, or the current directory for a dict.
@@ -264,7 +264,8 @@ def fit(fit_spec, *, plot_dir=None, plot_format="svg", base_dir=None):
     Returns the fit result document as a dict (parameters with standard errors and
     correlation, fit quality, solver summary, and ``suspension``/``bouc_wen`` blocks a design
     spec takes with ``"from_fit"``). The fit's warnings are also issued as UserWarning.
-    Raises SpecError (bad spec, bad CSV: file:line:column) or SolverError (no finite start).
+    Raises SpecError (bad spec, bad CSV: file:line:column), SolverError (no finite start) or
+    ValueError (plot_format neither "svg" nor "png").
     """
     if plot_format not in ("svg", "png"):
         raise ValueError(f"plot_format: {plot_format!r} is not allowed (expected \"svg\" or "

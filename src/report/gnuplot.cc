@@ -65,20 +65,20 @@ std::string ShellQuote(const std::string& text) {
 }
 
 PlotOutcome RunGnuplot(const std::string& script_file, const std::string& working_dir,
-                       const std::string& partial_png, const std::string& png) {
-  if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + png};
+                       const std::string& partial_file, const std::string& file) {
+  if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + file};
   const std::string command = "cd " + ShellQuote(working_dir.empty() ? "." : working_dir) +
                               " && gnuplot " + ShellQuote(script_file) + " 2>/dev/null";
   const int status = std::system(command.c_str());
   std::error_code ec;
-  if (status != 0 || !fs::exists(partial_png)) {
-    fs::remove(partial_png, ec);
-    return {false, "gnuplot failed (status " + std::to_string(status) + "); no plot " + png};
+  if (status != 0 || !fs::exists(partial_file)) {
+    fs::remove(partial_file, ec);
+    return {false, "gnuplot failed (status " + std::to_string(status) + "); no plot " + file};
   }
-  fs::rename(partial_png, png, ec);
+  fs::rename(partial_file, file, ec);
   if (ec) {
-    fs::remove(partial_png, ec);
-    return {false, "cannot move plot into place: " + png};
+    fs::remove(partial_file, ec);
+    return {false, "cannot move plot into place: " + file};
   }
   return {true, ""};
 }

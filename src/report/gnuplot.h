@@ -30,10 +30,9 @@ const char* GnuplotTerminalLine(FigureFormat format);
 std::string GnuplotQuote(const std::string& text);
 std::string ShellQuote(const std::string& text);
 
-// Runs gnuplot on `script_file` from `working_dir`; the script must draw into `partial_png`,
-// which is renamed to `png` on success so that no half-written image ever has the final name
-// (the names say png; any format's figure is run the same way).
+// Runs gnuplot on `script_file` from `working_dir`; the script must draw into `partial_file`,
+// which is renamed to `file` on success so that no half-written figure ever has the final name.
 PlotOutcome RunGnuplot(const std::string& script_file, const std::string& working_dir,
-                       const std::string& partial_png, const std::string& png);
+                       const std::string& partial_file, const std::string& file);
 
 }  // namespace halfcar

@@ -192,7 +192,8 @@ constexpr int kSumSamples = 2 * kSumVectors;   // samples per call
 template <int kPairs>
 HALFCAR_LANES_INLINE void SumOrdersLanes(const InverseFft& fft, Eigen::Index pairs,
                                          Eigen::Index pair, int order, long idx,
-                                         const double* tau, double (*re)[8], double (*im)[8]) {
+                                         const double* tau, double (*re)[kSumSamples],
+                                         double (*im)[kSumSamples]) {
   // Pairs p = pair .. pair + kPairs - 1 share the Chebyshev values of the same samples.
   constexpr int kVectors = kSumVectors;
   Lanes t_q[kVectors], t_previous[kVectors], sum[kPairs][kVectors], tau2[kVectors], two_tau[kVectors];
@@ -255,7 +256,7 @@ struct BlockSum {
   Eigen::MatrixXd* y;
 };
 
-// The Chebyshev recurrence carried along each sample, eight samples at a time (Lanes) in runs
+// The Chebyshev recurrence carried along each sample, kSumSamples at a time (Lanes) in runs
 // of consecutive transform indices; each sample's sum over q runs in the same order whatever
 // its position. A record longer than M reads each transform once per period: the samples are
 // visited chunk of the period by chunk, every period's samples of a chunk in turn, so that the
@@ -266,7 +267,7 @@ HALFCAR_LANES_INLINE void SumBlock(const BlockSum& b) {
   constexpr long kChunk = 1024;  // (order + 1) x 2 x 16 kB: within the L2 cache for order <= 14
   const long half = b.twiddle ? b.m / 2 : b.m;  // transform size
   const long s0 = static_cast<long>(b.start % b.m);
-  double re[2][8], im[2][8];
+  double re[2][kSumSamples], im[2][kSumSamples];
   // Written as 0 + value: the record's zeros plus the sum (a -0 stays +0).
   auto store = [&](Eigen::Index pair, long j, long k, double sign, const double* r,
                    const double* i, long n) {

@@ -88,7 +88,7 @@ TEST(FitCommand, PlotFormatPngOrSvgOnly) {
     char magic[4] = {};
     in.read(magic, 4);
     EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
-    EXPECT_FALSE(fs::exists(dir / "png" / ("fit_loop" + std::to_string(l + 1) + ".svg")));
+    EXPECT_FALSE(fs::exists(dir / "png" / (png + ".partial.png")));
   }
 }
 

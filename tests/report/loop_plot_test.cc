@@ -59,7 +59,10 @@ TEST(LoopPlot, WritesSvgWithUnitsOnTheAxes) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text.rfind("<?xml", 0), 0u);
   EXPECT_NE(text.find("<svg"), std::string::npos);
-  EXPECT_NE(text.find("</svg>"), std::string::npos);
+  // The whole document: nothing but white space after the closing tag.
+  const size_t close = text.rfind("</svg>");
+  ASSERT_NE(close, std::string::npos);
+  EXPECT_EQ(text.find_first_not_of(" \n", close + 6), std::string::npos);
   for (const char* label : {"displacement x [mm]", "force F [N]", "loop 1: rig_a.csv", "measured",
                             "fitted"}) {
     EXPECT_NE(text.find(label), std::string::npos) << label;

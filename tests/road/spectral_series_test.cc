@@ -49,7 +49,7 @@ TEST(SpectralSeries, FftSplitsIntoBlocksWhenTheJitterIsLarge) {
   EXPECT_LT((fast - ref).cwiseAbs().maxCoeff(), 1e-10 * Scale(s));
 }
 
-// The FFT route sums its orders eight samples at a time in SIMD lanes, the rest one by one:
+// The FFT route sums its orders four samples at a time in SIMD lanes, the rest one by one:
 // the baseline and AVX2 variants give the same bits, and both agree with direct evaluation.
 TEST(SpectralSeries, FftGivesTheSameBitsOnEveryInstructionSet) {
   // M = 4000 (even: M/2-point transforms and the twiddle) and M = 1125 = 3^2 5^3 (odd: M-point).
