@@ -58,6 +58,25 @@ int RealizationsPerBatch(const MonteCarloOptions& options) {
   return static_cast<int>(std::clamp(fit, 1.0, static_cast<double>(kLanes)));
 }
 
+std::vector<RealizationBatch> PlanRealizationBatches(int realizations, int threads,
+                                                    int max_batch) {
+  if (realizations < 1 || threads < 1 || max_batch < 1) {
+    throw std::invalid_argument("PlanRealizationBatches: realizations, threads and max_batch >= 1");
+  }
+  const int full = (realizations + max_batch - 1) / max_batch;  // batches of max_batch
+  const int rounds = (full + threads - 1) / threads;              // per worker
+  const int count = std::min(realizations, rounds * threads);
+  std::vector<RealizationBatch> plan(static_cast<size_t>(count));
+  int first = 0;
+  for (int b = 0; b < count; ++b) {
+    // The first R mod count batches take one more.
+    const int size = realizations / count + (b < realizations % count ? 1 : 0);
+    plan[static_cast<size_t>(b)] = {first, size};
+    first += size;
+  }
+  return plan;
+}
+
 std::vector<RealizationResult> RunRealizations(const Design& design,
                                                const EquivalentLinearSolution& linear,
                                                const MonteCarloOptions& options, int index,
@@ -136,9 +155,10 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   std::mutex error_mutex;
   SeriesSampling sampling = SeriesSampling::kAuto;
 
-  // Realizations kLanes at a time, side by side in SIMD lanes (SimulateRealizations): each
-  // one's numbers are the same in any batch, so the thread count does not change them.
-  const int batch_size = RealizationsPerBatch(options);
+  // Realizations up to kLanes at a time, side by side in SIMD lanes (SimulateRealizations):
+  // each one's numbers are the same in any batch, so the thread count does not change them.
+  const std::vector<RealizationBatch> plan =
+      PlanRealizationBatches(R, threads, RealizationsPerBatch(options));
   auto worker = [&]() {
     std::unique_ptr<RealizationWorkspace> leased = Workspaces().Acquire();
     RealizationWorkspace& workspace = *leased;
@@ -147,9 +167,10 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
       ~Return() { Workspaces().Release(std::move(w)); }
     } give_back{leased};
     for (;;) {
-      const int i = next.fetch_add(batch_size);
-      if (i >= R || failed.load()) return;
-      const int count = std::min(batch_size, R - i);
+      const int b = next.fetch_add(1);
+      if (b >= static_cast<int>(plan.size()) || failed.load()) return;
+      const int i = plan[static_cast<size_t>(b)].first;
+      const int count = plan[static_cast<size_t>(b)].count;
       try {
         std::vector<RealizationResult> batch =
             RunRealizations(design, linear, options, i, count, i == 0 ? first : nullptr,

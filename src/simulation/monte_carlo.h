@@ -96,6 +96,19 @@ RealizationResult RunRealization(const Design& design, const EquivalentLinearSol
 inline constexpr double kBatchInputBytes = 256.0 * 1024 * 1024;
 int RealizationsPerBatch(const MonteCarloOptions& options);
 
+// Realizations first .. first + count - 1, simulated side by side.
+struct RealizationBatch {
+  int first = 0, count = 0;
+};
+// How RunMonteCarlo splits R realizations among `threads` workers that take batches in turn:
+// consecutive batches of at most `max_batch`, as many per worker as batches of max_batch would
+// need (ceil(ceil(R / max_batch) / threads)), their sizes as equal as possible. A batch's
+// integration costs the same for any count up to kLanes (the lanes run in one SIMD vector),
+// its inputs cost per realization: so the busiest worker gets as many batches as before and
+// fewer realizations. 20 realizations on 2 threads, batches of 4: 4, 4, 3, 3, 3, 3 (10 per
+// worker, not 12 and 8). The results do not depend on it.
+std::vector<RealizationBatch> PlanRealizationBatches(int realizations, int threads, int max_batch);
+
 // Realizations index .. index + count - 1 (count 1 to kLanes) side by side
 // (SimulateRealizations): each result the same as RunRealization's. `first` and `used` refer
 // to realization `index`. Throws SolverError for the first in order that diverged.

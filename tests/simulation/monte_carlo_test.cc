@@ -1,7 +1,10 @@
 // Monte Carlo against the band-limited equivalent-linear theory; determinism.
 #include "simulation/monte_carlo.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -109,7 +112,8 @@ TEST(MonteCarlo, SameSeedGivesIdenticalNumbersForAnyThreadCount) {
   opt.transient = 1;
   opt.threads = 1;
   const MonteCarloResult one = RunMonteCarlo(design, lin, opt);
-  for (int threads : {2, 3}) {
+  // Batches 4 + 3 on 1 or 2 threads, 3 + 2 + 2 on 3, 2 + 2 + 2 + 1 on 4 (PlanRealizationBatches).
+  for (int threads : {2, 3, 4}) {
     opt.threads = threads;
     const MonteCarloResult more = RunMonteCarlo(design, lin, opt);
     EXPECT_EQ(more.threads, threads);
@@ -132,6 +136,49 @@ TEST(MonteCarlo, SameSeedGivesIdenticalNumbersForAnyThreadCount) {
   opt.seed = 2;
   const MonteCarloResult other = RunMonteCarlo(design, lin, opt);
   EXPECT_NE(one.mean_squares, other.mean_squares);
+}
+
+// The plan covers 0 .. R - 1 in order, batches of at most max_batch whose sizes differ by at
+// most one, and gives no worker more batches than batches of max_batch would.
+TEST(MonteCarlo, BatchPlanSharesRealizationsEvenlyWithoutMoreRounds) {
+  for (int R = 1; R <= 40; ++R) {
+    for (int threads = 1; threads <= 5; ++threads) {
+      for (int max_batch = 1; max_batch <= kLanes; ++max_batch) {
+        const std::vector<RealizationBatch> plan = PlanRealizationBatches(R, threads, max_batch);
+        const int full = (R + max_batch - 1) / max_batch;
+        const int rounds = (full + threads - 1) / threads;
+        const std::string where = "R " + std::to_string(R) + ", threads " +
+                                  std::to_string(threads) + ", max " + std::to_string(max_batch);
+        ASSERT_FALSE(plan.empty()) << where;
+        EXPECT_LE(static_cast<int>(plan.size()), rounds * threads) << where;
+        EXPECT_LE((static_cast<int>(plan.size()) + threads - 1) / threads, rounds) << where;
+        int next = 0, smallest = R, largest = 0;
+        for (const RealizationBatch& b : plan) {
+          EXPECT_EQ(b.first, next) << where;
+          EXPECT_GE(b.count, 1) << where;
+          EXPECT_LE(b.count, max_batch) << where;
+          smallest = std::min(smallest, b.count);
+          largest = std::max(largest, b.count);
+          next += b.count;
+        }
+        EXPECT_EQ(next, R) << where;
+        EXPECT_LE(largest - smallest, 1) << where;
+      }
+    }
+  }
+  auto counts = [](int R, int threads, int max_batch) {
+    std::vector<int> c;
+    for (const RealizationBatch& b : PlanRealizationBatches(R, threads, max_batch)) c.push_back(b.count);
+    return c;
+  };
+  EXPECT_EQ(counts(20, 2, 4), (std::vector<int>{4, 4, 3, 3, 3, 3}));  // 10 a worker, not 12 and 8
+  EXPECT_EQ(counts(12, 2, 4), (std::vector<int>{3, 3, 3, 3}));
+  EXPECT_EQ(counts(16, 2, 4), (std::vector<int>{4, 4, 4, 4}));
+  EXPECT_EQ(counts(7, 1, 4), (std::vector<int>{4, 3}));
+  EXPECT_EQ(counts(3, 4, 4), (std::vector<int>{1, 1, 1}));
+  EXPECT_EQ(PlanRealizationBatches(200, 2, 4).size(), 50u);
+  EXPECT_THROW(PlanRealizationBatches(0, 2, 4), std::invalid_argument);
+  EXPECT_THROW(PlanRealizationBatches(5, 0, 4), std::invalid_argument);
 }
 
 TEST(MonteCarlo, LongRecordsRunInSmallerBatches) {
