@@ -342,8 +342,14 @@ py::object Fit(const py::object& spec, const std::optional<std::string>& file,
 
 py::object RunStudyDocument(const py::object& study, const std::optional<std::string>& file,
                             const std::optional<std::string>& base_dir, const std::string& out_dir,
-                            int threads, bool progress, bool plots) {
+                            int threads, bool progress, bool plots,
+                            const std::string& figure_format) {
   SpecInput in = TakeSpec(study, file, base_dir);
+  const std::optional<FigureFormat> format = FigureFormatFromName(figure_format);
+  if (!format) {
+    throw py::value_error("figure_format: '" + figure_format +
+                          "' is not allowed (expected \"png\" or \"svg\")");
+  }
   RunResult result;
   {
     py::gil_scoped_release release;
@@ -352,6 +358,7 @@ py::object RunStudyDocument(const py::object& study, const std::optional<std::st
     RunOptions options;
     options.out_dir = out_dir;
     options.plots = plots;
+    options.figure_format = *format;
     options.progress = progress;
     options.threads = threads;
     result = RunStudy(spec, options);
@@ -412,7 +419,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("fit", &Fit, spec, file, base_dir, py::arg("plot_dir") = py::none(),
         py::arg("plot_format") = "svg");
   m.def("run_study", &RunStudyDocument, py::arg("study"), file, base_dir, py::arg("out_dir"),
-        py::arg("threads") = 0, py::arg("progress") = true, py::arg("plots") = false);
+        py::arg("threads") = 0, py::arg("progress") = true, py::arg("plots") = false,
+        py::arg("figure_format") = "png");
   m.def("load_spec", &LoadSpec, py::arg("file"));
   m.def("read_json", &ReadJson, py::arg("file"));
   m.def("read_table", &ReadTable, py::arg("file"));

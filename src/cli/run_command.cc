@@ -15,6 +15,7 @@ struct RunCommandOptions {
   std::string study_file;
   std::string out_dir;
   bool no_plots = false;
+  std::string figure_format = "png";
   bool quiet = false;
   int threads = 0;
 };
@@ -33,6 +34,7 @@ RunOptions MakeRunOptions(const RunCommandOptions& options) {
   RunOptions run;
   run.out_dir = options.out_dir;
   run.plots = !options.no_plots;
+  run.figure_format = *FigureFormatFromName(options.figure_format);  // checked by the option
   run.progress = !options.quiet;
   run.threads = options.threads;
   return run;
@@ -93,6 +95,9 @@ Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster) {
                   "parallel evaluations per rank (default: the study's `threads`, 2)")
       ->check(CLI::Range(1, 256));
   app->add_flag("--no-plots", options->no_plots, "write CSV only, do not run gnuplot");
+  app->add_option("--figure-format", options->figure_format,
+                  "file format of the figures: png (the default) or svg (vector)")
+      ->check(CLI::IsMember({"png", "svg"}));
   app->add_flag("-q,--quiet", options->quiet, "no progress lines on stderr");
   return {app,
           [options, &cluster]() {

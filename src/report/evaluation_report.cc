@@ -1,7 +1,10 @@
 #include "report/evaluation_report.h"
 
+#include <utility>
+
 #include <Eigen/Eigenvalues>
 
+#include "base/number_text.h"
 #include "base/version.h"
 #include "model/iso8608_road_class.h"
 #include "spec/design_pointer.h"
@@ -88,6 +91,33 @@ std::string MetricLabel(const std::string& pointer) {
     return quantity + " [" + e.unit + "]";
   }
   return pointer;
+}
+
+std::string MetricLabel(const std::string& pointer, double scale) {
+  const std::string label = MetricLabel(pointer);
+  if (scale == 1.0) return label;
+  const size_t open = label.rfind(" [");
+  if (label == pointer || open == std::string::npos || label.back() != ']') {
+    return FormatNumber(scale) + " x " + pointer;
+  }
+  const std::string quantity = label.substr(0, open);
+  const std::string unit = label.substr(open + 2, label.size() - open - 3);
+  // A prefix goes on an unprefixed first symbol without an exponent (mm/s² is 1e-3 m/s², but
+  // mm² would be 1e-6 m²).
+  const size_t symbol_end = unit.find_first_of(" /²³⁴");
+  const std::string first = unit.substr(0, symbol_end);
+  const bool squared = symbol_end != std::string::npos && unit[symbol_end] != ' ' &&
+                       unit[symbol_end] != '/';
+  const bool prefixable = !squared && (first == "m" || first == "N" || first == "rad" ||
+                                       first == "s" || first == "W" || first == "J");
+  constexpr std::pair<double, const char*> kPrefixes[] = {
+      {1e3, "m"}, {1e6, "µ"}, {1e9, "n"}, {1e-3, "k"}, {1e-6, "M"}};
+  if (prefixable) {
+    for (const auto& [factor, prefix] : kPrefixes) {
+      if (scale == factor) return quantity + " [" + prefix + unit + "]";
+    }
+  }
+  return quantity + " [" + FormatNumber(1.0 / scale) + " " + unit + "]";
 }
 
 std::string VariableLabel(const std::string& path) {

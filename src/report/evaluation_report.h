@@ -36,6 +36,11 @@ nlohmann::json OutputTreeToJson(const Eigen::Ref<const Eigen::VectorXd>& values)
 // unit, "rms front tyre deflection [m]", "ISO 2631-1 total value at driver [m/s²]"; the
 // pointer itself for anything else.
 std::string MetricLabel(const std::string& pointer);
+// The label of the metric times `scale` (a figure's y_scale): the unit with an SI prefix where
+// one fits ("rms front suspension stroke [mm]" for 1000, m/s² to mm/s², N to kN for 1e-3),
+// else the scale written into the unit ("[0.001 m²/s⁴]", "[0.01 -]"); the pointer with its
+// factor ("1000 x /controller/spectral_abscissa") when the metric has no label.
+std::string MetricLabel(const std::string& pointer, double scale);
 // The axis label of a design field by its JSON Pointer ("front damping [N s/m]"); the path
 // itself for anything else.
 std::string VariableLabel(const std::string& path);

@@ -10,10 +10,10 @@ namespace halfcar {
 
 namespace fs = std::filesystem;
 
-std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file) {
+std::string GnuplotScript(const PlotSpec& plot, const std::string& file, FigureFormat format) {
   std::string s;
-  s += std::string(GnuplotPngTerminalLine()) + "\n";
-  s += "set output " + GnuplotQuote(png_file) + "\n";
+  s += std::string(GnuplotTerminalLine(format)) + "\n";
+  s += "set output " + GnuplotQuote(file) + "\n";
   s += "set datafile separator ','\n";
   s += "set datafile missing 'NaN'\n";
   s += "set title " + GnuplotQuote(plot.title) + " noenhanced\n";
@@ -40,25 +40,26 @@ std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file) {
   return s;
 }
 
-PlotOutcome WritePlot(const PlotSpec& plot, const std::string& png_file) {
-  const fs::path png(png_file);
-  const fs::path dir = png.parent_path().empty() ? fs::path(".") : png.parent_path();
+PlotOutcome WritePlot(const PlotSpec& plot, const std::string& file, FigureFormat format) {
+  const fs::path figure(file);
+  const fs::path dir = figure.parent_path().empty() ? fs::path(".") : figure.parent_path();
   // The kept script draws the final name; gnuplot runs a copy that draws a temporary one.
-  const fs::path script = fs::path(png_file).replace_extension(".gp");
+  const fs::path script = fs::path(file).replace_extension(".gp");
   {
     std::ofstream out(script);
-    out << GnuplotScript(plot, png.filename().string());
+    out << GnuplotScript(plot, figure.filename().string(), format);
     if (!out) return {false, "cannot write " + script.string()};
   }
-  if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + png_file};
-  const fs::path partial = dir / (png.stem().string() + ".partial.png");
-  const fs::path partial_script = dir / (png.stem().string() + ".partial.gp");
+  if (!GnuplotAvailable()) return {false, "gnuplot not found on PATH; no plot " + file};
+  const fs::path partial =
+      dir / (figure.stem().string() + ".partial." + FileExtension(format));
+  const fs::path partial_script = dir / (figure.stem().string() + ".partial.gp");
   {
     std::ofstream out(partial_script);
-    out << GnuplotScript(plot, partial.filename().string());
+    out << GnuplotScript(plot, partial.filename().string(), format);
   }
   const PlotOutcome outcome =
-      RunGnuplot(partial_script.filename().string(), dir.string(), partial.string(), png_file);
+      RunGnuplot(partial_script.filename().string(), dir.string(), partial.string(), file);
   std::error_code ec;
   fs::remove(partial_script, ec);
   return outcome;

@@ -1,6 +1,6 @@
 #pragma once
-// PNG plots of study results drawn by gnuplot from the CSV files the study writes. The
-// gnuplot script is kept next to the PNG (<stem>.gp) so a figure can be restyled by hand.
+// Figures (PNG or SVG) of study results drawn by gnuplot from the CSV files the study writes.
+// The gnuplot script is kept next to the figure (<stem>.gp) so it can be restyled by hand.
 // A missing or failing gnuplot is reported in the outcome, never thrown: the CSV stands.
 #include <string>
 #include <vector>
@@ -29,10 +29,13 @@ struct PlotSpec {
 
 using PlotOutcome = PlotOutcome;
 
-// The gnuplot script that draws `plot` into `png_file`.
-std::string GnuplotScript(const PlotSpec& plot, const std::string& png_file);
+// The gnuplot script that draws `plot` into `file` in `format`.
+std::string GnuplotScript(const PlotSpec& plot, const std::string& file,
+                          FigureFormat format = FigureFormat::kPng);
 
-// Writes <png_file without .png>.gp and runs gnuplot on it; the PNG appears atomically.
-PlotOutcome WritePlot(const PlotSpec& plot, const std::string& png_file);
+// Writes <file without its extension>.gp and runs gnuplot on it; the figure appears
+// atomically.
+PlotOutcome WritePlot(const PlotSpec& plot, const std::string& file,
+                      FigureFormat format = FigureFormat::kPng);
 
 }  // namespace halfcar

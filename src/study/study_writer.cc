@@ -41,11 +41,13 @@ double At(const nlohmann::json& result, const std::string& tree, const std::stri
 }  // namespace
 
 StudyWriter::StudyWriter(const StudySpec& spec, const StudyProblem& problem,
-                         const DesignEvaluator& evaluator, fs::path dir, bool plots)
-    : spec_(spec), problem_(problem), evaluator_(evaluator), dir_(std::move(dir)), plots_(plots) {}
+                         const DesignEvaluator& evaluator, fs::path dir, bool plots,
+                         FigureFormat format)
+    : spec_(spec), problem_(problem), evaluator_(evaluator), dir_(std::move(dir)), plots_(plots),
+      format_(format) {}
 
-void StudyWriter::Plot(const PlotSpec& plot, const std::string& png) {
-  if (plots_) queued_plots_.push_back({plot, File(png)});
+void StudyWriter::Plot(const PlotSpec& plot, const std::string& stem) {
+  if (plots_) queued_plots_.push_back({plot, File(FigureFile(stem))});
 }
 
 void StudyWriter::DrawPlots(int threads) {
@@ -54,7 +56,7 @@ void StudyWriter::DrawPlots(int threads) {
   std::vector<PlotOutcome> outcomes(queued_plots_.size());
   ParallelFor(static_cast<long>(queued_plots_.size()), threads, [&](long i) {
     const QueuedPlot& q = queued_plots_[static_cast<size_t>(i)];
-    outcomes[static_cast<size_t>(i)] = WritePlot(q.plot, q.png);
+    outcomes[static_cast<size_t>(i)] = WritePlot(q.plot, q.file, format_);
   });
   for (const PlotOutcome& outcome : outcomes) {
     if (!outcome.written) warnings_.push_back(outcome.message);
@@ -174,7 +176,7 @@ void StudyWriter::WriteSweepFigure(const SweepFigure& f,
   plot.title = f.title;
   // Labels the study left at their defaults (the pointers) name the quantity and its unit.
   plot.x_label = f.x_label == f.x ? VariableLabel(f.x) : f.x_label;
-  plot.y_label = f.y_label == f.y && f.y_scale == 1.0 ? MetricLabel(f.y) : f.y_label;
+  plot.y_label = f.y_label == f.y ? MetricLabel(f.y, f.y_scale) : f.y_label;
   for (size_t k = 0; k < series.size(); ++k) {
     PlotCurve curve;
     curve.data_file = f.name + ".csv";
@@ -184,7 +186,7 @@ void StudyWriter::WriteSweepFigure(const SweepFigure& f,
     curve.style = "linespoints pt 7 ps 0.6 lw 2";
     plot.curves.push_back(curve);
   }
-  Plot(plot, f.name + ".png");
+  Plot(plot, f.name);
 }
 
 nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_points) {
@@ -219,7 +221,7 @@ nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_po
     }
     WriteCsv(File(f.name + "_2se.csv"), two_se);
     PlotSpec plot{f.title, f.x_label == mc.x ? VariableLabel(mc.x) : f.x_label,
-                  f.y_label == f.y && f.y_scale == 1.0 ? MetricLabel(f.y) : f.y_label,
+                  f.y_label == f.y ? MetricLabel(f.y, f.y_scale) : f.y_label,
                   {}, false, false, "top left", ""};
     const char* dashes[] = {"dt 1", "dt 2", "dt 3", "dt 4"};
     for (size_t s = 0; s < mc.series_values.size(); ++s) {
@@ -236,7 +238,7 @@ nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_po
                     base + 3};
       plot.curves.push_back(sim);
     }
-    Plot(plot, f.name + ".png");
+    Plot(plot, f.name);
   }
   if (mc_points.first && !mc.psd_figure.empty()) {
     WriteRoadPsdCsv(File(mc.psd_figure + ".csv"), mc_points.first_design,
@@ -249,7 +251,7 @@ nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_po
                   {{csv, 1, 3, "simulated (Welch)", "lines lw 1 lc rgb '#1f77b4'"},
                    {csv, 1, 4, "target 2 c V / omega^2", "lines lw 2 dt 2 lc rgb '#d62728'"}},
                   true, true, "top right", "set xrange [0.1:100]"};
-    Plot(plot, mc.psd_figure + ".png");
+    Plot(plot, mc.psd_figure);
   }
   nlohmann::json points = nlohmann::json::array();
   for (const MonteCarloPoint& p : mc_points.points) {
@@ -269,7 +271,7 @@ nlohmann::json StudyWriter::WriteSweep(const SweepStudyResult& r) {
   nlohmann::json figures = nlohmann::json::array();
   for (const auto& f : spec_.figures) {
     figures.push_back({{"name", f.name}, {"title", f.title}, {"csv", f.name + ".csv"},
-                       {"png", f.name + ".png"}});
+                       {FileExtension(format_), FigureFile(f.name)}});
   }
   summary["figures"] = figures;
   if (r.monte_carlo) summary["monte_carlo"] = WriteMonteCarloFigures(*r.monte_carlo);
@@ -328,7 +330,7 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
     WriteCsv(File("convergence.csv"), t);
     Plot({"Convergence: " + spec_.name, "evaluation", "best feasible " + MetricLabel(objective),
           {{"convergence.csv", 1, 2, "best so far", "lines lw 2"}}, false, false, "top right", ""},
-         "convergence.png");
+         "convergence");
     if (r.x.size() > 0) {
       WriteFileAtomically(File("best_design.json"), DesignSpecAt(ToStd(r.x)).dump(2) + "\n");
     }
@@ -373,7 +375,7 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
         k < static_cast<int>(spec_.variables.size()) ? VariableLabel(name) : MetricLabel(name);
     Plot({"Optimum " + name + " against " + each.path, VariableLabel(each.path), label,
           {{"optimum.csv", 1, k + 2, name, "linespoints pt 7 lw 2"}}, false, log_y, "top left", ""},
-         "optimum_" + Stem(name) + ".png");
+         "optimum_" + Stem(name));
   }
   CsvTable t;
   t.header.push_back("evaluation");
@@ -395,7 +397,7 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
   for (size_t i = 0; i < result.runs.size(); ++i) {
     plot.curves.push_back({"convergence.csv", 1, static_cast<int>(i) + 2, t.header[i + 1], "lines lw 2"});
   }
-  Plot(plot, "convergence.png");
+  Plot(plot, "convergence");
   return summary;
 }
 
@@ -477,7 +479,7 @@ nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
     plot.curves.push_back({"pareto.csv", nv + 1, nv + 2, "non-dominated", "linespoints pt 7 ps 0.8 lw 2 lc rgb '#1f77b4'"});
   }
   plot.curves.push_back({"pareto_knee.csv", nv + 1, nv + 2, "knee", "points pt 9 ps 2.5 lc rgb '#d62728'"});
-  Plot(plot, "pareto.png");
+  Plot(plot, "pareto");
   return {{"pareto", pareto}};
 }
 

@@ -20,18 +20,20 @@ namespace halfcar {
 
 class StudyWriter {
  public:
+  // `plots`: queue the figures for DrawPlots, in `format` (<stem>.png or <stem>.svg).
   StudyWriter(const StudySpec& spec, const StudyProblem& problem,
-              const DesignEvaluator& evaluator, std::filesystem::path dir, bool plots);
+              const DesignEvaluator& evaluator, std::filesystem::path dir, bool plots,
+              FigureFormat format = FigureFormat::kPng);
 
   // evaluations.csv: one row per evaluation, every metric, status, reason, wall time, source.
   void WriteEvaluations();
   // The figures, Monte Carlo figures and best design of a sweep; returns its summary entries
   // (sweep, figures, monte_carlo, best).
   nlohmann::json WriteSweep(const SweepStudyResult& result);
-  // convergence.csv/.png, best_design.json, and with for_each optimum.csv and its plots;
+  // convergence.csv and its figure, best_design.json, and with for_each optimum.csv and its plots;
   // returns the summary entries (optimizer, result or runs).
   nlohmann::json WriteOptimize(const OptimizeStudyResult& result);
-  // pareto.csv, pareto_knee.csv, pareto.png (the first two objectives),
+  // pareto.csv, pareto_knee.csv, the pareto figure (the first two objectives),
   // best_design.json (the knee); returns the summary entry (pareto).
   nlohmann::json WritePareto(const ParetoResult& result);
   // summary.json.
@@ -47,7 +49,11 @@ class StudyWriter {
 
  private:
   std::string File(const std::string& name) const { return (dir_ / name).string(); }
-  void Plot(const PlotSpec& plot, const std::string& png);
+  // Queues figure <stem>.<format's extension> in the output directory.
+  void Plot(const PlotSpec& plot, const std::string& stem);
+  std::string FigureFile(const std::string& stem) const {
+    return stem + "." + FileExtension(format_);
+  }
   // A complete spec `halfcar evaluate` accepts, at these variable values and (for_each
   // studies) this for_each value.
   nlohmann::json DesignSpecAt(const std::vector<double>& values,
@@ -64,10 +70,11 @@ class StudyWriter {
   const DesignEvaluator& evaluator_;
   std::filesystem::path dir_;
   bool plots_;
+  FigureFormat format_;
   std::vector<std::string> warnings_;
   struct QueuedPlot {
     PlotSpec plot;
-    std::string png;  // full path
+    std::string file;  // full path
   };
   std::vector<QueuedPlot> queued_plots_;
 };

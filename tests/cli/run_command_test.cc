@@ -91,6 +91,12 @@ TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
   }
   const Outcome missing = RunCli((dir / "nope.json").string(), dir);
   EXPECT_EQ(missing.exit_code, 2);
+  // A figure format that is neither: bad usage, one line naming the option, before any file.
+  const fs::path file = Write(dir, "good.json", testing::StudyWith(kOptimize));
+  const Outcome format = RunCli(file.string() + " --figure-format gif -o " + (dir / "gif").string(), dir);
+  EXPECT_EQ(format.exit_code, 2) << format.err;
+  EXPECT_EQ(format.err, "halfcar: error: --figure-format: gif not in {png,svg}\n");
+  EXPECT_FALSE(fs::exists(dir / "gif"));
 }
 
 // NSGA-II is a plugin (halfcar_nsga2.so, the only part linking pagmo2). Without it an NSGA-II

@@ -3,6 +3,7 @@ import csv
 import json
 import math
 import pickle
+import xml.etree.ElementTree
 
 import numpy as np
 import pandas as pd
@@ -185,3 +186,23 @@ def test_a_10000_row_study_reads_into_a_dataframe_row_for_row(tmp_path):
     original = halfcar.read_results(RESULTS / "comfort_vs_road_holding").evaluations
     repeated = result.evaluations.iloc[len(rows) + 5]
     assert repeated.equals(original.iloc[5])
+
+
+def test_run_study_draws_svg_figures_like_the_cli(cli, tmp_path):
+    # figure_format="svg" is `halfcar run --figure-format svg`: the same whole SVG documents,
+    # named in the summary, and no PNG.
+    study = STUDIES / "comfort_vs_road_holding.json"
+    code, _, err = cli.run("run", study, "--out", tmp_path / "cli", "--figure-format", "svg", "-q")
+    assert code == 0, err
+    result = halfcar.run_study(study, out=tmp_path / "py", progress=False, figure_format="svg")
+    for directory in (tmp_path / "cli", tmp_path / "py"):
+        assert not list(directory.glob("*.png")), directory
+        assert not list(directory.glob("*.partial*")), directory
+    figures = sorted(p.name for p in (tmp_path / "py").glob("*.svg"))
+    assert "pareto.svg" in figures
+    assert figures == sorted(p.name for p in (tmp_path / "cli").glob("*.svg"))
+    for name in figures:
+        root = xml.etree.ElementTree.parse(tmp_path / "py" / name).getroot()
+        assert root.tag == "{http://www.w3.org/2000/svg}svg", name
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert result.directory == str(tmp_path / "py")

@@ -50,6 +50,19 @@ TEST(MetricLabel, NamesTheQuantityAndItsUnit) {
   // Anything else keeps its pointer: never a wrong label.
   EXPECT_EQ(MetricLabel("/controller/spectral_abscissa"), "/controller/spectral_abscissa");
   EXPECT_EQ(MetricLabel("/comfort/a/b/total_value"), "/comfort/a/b/total_value");
+  // A figure's y_scale goes into the unit: an SI prefix where one fits, else the factor.
+  EXPECT_EQ(MetricLabel("/rms/front/suspension_stroke", 1000), "rms front suspension stroke [mm]");
+  EXPECT_EQ(MetricLabel("/rms/front/suspension_stroke", 1), "rms front suspension stroke [m]");
+  EXPECT_EQ(MetricLabel("/rms/body/heave_acceleration", 1e3),
+            "rms heave acceleration at the centre of gravity [mm/s²]");
+  EXPECT_EQ(MetricLabel("/rms/front/control_force", 1e-3), "rms front control force [kN]");
+  EXPECT_EQ(MetricLabel("/rms/front/tyre_deflection", 1e6), "rms front tyre deflection [µm]");
+  EXPECT_EQ(MetricLabel("/rms/front/tyre_deflection", 100), "rms front tyre deflection [0.01 m]");
+  EXPECT_EQ(MetricLabel("/working_space/rear/bump_stop_hits_per_km", 1000),
+            "rear bump-stop hits per km [0.001 1/km]");
+  EXPECT_EQ(MetricLabel("/road_holding/front/dynamic_load_coefficient", 100),
+            "front dynamic load coefficient [0.01 -]");
+  EXPECT_EQ(MetricLabel("/controller/spectral_abscissa", 2), "2 x /controller/spectral_abscissa");
   EXPECT_EQ(VariableLabel("/vehicle/front/damping"), "front damping [N s/m]");
   EXPECT_EQ(VariableLabel("/control/preview_distance"), "preview distance [m]");
   EXPECT_EQ(VariableLabel("/no/such/field"), "/no/such/field");

@@ -161,6 +161,44 @@ TEST(RunStudy, FiguresDrawnSideBySideAreEachTheirOwnAndWarnInOrder) {
   }
 }
 
+// With figure_format kSvg every figure is <name>.svg (a whole SVG document with the axis
+// labels), its kept script draws SVG, no PNG is written, and summary.json names the SVG.
+TEST(RunStudy, FiguresInSvgWhenAsked) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  const StudySpec spec = ParseStudySpec(QuarterCarSweep(), "");
+  const auto dir = testing::FreshDir("runner_figures_svg");
+  RunOptions options;
+  options.progress = false;
+  options.out_dir = dir.string();
+  options.figure_format = FigureFormat::kSvg;
+  const RunResult r = RunStudy(spec, options);
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  const std::string name = spec.figures.at(0).name;
+  std::ifstream in(dir / (name + ".svg"));
+  const std::string svg((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  std::ifstream gp(dir / (name + ".gp"));
+  const std::string script((std::istreambuf_iterator<char>(gp)), {});
+  // The axis labels of the script, with their units, are in the figure.
+  for (const std::string axis : {"xlabel", "ylabel"}) {
+    const size_t at = script.find("set " + axis + " '");
+    ASSERT_NE(at, std::string::npos) << axis;
+    const size_t begin = at + axis.size() + 6, end = script.find('\'', begin);
+    const std::string label = script.substr(begin, end - begin);
+    EXPECT_NE(label.find('['), std::string::npos) << label;  // a unit
+    EXPECT_NE(svg.find(label), std::string::npos) << label;
+  }
+  EXPECT_NE(script.find("set terminal svg"), std::string::npos) << script;
+  EXPECT_NE(script.find("set output '" + name + ".svg'"), std::string::npos) << script;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_NE(entry.path().extension(), ".png") << entry.path();
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+  }
+  EXPECT_EQ(r.summary["figures"][0]["svg"], name + ".svg");
+  EXPECT_FALSE(r.summary["figures"][0].contains("png"));
+}
+
 TEST(RunStudy, ASweepOfManyBatchesKeepsTheOrderAndTheRepeats) {
   const auto dir = testing::FreshDir("runner_sweep_batches");
   nlohmann::json doc = QuarterCarSweep();
