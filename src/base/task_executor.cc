@@ -50,17 +50,23 @@ void LocalTaskExecutor::Run(const std::vector<Task>& tasks, TaskSink& sink) {
     deliver(i, RunTaskSafely(function_, tasks[i], 1));
   });
   // Whole-rank tasks side by side, one thread each, while at least one per thread is left;
-  // the rest one after another with every thread. Never slower than all one after another
-  // (k such tasks of b equal pieces take b rounds instead of k ceil(b / threads)), and much
-  // faster for tasks of few pieces: a Monte Carlo point of 12 realizations is 3 batches,
-  // which kept one of two threads idle a third of the time.
-  const size_t side_by_side = threads_ > 1 ? whole.size() / threads_ * threads_ : 0;
+  // then the rest (fewer than threads) side by side as well, the threads shared out among
+  // them (16 threads, 12 tasks: 4 with 2 threads, 8 with 1). A task of few pieces cannot use
+  // many threads: a Monte Carlo point of 12 realizations is at most 12 batches, and run one
+  // after another with every thread, 12 such points on 16 threads kept 4 idle all along and
+  // integrated batches of one realization where four fit in the same SIMD time.
+  const size_t side_by_side = whole.size() / static_cast<size_t>(threads_) * static_cast<size_t>(threads_);
   ParallelFor(static_cast<long>(side_by_side), threads_, [&](long k) {
     const size_t i = whole[static_cast<size_t>(k)];
     deliver(i, RunTaskSafely(function_, tasks[i], 1));
   });
-  for (size_t k = side_by_side; k < whole.size(); ++k) {
-    deliver(whole[k], RunTaskSafely(function_, tasks[whole[k]], threads_));
+  const long rest = static_cast<long>(whole.size() - side_by_side);
+  if (rest > 0) {
+    ParallelFor(rest, static_cast<int>(rest), [&](long k) {
+      const size_t i = whole[side_by_side + static_cast<size_t>(k)];
+      const int share = threads_ / static_cast<int>(rest) + (k < threads_ % rest ? 1 : 0);
+      deliver(i, RunTaskSafely(function_, tasks[i], share));
+    });
   }
   if (error) std::rethrow_exception(error);
 }

@@ -59,7 +59,8 @@ class TaskExecutor {
 
 // The threads of this process: one-thread tasks on a pool of `threads` (ParallelFor), then
 // whole-rank tasks `threads` at a time with one thread each while as many are left, the last
-// (fewer than `threads`) one after another with all `threads`. Each delivery is flushed at once.
+// (fewer than `threads`) side by side with the threads shared out evenly among them (the first
+// threads mod count get one more). Each delivery is flushed at once.
 class LocalTaskExecutor final : public TaskExecutor {
  public:
   LocalTaskExecutor(TaskFunction function, int threads);

@@ -57,14 +57,14 @@ TEST(LocalTaskExecutor, DeliversEveryOutcomeByIndexAndFlushesEach) {
 // 6 whole-rank tasks on 4 threads: the first 4 side by side with one thread each, the last 2
 // one at a time with all 4, and nothing else running beside either of those.
 TEST(LocalTaskExecutor, WholeRankTasksRunSideBySideWhileOnePerThreadIsLeft) {
-  std::atomic<int> running{0}, most{0}, most_beside_a_whole{0};
+  // The threads of the tasks running at once never exceed the executor's.
+  std::atomic<int> busy{0}, most{0};
   LocalTaskExecutor executor(
       [&](const Task& task, int threads) {
-        const int now = ++running;
+        const int now = busy += threads;
         most = std::max(most.load(), now);
-        if (threads == 4) most_beside_a_whole = std::max(most_beside_a_whole.load(), now);
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        --running;
+        busy -= threads;
         return Square(task, threads);
       },
       4);
@@ -73,15 +73,23 @@ TEST(LocalTaskExecutor, WholeRankTasksRunSideBySideWhileOnePerThreadIsLeft) {
   Collect sink(tasks.size());
   executor.Run(tasks, sink);
   EXPECT_LE(most.load(), 4);
-  EXPECT_EQ(most_beside_a_whole.load(), 1);
+  // Four with one thread each, then the last two side by side with two each.
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(sink.outcomes[static_cast<size_t>(i)].output,
-              std::to_string(i * i) + (i < 4 ? "/1" : "/4"));
+              std::to_string(i * i) + (i < 4 ? "/1" : "/2"));
   }
-  // Fewer whole-rank tasks than threads: each with all of them; one thread: one after another.
+  // Fewer whole-rank tasks than threads: side by side, the threads shared out (2, 1, 1);
+  // one alone takes them all; one thread: one after another.
+  most = 0;
   Collect few(3);
   executor.Run({tasks.begin(), tasks.begin() + 3}, few);
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(few.outcomes[static_cast<size_t>(i)].output, std::to_string(i * i) + "/4");
+  EXPECT_LE(most.load(), 4);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(few.outcomes[static_cast<size_t>(i)].output, std::to_string(i * i) + (i == 0 ? "/2" : "/1"));
+  }
+  Collect alone(1);
+  executor.Run({tasks.begin() + 5, tasks.begin() + 6}, alone);
+  EXPECT_EQ(alone.outcomes[0].output, "25/4");
   LocalTaskExecutor single(Square, 1);
   Collect one(tasks.size());
   single.Run(tasks, one);
