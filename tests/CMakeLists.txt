@@ -4,9 +4,15 @@ include(GoogleTest)
 # halfcar_add_test(<name>_test [extra libs...]) in tests/<module>/: one test file = one
 # executable. Tests may link any layer (the shared seed-vehicle fixture reads the shipped
 # spec through the spec layer); the layer rules bind src/ only.
+# main() of every test executable (support/test_main.cc): GoogleTest with TMPDIR in a scratch
+# directory of the process's own, removed when its tests pass.
+add_library(halfcar_test_main STATIC support/test_main.cc)
+target_link_libraries(halfcar_test_main PUBLIC GTest::gtest)
+halfcar_set_warnings(halfcar_test_main)
+
 function(halfcar_add_test name)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE halfcar_study GTest::gtest GTest::gtest_main ${ARGN})
+  target_link_libraries(${name} PRIVATE halfcar_study GTest::gtest halfcar_test_main ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     HALFCAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

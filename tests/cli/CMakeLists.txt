@@ -8,7 +8,7 @@ halfcar_add_test(simulate_command_test)
 # the sanitizer pass skips them, Open MPI's own allocations would read as leaks).
 if(HALFCAR_WITH_MPI)
   add_executable(mpi_cli_test mpi_cli_test.cc)
-  target_link_libraries(mpi_cli_test PRIVATE halfcar_study GTest::gtest GTest::gtest_main)
+  target_link_libraries(mpi_cli_test PRIVATE halfcar_study GTest::gtest halfcar_test_main)
   target_include_directories(mpi_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   string(REPLACE ";" " " mpiexec_flags "${HALFCAR_MPIEXEC_FLAGS}")
   target_compile_definitions(mpi_cli_test PRIVATE
