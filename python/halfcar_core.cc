@@ -343,11 +343,11 @@ py::object Fit(const py::object& spec, const std::optional<std::string>& file,
 py::object RunStudyDocument(const py::object& study, const std::optional<std::string>& file,
                             const std::optional<std::string>& base_dir, const std::string& out_dir,
                             int threads, bool progress, bool plots,
-                            const std::string& figure_format) {
+                            const std::string& plot_format) {
   SpecInput in = TakeSpec(study, file, base_dir);
-  const std::optional<FigureFormat> format = FigureFormatFromName(figure_format);
+  const std::optional<FigureFormat> format = FigureFormatFromName(plot_format);
   if (!format) {
-    throw py::value_error("figure_format: '" + figure_format +
+    throw py::value_error("plot_format: '" + plot_format +
                           "' is not allowed (expected \"png\" or \"svg\")");
   }
   RunResult result;
@@ -358,7 +358,7 @@ py::object RunStudyDocument(const py::object& study, const std::optional<std::st
     RunOptions options;
     options.out_dir = out_dir;
     options.plots = plots;
-    options.figure_format = *format;
+    options.plot_format = *format;
     options.progress = progress;
     options.threads = threads;
     result = RunStudy(spec, options);
@@ -420,7 +420,7 @@ PYBIND11_MODULE(_core, m) {
         py::arg("plot_format") = "svg");
   m.def("run_study", &RunStudyDocument, py::arg("study"), file, base_dir, py::arg("out_dir"),
         py::arg("threads") = 0, py::arg("progress") = true, py::arg("plots") = false,
-        py::arg("figure_format") = "png");
+        py::arg("plot_format") = "png");
   m.def("load_spec", &LoadSpec, py::arg("file"));
   m.def("read_json", &ReadJson, py::arg("file"));
   m.def("read_table", &ReadTable, py::arg("file"));

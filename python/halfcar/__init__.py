@@ -209,7 +209,7 @@ def read_results(directory):
     return _read_results(directory, directory)
 
 
-def run_study(study, out=None, threads=0, progress=True, *, plots=None, figure_format="png",
+def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_format="png",
               base_dir=None):
     """Run a design study: ``halfcar run STUDY --out OUT``.
 
@@ -227,31 +227,31 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, figure_f
     progress: one-line progress reports on the process's standard error (the terminal that
         runs the interpreter or notebook server), as the CLI prints them.
     plots: draw the figures with gnuplot (default: True when ``out`` is given).
-    figure_format: "png" (the default) or "svg" (vector), like ``halfcar run --figure-format``.
+    plot_format: "png" (the default) or "svg" (vector), like ``halfcar run --plot-format``.
     base_dir: the directory ``base`` and ``from_fit`` files resolve against; default: the
         study file's directory, or the current directory for a dict.
 
     Returns a StudyResult. Raises SpecError for a bad study (also for metric pointers the
     first design's output lacks), SolverError when the first design cannot be evaluated at
-    all, ValueError for threads or figure_format out of range; later failures are rows with
+    all, ValueError for threads or plot_format out of range; later failures are rows with
     status "failed" and their reason. Releases the GIL
     while it runs (a KeyboardInterrupt takes effect when the run returns).
     """
     if not isinstance(threads, int) or isinstance(threads, bool) or not 0 <= threads <= 256:
         raise ValueError(f"threads: {threads!r} is not allowed (expected an integer in [0, 256]; "
                          "0 takes the study's threads)")
-    if figure_format not in ("png", "svg"):
-        raise ValueError(f"figure_format: {figure_format!r} is not allowed (expected \"png\" or "
+    if plot_format not in ("png", "svg"):
+        raise ValueError(f"plot_format: {plot_format!r} is not allowed (expected \"png\" or "
                          "\"svg\")")
     document, file, base = _route(study, base_dir)
     if out is None:
         with tempfile.TemporaryDirectory(prefix="halfcar_study_") as tmp:
             _core.run_study(document, file, base, tmp, threads, bool(progress), bool(plots),
-                            figure_format)
+                            plot_format)
             return _read_results(tmp, None)
     out = os.fsdecode(os.fspath(out))
     _core.run_study(document, file, base, out, threads, bool(progress),
-                    True if plots is None else bool(plots), figure_format)
+                    True if plots is None else bool(plots), plot_format)
     return _read_results(out, out)
 
 

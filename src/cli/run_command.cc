@@ -15,7 +15,7 @@ struct RunCommandOptions {
   std::string study_file;
   std::string out_dir;
   bool no_plots = false;
-  std::string figure_format = "png";
+  std::string plot_format = "png";
   bool quiet = false;
   int threads = 0;
 };
@@ -34,7 +34,7 @@ RunOptions MakeRunOptions(const RunCommandOptions& options) {
   RunOptions run;
   run.out_dir = options.out_dir;
   run.plots = !options.no_plots;
-  run.figure_format = *FigureFormatFromName(options.figure_format);  // checked by the option
+  run.plot_format = *FigureFormatFromName(options.plot_format);  // checked by the option
   run.progress = !options.quiet;
   run.threads = options.threads;
   return run;
@@ -84,7 +84,7 @@ Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster) {
       "run",
       "Run a design study: a sweep, an optimization (Ipopt or NLopt) or a Pareto front over "
       "design fields named by JSON Pointer. Writes evaluations.csv, summary.json, CSV and PNG "
-      "plots into the output directory, and resumes from its evaluation store. Under mpirun "
+      "(or SVG) plots into the output directory, and resumes from its evaluation store. Under mpirun "
       "the evaluations are spread over the ranks (docs/parallel.md).");
   app->add_option("study", options->study_file, "study spec (JSON; see docs/studies.md)")
       ->required();
@@ -95,7 +95,7 @@ Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster) {
                   "parallel evaluations per rank (default: the study's `threads`, 2)")
       ->check(CLI::Range(1, 256));
   app->add_flag("--no-plots", options->no_plots, "write CSV only, do not run gnuplot");
-  app->add_option("--figure-format", options->figure_format,
+  app->add_option("--plot-format", options->plot_format,
                   "file format of the figures: png (the default) or svg (vector)")
       ->check(CLI::IsMember({"png", "svg"}));
   app->add_flag("-q,--quiet", options->quiet, "no progress lines on stderr");

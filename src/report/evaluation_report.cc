@@ -1,5 +1,7 @@
 #include "report/evaluation_report.h"
 
+#include <algorithm>
+#include <string>
 #include <utility>
 
 #include <Eigen/Eigenvalues>
@@ -102,22 +104,25 @@ std::string MetricLabel(const std::string& pointer, double scale) {
   }
   const std::string quantity = label.substr(0, open);
   const std::string unit = label.substr(open + 2, label.size() - open - 3);
-  // A prefix goes on an unprefixed first symbol without an exponent (mm/s² is 1e-3 m/s², but
-  // mm² would be 1e-6 m²).
-  const size_t symbol_end = unit.find_first_of(" /²³⁴");
+  // A prefix goes on the unit's first symbol when that is m, N or rad with no exponent of its
+  // own: mm/s² is 1e-3 m/s², but mm² would be 1e-6 m².
+  const size_t symbol_end = std::min(unit.find(' '), unit.find('/'));
   const std::string first = unit.substr(0, symbol_end);
-  const bool squared = symbol_end != std::string::npos && unit[symbol_end] != ' ' &&
-                       unit[symbol_end] != '/';
-  const bool prefixable = !squared && (first == "m" || first == "N" || first == "rad" ||
-                                       first == "s" || first == "W" || first == "J");
+  const bool prefixable = first == "m" || first == "N" || first == "rad";
   constexpr std::pair<double, const char*> kPrefixes[] = {
-      {1e3, "m"}, {1e6, "µ"}, {1e9, "n"}, {1e-3, "k"}, {1e-6, "M"}};
+      {1e3, "m"}, {1e6, "µ"}, {1e9, "n"}, {1e-3, "k"}};
   if (prefixable) {
     for (const auto& [factor, prefix] : kPrefixes) {
       if (scale == factor) return quantity + " [" + prefix + unit + "]";
     }
   }
-  return quantity + " [" + FormatNumber(1.0 / scale) + " " + unit + "]";
+  // Otherwise the factor: in the unit where it reads as a plain number ("[0.01 m]"), else on
+  // the value ("... [m] x 3" for a scale of 3).
+  const std::string reciprocal = FormatNumber(1.0 / scale);
+  if (reciprocal.size() <= 6 && std::stod(reciprocal) * scale == 1.0) {
+    return quantity + " [" + reciprocal + " " + unit + "]";
+  }
+  return quantity + " [" + unit + "] x " + FormatNumber(scale);
 }
 
 std::string VariableLabel(const std::string& path) {

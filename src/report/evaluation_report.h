@@ -38,8 +38,9 @@ nlohmann::json OutputTreeToJson(const Eigen::Ref<const Eigen::VectorXd>& values)
 std::string MetricLabel(const std::string& pointer);
 // The label of the metric times `scale` (a figure's y_scale): the unit with an SI prefix where
 // one fits ("rms front suspension stroke [mm]" for 1000, m/s² to mm/s², N to kN for 1e-3),
-// else the scale written into the unit ("[0.001 m²/s⁴]", "[0.01 -]"); the pointer with its
-// factor ("1000 x /controller/spectral_abscissa") when the metric has no label.
+// else the factor in the unit ("[0.01 -]") or, where its reciprocal is no short number, on the
+// value ("[m] x 3"); the pointer with its factor ("1000 x /controller/spectral_abscissa") when
+// the metric has no label.
 std::string MetricLabel(const std::string& pointer, double scale);
 // The axis label of a design field by its JSON Pointer ("front damping [N s/m]"); the path
 // itself for anything else.

@@ -52,6 +52,12 @@ std::optional<FigureFormat> FigureFormatFromName(const std::string& name) {
   return std::nullopt;
 }
 
+void RemoveOtherFormat(const std::string& file, FigureFormat format) {
+  const FigureFormat other = format == FigureFormat::kSvg ? FigureFormat::kPng : FigureFormat::kSvg;
+  std::error_code ec;
+  fs::remove(fs::path(file).replace_extension(FileExtension(other)), ec);
+}
+
 std::string GnuplotQuote(const std::string& text) {
   std::string out = "'";
   for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);

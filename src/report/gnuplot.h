@@ -18,6 +18,11 @@ enum class FigureFormat { kPng, kSvg };
 const char* FileExtension(FigureFormat format);  // "png", "svg"
 std::optional<FigureFormat> FigureFormatFromName(const std::string& name);  // "png", "svg"
 
+// After `file` was drawn in `format`: removes the figure of the same name in the other format
+// (from an earlier run), which no kept script draws any more and which would show results
+// older than the CSV beside it.
+void RemoveOtherFormat(const std::string& file, FigureFormat format);
+
 // Whether `gnuplot` is on PATH (checked on every call, in this process: PATH may change).
 bool GnuplotAvailable();
 // The script line that selects the PNG terminal: pngcairo (anti-aliased) where this gnuplot

@@ -43,6 +43,7 @@ PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model
   std::error_code ec;
   fs::remove(data, ec);
   fs::remove(script, ec);
+  if (outcome.written) RemoveOtherFormat(file, format);
   return outcome;
 }
 

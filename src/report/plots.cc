@@ -62,6 +62,7 @@ PlotOutcome WritePlot(const PlotSpec& plot, const std::string& file, FigureForma
       RunGnuplot(partial_script.filename().string(), dir.string(), partial.string(), file);
   std::error_code ec;
   fs::remove(partial_script, ec);
+  if (outcome.written) RemoveOtherFormat(file, format);
   return outcome;
 }
 

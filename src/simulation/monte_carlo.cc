@@ -63,14 +63,18 @@ std::vector<RealizationBatch> PlanRealizationBatches(int realizations, int threa
   if (realizations < 1 || threads < 1 || max_batch < 1) {
     throw std::invalid_argument("PlanRealizationBatches: realizations, threads and max_batch >= 1");
   }
-  const int full = (realizations + max_batch - 1) / max_batch;  // batches of max_batch
-  const int rounds = (full + threads - 1) / threads;              // per worker
-  const int count = std::min(realizations, rounds * threads);
+  const long full = (realizations - 1L) / max_batch + 1;  // batches of max_batch
+  const long rounds = (full - 1) / threads + 1;           // per worker
+  // One round: the idle threads stay free for other work (side-by-side Monte Carlo points),
+  // and smaller batches would only add integrations.
+  const int count = rounds == 1 ? static_cast<int>(full)
+                                : static_cast<int>(std::min<long>(realizations, rounds * threads));
   std::vector<RealizationBatch> plan(static_cast<size_t>(count));
   int first = 0;
   for (int b = 0; b < count; ++b) {
-    // The first R mod count batches take one more.
-    const int size = realizations / count + (b < realizations % count ? 1 : 0);
+    // The last R mod count batches take one more: the first also records realization 0's
+    // histories when asked.
+    const int size = realizations / count + (b >= count - realizations % count ? 1 : 0);
     plan[static_cast<size_t>(b)] = {first, size};
     first += size;
   }

@@ -101,12 +101,18 @@ struct RealizationBatch {
   int first = 0, count = 0;
 };
 // How RunMonteCarlo splits R realizations among `threads` workers that take batches in turn:
-// consecutive batches of at most `max_batch`, as many per worker as batches of max_batch would
-// need (ceil(ceil(R / max_batch) / threads)), their sizes as equal as possible. A batch's
-// integration costs the same for any count up to kLanes (the lanes run in one SIMD vector),
-// its inputs cost per realization: so the busiest worker gets as many batches as before and
-// fewer realizations. 20 realizations on 2 threads, batches of 4: 4, 4, 3, 3, 3, 3 (10 per
-// worker, not 12 and 8). The results do not depend on it.
+// consecutive batches of at most `max_batch`. Where batches of max_batch need more than one
+// round of the workers, there are as many rounds (ceil(ceil(R / max_batch) / threads)) of
+// batches whose sizes are as equal as possible (the larger ones last). A batch's integration
+// costs the same for any count up to kLanes (the lanes run in one SIMD vector), its inputs
+// cost per realization: so the busiest worker gets as many batches as before and fewer
+// realizations. 20 realizations on 2 threads, batches of 4: 3, 3, 3, 3, 4, 4 (10 per worker,
+// not 12 and 8). Within one round the count stays that of batches of max_batch (20 on 8
+// threads: 5 of 4; 7 on 2: 3 and 4), since more would only add integrations on threads other
+// work can use. Measured only
+// on 2 cores; where threads are hyperthreads sharing a core's vector units the extra
+// integrations of the smaller batches may cost more than the balance gains. The results do
+// not depend on it.
 std::vector<RealizationBatch> PlanRealizationBatches(int realizations, int threads, int max_batch);
 
 // Realizations index .. index + count - 1 (count 1 to kLanes) side by side

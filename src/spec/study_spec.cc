@@ -422,8 +422,8 @@ std::optional<MonteCarloFigures> ReadMonteCarloFigures(ObjectReader& s, const St
   return mc;
 }
 
-// Each figure's files are named after it (NAME.csv, NAME.gp, NAME.png; a Monte Carlo figure
-// also NAME_2se.csv; the road PSD figure NAME.csv and NAME.png): two outputs of one file name
+// Each figure's files are named after it (NAME.csv, NAME.gp, NAME.png or NAME.svg; a Monte
+// Carlo figure also NAME_2se.csv; the road PSD figure NAME.csv and NAME.png or .svg): two outputs of one file name
 // would overwrite each other, and the figures, drawn side by side, would race for the files.
 void CheckFigureFileNames(const ObjectReader& s, const StudySpec& spec) {
   std::map<std::string, std::string> taken = {{"evaluations", "the study's evaluations.csv"}};

@@ -39,7 +39,7 @@ struct StudyConstraint {
 // One plot of a sweep: metric `y` against variable `x`, one curve per value of variable
 // `series` (all of its values unless `series_values` picks some).
 struct SweepFigure {
-  std::string name;  // file stem of <name>.csv / .gp / .png
+  std::string name;  // file stem of <name>.csv / .gp / .png (or .svg)
   std::string title;
   std::string x, series, y;
   std::vector<double> series_values;

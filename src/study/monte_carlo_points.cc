@@ -71,7 +71,7 @@ MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& sto
   }
   // Stored points are taken as they are; the others are simulated as one batch of whole-rank
   // tasks (on this process: as many points side by side as threads while that many are left,
-  // the rest each with all threads; LocalTaskExecutor).
+  // the rest side by side with the threads shared out; LocalTaskExecutor).
   long settled = 0;
   std::vector<Task> tasks;
   std::vector<size_t> task_point;

@@ -53,7 +53,7 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   if (spec.for_each) evaluator.SetFixed({spec.for_each->path}, {spec.for_each->values.front()});
   const StudyProblem problem = MakeStudyProblem(spec, evaluator, threads);
 
-  StudyWriter writer(spec, problem, evaluator, dir, options.plots, options.figure_format);
+  StudyWriter writer(spec, problem, evaluator, dir, options.plots, options.plot_format);
   nlohmann::json summary = {{"name", spec.name}, {"kind", ToString(spec.kind)}};
   switch (spec.kind) {
     case StudyKind::kSweep:

@@ -8,7 +8,7 @@
 //   optimize: convergence.csv/.png, best_design.json (for_each: optimum.csv and plots of the
 //             optimal variables and objective against the for_each value)
 //   pareto:   pareto.csv, pareto_knee.csv, pareto.png, best_design.json (the knee)
-// (.svg instead of .png with RunOptions::figure_format kSvg).
+// (.svg instead of .png with RunOptions::plot_format kSvg).
 #include <string>
 #include <vector>
 
@@ -23,7 +23,7 @@ namespace halfcar {
 struct RunOptions {
   std::string out_dir;   // created if missing; empty: DefaultOutputDirectory
   bool plots = true;     // run gnuplot
-  FigureFormat figure_format = FigureFormat::kPng;
+  FigureFormat plot_format = FigureFormat::kPng;
   bool progress = true;  // progress lines on stderr
   int threads = 0;       // parallel sweep evaluations; 0 = the study's `threads`
   // Where evaluations and simulations run (running MakeStudyTaskFunction, study_tasks.h),

@@ -55,7 +55,7 @@ TEST(LocalTaskExecutor, DeliversEveryOutcomeByIndexAndFlushesEach) {
 }
 
 // 6 whole-rank tasks on 4 threads: the first 4 side by side with one thread each, the last 2
-// one at a time with all 4, and nothing else running beside either of those.
+// side by side with two each; never more threads at once than the executor has.
 TEST(LocalTaskExecutor, WholeRankTasksRunSideBySideWhileOnePerThreadIsLeft) {
   // The threads of the tasks running at once never exceed the executor's.
   std::atomic<int> busy{0}, most{0};

@@ -90,6 +90,13 @@ TEST(FitCommand, PlotFormatPngOrSvgOnly) {
     EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
     EXPECT_FALSE(fs::exists(dir / "png" / (png + ".partial.png")));
   }
+  // SVG into the same directory replaces the PNG figures of the earlier run.
+  const auto svg = testing::Run("fit " + spec + " -o " + (dir / "png" / "fit.json").string());
+  ASSERT_EQ(svg.exit_code, 0) << svg.output;
+  for (int l = 1; l <= 2; ++l) {
+    EXPECT_TRUE(fs::exists(dir / "png" / ("fit_loop" + std::to_string(l) + ".svg")));
+    EXPECT_FALSE(fs::exists(dir / "png" / ("fit_loop" + std::to_string(l) + ".png")));
+  }
 }
 
 // Each bad CSV: exit 2, one line naming file:line:column, and no result file.

@@ -93,9 +93,9 @@ TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
   EXPECT_EQ(missing.exit_code, 2);
   // A figure format that is neither: bad usage, one line naming the option, before any file.
   const fs::path file = Write(dir, "good.json", testing::StudyWith(kOptimize));
-  const Outcome format = RunCli(file.string() + " --figure-format gif -o " + (dir / "gif").string(), dir);
+  const Outcome format = RunCli(file.string() + " --plot-format gif -o " + (dir / "gif").string(), dir);
   EXPECT_EQ(format.exit_code, 2) << format.err;
-  EXPECT_EQ(format.err, "halfcar: error: --figure-format: gif not in {png,svg}\n");
+  EXPECT_EQ(format.err, "halfcar: error: --plot-format: gif not in {png,svg}\n");
   EXPECT_FALSE(fs::exists(dir / "gif"));
 }
 

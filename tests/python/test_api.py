@@ -363,8 +363,8 @@ def test_bad_python_values_raise_and_do_not_crash():
         halfcar.evaluate(dict(spec, name=deep))
     with pytest.raises(ValueError, match="threads"):
         halfcar.run_study(STUDIES / "preview_per_speed.json", threads=-1)
-    with pytest.raises(ValueError, match="figure_format: 'gif' is not allowed"):
-        halfcar.run_study(STUDIES / "preview_per_speed.json", figure_format="gif")
+    with pytest.raises(ValueError, match="plot_format: 'gif' is not allowed"):
+        halfcar.run_study(STUDIES / "preview_per_speed.json", plot_format="gif")
     assert halfcar.evaluate(spec)["linearization"]["converged"] is True
 
 

@@ -189,12 +189,12 @@ def test_a_10000_row_study_reads_into_a_dataframe_row_for_row(tmp_path):
 
 
 def test_run_study_draws_svg_figures_like_the_cli(cli, tmp_path):
-    # figure_format="svg" is `halfcar run --figure-format svg`: the same whole SVG documents,
+    # plot_format="svg" is `halfcar run --plot-format svg`: the same whole SVG documents,
     # named in the summary, and no PNG.
     study = STUDIES / "comfort_vs_road_holding.json"
-    code, _, err = cli.run("run", study, "--out", tmp_path / "cli", "--figure-format", "svg", "-q")
+    code, _, err = cli.run("run", study, "--out", tmp_path / "cli", "--plot-format", "svg", "-q")
     assert code == 0, err
-    result = halfcar.run_study(study, out=tmp_path / "py", progress=False, figure_format="svg")
+    result = halfcar.run_study(study, out=tmp_path / "py", progress=False, plot_format="svg")
     for directory in (tmp_path / "cli", tmp_path / "py"):
         assert not list(directory.glob("*.png")), directory
         assert not list(directory.glob("*.partial*")), directory

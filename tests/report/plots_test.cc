@@ -62,6 +62,11 @@ TEST(MetricLabel, NamesTheQuantityAndItsUnit) {
             "rear bump-stop hits per km [0.001 1/km]");
   EXPECT_EQ(MetricLabel("/road_holding/front/dynamic_load_coefficient", 100),
             "front dynamic load coefficient [0.01 -]");
+  EXPECT_EQ(MetricLabel("/rms/body/pitch_acceleration", 1e3), "rms pitch acceleration [mrad/s²]");
+  EXPECT_EQ(MetricLabel("/rms/front/stroke_velocity", 1e-3), "rms front stroke velocity [km/s]");
+  EXPECT_EQ(MetricLabel("/rms/front/suspension_stroke", 3), "rms front suspension stroke [m] x 3");
+  EXPECT_EQ(MetricLabel("/rms/front/suspension_stroke", 1e4),
+            "rms front suspension stroke [1e-04 m]");
   EXPECT_EQ(MetricLabel("/controller/spectral_abscissa", 2), "2 x /controller/spectral_abscissa");
   EXPECT_EQ(VariableLabel("/vehicle/front/damping"), "front damping [N s/m]");
   EXPECT_EQ(VariableLabel("/control/preview_distance"), "preview distance [m]");

@@ -99,20 +99,20 @@ TEST(MonteCarlo, StrongHysteresisSeparatesZFromTheEquivalentLinearValue) {
   }
 }
 
-// Realizations run kLanes at a time; 7 of them make a full batch and a partial one. Any thread
-// count, the task route (in batches that start at 1 when realization 0 runs apart for its
-// histories) and each realization alone give the same bits.
+// Realizations run up to kLanes at a time (PlanRealizationBatches): 9 of them in batches of
+// 3 + 3 + 3 on 1, 3 or 4 threads and 2 + 2 + 2 + 3 on 2. Any thread count, the task route (in
+// batches that start at 1 when realization 0 runs apart for its histories) and each
+// realization alone give the same bits.
 TEST(MonteCarlo, SameSeedGivesIdenticalNumbersForAnyThreadCount) {
   Design design = testing::SeedDesign(2.0);
   design.vehicle.front.rattle_space = 0.003;
   const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
   MonteCarloOptions opt;
-  opt.realizations = 7;
+  opt.realizations = 9;
   opt.duration = 4;
   opt.transient = 1;
   opt.threads = 1;
   const MonteCarloResult one = RunMonteCarlo(design, lin, opt);
-  // Batches 4 + 3 on 1 or 2 threads, 3 + 2 + 2 on 3, 2 + 2 + 2 + 1 on 4 (PlanRealizationBatches).
   for (int threads : {2, 3, 4}) {
     opt.threads = threads;
     const MonteCarloResult more = RunMonteCarlo(design, lin, opt);
@@ -150,6 +150,9 @@ TEST(MonteCarlo, BatchPlanSharesRealizationsEvenlyWithoutMoreRounds) {
         const std::string where = "R " + std::to_string(R) + ", threads " +
                                   std::to_string(threads) + ", max " + std::to_string(max_batch);
         ASSERT_FALSE(plan.empty()) << where;
+        if (rounds == 1) {
+          EXPECT_EQ(static_cast<int>(plan.size()), full) << where;  // no extra integrations
+        }
         EXPECT_LE(static_cast<int>(plan.size()), rounds * threads) << where;
         EXPECT_LE((static_cast<int>(plan.size()) + threads - 1) / threads, rounds) << where;
         int next = 0, smallest = R, largest = 0;
@@ -171,11 +174,14 @@ TEST(MonteCarlo, BatchPlanSharesRealizationsEvenlyWithoutMoreRounds) {
     for (const RealizationBatch& b : PlanRealizationBatches(R, threads, max_batch)) c.push_back(b.count);
     return c;
   };
-  EXPECT_EQ(counts(20, 2, 4), (std::vector<int>{4, 4, 3, 3, 3, 3}));  // 10 a worker, not 12 and 8
+  EXPECT_EQ(counts(20, 2, 4), (std::vector<int>{3, 3, 3, 3, 4, 4}));  // 10 a worker, not 12 and 8
   EXPECT_EQ(counts(12, 2, 4), (std::vector<int>{3, 3, 3, 3}));
   EXPECT_EQ(counts(16, 2, 4), (std::vector<int>{4, 4, 4, 4}));
-  EXPECT_EQ(counts(7, 1, 4), (std::vector<int>{4, 3}));
-  EXPECT_EQ(counts(3, 4, 4), (std::vector<int>{1, 1, 1}));
+  EXPECT_EQ(counts(7, 1, 4), (std::vector<int>{3, 4}));
+  EXPECT_EQ(counts(20, 8, 4), (std::vector<int>{4, 4, 4, 4, 4}));  // one round: batches of 4
+  EXPECT_EQ(counts(3, 4, 4), (std::vector<int>{3}));
+  EXPECT_EQ(counts(9, 1, 4), (std::vector<int>{3, 3, 3}));  // the thread-count test's batches
+  EXPECT_EQ(counts(9, 2, 4), (std::vector<int>{2, 2, 2, 3}));
   EXPECT_EQ(PlanRealizationBatches(200, 2, 4).size(), 50u);
   EXPECT_THROW(PlanRealizationBatches(0, 2, 4), std::invalid_argument);
   EXPECT_THROW(PlanRealizationBatches(5, 0, 4), std::invalid_argument);

@@ -161,8 +161,9 @@ TEST(RunStudy, FiguresDrawnSideBySideAreEachTheirOwnAndWarnInOrder) {
   }
 }
 
-// With figure_format kSvg every figure is <name>.svg (a whole SVG document with the axis
-// labels), its kept script draws SVG, no PNG is written, and summary.json names the SVG.
+// With plot_format kSvg every figure is <name>.svg (a whole SVG document with the axis
+// labels), its kept script draws SVG, the PNG of an earlier run into the same directory is
+// gone, and summary.json names the SVG.
 TEST(RunStudy, FiguresInSvgWhenAsked) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
   const StudySpec spec = ParseStudySpec(QuarterCarSweep(), "");
@@ -170,10 +171,12 @@ TEST(RunStudy, FiguresInSvgWhenAsked) {
   RunOptions options;
   options.progress = false;
   options.out_dir = dir.string();
-  options.figure_format = FigureFormat::kSvg;
+  const std::string name = spec.figures.at(0).name;
+  ASSERT_TRUE(RunStudy(spec, options).warnings.empty());
+  ASSERT_TRUE(std::filesystem::exists(dir / (name + ".png")));
+  options.plot_format = FigureFormat::kSvg;
   const RunResult r = RunStudy(spec, options);
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
-  const std::string name = spec.figures.at(0).name;
   std::ifstream in(dir / (name + ".svg"));
   const std::string svg((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
