@@ -52,9 +52,8 @@ void LocalTaskExecutor::Run(const std::vector<Task>& tasks, TaskSink& sink) {
   // Whole-rank tasks side by side, one thread each, while at least one per thread is left;
   // then the rest (fewer than threads) side by side as well, the threads shared out among
   // them (16 threads, 12 tasks: 4 with 2 threads, 8 with 1). A task of few pieces cannot use
-  // many threads: a Monte Carlo point of 12 realizations is at most 12 batches, and run one
-  // after another with every thread, 12 such points on 16 threads kept 4 idle all along and
-  // integrated batches of one realization where four fit in the same SIMD time. The shares
+  // many threads: a Monte Carlo point of 12 realizations is 3 batches of 4, so run one after
+  // another with every thread, 12 such points on 16 threads kept 13 of them idle. The shares
   // are fixed when the tasks start, which suits tasks of equal size (the points of one Monte
   // Carlo figure): a task that ends early leaves its threads idle until the others end.
   const size_t side_by_side = whole.size() / static_cast<size_t>(threads_) * static_cast<size_t>(threads_);
