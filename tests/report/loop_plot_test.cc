@@ -24,12 +24,17 @@ LoopData Tiny() {
   return l;
 }
 
-TEST(LoopPlot, WritesPngOrExplainsWhyNot) {
+// `name` in the test's figure directory, with no file of that name yet.
+std::string FreshFigurePath(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "halfcar_loop_plot_test";
   fs::create_directories(dir);
+  fs::remove(dir / name);
+  return (dir / name).string();
+}
+
+TEST(LoopPlot, WritesPngOrExplainsWhyNot) {
   const LoopData l = Tiny();
-  const std::string png = (dir / "loop.png").string();
-  fs::remove(png);
+  const std::string png = FreshFigurePath("loop.png");
   const PlotOutcome o = WriteLoopPlot(l, l.force, png, "it's a test", FigureFormat::kPng);
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     EXPECT_FALSE(o.written);
@@ -48,11 +53,8 @@ TEST(LoopPlot, WritesPngOrExplainsWhyNot) {
 // the title as given, both series, and no temporary file left.
 TEST(LoopPlot, WritesSvgWithUnitsOnTheAxes) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
-  const fs::path dir = fs::temp_directory_path() / "halfcar_loop_plot_test";
-  fs::create_directories(dir);
   const LoopData l = Tiny();
-  const std::string svg = (dir / "loop.svg").string();
-  fs::remove(svg);
+  const std::string svg = FreshFigurePath("loop.svg");
   const PlotOutcome o = WriteLoopPlot(l, l.force, svg, "loop 1: rig_a.csv", FigureFormat::kSvg);
   ASSERT_TRUE(o.written) << o.message;
   std::ifstream in(svg);
