@@ -14,11 +14,13 @@ fit: `halfcar fit studies/fit_example.json` (3 loops x 2,000 samples, 2 starts),
     `--plot-format png` only if it has the option). Every run must have drawn its figures.
 memory: the peak resident set (ru_maxrss of the finished child) of one evaluate, a Monte Carlo
     of 200 realizations x 100 s and of 20 x 100 s (statistics are streamed, so memory must not
-    grow with realizations), and sweeps of 2,000 and 10,000 designs (their outputs go to the
-    store, not to memory).
+    grow with realizations), and sweeps of 2,000, 10,000 and 100,000 designs (the most a study
+    may ask for; their outputs go to the store and their rows to evaluations.csv as they come,
+    so memory must not grow with the designs). --against runs each case with OTHER too.
+    --no-long leaves out the 100,000-design sweep (about a minute per build).
 
 Usage: /usr/bin/python3 bench/process_bench.py [startup|study|fit|memory|all] [--build build]
-           [--runs 15] [--study-runs 3] [--fit-runs 10] [--against OTHER_HALFCAR]
+           [--runs 15] [--study-runs 3] [--fit-runs 10] [--against OTHER_HALFCAR] [--no-long]
 """
 import argparse
 import json
@@ -138,7 +140,7 @@ def fit(halfcar, against, runs, scratch):
         print(line)
 
 
-def memory(halfcar, scratch):
+def memory(halfcar, against, long_sweep, scratch):
     seed = json.loads((ROOT / "studies" / "seed_vehicle.json").read_text())
 
     def spec(name, extra):
@@ -154,22 +156,32 @@ def memory(halfcar, scratch):
             {"path": "/control/preview_distance", "values": values(a, 0.0, 3.0)},
             {"path": "/road/speed", "values": values(b, 10.0, 30.0)}]}})
 
+    # "{out}": where each build writes (a sweep's store must not serve the other's designs).
     cases = [
-        ("evaluate", ["evaluate", str(ROOT / "studies" / "seed_vehicle.json"), "-o", str(scratch / "e.json")]),
+        ("evaluate", ["evaluate", str(ROOT / "studies" / "seed_vehicle.json"), "-o", "{out}/e.json"]),
         ("simulate 200 x 100 s", ["simulate", spec("mc200", {"monte_carlo": {"realizations": 200, "duration": 100}}),
-                                  "-o", str(scratch / "s200.json"), "--quiet"]),
+                                  "-o", "{out}/s200.json", "--quiet"]),
         ("simulate 20 x 100 s", ["simulate", spec("mc20", {"monte_carlo": {"realizations": 20, "duration": 100}}),
-                                 "-o", str(scratch / "s20.json"), "--quiet"]),
-        ("sweep of 2,000 designs", ["run", sweep("sweep2000", 40, 50), "-o", str(scratch / "w2000"),
+                                 "-o", "{out}/s20.json", "--quiet"]),
+        ("sweep of 2,000 designs", ["run", sweep("sweep2000", 40, 50), "-o", "{out}/w2000",
                                     "--quiet", "--no-plots"]),
-        ("sweep of 10,000 designs", ["run", sweep("sweep10000", 100, 100), "-o", str(scratch / "w10000"),
+        ("sweep of 10,000 designs", ["run", sweep("sweep10000", 100, 100), "-o", "{out}/w10000",
                                      "--quiet", "--no-plots"]),
     ]
-    print("| run | wall [s] | peak RSS [MB] |")
-    print("|---|---|---|")
+    if long_sweep:
+        cases.append(("sweep of 100,000 designs", ["run", sweep("sweep100000", 250, 400), "-o",
+                                                   "{out}/w100000", "--quiet", "--no-plots"]))
+    exes = [("this", halfcar)] + ([("against", against)] if against else [])
+    for which, _ in exes:
+        (scratch / which).mkdir()
+    print("| run | " + " | ".join(f"{w}: wall [s] | {w}: peak RSS [MB]" for w, _ in exes) + " |")
+    print("|---|" + "---|---|" * len(exes))
     for name, args in cases:
-        elapsed, rss = run([halfcar] + args, scratch)
-        print(f"| {name} | {elapsed:.2f} | {rss / 1024:.1f} |", flush=True)
+        line = f"| {name} |"
+        for which, exe in exes:
+            elapsed, rss = run([exe] + [a.replace("{out}", str(scratch / which)) for a in args], scratch)
+            line += f" {elapsed:.2f} | {rss / 1024:.1f} |"
+        print(line, flush=True)
 
 
 def main():
@@ -181,6 +193,7 @@ def main():
     parser.add_argument("--study-runs", type=int, default=3)
     parser.add_argument("--fit-runs", type=int, default=10)
     parser.add_argument("--against", help="another halfcar executable, run alternately")
+    parser.add_argument("--no-long", action="store_true", help="memory: no 100,000-design sweep")
     args = parser.parse_args()
     halfcar = str(pathlib.Path(args.build) / "src" / "halfcar")
     if not os.access(halfcar, os.X_OK):
@@ -194,7 +207,7 @@ def main():
         if args.what in ("fit", "all"):
             fit(halfcar, args.against, args.fit_runs, scratch)
         if args.what in ("memory", "all"):
-            memory(halfcar, scratch)
+            memory(halfcar, args.against, not args.no_long, scratch)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
 

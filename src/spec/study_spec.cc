@@ -20,10 +20,14 @@ namespace halfcar {
 namespace {
 
 // "(at most N ...)": why a study's evaluations are limited and what to do instead.
-std::string EvaluationLimitText() {
+std::string EvaluationLimitText(StudyKind kind) {
+  if (kind == StudyKind::kSweep) {
+    return "(a sweep may have at most " + std::to_string(kMaxSweepDesigns) +
+           " designs: its store takes about 5 kB of disk a design; split it into several "
+           "studies)";
+  }
   return "(a study may ask for at most " + std::to_string(kMaxStudyEvaluations) +
-         " evaluations: each is kept in memory while it runs, about 50 kB; split it into "
-         "several studies)";
+         " evaluations: its rows stay in memory until it ends; split it into several studies)";
 }
 
 // The most evaluations the study can ask for: the sweep's designs, or the optimizers' budgets.
@@ -108,9 +112,9 @@ StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
   }
   if (spec.kind == StudyKind::kSweep) {
     v.values = NumberArray(r, "values");
-    if (v.values.size() > kMaxStudyEvaluations) {
+    if (v.values.size() > kMaxSweepDesigns) {
       throw AtPath(r.PathOf("values"), std::to_string(v.values.size()) + " values are too many " +
-                                           EvaluationLimitText());
+                                           EvaluationLimitText(spec.kind));
     }
     for (size_t i = 0; i < v.values.size(); ++i) {
       CheckDesignAccepts(spec, v.path, v.values[i], r.PathOf("values") + "/" + std::to_string(i));
@@ -518,11 +522,12 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   }
   s.Finish();
   root.Finish();
-  if (const double n = EvaluationsAtMost(spec); n > double(kMaxStudyEvaluations)) {
+  const size_t limit = spec.kind == StudyKind::kSweep ? kMaxSweepDesigns : kMaxStudyEvaluations;
+  if (const double n = EvaluationsAtMost(spec); n > double(limit)) {
     std::ostringstream count;
     count << std::setprecision(6) << n;
     throw AtPath("/study", "up to " + count.str() + " evaluations are too many " +
-                               EvaluationLimitText());
+                               EvaluationLimitText(spec.kind));
   }
   return spec;
 }

@@ -63,9 +63,13 @@ struct MonteCarloFigures {
   std::string psd_figure;            // file stem of the road PSD figure (empty: none)
 };
 
-// Most evaluations one study may ask for (sweep designs, optimizer budgets): every record is
-// kept in memory while the study runs (about 50 kB each), so 10^5 stay within a few GB.
+// Most evaluations an optimize or Pareto study may ask for (the optimizers' budgets): its rows
+// stay in memory until it ends (about 1 kB each, besides the optimizers' own histories).
 inline constexpr size_t kMaxStudyEvaluations = 100000;
+// Most designs a sweep may have: its rows go to evaluations.csv and its outputs to the store
+// as they come, so its memory does not grow with its designs, but the store takes about 5 kB
+// of disk a design (10^6 designs: about 5 GB, and some 10 minutes on 2 cores).
+inline constexpr size_t kMaxSweepDesigns = 1000000;
 
 struct StudySpec {
   std::string name;

@@ -6,10 +6,6 @@
 #include <limits>
 #include <stdexcept>
 
-// xxHash compiled into this file (no library to link or load): only its 128-bit XXH3.
-#define XXH_INLINE_ALL
-#include <xxhash.h>
-
 #include "base/parallel_for.h"
 #include "simulation/monte_carlo_options.h"
 #include "spec/design_pointer.h"
@@ -351,6 +347,9 @@ void DesignEvaluator::RunIndependent(int count, int concurrency,
 
 void DesignEvaluator::RecordLocked(const DesignOutcome& outcome, const std::vector<double>& values,
                                    std::vector<long> position) {
+  if (taken_ > 0 && !(last_taken_ < position)) {
+    throw std::logic_error("DesignEvaluator: a row recorded after TakeRecords sorts before the rows taken");
+  }
   ProblemEvaluation e = Metrics(outcome);
   if (!e.ok) ++failed_;
   rows_.push_back({std::move(position), DesignIdLocked(outcome.key), fixed_values_, values,
@@ -358,15 +357,12 @@ void DesignEvaluator::RecordLocked(const DesignOutcome& outcome, const std::vect
 }
 
 long DesignEvaluator::DesignIdLocked(const std::string& key) {
-  const XXH128_hash_t h = XXH3_128bits(key.data(), key.size());
-  const auto [it, inserted] =
-      design_ids_.emplace(KeyDigest{h.low64, h.high64}, static_cast<long>(design_ids_.size()));
-  if (inserted) computed_here_.push_back(false);
-  return it->second;
+  const long number = numbering_.NumberOf(key);
+  if (number == static_cast<long>(computed_here_.size())) computed_here_.push_back(false);
+  return number;
 }
 
-std::vector<EvaluationRecord> DesignEvaluator::records() const {
-  std::lock_guard lock(mutex_);
+std::vector<EvaluationRecord> DesignEvaluator::RecordsLocked() const {
   std::vector<const Row*> sorted;
   sorted.reserve(rows_.size());
   for (const Row& row : rows_) sorted.push_back(&row);
@@ -374,7 +370,8 @@ std::vector<EvaluationRecord> DesignEvaluator::records() const {
                    [](const Row* a, const Row* b) { return a->position < b->position; });
   // The source follows the row order: the first row of a design computed in this run is
   // "computed", a first row of a design found in the store "store", any later one "repeat".
-  std::vector<bool> seen(design_ids_.size(), false);
+  std::vector<bool> seen = taken_design_;
+  seen.resize(computed_here_.size(), false);
   std::vector<EvaluationRecord> out;
   out.reserve(sorted.size());
   for (const Row* row : sorted) {
@@ -384,20 +381,54 @@ std::vector<EvaluationRecord> DesignEvaluator::records() const {
       seen[design] = true;
       source = computed_here_[design] ? EvaluationSource::kComputed : EvaluationSource::kStore;
     }
-    out.push_back({static_cast<long>(out.size()), row->fixed, row->values, row->evaluation, source});
+    out.push_back({taken_ + static_cast<long>(out.size()), row->fixed, row->values,
+                   row->evaluation, source});
   }
   return out;
 }
 
+std::vector<EvaluationRecord> DesignEvaluator::records() const {
+  std::lock_guard lock(mutex_);
+  return RecordsLocked();
+}
+
+std::vector<EvaluationRecord> DesignEvaluator::TakeRecords() {
+  std::lock_guard lock(mutex_);
+  std::vector<EvaluationRecord> out = RecordsLocked();
+  if (out.empty()) return out;
+  taken_design_.resize(computed_here_.size(), false);
+  for (const Row& row : rows_) {
+    taken_design_[static_cast<size_t>(row.design)] = true;
+    if (last_taken_ < row.position) last_taken_ = row.position;
+  }
+  for (const EvaluationRecord& r : out) {
+    taken_from_store_ += r.source == EvaluationSource::kStore;
+    taken_repeated_ += r.source == EvaluationSource::kRepeat;
+  }
+  taken_ += static_cast<long>(out.size());
+  rows_.clear();
+  rows_.shrink_to_fit();
+  return out;
+}
+
+long DesignEvaluator::rows() const {
+  std::lock_guard lock(mutex_);
+  return taken_ + static_cast<long>(rows_.size());
+}
+
 long DesignEvaluator::from_store() const {
-  const auto r = records();
-  return std::count_if(r.begin(), r.end(),
+  std::lock_guard lock(mutex_);
+  const auto r = RecordsLocked();
+  return taken_from_store_ +
+         std::count_if(r.begin(), r.end(),
                        [](const EvaluationRecord& e) { return e.source == EvaluationSource::kStore; });
 }
 
 long DesignEvaluator::repeated() const {
-  const auto r = records();
-  return std::count_if(r.begin(), r.end(),
+  std::lock_guard lock(mutex_);
+  const auto r = RecordsLocked();
+  return taken_repeated_ +
+         std::count_if(r.begin(), r.end(),
                        [](const EvaluationRecord& e) { return e.source == EvaluationSource::kRepeat; });
 }
 

@@ -11,14 +11,12 @@
 // ask for it at the same moment.
 #include <atomic>
 #include <condition_variable>
-#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,6 +25,7 @@
 #include "model/design_parameter.h"
 #include "base/task_executor.h"
 #include "optimization/problem.h"
+#include "study/design_numbering.h"
 #include "study/evaluation_store.h"
 
 namespace halfcar {
@@ -107,8 +106,15 @@ class DesignEvaluator {
   const std::vector<std::string>& metric_names() const { return metric_names_; }
   const std::vector<std::string>& variable_paths() const { return variable_paths_; }
   const std::vector<std::string>& fixed_paths() const { return fixed_paths_; }
-  // Records sorted by order.
+  // The rows recorded and not yet taken, sorted by order.
   std::vector<EvaluationRecord> records() const;
+  // The same, forgotten here: what a long sweep hands on (to evaluations.csv) chunk by chunk,
+  // so that its memory does not grow with its rows. Their orders continue those taken
+  // before. Rows recorded later must not sort before them: take between batches of the main
+  // call sequence, with no RunIndependent job running (a row that would sort before a taken
+  // one throws std::logic_error).
+  std::vector<EvaluationRecord> TakeRecords();
+  long rows() const;                            // rows recorded, taken or not
   long computed() const { return computed_; }  // designs computed (solver runs)
   long from_store() const;                      // rows served from earlier runs' records
   long repeated() const;                        // rows repeating an earlier row's design
@@ -156,21 +162,15 @@ class DesignEvaluator {
   std::condition_variable settled_;
   std::vector<Row> rows_;
   Stream main_;
-  // A 128-bit digest of a design's key (XXH3): what the row numbering of distinct designs
-  // keeps of each, instead of the key itself (about 700 B, half of what a long sweep held per
-  // design). Two keys of one digest would only label a row "repeat" wrongly; at 128 bits that
-  // needs about 2^64 designs.
-  struct KeyDigest {
-    std::uint64_t low = 0, high = 0;
-    bool operator==(const KeyDigest&) const = default;
-  };
-  struct KeyDigestHash {
-    size_t operator()(const KeyDigest& d) const { return static_cast<size_t>(d.low); }
-  };
   // Each distinct design's number (rows refer to it by number): the rows of a long sweep hold
-  // their metrics and nothing of the size of a design.
-  std::unordered_map<KeyDigest, long, KeyDigestHash> design_ids_;
+  // their metrics and nothing of the size of a design, nor its digest.
+  DesignNumbering numbering_;
   std::vector<bool> computed_here_;  // by design number: computed in this run
+  // Of the rows taken so far: each design number's first row was among them; how many there
+  // were, and of which source; the position of the last (rows sort after it).
+  std::vector<bool> taken_design_;
+  long taken_ = 0, taken_from_store_ = 0, taken_repeated_ = 0;
+  std::vector<long> last_taken_;
   std::map<std::string, std::shared_ptr<Pending>> pending_;
   std::atomic<long> computed_{0}, failed_{0};
   static thread_local Stream* stream_;
@@ -188,6 +188,8 @@ class DesignEvaluator {
   void Complete(const std::string& key, DesignOutcome outcome);
   void RecordLocked(const DesignOutcome& outcome, const std::vector<double>& values,
                     std::vector<long> position);
+  // The untaken rows as records, sorted, with their sources following the taken rows.
+  std::vector<EvaluationRecord> RecordsLocked() const;
 };
 
 }  // namespace halfcar

@@ -103,7 +103,7 @@ double StudyProblem::Metric(const ProblemEvaluation& evaluation, const std::stri
 }
 
 std::vector<double> FirstDesignValues(const StudySpec& spec) {
-  if (spec.kind == StudyKind::kSweep) return SweepPoints(spec).front();
+  if (spec.kind == StudyKind::kSweep) return SweepPoints(spec, 0, 1).front();
   std::vector<double> v;
   for (const auto& variable : spec.variables) v.push_back(variable.initial);
   return v;

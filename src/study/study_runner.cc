@@ -57,8 +57,12 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   nlohmann::json summary = {{"name", spec.name}, {"kind", ToString(spec.kind)}};
   switch (spec.kind) {
     case StudyKind::kSweep:
-      summary.update(writer.WriteSweep(RunSweepStudy(spec, problem, evaluator, store, threads,
-                                                     writer.RoadPsdWanted(), options.progress)));
+      summary.update(writer.WriteSweep(RunSweepStudy(
+          spec, problem, evaluator, store, threads, writer.RoadPsdWanted(), options.progress,
+          [&writer](const std::vector<EvaluationRecord>& rows) {
+            writer.AddSweepRows(rows);
+            writer.AddEvaluations(rows);
+          })));
       break;
     case StudyKind::kOptimize:
       summary.update(writer.WriteOptimize(RunOptimizeStudy(spec, problem, evaluator, options.progress)));
@@ -68,10 +72,11 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
       break;
   }
   writer.DrawPlots(threads);
+  writer.AddEvaluations(evaluator.TakeRecords());
   writer.WriteEvaluations();
 
   RunResult result;
-  result.evaluations = static_cast<long>(evaluator.records().size());
+  result.evaluations = evaluator.rows();
   result.computed = evaluator.computed();
   result.from_store = evaluator.from_store();
   result.repeated = evaluator.repeated();

@@ -7,7 +7,6 @@
 
 #include "base/atomic_file.h"
 #include "base/parallel_for.h"
-#include "report/csv_table.h"
 #include "report/simulation_report.h"
 #include "spec/json_pointer.h"
 
@@ -95,16 +94,17 @@ nlohmann::json StudyWriter::MetricsJson(const ProblemEvaluation& e) const {
   return out;
 }
 
-void StudyWriter::WriteEvaluations() {
-  const auto records = evaluator_.records();
-  std::vector<std::string> header{"evaluation"};
-  for (const auto& p : evaluator_.fixed_paths()) header.push_back(p);
-  for (const auto& p : evaluator_.variable_paths()) header.push_back(p);
-  for (const auto& m : evaluator_.metric_names()) header.push_back(m);
-  for (const char* h : {"status", "reason", "wall_time", "source"}) header.push_back(h);
+void StudyWriter::AddEvaluations(const std::vector<EvaluationRecord>& records) {
+  if (!evaluations_) {
+    std::vector<std::string> header{"evaluation"};
+    for (const auto& p : evaluator_.fixed_paths()) header.push_back(p);
+    for (const auto& p : evaluator_.variable_paths()) header.push_back(p);
+    for (const auto& m : evaluator_.metric_names()) header.push_back(m);
+    for (const char* h : {"status", "reason", "wall_time", "source"}) header.push_back(h);
+    evaluations_.emplace(File("evaluations.csv"), header);
+  }
   // Row by row: a long study's table as text (or as a table of fields) would be the largest
   // thing in memory, far larger than the records it comes from.
-  CsvWriter csv(File("evaluations.csv"), header);
   std::vector<std::string> row;
   for (const auto& r : records) {
     row.assign({std::to_string(r.order)});
@@ -117,56 +117,80 @@ void StudyWriter::WriteEvaluations() {
     row.push_back(r.evaluation.reason);
     row.push_back(FormatNumber(r.evaluation.wall_time));
     row.push_back(ToString(r.source));
-    csv.WriteRow(row);
+    evaluations_->WriteRow(row);
   }
-  csv.Commit();
+}
+
+void StudyWriter::WriteEvaluations() {
+  AddEvaluations({});  // the header alone if there were no rows
+  evaluations_->Commit();
+  evaluations_.reset();
 }
 
 // ---- sweep ---------------------------------------------------------------------------------
 
-void StudyWriter::WriteSweepFigure(const SweepFigure& f,
-                                   const std::vector<EvaluationRecord>& records) {
+StudyWriter::SweepFigureCells StudyWriter::CellsOf(const SweepFigure& f) const {
   const auto& vars = spec_.variables;
   auto index_of = [&](const std::string& path) {
     return static_cast<size_t>(
         std::find_if(vars.begin(), vars.end(), [&](const StudyVariable& v) { return v.path == path; }) -
         vars.begin());
   };
-  const size_t xi = index_of(f.x);
-  const size_t si = f.series.empty() ? vars.size() : index_of(f.series);
-  std::vector<double> series = f.series_values;
-  if (series.empty() && si < vars.size()) series = vars[si].values;
-  if (series.empty()) series = {kNaN};
-  const int y = problem_.MetricIndex(f.y);
+  SweepFigureCells cells;
+  cells.x = index_of(f.x);
+  cells.series = f.series.empty() ? vars.size() : index_of(f.series);
+  cells.series_values = f.series_values;
+  if (cells.series_values.empty() && cells.series < vars.size()) {
+    cells.series_values = vars[cells.series].values;
+  }
+  if (cells.series_values.empty()) cells.series_values = {kNaN};
+  cells.metric = problem_.MetricIndex(f.y);
+  return cells;
+}
+
+void StudyWriter::AddSweepRows(const std::vector<EvaluationRecord>& records) {
+  if (sweep_cells_.empty()) {
+    for (const auto& f : spec_.figures) sweep_cells_.push_back(CellsOf(f));
+  }
+  const auto& vars = spec_.variables;
+  for (size_t k = 0; k < spec_.figures.size(); ++k) {
+    SweepFigureCells& c = sweep_cells_[k];
+    const bool series = c.series < vars.size();
+    // On a grid, variables other than x and series stay at their first value; listed points
+    // are taken as they are (a later row of the same cell replaces an earlier one).
+    for (const EvaluationRecord& r : records) {
+      const std::vector<double>& p = r.values;
+      bool others_first = true;
+      for (size_t i = 0; i < vars.size() && spec_.grid; ++i) {
+        if (i != c.x && i != c.series && p[i] != vars[i].values.front()) others_first = false;
+      }
+      if (!others_first) continue;
+      c.value[{p[c.x], series ? p[c.series] : 0.0}] =
+          r.evaluation.ok ? r.evaluation.metrics[c.metric] * spec_.figures[k].y_scale : kNaN;
+    }
+  }
+}
+
+void StudyWriter::WriteSweepFigure(const SweepFigure& f, const SweepFigureCells& c) {
+  const auto& vars = spec_.variables;
+  const bool has_series = c.series < vars.size();
+  const std::vector<double>& series = c.series_values;
 
   CsvTable t;
   t.header.push_back(f.x);
   for (double s : series) {
-    t.header.push_back(si < vars.size() ? f.y + " @ " + f.series + "=" + FormatNumber(s) : f.y);
-  }
-  // (x, series) -> evaluation. On a grid, variables other than x and series stay at their
-  // first value; listed points are taken as they are.
-  std::map<std::pair<double, double>, const ProblemEvaluation*> cell;
-  for (const EvaluationRecord& r : records) {
-    const std::vector<double>& p = r.values;
-    bool others_first = true;
-    for (size_t k = 0; k < vars.size() && spec_.grid; ++k) {
-      if (k != xi && k != si && p[k] != vars[k].values.front()) others_first = false;
-    }
-    if (others_first) cell[{p[xi], si < vars.size() ? p[si] : 0.0}] = &r.evaluation;
+    t.header.push_back(has_series ? f.y + " @ " + f.series + "=" + FormatNumber(s) : f.y);
   }
   std::vector<double> xs;
-  for (double x : vars[xi].values) {
+  for (double x : vars[c.x].values) {
     if (std::find(xs.begin(), xs.end(), x) == xs.end()) xs.push_back(x);
   }
   if (!spec_.grid) std::sort(xs.begin(), xs.end());
   for (double x : xs) {
     std::vector<std::string> row{FormatNumber(x)};
     for (double s : series) {
-      double value = kNaN;
-      const auto it = cell.find({x, si < vars.size() ? s : 0.0});
-      if (it != cell.end() && it->second->ok) value = it->second->metrics[y] * f.y_scale;
-      row.push_back(FormatNumber(value));
+      const auto it = c.value.find({x, has_series ? s : 0.0});
+      row.push_back(FormatNumber(it != c.value.end() ? it->second : kNaN));
     }
     t.AddRow(std::move(row));
   }
@@ -182,7 +206,7 @@ void StudyWriter::WriteSweepFigure(const SweepFigure& f,
     curve.data_file = f.name + ".csv";
     curve.x_column = 1;
     curve.y_column = static_cast<int>(k) + 2;
-    curve.title = si < vars.size() ? f.series_label + " = " + FormatNumber(series[k]) : f.y_label;
+    curve.title = has_series ? f.series_label + " = " + FormatNumber(series[k]) : f.y_label;
     curve.style = "linespoints pt 7 ps 0.6 lw 2";
     plot.curves.push_back(curve);
   }
@@ -265,9 +289,12 @@ nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_po
 }
 
 nlohmann::json StudyWriter::WriteSweep(const SweepStudyResult& r) {
-  for (const auto& f : spec_.figures) WriteSweepFigure(f, r.records);
+  if (sweep_cells_.empty()) AddSweepRows({});
+  for (size_t k = 0; k < spec_.figures.size(); ++k) {
+    WriteSweepFigure(spec_.figures[k], sweep_cells_[k]);
+  }
   nlohmann::json summary;
-  summary["sweep"] = {{"points", r.points.size()}, {"mode", spec_.grid ? "grid" : "points"}};
+  summary["sweep"] = {{"points", r.points}, {"mode", spec_.grid ? "grid" : "points"}};
   nlohmann::json figures = nlohmann::json::array();
   for (const auto& f : spec_.figures) {
     figures.push_back({{"name", f.name}, {"title", f.title}, {"csv", f.name + ".csv"},
@@ -275,8 +302,8 @@ nlohmann::json StudyWriter::WriteSweep(const SweepStudyResult& r) {
   }
   summary["figures"] = figures;
   if (r.monte_carlo) summary["monte_carlo"] = WriteMonteCarloFigures(*r.monte_carlo);
-  if (r.best >= 0) {
-    const EvaluationRecord& best = r.records[static_cast<size_t>(r.best)];
+  if (r.best) {
+    const EvaluationRecord& best = *r.best;
     summary["best"] = {{"values", ValuesJson(best.values)},
                        {"metrics", MetricsJson(best.evaluation)},
                        {"design", DesignSpecAt(best.values)}};

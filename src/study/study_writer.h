@@ -3,12 +3,16 @@
 // tables, gnuplot figures, best_design.json and the parts of summary.json. Every file is
 // written atomically; a figure gnuplot cannot draw becomes a warning, its CSV stands.
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "optimization/optimizer.h"
+#include "report/csv_table.h"
 #include "report/plots.h"
 #include "spec/study_spec.h"
 #include "study/design_evaluator.h"
@@ -26,9 +30,14 @@ class StudyWriter {
               FigureFormat format = FigureFormat::kPng);
 
   // evaluations.csv: one row per evaluation, every metric, status, reason, wall time, source.
+  // Rows are added in row order (DesignEvaluator::TakeRecords), written as they come, and the
+  // file appears whole when WriteEvaluations commits it.
+  void AddEvaluations(const std::vector<EvaluationRecord>& records);
   void WriteEvaluations();
-  // The figures, Monte Carlo figures and best design of a sweep; returns its summary entries
-  // (sweep, figures, monte_carlo, best).
+  // A sweep's rows in sweep order, for its figures (what they plot is kept, not the rows).
+  void AddSweepRows(const std::vector<EvaluationRecord>& records);
+  // The figures, Monte Carlo figures and best design of a sweep whose rows have been added;
+  // returns its summary entries (sweep, figures, monte_carlo, best).
   nlohmann::json WriteSweep(const SweepStudyResult& result);
   // convergence.csv and its figure, best_design.json, and with for_each optimum.csv and its plots;
   // returns the summary entries (optimizer, result or runs).
@@ -62,7 +71,16 @@ class StudyWriter {
   nlohmann::json MetricsJson(const ProblemEvaluation& evaluation) const;
   nlohmann::json OptimizationJson(const OptimizationResult& result,
                                   const std::vector<double>* fixed = nullptr) const;
-  void WriteSweepFigure(const SweepFigure& figure, const std::vector<EvaluationRecord>& records);
+  // What a sweep figure plots: the value of its metric (NaN where the evaluation failed) at
+  // each (x, series) point the rows have had so far.
+  struct SweepFigureCells {
+    size_t x = 0, series = 0;    // indices of the variables (series: none if past the last)
+    std::vector<double> series_values;
+    int metric = 0;
+    std::map<std::pair<double, double>, double> value;
+  };
+  SweepFigureCells CellsOf(const SweepFigure& figure) const;
+  void WriteSweepFigure(const SweepFigure& figure, const SweepFigureCells& cells);
   nlohmann::json WriteMonteCarloFigures(const MonteCarloPoints& points);
 
   const StudySpec& spec_;
@@ -77,6 +95,8 @@ class StudyWriter {
     std::string file;  // full path
   };
   std::vector<QueuedPlot> queued_plots_;
+  std::optional<CsvWriter> evaluations_;  // evaluations.csv, open from the first row on
+  std::vector<SweepFigureCells> sweep_cells_;  // one per spec_.figures entry
 };
 
 }  // namespace halfcar

@@ -1,38 +1,36 @@
 #include "study/sweep.h"
 
-#include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
-
 namespace halfcar {
 
-std::vector<std::vector<double>> SweepPoints(const StudySpec& spec) {
-  std::vector<std::vector<double>> points;
+long SweepPointCount(const StudySpec& spec) {
+  if (spec.variables.empty()) return 0;
+  if (!spec.grid) return static_cast<long>(spec.variables.front().values.size());
+  long count = 1;  // the spec limits a study to kMaxStudyEvaluations
+  for (const auto& v : spec.variables) count *= static_cast<long>(v.values.size());
+  return count;
+}
+
+std::vector<std::vector<double>> SweepPoints(const StudySpec& spec, long first, long end) {
   const size_t n = spec.variables.size();
-  if (n == 0) return points;
-  if (!spec.grid) {
-    for (size_t i = 0; i < spec.variables[0].values.size(); ++i) {
-      std::vector<double> p(n);
-      for (size_t k = 0; k < n; ++k) p[k] = spec.variables[k].values[i];
-      points.push_back(p);
-    }
-    return points;
-  }
-  std::vector<size_t> index(n, 0);
-  while (true) {
+  std::vector<std::vector<double>> points;
+  points.reserve(static_cast<size_t>(end - first));
+  for (long i = first; i < end; ++i) {
     std::vector<double> p(n);
-    for (size_t k = 0; k < n; ++k) p[k] = spec.variables[k].values[index[k]];
-    points.push_back(p);
-    size_t k = n;
-    while (k > 0) {
-      --k;
-      if (++index[k] < spec.variables[k].values.size()) break;
-      index[k] = 0;
-      if (k == 0) return points;
+    // The point's index in mixed radix, the last variable the least significant digit.
+    long rest = i;
+    for (size_t k = n; k-- > 0;) {
+      const auto& values = spec.variables[k].values;
+      if (!spec.grid) {
+        p[k] = values[static_cast<size_t>(i)];
+        continue;
+      }
+      const long size = static_cast<long>(values.size());
+      p[k] = values[static_cast<size_t>(rest % size)];
+      rest /= size;
     }
+    points.push_back(std::move(p));
   }
+  return points;
 }
 
 }  // namespace halfcar

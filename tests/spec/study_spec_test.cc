@@ -137,6 +137,38 @@ TEST(ParseStudySpec, SweepValidation) {
   EXPECT_EQ(ErrorOf(StudyWith(study)).rfind("/study/figures/0/x: \"/road/roughness\"", 0), 0u);
 }
 
+// A sweep may have up to 10^6 designs (its rows and outputs leave memory as they come), an
+// optimize or Pareto study up to 10^5 evaluations (its rows stay in memory); more is one line
+// naming /study, before anything runs.
+TEST(ParseStudySpec, EvaluationLimitsBySweepAndOptimizer) {
+  auto values = [](int n, double first, double step) {
+    std::vector<double> v;
+    for (int i = 0; i < n; ++i) v.push_back(first + step * i);
+    return v;
+  };
+  nlohmann::json sweep = {{"kind", "sweep"},
+                          {"variables", {{{"path", "/road/speed"}, {"values", values(1000, 10, 0.01)}},
+                                         {{"path", "/vehicle/front/damping"}, {"values", values(1000, 500, 1)}}}}};
+  EXPECT_EQ(ErrorOf(StudyWith(sweep)), "");  // 10^6 designs
+  sweep["variables"][1]["values"] = values(1001, 500, 1);
+  const std::string too_many = ErrorOf(StudyWith(sweep));
+  EXPECT_EQ(too_many.rfind("/study: up to 1.001e+06 evaluations are too many (a sweep may have at "
+                           "most 1000000 designs", 0),
+            0u)
+      << too_many;
+  EXPECT_EQ(too_many.find('\n'), std::string::npos);
+
+  nlohmann::json pareto = kPareto;
+  pareto["optimizer"]["max_evaluations"] = 5000;  // x 20 points: 10^5
+  EXPECT_EQ(ErrorOf(StudyWith(pareto)), "");
+  pareto["optimizer"]["max_evaluations"] = 5001;
+  const std::string budget = ErrorOf(StudyWith(pareto));
+  EXPECT_EQ(budget.rfind("/study: up to 100020 evaluations are too many (a study may ask for at "
+                         "most 100000 evaluations", 0),
+            0u)
+      << budget;
+}
+
 // Outputs are files named after the figures: no two may share one (nor the study's
 // evaluations.csv), across the sweep figures, the Monte Carlo figures (NAME and NAME_2se) and
 // the road PSD figure.

@@ -1,4 +1,5 @@
 halfcar_add_test(design_evaluator_test)
+halfcar_add_test(design_numbering_test)
 halfcar_add_test(evaluation_store_test)
 halfcar_add_test(progress_test)
 halfcar_add_test(study_runner_test)

@@ -123,6 +123,65 @@ TEST(DesignEvaluator, StoreServesRepeatsBitForBit) {
   EXPECT_EQ(stored.metrics, first.metrics);
 }
 
+// Rows taken batch by batch are the rows of all batches at once: the same order numbers and
+// sources (a design of an earlier, taken batch is a repeat), and the counts include them.
+TEST(DesignEvaluator, TakenRowsAreThoseOfAllRowsAtOnce) {
+  const std::vector<std::vector<double>> first{{0.25}, {0.5}, {0.25}}, second{{0.5}, {-1.0}, {1.0}};
+  const auto dir = testing::FreshDir("evaluator_take");
+  // Each its own store, which an earlier run left with the design at 1.0.
+  std::vector<std::unique_ptr<EvaluationStore>> stores;
+  auto evaluator = [&] {
+    stores.push_back(std::make_unique<EvaluationStore>(
+        (dir / (std::to_string(stores.size()) + ".sqlite")).string()));
+    auto make = [&] {
+      auto e = std::make_unique<DesignEvaluator>(
+          testing::SeedSpec(), "", std::vector<std::string>{"/control/preview_distance"},
+          stores.back().get());
+      e->SetMetrics({"/rms/front/tyre_deflection"}, {});
+      return e;
+    };
+    make()->Evaluate({1.0});
+    return make();
+  };
+  auto whole = evaluator();
+  whole->EvaluateBatch(first, 2, 0);
+  whole->EvaluateBatch(second, 2, 3);
+  const auto all = whole->records();
+
+  auto parts = evaluator();
+  parts->EvaluateBatch(first, 2, 0);
+  auto taken = parts->TakeRecords();
+  EXPECT_TRUE(parts->records().empty());
+  EXPECT_EQ(parts->rows(), 3);
+  parts->EvaluateBatch(second, 2, 3);
+  EXPECT_EQ(parts->records().size(), 3u);
+  const auto rest = parts->TakeRecords();
+  taken.insert(taken.end(), rest.begin(), rest.end());
+  EXPECT_TRUE(parts->TakeRecords().empty());
+
+  ASSERT_EQ(all.size(), 6u);
+  ASSERT_EQ(taken.size(), all.size());
+  const std::vector<EvaluationSource> sources{EvaluationSource::kComputed, EvaluationSource::kComputed,
+                                              EvaluationSource::kRepeat,   EvaluationSource::kRepeat,
+                                              EvaluationSource::kComputed, EvaluationSource::kStore};
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(taken[i].order, static_cast<long>(i));
+    EXPECT_EQ(taken[i].order, all[i].order);
+    EXPECT_EQ(taken[i].values, all[i].values);
+    EXPECT_EQ(taken[i].source, sources[i]) << i;
+    EXPECT_EQ(all[i].source, sources[i]) << i;
+    EXPECT_EQ(taken[i].evaluation.ok, all[i].evaluation.ok);
+  }
+  EXPECT_FALSE(taken[4].evaluation.ok);  // a negative preview distance
+  EXPECT_EQ(parts->rows(), 6);
+  EXPECT_EQ(parts->repeated(), whole->repeated());
+  EXPECT_EQ(parts->repeated(), 2);
+  EXPECT_EQ(parts->from_store(), 1);
+  EXPECT_EQ(parts->failed(), 1);
+  // Rows that would sort before the taken ones are a misuse, not a silent reordering.
+  EXPECT_THROW(parts->EvaluateBatch({{0.75}}, 1, 2), std::logic_error);
+}
+
 TEST(DesignEvaluator, ParallelEvaluationEqualsSerial) {
   const nlohmann::json design = testing::SeedSpec();
   std::vector<double> distances;

@@ -101,9 +101,10 @@ TEST(RunStudy, SweepFigureHoldsTheClosedFormAndRerunComputesNothing) {
   EXPECT_EQ(ReadCsv(dir / "stroke.csv"), fig);
 }
 
-// A sweep longer than one batch (kSweepChunk points) is evaluated in batches: every row in
-// sweep order, each against the closed form, and a design met again in a later batch is a
-// repeat of the first, as in one batch of all.
+// A sweep longer than one batch (kSweepChunk points) is evaluated in batches, and its rows are
+// handed on batch by batch: every row in sweep order, each against the closed form, a design
+// met again in a later batch is a repeat of the first, as in one batch of all; the figure
+// holds every batch's points and the best point is the best row of evaluations.csv.
 // Figures are drawn side by side at the end: each PNG is the one its own script draws (what
 // gnuplot makes of the kept .gp file), nothing partial stays behind, and without gnuplot each
 // figure's warning comes in figure order while the study itself stands.
@@ -209,7 +210,6 @@ TEST(RunStudy, ASweepOfManyBatchesKeepsTheOrderAndTheRepeats) {
   for (int i = 0; i < 350; ++i) dampings.push_back(600 + 10 * i);
   dampings[330] = dampings[3];  // row 660 repeats row 6, one batch later
   doc["study"]["variables"][0]["values"] = dampings;
-  doc["study"].erase("figures");
   ASSERT_GT(2 * dampings.size(), static_cast<size_t>(kSweepChunk));
   RunOptions options;
   options.out_dir = dir.string();
@@ -236,6 +236,27 @@ TEST(RunStudy, ASweepOfManyBatchesKeepsTheOrderAndTheRepeats) {
     const double expected = StrokeRms(damping, speed);
     EXPECT_NEAR(std::stod(row[stroke]), expected, 1e-8 * expected) << i;
     EXPECT_EQ(row[source], i == 660 || i == 661 ? "repeat" : "computed") << i;
+  }
+  // The best: the lowest heave acceleration of the rows within the stroke constraint.
+  const size_t heave =
+      std::find(header.begin(), header.end(), "/rms/body/heave_acceleration") - header.begin();
+  ASSERT_LT(heave, header.size());
+  size_t best = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    if (std::stod(rows[i][stroke]) > 0.012) continue;
+    if (best == 0 || std::stod(rows[i][heave]) < std::stod(rows[best][heave])) best = i;
+  }
+  ASSERT_GT(best, 0u);
+  EXPECT_EQ(r.summary["best"]["values"]["/vehicle/front/damping"].get<double>(), std::stod(rows[best][1]));
+  EXPECT_EQ(r.summary["best"]["values"]["/road/speed"].get<double>(), std::stod(rows[best][2]));
+  // The figure: each distinct damping once, in the listed order, both speeds, in mm.
+  const auto fig = ReadCsv(dir / "stroke.csv");
+  ASSERT_EQ(fig.size(), 1u + 349u);
+  for (size_t k = 1; k < fig.size(); ++k) {
+    const double damping = std::stod(fig[k][0]);
+    EXPECT_EQ(damping, dampings[k - 1 < 330 ? k - 1 : k]) << k;
+    EXPECT_NEAR(std::stod(fig[k][1]), 1000 * StrokeRms(damping, 10), 1e-8 * 1000 * StrokeRms(damping, 10));
+    EXPECT_NEAR(std::stod(fig[k][2]), 1000 * StrokeRms(damping, 20), 1e-8 * 1000 * StrokeRms(damping, 20));
   }
 }
 
