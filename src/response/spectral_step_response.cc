@@ -141,22 +141,25 @@ void IntervalIntegrals(const Eigen::VectorXcd& lambda, const Vec& e_tau, double 
 
 }  // namespace
 
-// Fixed-size storage for the half car (n = 10) keeps the many small complex products
+// Fixed-size storage for the half car (n = 10) keeps the small complex products
 // allocation-free and unrolled; other sizes use dynamic matrices.
 //
-// On every interval the modal state is q(t) = Fo-terms D_c e^{Lambda (t - t_a)} plus
-// backward terms (X e + pb) e^{Lambda (t_b - t)}, so every output Gramian is a congruence of
-// a few n x n modal matrices that do not depend on the outputs:
-//   W = OxV Mxx OxV^H + OxV Mxr OrU'^H + (OxV Mxr OrU'^H)^H + OrU' Mrr OrU'^H.
-// Build accumulates Mxx, Mxr, Mrr over the intervals; Gramian only projects them.
+// On every interval the modal state is q(s) = e^{Lambda s} c + MI diag(pb) e^{Lambda (tau - s)} 1
+// with MI = [M_km / (lambda_k + lambda_m)], and the preview signal p(s) = pb e^{Lambda (tau - s)}.
+// In the 2n coordinates w(s) = [c e^{Lambda s}; pb e^{Lambda (tau - s)}] every output is a
+// fixed map o = Z w, Z = [Ox V, Ox V MI + Or U'], the same on all intervals. So Build
+// accumulates only K = integral of w w^H, elementwise (c c^H Wff, c pb^H Wfb, pb pb^H Wff per
+// interval: n^2 work), and Gramian projects it once, Re(Z K Z^H): no n^3 product per interval
+// (the modal accumulators V MI diag(pb) ... formed on every interval were half of Build).
 template <int N>
 struct SpectralImpl {
+  static constexpr int N2 = N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N;
   using Mat = Eigen::Matrix<cd, N, N>;
   using Vec = Eigen::Matrix<cd, N, 1>;
   ModalDecomposition modes;
   Mat V, U;
-  Mat Mxx, Mxr, Mrr;
-  Eigen::Matrix<double, N, N> Pxx;  // integral of x x' dt = Re(V Mxx V^H)
+  Eigen::Matrix<double, N, N> Vr, Vi, VMIr, VMIi;  // the real and imaginary parts of V, V MI
+  Eigen::Matrix<double, N2, N2> Kr, Ki;  // integral of w w^H (Hermitian): its parts
 
   // `known`: the decomposition of loop.Ac if the caller has it.
   void Build(const PreviewClosedLoop& loop, std::vector<RoadStepHit> hits,
@@ -177,45 +180,45 @@ struct SpectralImpl {
     CheckStable(lambda);
     V = modes.V;
     U = modes.U;
-    Mxx = Mat::Zero(n, n);
-    Mxr = Mat::Zero(n, n);
-    Mrr = Mat::Zero(n, n);
     // Modal form: q = U x, x = V q; r = U' p, p_m(t) = sum_i e^{lambda_m (T_i - t)} beta_im.
     // N = G R^-1 G' has rank m (2 for the half car): factor it so M costs n^2 m, not n^3.
-    const Mat M = ModalControlMatrix<N>(U, loop.N);
+    Mat MI = ModalControlMatrix<N>(U, loop.N);
+    for (Eigen::Index m = 0; m < n; ++m) {
+      for (Eigen::Index k = 0; k < n; ++k) MI(k, m) /= lambda[k] + lambda[m];
+    }
+    const Mat VMI = ComplexProduct<N>(V, MI);
+    Vr = V.real();
+    Vi = V.imag();
+    VMIr = VMI.real();
+    VMIi = VMI.imag();
+    Eigen::Matrix<cd, N2, N2> K = Eigen::Matrix<cd, N2, N2>::Zero(2 * n, 2 * n);
+    auto Kff = K.topLeftCorner(n, n), Kfb = K.topRightCorner(n, n), Kbb = K.bottomRightCorner(n, n);
     const std::vector<Vec> beta = PreviewBetas<Vec>(hits, V, loop.S);
     Vec q = Vec::Zero(n);
     double t_a = 0.0;
     size_t next = JumpsAtStart(hits, U, q);
     Vec e_tau(n), c(n), pb(n);
-    Mat X(n, n), Wff(n, n), Wfb(n, n), XW(n, n);
+    Mat Wff(n, n), Wfb(n, n);
     while (next < hits.size()) {
       const double t_b = hits[next].time;
       const double tau = t_b - t_a;
       if (tau > 0.0) {
         PreviewCoefficients(hits, next, beta, lambda, t_b, pb);
         for (Eigen::Index m = 0; m < n; ++m) e_tau[m] = std::exp(lambda[m] * tau);
-        // Particular solution of q' = Lambda q - M p: q_k = sum_m X_km e^{lambda_m (t_b - t)}.
-        for (Eigen::Index m = 0; m < n; ++m) {
-          for (Eigen::Index k = 0; k < n; ++k) {
-            X(k, m) = M(k, m) * pb[m] / (lambda[k] + lambda[m]);
+        // Particular solution of q' = Lambda q - M p: q_k = sum_m X_km e^{lambda_m (t_b - t)},
+        // X = MI diag(pb).
+        c = q - MI * pb.cwiseProduct(e_tau);
+        IntervalIntegrals(lambda, e_tau, tau, Wff, Wfb);
+        // Forward-forward and backward-backward (Wbb = Wff), forward-backward.
+        for (Eigen::Index l = 0; l < n; ++l) {
+          const cd cl = std::conj(c[l]), pl = std::conj(pb[l]);
+          for (Eigen::Index j = 0; j < n; ++j) {
+            Kff(j, l) += c[j] * cl * Wff(j, l);
+            Kfb(j, l) += c[j] * pl * Wfb(j, l);
+            Kbb(j, l) += pb[j] * pl * Wff(j, l);
           }
         }
-        c = q - X * e_tau;
-        IntervalIntegrals(lambda, e_tau, tau, Wff, Wfb);
-        // Forward-forward: D_c Wff D_c^H. Backward-backward (Wbb = Wff): (X, D_pb) Wff (.)^H.
-        // Forward-backward: D_c Wfb (X, D_pb)^H and its adjoint.
-        const Mat Xh = X.adjoint();
-        XW = ComplexProduct<N>(X, Wff);
-        Mxx += ComplexProduct<N>(XW, Xh);
-        Mxr.noalias() += XW * pb.conjugate().asDiagonal();
-        const Mat CWfb = c.asDiagonal() * Wfb;
-        const Mat CWfbXh = ComplexProduct<N>(CWfb, Xh);
-        Mxx += CWfbXh + CWfbXh.adjoint();
-        Mxr.noalias() += CWfb * pb.conjugate().asDiagonal();
-        Mxx += c.asDiagonal() * Wff * c.conjugate().asDiagonal();
-        Mrr += pb.asDiagonal() * Wff * pb.conjugate().asDiagonal();
-        q = e_tau.cwiseProduct(c) + X.rowwise().sum();
+        q = e_tau.cwiseProduct(c) + MI * pb;
       }
       while (next < hits.size() && hits[next].time <= t_b) {
         q += U * hits[next].jump.cast<cd>();
@@ -226,32 +229,63 @@ struct SpectralImpl {
     // Tail: q(s) = e^{Lambda s} q_a, integral of e^{(lambda_j + conj lambda_l) s} = -1/(...).
     for (Eigen::Index l = 0; l < n; ++l) {
       for (Eigen::Index j = 0; j < n; ++j) {
-        Mxx(j, l) -= q[j] * std::conj(q[l]) / (lambda[j] + std::conj(lambda[l]));
+        Kff(j, l) -= q[j] * std::conj(q[l]) / (lambda[j] + std::conj(lambda[l]));
       }
     }
-    // The state Gramian itself, so that state outputs project in real arithmetic.
-    const Mat Z = ComplexProduct<N>(Mxx, Mat(V.adjoint()));
-    Pxx.noalias() = V.real() * Z.real();
-    Pxx.noalias() -= V.imag() * Z.imag();
+    K.bottomLeftCorner(n, n) = K.topRightCorner(n, n).adjoint();
+    Kr = K.real();
+    Ki = K.imag();
+  }
+
+  // P output rows (fixed for the fixed point's four stroke statistics, else Dynamic).
+  template <int P>
+  Eigen::MatrixXd ProjectK(const Eigen::Ref<const Eigen::MatrixXd>& Ox,
+                           const Eigen::Ref<const Eigen::MatrixXd>& Or) const {
+    const Eigen::Index n = V.rows(), p = Ox.rows();
+    // Z = [Ox V, Ox V MI + Or U'] = A + iB, in real arithmetic throughout (K = Kr + i Ki,
+    // Kr symmetric, Ki antisymmetric): Re(Z K Z^H) = (A Kr - B Ki) A' + (A Ki + B Kr) B'.
+    // Outputs without a preview part (all but the control forces and accelerations) skip
+    // the Or term.
+    // Fixed P: lazy (coefficient-based) products, where Eigen's blocked kernel costs more
+    // than it saves; dynamic P: the blocked kernel.
+    auto times = [](const auto& a, const auto& b) {
+      if constexpr (P == Eigen::Dynamic) {
+        return a * b;
+      } else {
+        return a.lazyProduct(b);
+      }
+    };
+    using Rows = Eigen::Matrix<double, P, N2>;
+    const Eigen::Matrix<double, P, N> O = Ox;
+    Rows A(p, 2 * n), B(p, 2 * n);
+    A.leftCols(n).noalias() = times(O, Vr);
+    B.leftCols(n).noalias() = times(O, Vi);
+    A.rightCols(n).noalias() = times(O, VMIr);
+    B.rightCols(n).noalias() = times(O, VMIi);
+    if (Or.cwiseAbs().maxCoeff() > 0.0) {
+      const Eigen::Matrix<double, P, N> R = Or;
+      const Eigen::Matrix<double, N, N> Ut_re = U.real().transpose(), Ut_im = U.imag().transpose();
+      A.rightCols(n).noalias() += times(R, Ut_re);
+      B.rightCols(n).noalias() += times(R, Ut_im);
+    }
+    Rows L(p, 2 * n), M(p, 2 * n);
+    L.noalias() = times(A, Kr);
+    L.noalias() -= times(B, Ki);
+    M.noalias() = times(A, Ki);
+    M.noalias() += times(B, Kr);
+    Eigen::Matrix<double, P, P> out(p, p);
+    out.noalias() = times(L, A.transpose());
+    out.noalias() += times(M, B.transpose());
+    return 0.5 * (out + out.transpose());
   }
 
   Eigen::MatrixXd Gramian(const Eigen::Ref<const Eigen::MatrixXd>& Ox,
                           const Eigen::Ref<const Eigen::MatrixXd>& Or) const {
-    Eigen::MatrixXd out = Ox * Pxx * Ox.transpose();
-    // Outputs without a preview part (all but the control forces) skip the r terms. With
-    // r = U' p: integral of x r' = Re(V Mxr conj(U)), of r r' = Re(U' Mrr conj(U)).
-    if (Or.cwiseAbs().maxCoeff() > 0.0) {
-      const Mat U_conj = U.conjugate();
-      const Eigen::Matrix<double, N, N> Pxr =
-          ComplexProduct<N>(V, ComplexProduct<N>(Mxr, U_conj)).real();
-      const Eigen::Matrix<double, N, N> Prr =
-          ComplexProduct<N>(U.transpose(), ComplexProduct<N>(Mrr, U_conj)).real();
-      const Eigen::MatrixXd cross = Ox * Pxr * Or.transpose();
-      out += cross + cross.transpose() + Or * Prr * Or.transpose();
-    }
-    return 0.5 * (out + out.transpose());
+    return Ox.rows() == 4 && N != Eigen::Dynamic ? ProjectK<4>(Ox, Or)
+                                                 : ProjectK<Eigen::Dynamic>(Ox, Or);
   }
 };
+
 
 struct SpectralStepResponse::Impl {
   // Exactly one is used, chosen by the state dimension.
