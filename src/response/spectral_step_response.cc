@@ -286,7 +286,6 @@ struct SpectralImpl {
   }
 };
 
-
 struct SpectralStepResponse::Impl {
   // Exactly one is used, chosen by the state dimension.
   std::unique_ptr<SpectralImpl<10>> fixed;
