@@ -45,7 +45,7 @@ const Typical& typical() {
 // One evaluation: what a worker thread spends per design.
 void BM_Evaluate(benchmark::State& state) {
   const TaskFunction function = MakeStudyTaskFunction("", MonteCarloOptions{});
-  const Task task{study_task::kEvaluate, false, testing::SeedSpec().dump(), {}};
+  const Task task{study_task::kEvaluate, 1, testing::SeedSpec().dump(), {}};
   for (auto _ : state) benchmark::DoNotOptimize(function(task, 1));
 }
 BENCHMARK(BM_Evaluate)->Unit(benchmark::kMicrosecond);

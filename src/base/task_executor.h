@@ -13,10 +13,11 @@ namespace halfcar {
 
 struct Task {
   int kind = 0;             // what the TaskFunction computes (its own numbering)
-  // Can use all threads of its rank (a Monte Carlo point: its realizations are the threads'
-  // work), and its outcome does not depend on how many it is given: run one such task per rank
-  // at a time with all of them, or side by side with fewer; otherwise one thread per task.
-  bool whole_rank = false;
+  // The most threads the task can use (a Monte Carlo point: one per batch of its
+  // realizations), values below 1 counting as 1; its outcome does not depend on how many it
+  // is given. Executors give it 1 to max_threads (never more than a rank has) and run such
+  // tasks side by side, sharing a rank's threads among them.
+  int max_threads = 1;
   std::string input;
   std::any local;           // `input` already parsed, for this process only (never sent)
 };
@@ -33,8 +34,8 @@ struct TaskOutcome {
   bool ok() const { return failure == TaskFailure::kNone; }
 };
 
-// Computes one task on `threads` threads (1 unless task.whole_rank). Thread-safe, and total:
-// an exception becomes an outcome with failure kOther.
+// Computes one task on `threads` threads (1 to task.max_threads). Thread-safe, and total: an
+// exception becomes an outcome with failure kOther.
 using TaskFunction = std::function<TaskOutcome(const Task& task, int threads)>;
 
 // Where a batch's outcomes go: one call at a time, in completion order.
@@ -57,10 +58,18 @@ class TaskExecutor {
   virtual int threads_per_rank() const = 0;
 };
 
+// Threads for `caps.size()` tasks run side by side on `threads` threads (no more tasks than
+// threads), task i using at most caps[i] (below 1: 1): one each, then the rest dealt out one
+// at a time in task order to those below their cap, round after round. The most even shares
+// the caps allow (16 threads, caps 8, 2, 8: 7, 2, 7; 16 threads, 12 tasks of cap 3: 2, 2, 2,
+// 2, then 1 each); threads no task can use stay idle.
+std::vector<int> ShareThreads(int threads, const std::vector<int>& caps);
+
 // The threads of this process: one-thread tasks on a pool of `threads` (ParallelFor), then
-// whole-rank tasks `threads` at a time with one thread each while as many are left, the last
-// (fewer than `threads`) side by side with the threads shared out evenly among them (the first
-// threads mod count get one more). Each delivery is flushed at once.
+// the tasks that can use more, `threads` at a time with one thread each while as many are
+// left (a task given fewer threads than it can use does the same work: one each wastes
+// none), the last (fewer than `threads`) side by side with ShareThreads. Each delivery is
+// flushed at once.
 class LocalTaskExecutor final : public TaskExecutor {
  public:
   LocalTaskExecutor(TaskFunction function, int threads);

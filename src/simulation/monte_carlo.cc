@@ -58,6 +58,11 @@ int RealizationsPerBatch(const MonteCarloOptions& options) {
   return static_cast<int>(std::clamp(fit, 1.0, static_cast<double>(kLanes)));
 }
 
+int MonteCarloThreadsUsable(const MonteCarloOptions& options) {
+  const int per_batch = RealizationsPerBatch(options);
+  return (std::max(options.realizations, 1) - 1) / per_batch + 1;
+}
+
 std::vector<RealizationBatch> PlanRealizationBatches(int realizations, int threads,
                                                     int max_batch) {
   if (realizations < 1 || threads < 1 || max_batch < 1) {
@@ -329,7 +334,7 @@ MonteCarloResult RunMonteCarlo(const Design& design, const EquivalentLinearSolut
   std::vector<int> indices;  // first realization of each task
   for (int i = first ? 1 : 0; i < R; i += RealizationsPerBatch(options)) indices.push_back(i);
   std::vector<Task> tasks;
-  for (int i : indices) tasks.push_back({0, false, std::to_string(i), {}});
+  for (int i : indices) tasks.push_back({0, 1, std::to_string(i), {}});
   std::exception_ptr first_error;
   std::thread first_thread;
   if (first) {

@@ -96,6 +96,10 @@ RealizationResult RunRealization(const Design& design, const EquivalentLinearSol
 inline constexpr double kBatchInputBytes = 256.0 * 1024 * 1024;
 int RealizationsPerBatch(const MonteCarloOptions& options);
 
+// The most threads RunMonteCarlo keeps busy: one per batch of RealizationsPerBatch (what a
+// Monte Carlo point's Task::max_threads is).
+int MonteCarloThreadsUsable(const MonteCarloOptions& options);
+
 // Realizations first .. first + count - 1, simulated side by side.
 struct RealizationBatch {
   int first = 0, count = 0;

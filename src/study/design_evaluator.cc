@@ -60,10 +60,10 @@ std::string DesignEvaluator::KeyOf(const nlohmann::json& design) const {
 }
 
 Task DesignEvaluator::TaskOf(const nlohmann::json& design) const {
-  if (gradient_.empty()) return {study_task::kEvaluate, false, design.dump(), design};
+  if (gradient_.empty()) return {study_task::kEvaluate, 1, design.dump(), design};
   nlohmann::json input = {{"design", design}, {"gradient", nlohmann::json::array()}};
   for (const DesignParameter& p : gradient_) input["gradient"].push_back(PointerOf(p));
-  return {study_task::kEvaluateGradient, false, input.dump(), input};
+  return {study_task::kEvaluateGradient, 1, input.dump(), input};
 }
 
 void DesignEvaluator::SetFixed(std::vector<std::string> paths, std::vector<double> values) {

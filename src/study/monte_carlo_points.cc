@@ -1,6 +1,7 @@
 #include "study/monte_carlo_points.h"
 
 #include "base/errors.h"
+#include "simulation/monte_carlo.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
 #include "study/progress.h"
@@ -69,9 +70,11 @@ MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& sto
       out.points.push_back({x, series, {}});
     }
   }
-  // Stored points are taken as they are; the others are simulated as one batch of whole-rank
-  // tasks (on this process: as many points side by side as threads while that many are left,
-  // the rest side by side with the threads shared out; LocalTaskExecutor).
+  // Stored points are taken as they are; the others are simulated as one batch of tasks that
+  // can each use a thread per batch of realizations (on this process: as many points side by
+  // side as threads while that many are left, the rest side by side with the threads shared
+  // out, LocalTaskExecutor; over MPI, as many side by side on a rank as its threads allow).
+  const int usable = MonteCarloThreadsUsable(spec.monte_carlo_options);
   long settled = 0;
   std::vector<Task> tasks;
   std::vector<size_t> task_point;
@@ -82,7 +85,7 @@ MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& sto
       report.Update(++settled, 0);
       continue;
     }
-    tasks.push_back({study_task::kSimulate, true, designs[p].dump(), designs[p]});
+    tasks.push_back({study_task::kSimulate, usable, designs[p].dump(), designs[p]});
     task_point.push_back(p);
   }
   std::vector<TaskOutcome> failures(keys.size());

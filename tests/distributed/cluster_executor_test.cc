@@ -20,7 +20,8 @@
 namespace halfcar {
 namespace {
 
-constexpr int kThreads = 2;
+// Four threads per rank (on two cores: the tasks sleep), so that tasks of two threads can pair up.
+constexpr int kThreads = 4;
 constexpr int kSquare = 0, kSleep = 1, kFail = 2, kThrow = 3, kWhole = 4;
 
 // The rank a task ran on, as the process id (every rank is a process).
@@ -72,9 +73,9 @@ class Collect final : public TaskSink {
   size_t delivered = 0, flushes = 0;
 };
 
-std::vector<Task> Tasks(int kind, int count, int scale = 1, bool whole = false) {
+std::vector<Task> Tasks(int kind, int count, int scale = 1, int max_threads = 1) {
   std::vector<Task> tasks;
-  for (int i = 0; i < count; ++i) tasks.push_back({kind, whole, std::to_string(scale * i), {}});
+  for (int i = 0; i < count; ++i) tasks.push_back({kind, max_threads, std::to_string(scale * i), {}});
   return tasks;
 }
 
@@ -99,7 +100,7 @@ TEST(ClusterExecutor, EveryTaskOnceWithItsOwnOutcome) {
 TEST(ClusterExecutor, UnevenTasksReachEveryRank) {
   // Costs 0.2 ms to 2 ms, mixed: every rank ends up with some.
   std::vector<Task> tasks;
-  for (int i = 0; i < 400; ++i) tasks.push_back({kSleep, false, std::to_string(i % 2 ? 2000 : 200), {}});
+  for (int i = 0; i < 400; ++i) tasks.push_back({kSleep, 1, std::to_string(i % 2 ? 2000 : 200), {}});
   Collect sink(tasks.size());
   executor->Run(tasks, sink);
   std::set<std::string> where;
@@ -128,7 +129,7 @@ TEST(ClusterExecutor, BatchesFromSeveralThreadsRunSideBySide) {
       for (int round = 0; round < 5; ++round) {
         std::vector<Task> tasks;
         for (int i = 0; i < 1 + 37 * c; ++i) {
-          tasks.push_back({kSquare, false, std::to_string(1000 * c + i), {}});
+          tasks.push_back({kSquare, 1, std::to_string(1000 * c + i), {}});
         }
         Collect sink(tasks.size());
         executor->Run(tasks, sink);
@@ -143,20 +144,38 @@ TEST(ClusterExecutor, BatchesFromSeveralThreadsRunSideBySide) {
   EXPECT_EQ(wrong.load(), 0);
 }
 
-// Over MPI ranks every whole-rank task runs alone on its rank with every thread. In one process
-// (LocalTaskExecutor) they run side by side with one thread each while one per thread is left,
-// and the last (fewer than the threads) alone with every thread.
-TEST(ClusterExecutor, WholeRankTasksRunAloneWithEveryThreadOrOneThreadEach) {
-  const auto tasks = Tasks(kWhole, 3 * ranks, 1, true);
-  Collect sink(tasks.size());
-  executor->Run(tasks, sink);
-  const size_t side_by_side = ranks == 1 ? tasks.size() / kThreads * kThreads : 0;
-  for (size_t i = 0; i < tasks.size(); ++i) {
-    const std::string& output = sink.outcomes[i].output;
-    if (i < side_by_side) {
-      EXPECT_TRUE(output == "1 1" || output == "1 2") << i << ": " << output;
-    } else {
-      EXPECT_EQ(output, std::to_string(kThreads) + " 1") << i;
+// Tasks that can use several threads. Over MPI ranks each gets as many as it can use, at
+// most the rank's, and a rank runs side by side as many as its threads allow: tasks of 2
+// threads in pairs on 4 threads, tasks of 8 alone with all 4. In one process
+// (LocalTaskExecutor) they run one thread each while one per thread is left, the last (fewer
+// than the threads) side by side with the threads shared out (ShareThreads).
+TEST(ClusterExecutor, TasksOfSeveralThreadsShareARanksThreads) {
+  struct Case {
+    int max_threads, count;
+  };
+  for (const Case c : {Case{2, 4 * ranks}, Case{2, 3}, Case{8, 3 * ranks}, Case{8, 1}}) {
+    SCOPED_TRACE(std::to_string(c.count) + " tasks of " + std::to_string(c.max_threads) + " threads");
+    const auto tasks = Tasks(kWhole, c.count, 1, c.max_threads);
+    Collect sink(tasks.size());
+    executor->Run(tasks, sink);
+    int most_running = 0;
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      const std::string& output = sink.outcomes[i].output;
+      const int threads = std::stoi(output), running = std::stoi(output.substr(output.find(' ')));
+      most_running = std::max(most_running, running);
+      if (ranks > 1) {
+        EXPECT_EQ(threads, std::min(c.max_threads, kThreads)) << i;
+        EXPECT_LE(running * threads, kThreads) << i;
+        continue;
+      }
+      const size_t side_by_side = tasks.size() / kThreads * kThreads;
+      std::vector<int> caps(tasks.size() - side_by_side, c.max_threads);
+      const std::vector<int> share = ShareThreads(kThreads, caps);
+      EXPECT_EQ(threads, i < side_by_side ? 1 : share[i - side_by_side]) << i << ": " << output;
+    }
+    // Pairs did run side by side somewhere (a rank holding two starts both at once).
+    if (ranks > 1 && c.max_threads == 2 && c.count >= 4) {
+      EXPECT_EQ(most_running, 2);
     }
   }
 }

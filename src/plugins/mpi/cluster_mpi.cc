@@ -108,7 +108,7 @@ std::string EncodeTasks(const std::vector<QueuedTask>& tasks) {
   for (const QueuedTask& q : tasks) {
     w.U64(q.id);
     w.U64(static_cast<std::uint64_t>(q.task->kind));
-    w.U8(q.task->whole_rank ? 1 : 0);
+    w.U64(static_cast<std::uint64_t>(std::max(q.task->max_threads, 1)));
     w.Text(q.task->input);
   }
   return std::move(w.bytes());
@@ -189,16 +189,19 @@ bool Receive(int source, int tag, std::string& bytes, MPI_Status& status) {
 
 // ---- this rank's threads -----------------------------------------------------------------------
 
-// Queued tasks and the threads computing them: one-thread tasks by any thread, whole-rank
-// tasks by the first (with all threads). Each outcome goes to `done` from the thread that
-// computed it.
+// Queued tasks and the threads computing them. A task takes Need(task) of the rank's threads
+// (1, or as many of the threads as it can use), and starts when that many are free: tasks
+// that can use several run side by side as far as the threads allow (16 threads, points of 3
+// batches: 5 at once), one alone with every thread if it can use them all. Tasks start in
+// queue order: none passes one waiting for threads. Each outcome goes to `done` from the
+// thread that computed it.
 class ComputePool {
  public:
   using Done = std::function<void(std::uint64_t, TaskOutcome)>;
 
   ComputePool(TaskFunction function, int threads, Done done)
       : function_(std::move(function)), threads_(threads), done_(std::move(done)) {
-    for (int t = 0; t < threads_; ++t) pool_.emplace_back([this, t] { Loop(t); });
+    for (int t = 0; t < threads_; ++t) pool_.emplace_back([this] { Loop(); });
   }
   ~ComputePool() {
     {
@@ -209,6 +212,12 @@ class ComputePool {
     for (auto& t : pool_) t.join();
   }
 
+  // The threads `task` is given on a rank of `threads` threads.
+  static int Need(const Task& task, int threads) {
+    return std::clamp(task.max_threads, 1, threads);
+  }
+  int Need(const Task& task) const { return Need(task, threads_); }
+
   void Push(const std::vector<QueuedTask>& tasks) {
     {
       std::lock_guard lock(mutex_);
@@ -217,23 +226,33 @@ class ComputePool {
     ready_.notify_all();
   }
 
-  // Queued tasks of the kind at the front, for another rank: one whole-rank task
-  // (`whole_allowed`), or up to `count` one-thread ones. What this rank's idle threads are
-  // about to take stays.
-  std::vector<QueuedTask> TakeForRemote(size_t count, bool whole_allowed) {
+  // Queued tasks of the kind at the front (one-thread, or able to use more), for another rank
+  // with `free_threads` of its threads not taken by what it holds: up to `count` one-thread
+  // tasks, or as many of the others as fit in its free threads. The tasks this rank's free
+  // threads are about to take stay.
+  std::vector<QueuedTask> TakeForRemote(size_t count, int free_threads) {
     std::lock_guard lock(mutex_);
     std::vector<QueuedTask> out;
     if (queue_.empty()) return out;
-    const bool whole = queue_.front().task->whole_rank;
-    if (whole && !whole_allowed) return out;
-    const size_t idle = whole ? (first_busy_ ? 0 : 1) : static_cast<size_t>(threads_ - busy_);
-    if (queue_.size() <= idle) return out;
-    const size_t n = whole ? 1 : std::min(count, queue_.size() - idle);
-    for (auto it = queue_.begin(); it != queue_.end() && out.size() < n;) {
-      if (it->task->whole_rank != whole) {
+    const bool multi = Need(*queue_.front().task) > 1;
+    auto same_kind = [&](const QueuedTask& q) { return (Need(*q.task) > 1) == multi; };
+    int here = threads_ - busy_;  // what this rank's free threads take first
+    int there = free_threads;
+    size_t taken_one = 0;
+    for (auto it = queue_.begin(); it != queue_.end();) {
+      if (!same_kind(*it)) {
         ++it;
         continue;
       }
+      const int need = Need(*it->task);
+      if (here >= need) {
+        here -= need;
+        ++it;
+        continue;
+      }
+      if (multi ? there < need : taken_one >= count) break;
+      there -= need;
+      ++taken_one;
       out.push_back(*it);
       it = queue_.erase(it);
     }
@@ -244,37 +263,36 @@ class ComputePool {
     std::lock_guard lock(mutex_);
     return queue_.size();
   }
-  bool front_is_whole() const {
+  // The threads the front task needs (0: nothing queued).
+  int front_need() const {
     std::lock_guard lock(mutex_);
-    return !queue_.empty() && queue_.front().task->whole_rank;
+    return queue_.empty() ? 0 : Need(*queue_.front().task);
   }
 
  private:
-  void Loop(int t) {
+  void Loop() {
     for (;;) {
       QueuedTask item;
+      int need = 1;
       {
         std::unique_lock lock(mutex_);
         std::deque<QueuedTask>::iterator it;
+        // The front task, once its threads are free (it holds back those behind it).
         ready_.wait(lock, [&] {
-          if (stop_) return true;
-          it = std::find_if(queue_.begin(), queue_.end(),
-                            [&](const QueuedTask& q) { return t == 0 || !q.task->whole_rank; });
-          return it != queue_.end();
+          return stop_ || (!queue_.empty() && busy_ + Need(*queue_.front().task) <= threads_);
         });
         if (stop_) return;
-        item = *it;
-        queue_.erase(it);
-        ++busy_;
-        if (t == 0) first_busy_ = true;
+        item = queue_.front();
+        queue_.pop_front();
+        need = Need(*item.task);
+        busy_ += need;
       }
-      const bool whole = item.task->whole_rank;
-      TaskOutcome outcome = RunTaskSafely(function_, *item.task, whole ? threads_ : 1);
+      TaskOutcome outcome = RunTaskSafely(function_, *item.task, need);
       {
         std::lock_guard lock(mutex_);
-        --busy_;
-        if (t == 0) first_busy_ = false;
+        busy_ -= need;
       }
+      ready_.notify_all();  // its threads may let a waiting task start
       done_(item.id, std::move(outcome));
     }
   }
@@ -285,8 +303,7 @@ class ComputePool {
   mutable std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<QueuedTask> queue_;
-  int busy_ = 0;
-  bool first_busy_ = false;
+  int busy_ = 0;  // threads taken by the running tasks
   bool stop_ = false;
   std::vector<std::thread> pool_;
 };
@@ -297,6 +314,7 @@ class ClusterExecutor final : public TaskExecutor {
  public:
   ClusterExecutor(TaskFunction function, int threads, int size)
       : threads_(threads), size_(size), outstanding_(static_cast<size_t>(size), 0),
+        held_threads_(static_cast<size_t>(size), 0),
         pool_(std::move(function), threads,
               [this](std::uint64_t id, TaskOutcome o) { OnLocalOutcome(id, std::move(o)); }) {
     comm_ = std::thread([this] { CommunicationLoop(); });
@@ -320,7 +338,7 @@ class ClusterExecutor final : public TaskExecutor {
       std::lock_guard lock(mutex_);
       for (size_t i = 0; i < tasks.size(); ++i) {
         const std::uint64_t id = next_id_++;
-        entries_.emplace(id, Entry{&batch, i});
+        entries_.emplace(id, Entry{&batch, i, ComputePool::Need(tasks[i], threads_)});
         queued.push_back({id, &tasks[i]});
       }
     }
@@ -347,6 +365,7 @@ class ClusterExecutor final : public TaskExecutor {
   struct Entry {
     Batch* batch;
     size_t index;
+    int need;  // threads it takes on a rank (ComputePool::Need)
   };
 
   void OnLocalOutcome(std::uint64_t id, TaskOutcome outcome) {
@@ -410,7 +429,16 @@ class ClusterExecutor final : public TaskExecutor {
       MPI_Status status;
       while (Receive(MPI_ANY_SOURCE, kTagResults, bytes, status)) {
         Outcomes remote = DecodeOutcomes(bytes);
-        outstanding_[static_cast<size_t>(status.MPI_SOURCE)] -= remote.size();
+        const auto source = static_cast<size_t>(status.MPI_SOURCE);
+        outstanding_[source] -= remote.size();
+        {
+          std::lock_guard lock(mutex_);
+          for (const auto& [id, outcome] : remote) {
+            if (const auto it = entries_.find(id); it != entries_.end()) {
+              held_threads_[source] -= it->second.need;
+            }
+          }
+        }
         std::move(remote.begin(), remote.end(), std::back_inserter(outcomes));
       }
       if (!outcomes.empty()) {
@@ -436,23 +464,27 @@ class ClusterExecutor final : public TaskExecutor {
   }
 
   // Sends chunks to the ranks that run low: one-thread tasks when a rank holds no more than
-  // its thread count (the rest is its buffer against the round trip), a whole-rank task when
-  // it holds none.
+  // its thread count (the rest is its buffer against the round trip); tasks that can use
+  // more threads as far as the threads the rank's held tasks leave free allow (no buffer: such
+  // a task runs long enough that a round trip is nothing beside it).
   bool Dispatch(Sender& sender) {
     bool sent = false;
     for (int w = 1; w < size_; ++w) {
       size_t& held = outstanding_[static_cast<size_t>(w)];
+      int& held_threads = held_threads_[static_cast<size_t>(w)];
       const size_t queued = pool_.queued();
       if (queued == 0) break;
-      const bool whole = pool_.front_is_whole();
-      if (whole ? held > 0 : held > static_cast<size_t>(threads_)) continue;
+      const bool multi = pool_.front_need() > 1;
+      if (multi ? held_threads >= threads_ : held > static_cast<size_t>(threads_)) continue;
       const size_t slots = static_cast<size_t>(size_) * static_cast<size_t>(threads_);
       const size_t chunk =
           std::clamp(queued / (2 * slots), static_cast<size_t>(threads_), kMaxChunk);
-      const std::vector<QueuedTask> tasks = pool_.TakeForRemote(chunk, held == 0);
+      const std::vector<QueuedTask> tasks =
+          pool_.TakeForRemote(chunk, std::max(threads_ - held_threads, 0));
       if (tasks.empty()) continue;
       sender.Send(EncodeTasks(tasks), w, kTagTasks);
       held += tasks.size();
+      for (const QueuedTask& q : tasks) held_threads += pool_.Need(*q.task);
       sent = true;
     }
     return sent;
@@ -465,6 +497,7 @@ class ClusterExecutor final : public TaskExecutor {
   std::unordered_map<std::uint64_t, Entry> entries_;  // tasks of running batches, by id
   Outcomes local_outcomes_;
   std::vector<size_t> outstanding_;  // tasks each rank holds (communication thread only)
+  std::vector<int> held_threads_;    // and the threads they take there (the same)
   std::uint64_t next_id_ = 1;
   bool new_work_ = false;
   bool stop_ = false;
@@ -567,7 +600,7 @@ void MpiCluster::Serve(TaskFunction function, int threads) const {
         q.id = r.U64();
         Task task;
         task.kind = static_cast<int>(r.U64());
-        task.whole_rank = r.U8() != 0;
+        task.max_threads = static_cast<int>(r.U64());
         task.input = r.Text();
         q.task = &held.emplace(q.id, std::move(task)).first->second;
       }
