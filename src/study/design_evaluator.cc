@@ -1,6 +1,7 @@
 #include "study/design_evaluator.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -118,8 +119,15 @@ class DesignEvaluator::BatchSink final : public TaskSink {
     if (done_) done_(++settled_);
   }
 
+  // Commits at most every kCommitEvery (and Settle once more when the batch ends): a commit
+  // per design was 7 % of a sweep's time, and Ctrl-C or kill -9 then loses at most that much
+  // of the computed designs, which the next run computes again.
   void Flush() override {
-    if (evaluator_.store_) evaluator_.store_->Commit();
+    if (!evaluator_.store_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_commit_ < kCommitEvery) return;
+    evaluator_.store_->Commit();
+    last_commit_ = now;
   }
 
  private:
@@ -128,6 +136,8 @@ class DesignEvaluator::BatchSink final : public TaskSink {
   const std::vector<size_t>& task_design_;
   const std::function<void(long)>& done_;
   long settled_;
+  static constexpr auto kCommitEvery = std::chrono::milliseconds(200);
+  std::chrono::steady_clock::time_point last_commit_ = std::chrono::steady_clock::now();
 };
 
 void DesignEvaluator::Complete(const std::string& key, DesignOutcome outcome) {
@@ -184,7 +194,16 @@ std::vector<DesignOutcome> DesignEvaluator::Settle(const std::vector<nlohmann::j
     }
     BatchSink sink(*this, keys, task_design, done, settled);
     if (!tasks.empty()) executor.Run(tasks, sink);
+    if (store_) store_->Commit();
   } catch (...) {
+    // The designs computed so far are kept (the next run need not repeat them), unless the
+    // store itself is what failed.
+    if (store_) {
+      try {
+        store_->Commit();
+      } catch (...) {
+      }
+    }
     // Whoever waits for a design of this batch must not wait forever.
     std::lock_guard lock(mutex_);
     for (size_t k : owned) {

@@ -186,25 +186,50 @@ EvaluationStore::~EvaluationStore() {
   } catch (const InputError&) {
     // Records that cannot be committed are not stored: a rerun computes them again.
   }
+  sqlite3_finalize(find_);
+  sqlite3_finalize(insert_);
   sqlite3_close(db_);
 }
 
+sqlite3_stmt* EvaluationStore::PreparedLocked(sqlite3_stmt*& statement, const char* sql) const {
+  if (!statement && sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, &statement,
+                                       nullptr) != SQLITE_OK) {
+    statement = nullptr;
+    throw InputError(file_ + ": evaluation store error: " + sqlite3_errmsg(db_));
+  }
+  return statement;
+}
+
+namespace {
+
+// Leaves a kept statement ready for the next use, however this one ends (its bindings point
+// into strings of the caller).
+struct ResetOnExit {
+  sqlite3_stmt* statement;
+  ~ResetOnExit() {
+    sqlite3_reset(statement);
+    sqlite3_clear_bindings(statement);
+  }
+};
+
+}  // namespace
+
 std::optional<StoredEvaluation> EvaluationStore::Find(const std::string& design) const {
   std::lock_guard lock(mutex_);
-  Statement s(db_,
-              "SELECT ok, reason, output, wall_time, checksum FROM evaluations WHERE design = ?",
-              file_);
+  sqlite3_stmt* s = PreparedLocked(
+      find_, "SELECT ok, reason, output, wall_time, checksum FROM evaluations WHERE design = ?");
+  const ResetOnExit reset{s};
   const std::string key = Key(design);
-  sqlite3_bind_text(s.get(), 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
-  const int rc = sqlite3_step(s.get());
+  sqlite3_bind_text(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
+  const int rc = sqlite3_step(s);
   if (rc == SQLITE_DONE) return std::nullopt;
   if (rc != SQLITE_ROW) throw InputError(file_ + ": evaluation store error: " + sqlite3_errmsg(db_));
   StoredEvaluation e;
-  e.ok = sqlite3_column_int(s.get(), 0) != 0;
-  e.reason = Text(s.get(), 1);
-  e.output = Text(s.get(), 2);
-  e.wall_time = sqlite3_column_double(s.get(), 3);
-  if (sqlite3_column_int64(s.get(), 4) != Checksum(key, e)) {
+  e.ok = sqlite3_column_int(s, 0) != 0;
+  e.reason = Text(s, 1);
+  e.output = Text(s, 2);
+  e.wall_time = sqlite3_column_double(s, 3);
+  if (sqlite3_column_int64(s, 4) != Checksum(key, e)) {
     ++damaged_records_;  // recomputed, and overwritten when the new result is stored
     return std::nullopt;
   }
@@ -232,18 +257,19 @@ void EvaluationStore::WriteLocked(const std::string& design, const StoredEvaluat
     Exec(db_, "BEGIN", file_);
     open_transaction_ = true;
   }
-  Statement s(db_,
-              "INSERT OR REPLACE INTO evaluations (design, ok, reason, output, wall_time, checksum)"
-              " VALUES (?, ?, ?, ?, ?, ?)",
-              file_);
+  sqlite3_stmt* s = PreparedLocked(
+      insert_,
+      "INSERT OR REPLACE INTO evaluations (design, ok, reason, output, wall_time, checksum)"
+      " VALUES (?, ?, ?, ?, ?, ?)");
+  const ResetOnExit reset{s};
   const std::string key = Key(design);
-  sqlite3_bind_text(s.get(), 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
-  sqlite3_bind_int(s.get(), 2, e.ok ? 1 : 0);
-  sqlite3_bind_text(s.get(), 3, e.reason.data(), static_cast<int>(e.reason.size()), SQLITE_STATIC);
-  sqlite3_bind_text(s.get(), 4, e.output.data(), static_cast<int>(e.output.size()), SQLITE_STATIC);
-  sqlite3_bind_double(s.get(), 5, e.wall_time);
-  sqlite3_bind_int64(s.get(), 6, Checksum(key, e));
-  if (sqlite3_step(s.get()) != SQLITE_DONE) {
+  sqlite3_bind_text(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
+  sqlite3_bind_int(s, 2, e.ok ? 1 : 0);
+  sqlite3_bind_text(s, 3, e.reason.data(), static_cast<int>(e.reason.size()), SQLITE_STATIC);
+  sqlite3_bind_text(s, 4, e.output.data(), static_cast<int>(e.output.size()), SQLITE_STATIC);
+  sqlite3_bind_double(s, 5, e.wall_time);
+  sqlite3_bind_int64(s, 6, Checksum(key, e));
+  if (sqlite3_step(s) != SQLITE_DONE) {
     throw InputError(file_ + ": cannot write the evaluation store: " + sqlite3_errmsg(db_));
   }
 }

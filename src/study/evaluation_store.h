@@ -10,6 +10,7 @@
 #include <string>
 
 struct sqlite3;
+struct sqlite3_stmt;
 
 namespace halfcar {
 
@@ -57,6 +58,11 @@ class EvaluationStore {
 
   // Opens file_ as a sound store: "" on success; what is damaged if the file is not one.
   std::string Open();
+
+  // The lookup and the insert, prepared once (preparing each call was 4 % of a sweep).
+  mutable sqlite3_stmt* find_ = nullptr;
+  sqlite3_stmt* insert_ = nullptr;
+  sqlite3_stmt* PreparedLocked(sqlite3_stmt*& statement, const char* sql) const;
 
   void WriteLocked(const std::string& design, const StoredEvaluation& evaluation);
   void CommitLocked();
