@@ -93,6 +93,19 @@ TEST(DesignEvaluator, FailuresAreOutcomesWithTheirReason) {
   EXPECT_NE(missing.reason.find("/performance_index"), std::string::npos);
 }
 
+// Within a batch the store commits now and then; when the batch ends, everything it computed
+// is committed: another connection (a later run, a reader) sees every design.
+TEST(DesignEvaluator, ABatchsDesignsAreCommittedWhenItEnds) {
+  const auto dir = testing::FreshDir("evaluator_commit");
+  const std::string file = (dir / "e.sqlite").string();
+  EvaluationStore store(file);
+  DesignEvaluator evaluator(testing::SeedSpec(), "", {"/control/preview_distance"}, &store);
+  evaluator.SetMetrics({"/rms/front/tyre_deflection"}, {});
+  evaluator.EvaluateBatch({{0.1}, {0.2}, {0.3}, {-1.0}, {0.2}}, 2);
+  EvaluationStore reader(file);
+  EXPECT_EQ(reader.Count(), 4);  // the failed design too; the repeat once
+}
+
 TEST(DesignEvaluator, StoreServesRepeatsBitForBit) {
   const auto dir = testing::FreshDir("evaluator_store");
   EvaluationStore store((dir / "e.sqlite").string());
