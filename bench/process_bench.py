@@ -14,9 +14,9 @@ fit: `halfcar fit studies/fit_example.json` (3 loops x 2,000 samples, 2 starts),
     `--plot-format png` only if it has the option). Every run must have drawn its figures.
 memory: the peak resident set (ru_maxrss of the finished child) of one evaluate, a Monte Carlo
     of 200 realizations x 100 s and of 20 x 100 s (statistics are streamed, so memory must not
-    grow with realizations), and sweeps of 2,000, 10,000 and 100,000 designs (the most a study
-    may ask for; their outputs go to the store and their rows to evaluations.csv as they come,
-    so memory must not grow with the designs). --against runs each case with OTHER too.
+    grow with realizations), and sweeps of 2,000, 10,000 and 100,000 designs (their outputs go
+    to the store and their rows to evaluations.csv as they come, so memory must not grow with
+    the designs). --against runs each case with OTHER too.
     --no-long leaves out the 100,000-design sweep (about a minute per build).
 
 Usage: /usr/bin/python3 bench/process_bench.py [startup|study|fit|memory|all] [--build build]

@@ -263,7 +263,7 @@ namespace {
 // over the document (file references, rendering) far from the stack's end.
 constexpr int kMaxJsonDepth = 64;
 
-// A spec, even one listing a 10^5-point sweep, is a few MiB.
+// A spec, even one listing a 10^6-point sweep, is a few tens of MiB.
 constexpr size_t kMaxJsonFileBytes = size_t{256} << 20;
 
 // nlohmann's message after its "[json.exception.…] " prefix.

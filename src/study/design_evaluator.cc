@@ -1,7 +1,6 @@
 #include "study/design_evaluator.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -82,8 +81,8 @@ nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values,
                         values);
 }
 
-// Delivers a batch's computed outcomes: stored (one transaction per group the executor
-// flushes) and handed to whoever waits for them.
+// Delivers a batch's computed outcomes: stored (a transaction per 0.2 s of their computing,
+// and one when the batch ends) and handed to whoever waits for them.
 class DesignEvaluator::BatchSink final : public TaskSink {
  public:
   BatchSink(DesignEvaluator& evaluator, const std::vector<std::string>& keys,
@@ -108,6 +107,7 @@ class DesignEvaluator::BatchSink final : public TaskSink {
     if (evaluator_.store_) {
       evaluator_.store_->Buffer(o.key, {o.ok, o.reason, o.ok ? outcome.output : std::string(),
                                         o.wall_time});
+      buffered_seconds_ += std::max(o.wall_time, 0.0);
     }
     ++evaluator_.computed_;
     {
@@ -119,15 +119,14 @@ class DesignEvaluator::BatchSink final : public TaskSink {
     if (done_) done_(++settled_);
   }
 
-  // Commits at most every kCommitEvery (and Settle once more when the batch ends): a commit
-  // per design was 7 % of a sweep's time, and Ctrl-C or kill -9 then loses at most that much
-  // of the computed designs, which the next run computes again.
+  // Commits once the outcomes buffered since the last commit took kCommitEvery of computing
+  // (and Settle once more when the batch ends): a commit per design was 7 % of a sweep's
+  // time, and Ctrl-C or kill -9 loses less than that much computing, which the next run
+  // repeats. A design that alone took longer is committed as it arrives.
   void Flush() override {
-    if (!evaluator_.store_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_commit_ < kCommitEvery) return;
+    if (!evaluator_.store_ || buffered_seconds_ < kCommitEvery) return;
     evaluator_.store_->Commit();
-    last_commit_ = now;
+    buffered_seconds_ = 0;
   }
 
  private:
@@ -136,8 +135,8 @@ class DesignEvaluator::BatchSink final : public TaskSink {
   const std::vector<size_t>& task_design_;
   const std::function<void(long)>& done_;
   long settled_;
-  static constexpr auto kCommitEvery = std::chrono::milliseconds(200);
-  std::chrono::steady_clock::time_point last_commit_ = std::chrono::steady_clock::now();
+  static constexpr double kCommitEvery = 0.2;  // [s] of computing
+  double buffered_seconds_ = 0;                // of the outcomes not yet committed
 };
 
 void DesignEvaluator::Complete(const std::string& key, DesignOutcome outcome) {

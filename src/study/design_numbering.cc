@@ -17,7 +17,7 @@ namespace halfcar {
 namespace {
 
 [[noreturn]] void Fail(sqlite3* db, const char* what) {
-  throw InputError(std::string("temporary design index (SQLite, in $TMPDIR or /var/tmp): ") + what +
+  throw InputError(std::string("temporary design index (SQLite, in $SQLITE_TMPDIR, $TMPDIR or /var/tmp): ") + what +
                    ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
 }
 
@@ -31,7 +31,9 @@ std::int64_t Signed(std::uint64_t v) {
 
 DesignNumbering::DesignNumbering() {
   // "": a private database on disk, created only when its pages overflow the cache, and
-  // deleted when closed. No journal: nothing in it must survive the process.
+  // deleted when closed (with SQLite built as by default and by Debian, SQLITE_TEMP_STORE=1;
+  // a build with 3 keeps it in memory whatever is asked). No journal: nothing in it must
+  // survive the process.
   if (sqlite3_open_v2("", &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);

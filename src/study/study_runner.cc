@@ -71,9 +71,9 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
       summary.update(writer.WritePareto(RunParetoStudy(spec, problem, options.progress)));
       break;
   }
-  writer.DrawPlots(threads);
   writer.AddEvaluations(evaluator.TakeRecords());
   writer.WriteEvaluations();
+  writer.DrawPlots(threads);  // after evaluations.csv, which the Pareto figure plots
 
   RunResult result;
   result.evaluations = evaluator.rows();

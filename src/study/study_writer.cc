@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
+#include <stdexcept>
 
 #include "base/atomic_file.h"
 #include "base/parallel_for.h"
@@ -95,6 +97,7 @@ nlohmann::json StudyWriter::MetricsJson(const ProblemEvaluation& e) const {
 }
 
 void StudyWriter::AddEvaluations(const std::vector<EvaluationRecord>& records) {
+  if (evaluations_written_) throw std::logic_error("StudyWriter: rows after evaluations.csv was written");
   if (!evaluations_) {
     std::vector<std::string> header{"evaluation"};
     for (const auto& p : evaluator_.fixed_paths()) header.push_back(p);
@@ -122,9 +125,11 @@ void StudyWriter::AddEvaluations(const std::vector<EvaluationRecord>& records) {
 }
 
 void StudyWriter::WriteEvaluations() {
+  if (evaluations_written_) throw std::logic_error("StudyWriter: evaluations.csv written twice");
   AddEvaluations({});  // the header alone if there were no rows
   evaluations_->Commit();
   evaluations_.reset();
+  evaluations_written_ = true;
 }
 
 // ---- sweep ---------------------------------------------------------------------------------
@@ -181,9 +186,11 @@ void StudyWriter::WriteSweepFigure(const SweepFigure& f, const SweepFigureCells&
   for (double s : series) {
     t.header.push_back(has_series ? f.y + " @ " + f.series + "=" + FormatNumber(s) : f.y);
   }
+  // Each x once, in the listed order (a set: a listed sweep may have 10^6 points).
   std::vector<double> xs;
+  std::set<double> seen;
   for (double x : vars[c.x].values) {
-    if (std::find(xs.begin(), xs.end(), x) == xs.end()) xs.push_back(x);
+    if (seen.insert(x).second) xs.push_back(x);
   }
   if (!spec_.grid) std::sort(xs.begin(), xs.end());
   for (double x : xs) {
@@ -492,7 +499,7 @@ nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
   const int o1 = problem_.MetricIndex(spec_.objectives[1].metric);
   PlotSpec plot{"Pareto front: " + spec_.name, MetricLabel(spec_.objectives[0].metric),
                 MetricLabel(spec_.objectives[1].metric), {}, false, false, "top right", ""};
-  WriteEvaluations();  // the plot reads it
+  // The plot reads evaluations.csv, which is whole before DrawPlots (study_runner.cc).
   plot.curves.push_back({"evaluations.csv", 2 + nf + nv + o0, 2 + nf + nv + o1, "all evaluations",
                          "points pt 7 ps 0.3 lc rgb '#b0b0b0'"});
   if (spec_.objectives.size() >= 3) {

@@ -31,7 +31,8 @@ class StudyWriter {
 
   // evaluations.csv: one row per evaluation, every metric, status, reason, wall time, source.
   // Rows are added in row order (DesignEvaluator::TakeRecords), written as they come, and the
-  // file appears whole when WriteEvaluations commits it.
+  // file appears whole when WriteEvaluations commits it (once, before DrawPlots: the Pareto
+  // figure plots every evaluation from it).
   void AddEvaluations(const std::vector<EvaluationRecord>& records);
   void WriteEvaluations();
   // A sweep's rows in sweep order, for its figures (what they plot is kept, not the rows).
@@ -96,6 +97,7 @@ class StudyWriter {
   };
   std::vector<QueuedPlot> queued_plots_;
   std::optional<CsvWriter> evaluations_;  // evaluations.csv, open from the first row on
+  bool evaluations_written_ = false;
   std::vector<SweepFigureCells> sweep_cells_;  // one per spec_.figures entry
 };
 

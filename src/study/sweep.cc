@@ -5,7 +5,7 @@ namespace halfcar {
 long SweepPointCount(const StudySpec& spec) {
   if (spec.variables.empty()) return 0;
   if (!spec.grid) return static_cast<long>(spec.variables.front().values.size());
-  long count = 1;  // the spec limits a study to kMaxStudyEvaluations
+  long count = 1;  // the spec limits a sweep to kMaxSweepDesigns
   for (const auto& v : spec.variables) count *= static_cast<long>(v.values.size());
   return count;
 }

@@ -152,8 +152,14 @@ TEST(ClusterExecutor, BatchesFromSeveralThreadsRunSideBySide) {
 TEST(ClusterExecutor, TasksOfSeveralThreadsShareARanksThreads) {
   struct Case {
     int max_threads, count;
+    std::vector<int> one_process;  // the threads each task gets in one process, by hand
   };
-  for (const Case c : {Case{2, 4 * ranks}, Case{2, 3}, Case{8, 3 * ranks}, Case{8, 1}}) {
+  // In one process (4 threads): 4 tasks, one each; 3 of 2: 2, 1, 1; 3 of 8: 2, 1, 1; 1: 4.
+  const Case cases[] = {{2, 4 * ranks, {1, 1, 1, 1}},
+                        {2, 3, {2, 1, 1}},
+                        {8, 3 * ranks, {2, 1, 1}},
+                        {8, 1, {4}}};
+  for (const Case& c : cases) {
     SCOPED_TRACE(std::to_string(c.count) + " tasks of " + std::to_string(c.max_threads) + " threads");
     const auto tasks = Tasks(kWhole, c.count, 1, c.max_threads);
     Collect sink(tasks.size());
@@ -168,10 +174,8 @@ TEST(ClusterExecutor, TasksOfSeveralThreadsShareARanksThreads) {
         EXPECT_LE(running * threads, kThreads) << i;
         continue;
       }
-      const size_t side_by_side = tasks.size() / kThreads * kThreads;
-      std::vector<int> caps(tasks.size() - side_by_side, c.max_threads);
-      const std::vector<int> share = ShareThreads(kThreads, caps);
-      EXPECT_EQ(threads, i < side_by_side ? 1 : share[i - side_by_side]) << i << ": " << output;
+      ASSERT_EQ(c.one_process.size(), tasks.size());
+      EXPECT_EQ(threads, c.one_process[i]) << i << ": " << output;
     }
     // Pairs did run side by side somewhere (a rank holding two starts both at once).
     if (ranks > 1 && c.max_threads == 2 && c.count >= 4) {

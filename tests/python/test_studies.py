@@ -206,3 +206,8 @@ def test_run_study_draws_svg_figures_like_the_cli(cli, tmp_path):
         assert root.tag == "{http://www.w3.org/2000/svg}svg", name
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     assert result.directory == str(tmp_path / "py")
+    # The front is drawn over every evaluation: a point per row of evaluations.csv, which is
+    # whole before the figures are drawn.
+    pareto = (tmp_path / "py" / "pareto.svg").read_text()
+    assert "all evaluations" in pareto
+    assert pareto.count("<use xlink:href='#gpPt") >= len(result.evaluations)

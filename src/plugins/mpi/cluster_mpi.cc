@@ -3,7 +3,7 @@
 // ranks as they run low (guided self-scheduling: a chunk is a share of what is left, so the
 // chunks shrink towards the end and uneven task costs even out). Outcomes come back to the
 // communication thread, which alone delivers them to the batches' sinks (so the store has
-// one writer, and every group of outcomes received together is one transaction). Only that
+// one writer) and flushes each sink once per group of outcomes received together. Only that
 // thread calls MPI on rank 0 (MPI_THREAD_SERIALIZED); on the other ranks the main thread
 // does, while their compute threads work.
 // Built as the loadable module halfcar_mpi.so, which only distributed/cluster.cc opens, when
@@ -192,9 +192,10 @@ bool Receive(int source, int tag, std::string& bytes, MPI_Status& status) {
 // Queued tasks and the threads computing them. A task takes Need(task) of the rank's threads
 // (1, or as many of the threads as it can use), and starts when that many are free: tasks
 // that can use several run side by side as far as the threads allow (16 threads, points of 3
-// batches: 5 at once), one alone with every thread if it can use them all. Tasks start in
-// queue order: none passes one waiting for threads. Each outcome goes to `done` from the
-// thread that computed it.
+// batches: 5 at once), one alone with every thread if it can use them all. Tasks start here
+// in queue order (none passes one waiting for threads); those given to other ranks are taken
+// by kind, passing tasks of the other kind. Each outcome goes to `done` from the thread that
+// computed it.
 class ComputePool {
  public:
   using Done = std::function<void(std::uint64_t, TaskOutcome)>;
@@ -212,11 +213,8 @@ class ComputePool {
     for (auto& t : pool_) t.join();
   }
 
-  // The threads `task` is given on a rank of `threads` threads.
-  static int Need(const Task& task, int threads) {
-    return std::clamp(task.max_threads, 1, threads);
-  }
-  int Need(const Task& task) const { return Need(task, threads_); }
+  // The threads `task` is given on a rank (each rank has this rank's thread count).
+  int Need(const Task& task) const { return std::clamp(task.max_threads, 1, threads_); }
 
   void Push(const std::vector<QueuedTask>& tasks) {
     {
@@ -231,31 +229,32 @@ class ComputePool {
   // tasks, or as many of the others as fit in its free threads. The tasks this rank's free
   // threads are about to take stay.
   std::vector<QueuedTask> TakeForRemote(size_t count, int free_threads) {
-    std::lock_guard lock(mutex_);
     std::vector<QueuedTask> out;
-    if (queue_.empty()) return out;
-    const bool multi = Need(*queue_.front().task) > 1;
-    auto same_kind = [&](const QueuedTask& q) { return (Need(*q.task) > 1) == multi; };
-    int here = threads_ - busy_;  // what this rank's free threads take first
-    int there = free_threads;
-    size_t taken_one = 0;
-    for (auto it = queue_.begin(); it != queue_.end();) {
-      if (!same_kind(*it)) {
-        ++it;
-        continue;
+    {
+      std::lock_guard lock(mutex_);
+      if (queue_.empty()) return out;
+      const bool multi = Need(*queue_.front().task) > 1;
+      int here = threads_ - busy_;  // what this rank's free threads take first
+      int there = free_threads;
+      for (auto it = queue_.begin(); it != queue_.end();) {
+        const int need = Need(*it->task);
+        if ((need > 1) != multi) {
+          ++it;
+          continue;
+        }
+        if (here >= need) {
+          here -= need;
+          ++it;
+          continue;
+        }
+        if (multi ? there < need : out.size() >= count) break;
+        there -= need;
+        out.push_back(*it);
+        it = queue_.erase(it);
       }
-      const int need = Need(*it->task);
-      if (here >= need) {
-        here -= need;
-        ++it;
-        continue;
-      }
-      if (multi ? there < need : taken_one >= count) break;
-      there -= need;
-      ++taken_one;
-      out.push_back(*it);
-      it = queue_.erase(it);
     }
+    // A new front task may fit where the one taken did not.
+    if (!out.empty()) ready_.notify_all();
     return out;
   }
 
@@ -338,7 +337,7 @@ class ClusterExecutor final : public TaskExecutor {
       std::lock_guard lock(mutex_);
       for (size_t i = 0; i < tasks.size(); ++i) {
         const std::uint64_t id = next_id_++;
-        entries_.emplace(id, Entry{&batch, i, ComputePool::Need(tasks[i], threads_)});
+        entries_.emplace(id, Entry{&batch, i});
         queued.push_back({id, &tasks[i]});
       }
     }
@@ -365,7 +364,6 @@ class ClusterExecutor final : public TaskExecutor {
   struct Entry {
     Batch* batch;
     size_t index;
-    int need;  // threads it takes on a rank (ComputePool::Need)
   };
 
   void OnLocalOutcome(std::uint64_t id, TaskOutcome outcome) {
@@ -431,12 +429,10 @@ class ClusterExecutor final : public TaskExecutor {
         Outcomes remote = DecodeOutcomes(bytes);
         const auto source = static_cast<size_t>(status.MPI_SOURCE);
         outstanding_[source] -= remote.size();
-        {
-          std::lock_guard lock(mutex_);
-          for (const auto& [id, outcome] : remote) {
-            if (const auto it = entries_.find(id); it != entries_.end()) {
-              held_threads_[source] -= it->second.need;
-            }
+        for (const auto& [id, outcome] : remote) {
+          if (const auto it = sent_need_.find(id); it != sent_need_.end()) {
+            held_threads_[source] -= it->second;
+            sent_need_.erase(it);
           }
         }
         std::move(remote.begin(), remote.end(), std::back_inserter(outcomes));
@@ -484,7 +480,11 @@ class ClusterExecutor final : public TaskExecutor {
       if (tasks.empty()) continue;
       sender.Send(EncodeTasks(tasks), w, kTagTasks);
       held += tasks.size();
-      for (const QueuedTask& q : tasks) held_threads += pool_.Need(*q.task);
+      for (const QueuedTask& q : tasks) {
+        const int need = pool_.Need(*q.task);
+        held_threads += need;
+        sent_need_.emplace(q.id, need);
+      }
       sent = true;
     }
     return sent;
@@ -498,6 +498,7 @@ class ClusterExecutor final : public TaskExecutor {
   Outcomes local_outcomes_;
   std::vector<size_t> outstanding_;  // tasks each rank holds (communication thread only)
   std::vector<int> held_threads_;    // and the threads they take there (the same)
+  std::unordered_map<std::uint64_t, int> sent_need_;  // tasks sent: their threads (the same)
   std::uint64_t next_id_ = 1;
   bool new_work_ = false;
   bool stop_ = false;
