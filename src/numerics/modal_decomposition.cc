@@ -1,7 +1,9 @@
 #include "numerics/modal_decomposition.h"
 
 #include <cmath>
+#include <algorithm>
 #include <complex>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -17,23 +19,16 @@ namespace {
 
 using cd = std::complex<double>;
 
-// Fixed-size storage for the half car (n = 10) keeps the small products unrolled and
-// allocation-free; other sizes run the same code on dynamic matrices.
+// The decomposition from a real basis T with A T = T D, D block diagonal as in the header
+// (the columns of a pair a +- ib hold the real and imaginary parts of its eigenvector, lambda
+// listing a + ib first): v = x + iy, and the rows of T^-1 give the left eigenvectors,
+// u = (r_x - i r_y) / 2 with conj(u) for the conjugate. One real LU instead of a complex one.
+// Columns are normalized here.
 template <int N>
-ModalDecomposition DiagonalizeImpl(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+ModalDecomposition FromRealBasis(Eigen::Matrix<double, N, N> T, const Eigen::VectorXcd& lambda) {
   using RMat = Eigen::Matrix<double, N, N>;
   using CMat = Eigen::Matrix<cd, N, N>;
-  Eigen::EigenSolver<RMat> eig(RMat(A), true);
-  if (eig.info() != Eigen::Success) {
-    throw SolverError("eigen-decomposition failed to converge");
-  }
-  // Eigen's real "pseudo-eigenvectors" T give A T = T D with D block diagonal (a 2 x 2
-  // block [a b; -b a] per pair a +- ib, stored in adjacent columns x, y of T). Then
-  // v = x + iy, and the rows of T^-1 give the left eigenvectors: u = (r_x - i r_y) / 2 with
-  // conj(u) for the conjugate. One real LU instead of a complex one.
-  const Eigen::Index n = A.rows();
-  RMat T = eig.pseudoEigenvectors();
-  const Eigen::VectorXcd& lambda = eig.eigenvalues();
+  const Eigen::Index n = T.rows();
   for (Eigen::Index k = 0; k < n; ++k) {
     const bool pair = lambda[k].imag() != 0.0 && k + 1 < n;
     const double norm = pair ? std::hypot(T.col(k).norm(), T.col(k + 1).norm()) : T.col(k).norm();
@@ -43,7 +38,10 @@ ModalDecomposition DiagonalizeImpl(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   }
   const RMat T_inv = Eigen::PartialPivLU<RMat>(T).inverse();
   CMat V(n, n), U(n, n);
+  RMat D = RMat::Zero(n, n);
+  std::vector<int> starts;
   for (Eigen::Index k = 0; k < n; ++k) {
+    starts.push_back(static_cast<int>(k));
     if (lambda[k].imag() != 0.0 && k + 1 < n) {
       V.col(k).real() = T.col(k);
       V.col(k).imag() = T.col(k + 1);
@@ -51,10 +49,14 @@ ModalDecomposition DiagonalizeImpl(const Eigen::Ref<const Eigen::MatrixXd>& A) {
       U.row(k).real() = 0.5 * T_inv.row(k);
       U.row(k).imag() = -0.5 * T_inv.row(k + 1);
       U.row(k + 1) = U.row(k).conjugate();
+      D(k, k) = D(k + 1, k + 1) = lambda[k].real();
+      D(k, k + 1) = lambda[k].imag();
+      D(k + 1, k) = -lambda[k].imag();
       ++k;
     } else {
       V.col(k) = T.col(k).template cast<cd>();
       U.row(k) = T_inv.row(k).template cast<cd>();
+      D(k, k) = lambda[k].real();
     }
   }
   // Reciprocal condition number of V in the 1-norm (computed with |re| + |im| for the
@@ -76,14 +78,117 @@ ModalDecomposition DiagonalizeImpl(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   m.U = U;
   m.T = T;
   m.T_inv = T_inv;
-  m.D = eig.pseudoEigenvalueMatrix();
-  std::vector<int> starts;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    starts.push_back(static_cast<int>(k));
-    if (lambda[k].imag() != 0.0 && k + 1 < n) ++k;
-  }
+  m.D = D;
   m.block_start = Eigen::Map<const Eigen::VectorXi>(starts.data(), starts.size());
   return m;
+}
+
+// Fixed-size storage for the half car (n = 10) keeps the small products unrolled and
+// allocation-free; other sizes run the same code on dynamic matrices.
+template <int N>
+ModalDecomposition DiagonalizeImpl(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  using RMat = Eigen::Matrix<double, N, N>;
+  Eigen::EigenSolver<RMat> eig(RMat(A), true);
+  if (eig.info() != Eigen::Success) {
+    throw SolverError("eigen-decomposition failed to converge");
+  }
+  // Eigen's real "pseudo-eigenvectors" are the real basis T of FromRealBasis.
+  return FromRealBasis<N>(eig.pseudoEigenvectors(), eig.eigenvalues());
+}
+
+// First-order perturbation of the eigenpairs of `near` to A. In the real basis of `near`,
+// F = T^-1 A T is D plus a small part; with c_k the coordinates of mode k's eigenvector in
+// that basis (e_p + i e_p+1 for a pair's first mode, e_p for a real one) and d_k' those of its
+// left eigenvector (d_k' c_j = delta_kj),
+//   lambda_k <- d_k' F c_k,   c_k <- c_k + sum_{j != k} c_j (d_j' F c_k) / (lambda_k - lambda_j),
+// exact up to O(max coefficient^2). Two real products and one more for the new T.
+// `worst` returns the largest coefficient; nullopt (before the update) when it is above
+// `max_correction`.
+template <int N>
+std::optional<ModalDecomposition> RefinementStep(const ModalDecomposition& near,
+                                                 const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                                 double max_correction, double& worst) {
+  using RMat = Eigen::Matrix<double, N, N>;
+  using CVec = Eigen::Matrix<cd, N, 1>;
+  const Eigen::Index n = A.rows();
+  const Eigen::Map<const RMat> T(near.T.data(), n, n), T_inv(near.T_inv.data(), n, n);
+  const RMat Ar = A;
+  const RMat AT = Ar.lazyProduct(T);
+  const RMat F = T_inv.lazyProduct(AT);
+  const Eigen::VectorXcd& lambda = near.lambda;
+  const Eigen::Index blocks = near.block_start.size();
+  auto block_size = [&](Eigen::Index b) {
+    return (b + 1 < blocks ? near.block_start[b + 1] : n) - near.block_start[b];
+  };
+  Eigen::VectorXcd refined(n);
+  RMat W(n, n);  // T' = T (I + W)
+  worst = 0.0;
+  for (Eigen::Index b = 0; b < blocks; ++b) {
+    const Eigen::Index p = near.block_start[b];
+    const bool pair = block_size(b) == 2;
+    // g = F c_k for the block's first mode.
+    CVec g(n);
+    g.real() = F.col(p);
+    if (pair) {
+      g.imag() = F.col(p + 1);
+    } else {
+      g.imag().setZero();
+    }
+    const cd lk = lambda[p];
+    refined[p] = pair ? 0.5 * cd(g[p].real() + g[p + 1].imag(), g[p].imag() - g[p + 1].real())
+                      : cd(g[p].real(), 0.0);
+    if (pair) refined[p + 1] = std::conj(refined[p]);
+    CVec w = CVec::Zero(n);
+    for (Eigen::Index c = 0; c < blocks; ++c) {
+      const Eigen::Index q = near.block_start[c];
+      if (block_size(c) == 2) {
+        // Modes q (c = e_q + i e_q+1, d = (e_q - i e_q+1) / 2) and its conjugate.
+        const cd half_plus = 0.5 * cd(g[q].real() + g[q + 1].imag(), g[q].imag() - g[q + 1].real());
+        const cd half_minus = 0.5 * cd(g[q].real() - g[q + 1].imag(), g[q].imag() + g[q + 1].real());
+        cd a = 0.0, z = 0.0;  // coefficients of c_q and of conj(c_q)
+        if (q != p) a = half_plus / (lk - lambda[q]);
+        z = half_minus / (lk - std::conj(lambda[q]));  // never mode k itself
+        worst = std::max(worst, std::max(std::norm(a), std::norm(z)));
+        w[q] += a + z;
+        w[q + 1] += cd(0.0, 1.0) * (a - z);
+      } else if (q != p) {
+        const cd a = g[q] / (lk - lambda[q]);
+        worst = std::max(worst, std::norm(a));
+        w[q] += a;
+      }
+    }
+    W.col(p) = w.real();
+    if (pair) W.col(p + 1) = w.imag();
+  }
+  worst = std::sqrt(worst);  // tracked squared above (std::abs would cost a hypot each)
+  if (!(worst <= max_correction)) return std::nullopt;
+  RMat T_new = T;
+  T_new.noalias() += T.lazyProduct(W);
+  try {
+    return FromRealBasis<N>(T_new, refined);
+  } catch (const SolverError&) {
+    return std::nullopt;
+  }
+}
+
+// Steps until one whose coefficients are at most kConverged (its own error is then of order
+// kConverged^2, below round-off); each step squares them, so one or two steps from a basis
+// within 1e-4. A step that does not cut them tenfold means A is not close enough.
+template <int N>
+std::optional<ModalDecomposition> RefineImpl(const ModalDecomposition& near,
+                                             const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                             double max_correction, int max_steps) {
+  constexpr double kConverged = 1e-8;
+  std::optional<ModalDecomposition> current;
+  double bound = max_correction;
+  for (int step = 0; step < max_steps; ++step) {
+    double worst = 0.0;
+    current = RefinementStep<N>(current ? *current : near, A, bound, worst);
+    if (!current) return std::nullopt;
+    if (worst <= kConverged) return current;
+    bound = 0.1 * worst;
+  }
+  return std::nullopt;
 }
 
 // D_i' Y + Y D_j = -C for one block pair, D_i = [a_i b_i; -b_i a_i] (or a 1 x 1 block a_i
@@ -178,6 +283,26 @@ ModalDecomposition Diagonalize(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   if (A.rows() != A.cols()) throw std::invalid_argument("Diagonalize: matrix not square");
   if (!A.allFinite()) throw SolverError("eigen-decomposition of a matrix with NaN or Inf");
   return A.rows() == 10 ? DiagonalizeImpl<10>(A) : DiagonalizeImpl<Eigen::Dynamic>(A);
+}
+
+std::optional<ModalDecomposition> RefineDiagonalization(const ModalDecomposition& near,
+                                                        const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                                        double max_correction, int max_steps) {
+  if (A.rows() != A.cols() || near.T.rows() != A.rows() || near.block_start.size() == 0) {
+    throw std::invalid_argument(
+        "RefineDiagonalization: A does not match the decomposition's size or real form");
+  }
+  if (!A.allFinite()) return std::nullopt;
+  return A.rows() == 10 ? RefineImpl<10>(near, A, max_correction, max_steps)
+                        : RefineImpl<Eigen::Dynamic>(near, A, max_correction, max_steps);
+}
+
+ModalDecomposition ModalDecompositionFromRealBasis(const Eigen::Ref<const Eigen::MatrixXd>& T,
+                                                   const Eigen::VectorXcd& lambda) {
+  if (T.rows() != T.cols() || lambda.size() != T.rows()) {
+    throw std::invalid_argument("ModalDecompositionFromRealBasis: sizes do not match");
+  }
+  return T.rows() == 10 ? FromRealBasis<10>(T, lambda) : FromRealBasis<Eigen::Dynamic>(T, lambda);
 }
 
 Eigen::MatrixXd ModalLyap(const ModalDecomposition& modes,

@@ -5,6 +5,8 @@
 // The closed loops of the half car have distinct, stable modes; the spectral response works
 // in the same basis, so one decomposition per closed loop serves the response and the next
 // Riccati refinement (control/riccati.h, CareByChord).
+#include <optional>
+
 #include <Eigen/Core>
 
 namespace halfcar {
@@ -24,6 +26,25 @@ struct ModalDecomposition {
 // Throws SolverError when the eigenvalue iteration fails or the eigenvector matrix is
 // numerically singular (A defective or nearly so).
 ModalDecomposition Diagonalize(const Eigen::Ref<const Eigen::MatrixXd>& A);
+
+// The decomposition of A from a real basis T with A T = T D, D block diagonal as above: a
+// real mode's column is its eigenvector, a pair's two columns the real and imaginary parts of
+// the eigenvector of the eigenvalue with positive imaginary part, which lambda lists first
+// (Eigen's pseudo-eigenvectors). Columns are normalized; throws SolverError as Diagonalize.
+ModalDecomposition ModalDecompositionFromRealBasis(const Eigen::Ref<const Eigen::MatrixXd>& T,
+                                                   const Eigen::VectorXcd& lambda);
+
+// The decomposition of A from that of a nearby matrix (`near`, with its real form), by
+// first-order perturbation steps of every eigenpair: three real products and an LU each,
+// against the QR iteration of Diagonalize. A step's coefficients are
+// |u_j (A - A_near) v_k| / |lambda_k - lambda_j| and its error their square: steps run until
+// they are below 1e-8 (error below round-off). Returns nullopt when the first step's exceed
+// `max_correction` (A too far from the matrix `near` decomposes, or eigenvalues too close),
+// when a step does not cut them tenfold or `max_steps` pass, or the basis becomes singular.
+std::optional<ModalDecomposition> RefineDiagonalization(const ModalDecomposition& near,
+                                                        const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                                        double max_correction = 1e-4,
+                                                        int max_steps = 3);
 
 // X solving A' X + X A + C = 0 for the A that `modes` decomposes; C symmetric. Requires
 // lambda_k + lambda_l != 0 for all k, l (true for A Hurwitz). With the real form, Y = T'CT

@@ -47,8 +47,7 @@ Eigen::MatrixXd SeedClosedLoop() {
   return DesignPreviewLqr(m, d.vehicle, d.control, d.road.speed).Ac;
 }
 
-void ExpectValidDecomposition(const Eigen::MatrixXd& A) {
-  const ModalDecomposition m = Diagonalize(A);
+void ExpectValidDecomposition(const Eigen::MatrixXd& A, const ModalDecomposition& m) {
   const Eigen::Index n = A.rows();
   const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
   EXPECT_LT((Ac * m.V - m.V * m.lambda.asDiagonal()).norm(), 1e-12 * A.norm() * m.V.norm());
@@ -63,15 +62,68 @@ void ExpectValidDecomposition(const Eigen::MatrixXd& A) {
 }
 
 TEST(Diagonalize, ReconstructsFixedSizeAndDynamicMatrices) {
-  ExpectValidDecomposition(StableTestMatrix(10, 1));  // fixed-size path
-  ExpectValidDecomposition(StableTestMatrix(7, 2));   // dynamic path, odd size
-  ExpectValidDecomposition(SeedClosedLoop());
+  for (const Eigen::MatrixXd& A :
+       {StableTestMatrix(10, 1) /* fixed-size path */, StableTestMatrix(7, 2) /* dynamic, odd */,
+        SeedClosedLoop()}) {
+    ExpectValidDecomposition(A, Diagonalize(A));
+  }
 }
 
 TEST(Diagonalize, DefectiveMatrixIsReportedNotReturned) {
   Eigen::MatrixXd J(3, 3);
   J << -1, 1, 0, 0, -1, 1, 0, 0, -1;  // one Jordan block
   EXPECT_THROW(Diagonalize(J), SolverError);
+}
+
+// The refined decomposition of a perturbed matrix against a fresh one of the same matrix:
+// as accurate (residuals), same spectrum, same Lyapunov solutions.
+void ExpectRefinementMatchesFreshDecomposition(const Eigen::MatrixXd& A, double size,
+                                               unsigned seed) {
+  std::mt19937 rng(seed);
+  const Eigen::MatrixXd A1 = A + size * A.norm() * RandomMatrix(A.rows(), A.cols(), rng);
+  const std::optional<ModalDecomposition> refined = RefineDiagonalization(Diagonalize(A), A1);
+  ASSERT_TRUE(refined.has_value()) << "perturbation " << size;
+  ExpectValidDecomposition(A1, *refined);
+  const ModalDecomposition fresh = Diagonalize(A1);
+  const double scale = fresh.lambda.cwiseAbs().maxCoeff();
+  for (Eigen::Index k = 0; k < A.rows(); ++k) {
+    EXPECT_LT((fresh.lambda.array() - refined->lambda[k]).abs().minCoeff(), 1e-13 * scale);
+  }
+  const Eigen::MatrixXcd A1c = A1.cast<std::complex<double>>();
+  const double fresh_residual =
+      (A1c * fresh.V - fresh.V * fresh.lambda.asDiagonal()).norm() / (A1.norm() * fresh.V.norm());
+  const double refined_residual =
+      (A1c * refined->V - refined->V * refined->lambda.asDiagonal()).norm() /
+      (A1.norm() * refined->V.norm());
+  EXPECT_LT(refined_residual, std::max(10 * fresh_residual, 1e-15)) << "perturbation " << size;
+  Eigen::MatrixXd C = RandomMatrix(A.rows(), A.cols(), rng);
+  C = (C * C.transpose()).eval();
+  const Eigen::MatrixXd X = ModalLyap(fresh, C);
+  EXPECT_LT((ModalLyap(*refined, C) - X).norm(), 1e-12 * X.norm());
+}
+
+TEST(RefineDiagonalization, MatchesAFreshDecompositionOfTheNearbyMatrix) {
+  // Sizes relative to ||A|| from one step's worth to several (the seed loop's modes span
+  // five decades, so its eigenvectors move far more for the same relative perturbation).
+  for (double size : {1e-7, 1e-10, 0.0}) {
+    ExpectRefinementMatchesFreshDecomposition(StableTestMatrix(10, 6), size, 1);
+    ExpectRefinementMatchesFreshDecomposition(StableTestMatrix(7, 7), size, 2);
+  }
+  for (double size : {1e-11, 1e-14, 0.0}) {
+    ExpectRefinementMatchesFreshDecomposition(SeedClosedLoop(), size, 3);
+  }
+}
+
+TEST(RefineDiagonalization, DeclinesAMatrixTooFarAway) {
+  const Eigen::MatrixXd A = StableTestMatrix(10, 8);
+  std::mt19937 rng(9);
+  const Eigen::MatrixXd far = A + 1e-5 * A.norm() * RandomMatrix(10, 10, rng);
+  EXPECT_FALSE(RefineDiagonalization(Diagonalize(A), far).has_value());
+  EXPECT_TRUE(RefineDiagonalization(Diagonalize(A), far, 1e-2).has_value());  // looser bound
+  EXPECT_FALSE(RefineDiagonalization(Diagonalize(A), far, 1e-2, 1).has_value());  // one step
+  ModalDecomposition complex_only = Diagonalize(A);
+  complex_only.T.resize(0, 0);  // the step works in the real form
+  EXPECT_THROW(RefineDiagonalization(complex_only, A), std::invalid_argument);
 }
 
 // ModalLyap solves A' X + X A + C = 0, i.e. lyap(A', C) in MATLAB's convention, which SB03MD
