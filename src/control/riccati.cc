@@ -262,6 +262,7 @@ std::optional<CareSolution> CareChordImpl(const Eigen::Ref<const MatrixXd>& A_in
       sol.relative_residual = relative;
       sol.chord_steps = step;
       sol.method = CareMethod::kChord;
+      if (sol.newton_steps > 0) sol.closed_loop_basis = std::move(refreshed);
       return sol;
     }
     if (!(rate < 1.0) || step == options.max_chord_steps) return std::nullopt;
@@ -324,27 +325,40 @@ std::optional<CareSolution> CareByEigenvectorsImpl(const Eigen::Ref<const Matrix
     if (re < 0.0) stable.push_back(k);
   }
   if (static_cast<Eigen::Index>(stable.size()) != n) return std::nullopt;
-  ModalDecomposition basis;
-  basis.lambda.resize(n);
-  Eigen::MatrixXcd X1(n, n), X2(n, n);
-  const auto vectors = eig.eigenvectors();
+  // In Eigen's real pseudo-eigenvectors a pair's eigenvector is x + iy in two adjacent columns
+  // (both of them stable), so [X1; X2] spans the same subspace as the real [T1; T2]:
+  // S = T2 T1^-1 in real arithmetic, and T1 is the real basis of A - N S.
+  const auto& pseudo = eig.pseudoEigenvectors();
+  MatrixXd T1(n, n), T2(n, n);
+  Eigen::VectorXcd lambda(n);
   for (Eigen::Index j = 0; j < n; ++j) {
-    basis.lambda[j] = eig.eigenvalues()[stable[j]];
-    X1.col(j) = vectors.col(stable[j]).head(n);
-    X2.col(j) = vectors.col(stable[j]).tail(n);
+    lambda[j] = eig.eigenvalues()[stable[j]];
+    const double norm = pseudo.col(stable[j]).head(n).norm();
+    if (!(norm > 0.0)) return std::nullopt;
+    T1.col(j) = pseudo.col(stable[j]).head(n);
+    T2.col(j) = pseudo.col(stable[j]).tail(n);
   }
-  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(X1);
-  if (!(lu.rcond() > 1e-10)) return std::nullopt;
-  basis.U = lu.inverse();
-  const Eigen::MatrixXcd S_complex = X2 * basis.U;
-  basis.V = std::move(X1);
-  // For a real Hamiltonian the conjugate pairs make S real; a large imaginary part means
-  // the eigenvectors are not accurate enough to start from.
-  if (!(S_complex.imag().norm() <= 1e-6 * S_complex.real().norm())) return std::nullopt;
-  MatrixXd S = S_complex.real();
+  ModalDecomposition basis;
+  try {
+    basis = ModalDecompositionFromRealBasis(T1, lambda);
+  } catch (const SolverError&) {
+    return std::nullopt;
+  }
+  // S = T2 T1^-1 is unchanged by scaling the columns of both: scale T2 as the basis did T1.
+  for (Eigen::Index j = 0; j < n; ++j) T2.col(j) *= basis.T.col(j).norm() / T1.col(j).norm();
+  const double rcond = 1.0 / (basis.T.cwiseAbs().colwise().sum().maxCoeff() *
+                              basis.T_inv.cwiseAbs().colwise().sum().maxCoeff());
+  if (!(rcond > 1e-10)) return std::nullopt;
+  MatrixXd S = T2 * basis.T_inv;
+  // The stable subspace of a Hamiltonian is Lagrangian, so S is symmetric: a large
+  // antisymmetric part means the eigenvectors are not accurate enough to start from.
+  if (!((S - S.transpose()).norm() <= 1e-6 * S.norm())) return std::nullopt;
   S = 0.5 * (S + S.transpose()).eval();
   std::optional<CareSolution> sol = CareByChord(A, B, Q, R, S, basis, options);
-  if (sol) sol->method = CareMethod::kEigenvectors;
+  if (!sol) return sol;
+  sol->method = CareMethod::kEigenvectors;
+  // Unless the polish refreshed it, the basis decomposes A - N S of the start, a polish step away.
+  if (sol->newton_steps == 0) sol->closed_loop_basis = std::move(basis);
   return sol;
 }
 

@@ -50,6 +50,11 @@ struct CareSolution {
   int newton_steps = 0;               // Newton–Kleinman steps taken
   int chord_steps = 0;                // CareByChord steps taken
   CareMethod method = CareMethod::kSchur;
+  // A modal decomposition (with its real form) of a closed loop a few polish steps from
+  // A - N S, when the route made one: the eigenvector method's stable subspace, the chord's
+  // last refreshed basis. Empty (no rows) otherwise. RefineDiagonalization carries it to the
+  // final closed loop for the cost of three products.
+  ModalDecomposition closed_loop_basis;
   bool used_schur() const { return method == CareMethod::kSchur; }
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -55,8 +56,20 @@ MapValue EvaluateMap(const Design& d, const Coefficients& x, const Eigen::Matrix
   care.compute_closed_loop_poles = false;  // SpectralStepResponse checks stability
   v.gains =
       DesignPreviewLqr(v.model, d.vehicle, d.control, d.road.speed, warm_S, care, warm_modes);
-  v.response = std::make_unique<SpectralStepResponse>(
-      PreviewClosedLoop{v.gains.Ac, v.gains.N, v.gains.S}, HalfCarRoadHits(v.model, v.gains));
+  const PreviewClosedLoop loop{v.gains.Ac, v.gains.N, v.gains.S};
+  // A closed-loop basis near Ac, carried to Ac by perturbation steps, saves a fresh
+  // eigen-decomposition where it is close enough: the Riccati route's own (a few polish
+  // steps away), else the previous iterate's (close once the iteration settles).
+  std::optional<ModalDecomposition> modes;
+  if (ModalDecomposition& basis = v.gains.care.closed_loop_basis; basis.T.rows() > 0) {
+    modes = RefineDiagonalization(basis, v.gains.Ac);
+    basis = {};
+  } else if (warm_modes && warm_modes->T.rows() > 0) {
+    modes = RefineDiagonalization(*warm_modes, v.gains.Ac);
+  }
+  v.response = modes ? std::make_unique<SpectralStepResponse>(
+                           loop, HalfCarRoadHits(v.model, v.gains), std::move(*modes))
+                     : std::make_unique<SpectralStepResponse>(loop, HalfCarRoadHits(v.model, v.gains));
   Eigen::MatrixXd Ox, Or;
   HalfCarOutputMatrices(d.vehicle, v.gains, Ox, Or);
   Eigen::MatrixXd Ox4(4, state::kSize), Or4(4, state::kSize);

@@ -82,6 +82,22 @@ TEST_F(HalfCarCare, EigenvectorMethodMatchesSchur) {
   EXPECT_LT((eig->S - schur.S).norm(), 1e-10 * schur.S.norm());
   ASSERT_EQ(eig->closed_loop_poles.size(), 10);  // computed by default
   EXPECT_LT(eig->closed_loop_poles.real().maxCoeff(), 0.0);
+  // The stable subspace's basis, carried to the polished closed loop, is as good a
+  // decomposition of it as a fresh one.
+  ASSERT_EQ(eig->closed_loop_basis.T.rows(), 10);
+  const Eigen::MatrixXd N = model_.G * R_.inverse() * model_.G.transpose();
+  const Eigen::MatrixXd Ac = model_.A - N * eig->S;
+  const std::optional<ModalDecomposition> modes = RefineDiagonalization(eig->closed_loop_basis, Ac);
+  ASSERT_TRUE(modes.has_value());
+  const ModalDecomposition fresh = Diagonalize(Ac);
+  auto residual = [&](const ModalDecomposition& m) {
+    return (Ac.cast<std::complex<double>>() * m.V - m.V * m.lambda.asDiagonal()).norm() /
+           (Ac.norm() * m.V.norm());
+  };
+  EXPECT_LT(residual(*modes), std::max(10 * residual(fresh), 1e-15));
+  const Eigen::MatrixXd C = Q_ + eig->S * eig->S;
+  const Eigen::MatrixXd X = ModalLyap(fresh, C);
+  EXPECT_LT((ModalLyap(*modes, C) - X).norm(), 1e-12 * X.norm());
 }
 
 TEST_F(HalfCarCare, ChordFromTheNeighboursClosedLoopMatchesSchur) {
