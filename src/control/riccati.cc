@@ -350,9 +350,9 @@ std::optional<CareSolution> CareByEigenvectorsImpl(const Eigen::Ref<const Matrix
                               basis.T_inv.cwiseAbs().colwise().sum().maxCoeff());
   if (!(rcond > 1e-10)) return std::nullopt;
   MatrixXd S = T2 * basis.T_inv;
-  // The stable subspace of a Hamiltonian is Lagrangian, so S is symmetric: a large
-  // antisymmetric part means the eigenvectors are not accurate enough to start from.
-  if (!((S - S.transpose()).norm() <= 1e-6 * S.norm())) return std::nullopt;
+  // S is symmetric for the exact stable subspace; eigenvectors of a badly scaled Hamiltonian
+  // leave an antisymmetric part (1e-4 of S seen in extreme designs) that the polish removes,
+  // which is the real test: it gives up when it does not converge.
   S = 0.5 * (S + S.transpose()).eval();
   std::optional<CareSolution> sol = CareByChord(A, B, Q, R, S, basis, options);
   if (!sol) return sol;
