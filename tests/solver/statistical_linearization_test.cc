@@ -5,6 +5,7 @@
 #include "control/riccati.h"
 #include "base/errors.h"
 #include "linearization/gaussian_bouc_wen.h"
+#include "numerics/modal_decomposition.h"
 #include "support/design_campaign.h"
 #include "support/seed_vehicle.h"
 
@@ -37,6 +38,26 @@ TEST(StatisticalLinearization, SolutionIsAFixedPointOfTheLinearizationMap) {
   EXPECT_NEAR(f.K, s.front.K, 1e-10 * std::abs(s.front.K));
   EXPECT_NEAR(r.C, s.rear.C, 1e-10 * std::abs(s.rear.C));
   EXPECT_NEAR(r.K, s.rear.K, 1e-10 * std::abs(s.rear.K));
+}
+
+// The closed-loop modes come from the previous iterate's (or the Riccati route's) basis by
+// RefineDiagonalization: they must decompose the final closed loop as well as a fresh
+// decomposition does, for the seed and for a slow, strongly nonlinear hysteretic mode.
+TEST(StatisticalLinearization, ClosedLoopModesAreAsAccurateAsAFreshDecomposition) {
+  Design slow = testing::SeedDesign();
+  slow.vehicle.front.bouc_wen.n = slow.vehicle.rear.bouc_wen.n = 3;
+  for (const Design& d : {testing::SeedDesign(), slow}) {
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+    const Eigen::MatrixXd& Ac = s.gains.Ac;
+    auto residual = [&](const ModalDecomposition& m) {
+      return (Ac.cast<std::complex<double>>() * m.V - m.V * m.lambda.asDiagonal()).norm() /
+             (Ac.norm() * m.V.norm());
+    };
+    const ModalDecomposition fresh = Diagonalize(Ac);
+    EXPECT_LT(residual(s.closed_loop), std::max(10 * residual(fresh), 1e-15));
+    EXPECT_LT((s.closed_loop.T_inv * Ac * s.closed_loop.T - s.closed_loop.D).norm(),
+              1e-12 * Ac.norm());
+  }
 }
 
 TEST(StatisticalLinearization, AndersonBeatsDampedIterationToTheSameFixedPoint) {
