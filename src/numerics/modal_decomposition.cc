@@ -1,7 +1,7 @@
 #include "numerics/modal_decomposition.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <optional>
 #include <sstream>
@@ -145,9 +145,9 @@ std::optional<ModalDecomposition> RefinementStep(const ModalDecomposition& near,
         // Modes q (c = e_q + i e_q+1, d = (e_q - i e_q+1) / 2) and its conjugate.
         const cd half_plus = 0.5 * cd(g[q].real() + g[q + 1].imag(), g[q].imag() - g[q + 1].real());
         const cd half_minus = 0.5 * cd(g[q].real() - g[q + 1].imag(), g[q].imag() + g[q + 1].real());
-        cd a = 0.0, z = 0.0;  // coefficients of c_q and of conj(c_q)
-        if (q != p) a = half_plus / (lk - lambda[q]);
-        z = half_minus / (lk - std::conj(lambda[q]));  // never mode k itself
+        // Coefficients of c_q (none for mode k itself) and of conj(c_q) (never mode k).
+        const cd a = q != p ? half_plus / (lk - lambda[q]) : cd(0.0);
+        const cd z = half_minus / (lk - std::conj(lambda[q]));
         worst = std::max(worst, std::max(std::norm(a), std::norm(z)));
         w[q] += a + z;
         w[q + 1] += cd(0.0, 1.0) * (a - z);
