@@ -35,7 +35,8 @@ if(HALFCAR_WITH_MPI)
 endif()
 
 foreach(module base numerics model linearization control response solver road simulation
-               optimization fitting spec report study distributed cli layers install schema)
+               optimization fitting spec report study distributed cli layers install schema
+               memcheck)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

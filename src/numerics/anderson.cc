@@ -30,9 +30,14 @@ Eigen::VectorXd AndersonMixer::Next(const Eigen::VectorXd& x, const Eigen::Vecto
     DX.col(j) = dx_[j];
     DF.col(j) = df_[j];
   }
-  // Least squares min ||f - DF gamma||; rank-revealing QR drops collinear history.
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(DF);
+  // Least squares min ||f - DF gamma||; rank-revealing QR drops collinear history. The
+  // threshold is set before the decomposition: the orthogonal factor Z is built for the rank
+  // found then, and a threshold set afterwards lowers the rank the solve uses to one whose
+  // Z part was never computed (Eigen reads it uninitialized: the result then depended on
+  // what the heap held before).
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(DF.rows(), DF.cols());
   cod.setThreshold(1e-12);
+  cod.compute(DF);
   const Eigen::VectorXd gamma = cod.solve(f);
   return x + mixing_ * f - (DX + mixing_ * DF) * gamma;
 }

@@ -1,9 +1,13 @@
 #include "numerics/anderson.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/SVD>
 #include <gtest/gtest.h>
 
 namespace halfcar {
@@ -148,6 +152,53 @@ TEST(AndersonMixer, RepeatedPointFallsBackToThePlainStep) {
   const Eigen::VectorXd next = mixer.Next(x, f);
   ASSERT_TRUE(next.allFinite());
   EXPECT_EQ(next, Eigen::VectorXd(x + 0.5 * f));
+}
+
+// Leaves freed blocks of the small sizes the mixer allocates filled with `value`, so that
+// an allocation the mixer reads before writing sees it.
+void LeaveHeapHolding(double value) {
+  std::vector<double*> blocks;
+  for (int round = 0; round < 8; ++round) {
+    for (size_t doubles = 1; doubles <= 16; ++doubles) {
+      auto* b = static_cast<double*>(std::malloc(doubles * sizeof(double)));
+      for (size_t i = 0; i < doubles; ++i) b[i] = value;
+      blocks.push_back(b);
+    }
+  }
+  for (double* b : blocks) std::free(b);
+}
+
+// Two residual differences equal to 1e-13 of their size: rank 2 at round-off, rank 1 at the
+// mixer's threshold 1e-12. The step is the least-squares one on the retained direction
+// (against the truncated SVD's), and the same bits whatever the heap held: the threshold
+// must be in force when the decomposition is computed, or the solve uses a part of it that
+// was never computed.
+TEST(AndersonMixer, NearlyCollinearHistoryIsTruncatedTheSameWhateverTheHeapHeld) {
+  const Eigen::Vector3d v(1.0, 2.0, -0.5), w(2.0, -1.0, 0.0);  // w orthogonal to v
+  const Eigen::Vector3d x0(0.1, 0.2, 0.3), f0(1.0, 1.0, 1.0);
+  const Eigen::Vector3d x1 = x0 + Eigen::Vector3d(0.01, 0.0, 0.02), f1 = f0 + v;
+  const Eigen::Vector3d x2 = x1 + Eigen::Vector3d(0.0, 0.03, -0.01),
+                        f2 = f1 + 1.5 * v + 1e-13 * w;
+  auto last_step = [&](double heap_value) {
+    AndersonMixer mixer(2, 1.0);
+    mixer.Next(x0, f0);
+    mixer.Next(x1, f1);
+    LeaveHeapHolding(heap_value);
+    return Eigen::VectorXd(mixer.Next(x2, f2));
+  };
+  const Eigen::VectorXd clean = last_step(0.0);
+  const Eigen::VectorXd dirty = last_step(std::numeric_limits<double>::quiet_NaN());
+  ASSERT_TRUE(dirty.allFinite());
+  EXPECT_EQ(dirty, clean);
+  Eigen::Matrix<double, 3, 2> DX, DF;
+  DX << x1 - x0, x2 - x1;
+  DF << f1 - f0, f2 - f1;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(DF, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(1e-12);
+  ASSERT_EQ(svd.rank(), 1);
+  const Eigen::VectorXd gamma = svd.solve(Eigen::VectorXd(f2));
+  const Eigen::VectorXd expected = x2 + f2 - (DX + DF) * gamma;
+  EXPECT_LT((clean - expected).norm(), 1e-10 * expected.norm());
 }
 
 }  // namespace

@@ -1,5 +1,9 @@
 #include "solver/statistical_linearization.h"
 
+#include <cstdlib>
+#include <limits>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "control/riccati.h"
@@ -58,6 +62,48 @@ TEST(StatisticalLinearization, ClosedLoopModesAreAsAccurateAsAFreshDecomposition
     EXPECT_LT((s.closed_loop.T_inv * Ac * s.closed_loop.T - s.closed_loop.D).norm(),
               1e-12 * Ac.norm());
   }
+}
+
+// Same design, same bits, whatever ran before in the process: every design of a campaign
+// slice solved twice, the second time after the freed small blocks of the heap were filled
+// with NaN. (Anderson's least squares once read a part of its decomposition that was never
+// computed, so designs whose history turned collinear took 12, 13 or 14 iterations to
+// slightly different solutions depending on the heap.) Memcheck.HardDesignsSolvedTwice runs
+// it under valgrind, whose instruction emulation does not round the same on every run (two
+// solves of a design there differ in the 12th digit, also without memcheck): with
+// HALFCAR_UNDER_VALGRIND set only memcheck judges.
+TEST(StatisticalLinearization, SameDesignGivesTheSameBitsWhateverRanBefore) {
+  const bool compare_bits = std::getenv("HALFCAR_UNDER_VALGRIND") == nullptr;
+  auto dirty_heap = [] {
+    std::vector<double*> blocks;
+    for (int round = 0; round < 8; ++round) {
+      for (size_t doubles = 1; doubles <= 16; ++doubles) {
+        auto* b = static_cast<double*>(std::malloc(doubles * sizeof(double)));
+        for (size_t i = 0; i < doubles; ++i) b[i] = std::numeric_limits<double>::quiet_NaN();
+        blocks.push_back(b);
+      }
+    }
+    for (double* b : blocks) std::free(b);
+  };
+  int compared = 0;
+  for (int i = 200; i < 260; ++i) {
+    const Design d = testing::CampaignDesign(testing::kCampaignSeed, i);
+    EquivalentLinearSolution first;
+    try {
+      first = SolveEquivalentLinearization(d);
+    } catch (const SolverError&) {
+      continue;
+    }
+    dirty_heap();
+    const EquivalentLinearSolution again = SolveEquivalentLinearization(d);
+    ++compared;
+    if (!compare_bits) continue;
+    EXPECT_EQ(again.iterations, first.iterations) << "design " << i;
+    EXPECT_EQ(again.front.K, first.front.K) << "design " << i;
+    EXPECT_EQ(again.rear.C, first.rear.C) << "design " << i;
+    EXPECT_EQ(again.response.covariance, first.response.covariance) << "design " << i;
+  }
+  EXPECT_GE(compared, 50);
 }
 
 TEST(StatisticalLinearization, AndersonBeatsDampedIterationToTheSameFixedPoint) {
