@@ -96,35 +96,43 @@ ModalDecomposition DiagonalizeImpl(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   return FromRealBasis<N>(eig.pseudoEigenvectors(), eig.eigenvalues());
 }
 
+// The basis being refined: fixed-size, and without the complex form, which only the last step
+// builds (FromRealBasis); the block structure is that of the decomposition refined.
+template <int N>
+struct RealBasis {
+  Eigen::Matrix<double, N, N> T, T_inv;
+  Eigen::Matrix<cd, N, 1> lambda;
+};
+
 // First-order perturbation of the eigenpairs of `near` to A. In the real basis of `near`,
 // F = T^-1 A T is D plus a small part; with c_k the coordinates of mode k's eigenvector in
 // that basis (e_p + i e_p+1 for a pair's first mode, e_p for a real one) and d_k' those of its
 // left eigenvector (d_k' c_j = delta_kj),
 //   lambda_k <- d_k' F c_k,   c_k <- c_k + sum_{j != k} c_j (d_j' F c_k) / (lambda_k - lambda_j),
 // exact up to O(max coefficient^2). Two real products and one more for the new T.
-// `worst` returns the largest coefficient; nullopt (before the update) when it is above
+// `worst` returns the largest coefficient; false (and `next` unset) when it is above
 // `max_correction`.
 template <int N>
-std::optional<ModalDecomposition> RefinementStep(const ModalDecomposition& near,
-                                                 const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                                 double max_correction, double& worst) {
+bool RefinementStep(const RealBasis<N>& near, const Eigen::VectorXi& block_start,
+                    const Eigen::Ref<const Eigen::MatrixXd>& A, double max_correction,
+                    double& worst, RealBasis<N>& next) {
   using RMat = Eigen::Matrix<double, N, N>;
   using CVec = Eigen::Matrix<cd, N, 1>;
   const Eigen::Index n = A.rows();
-  const Eigen::Map<const RMat> T(near.T.data(), n, n), T_inv(near.T_inv.data(), n, n);
+  const RMat& T = near.T;
   const RMat Ar = A;
   const RMat AT = Ar.lazyProduct(T);
-  const RMat F = T_inv.lazyProduct(AT);
-  const Eigen::VectorXcd& lambda = near.lambda;
-  const Eigen::Index blocks = near.block_start.size();
+  const RMat F = near.T_inv.lazyProduct(AT);
+  const CVec& lambda = near.lambda;
+  const Eigen::Index blocks = block_start.size();
   auto block_size = [&](Eigen::Index b) {
-    return (b + 1 < blocks ? near.block_start[b + 1] : n) - near.block_start[b];
+    return (b + 1 < blocks ? block_start[b + 1] : n) - block_start[b];
   };
-  Eigen::VectorXcd refined(n);
+  CVec refined(n);
   RMat W(n, n);  // T' = T (I + W)
   worst = 0.0;
   for (Eigen::Index b = 0; b < blocks; ++b) {
-    const Eigen::Index p = near.block_start[b];
+    const Eigen::Index p = block_start[b];
     const bool pair = block_size(b) == 2;
     // g = F c_k for the block's first mode.
     CVec g(n);
@@ -140,7 +148,7 @@ std::optional<ModalDecomposition> RefinementStep(const ModalDecomposition& near,
     if (pair) refined[p + 1] = std::conj(refined[p]);
     CVec w = CVec::Zero(n);
     for (Eigen::Index c = 0; c < blocks; ++c) {
-      const Eigen::Index q = near.block_start[c];
+      const Eigen::Index q = block_start[c];
       if (block_size(c) == 2) {
         // Modes q (c = e_q + i e_q+1, d = (e_q - i e_q+1) / 2) and its conjugate.
         const cd half_plus = 0.5 * cd(g[q].real() + g[q + 1].imag(), g[q].imag() - g[q + 1].real());
@@ -161,31 +169,39 @@ std::optional<ModalDecomposition> RefinementStep(const ModalDecomposition& near,
     if (pair) W.col(p + 1) = w.imag();
   }
   worst = std::sqrt(worst);  // tracked squared above (std::abs would cost a hypot each)
-  if (!(worst <= max_correction)) return std::nullopt;
-  RMat T_new = T;
-  T_new.noalias() += T.lazyProduct(W);
-  try {
-    return FromRealBasis<N>(T_new, refined);
-  } catch (const SolverError&) {
-    return std::nullopt;
-  }
+  if (!(worst <= max_correction)) return false;
+  next.T = T;
+  next.T.noalias() += T.lazyProduct(W);
+  next.lambda = refined;
+  return true;
 }
 
 // Steps until one whose coefficients are at most kConverged (its own error is then of order
 // kConverged^2, below round-off); each step squares them, so one or two steps from a basis
-// within 1e-4. A step that does not cut them tenfold means A is not close enough.
+// within 1e-4. A step that does not cut them tenfold means A is not close enough. Only the
+// last step's basis is normalized and put in complex form.
 template <int N>
 std::optional<ModalDecomposition> RefineImpl(const ModalDecomposition& near,
                                              const Eigen::Ref<const Eigen::MatrixXd>& A,
                                              double max_correction, int max_steps) {
+  using RMat = Eigen::Matrix<double, N, N>;
   constexpr double kConverged = 1e-8;
-  std::optional<ModalDecomposition> current;
+  RealBasis<N> current{near.T, near.T_inv, near.lambda}, next;
   double bound = max_correction;
   for (int step = 0; step < max_steps; ++step) {
     double worst = 0.0;
-    current = RefinementStep<N>(current ? *current : near, A, bound, worst);
-    if (!current) return std::nullopt;
-    if (worst <= kConverged) return current;
+    if (!RefinementStep<N>(current, near.block_start, A, bound, worst, next)) return std::nullopt;
+    if (worst <= kConverged) {
+      try {
+        return FromRealBasis<N>(next.T, Eigen::VectorXcd(next.lambda));
+      } catch (const SolverError&) {
+        return std::nullopt;
+      }
+    }
+    current.T = next.T;
+    current.T_inv = Eigen::PartialPivLU<RMat>(current.T).inverse();
+    if (!current.T_inv.allFinite()) return std::nullopt;
+    current.lambda = next.lambda;
     bound = 0.1 * worst;
   }
   return std::nullopt;
