@@ -121,22 +121,72 @@ void PreviewCoefficients(const std::vector<RoadStepHit>& hits, size_t next,
 }
 
 // integral_0^tau e^{(lj + conj ll) s} ds and integral_0^tau e^{lj s} e^{conj ll (tau - s)} ds
-// (e_tau = e^{lambda tau}); both are Hermitian in (j, l).
-template <class Mat, class Vec>
-void IntervalIntegrals(const Eigen::VectorXcd& lambda, const Vec& e_tau, double tau, Mat& Wff,
-                       Mat& Wfb) {
+// (e_tau = e^{lambda tau}); both are Hermitian in (j, l), and the entry of the conjugate
+// modes (`conjugate`, ConjugateModes) is the conjugate one: only the lower triangle's columns
+// of the first mode of each pair are computed.
+template <class Mat, class Vec, class Index>
+void IntervalIntegrals(const Eigen::VectorXcd& lambda, const Vec& e_tau, double tau,
+                       const Index& conjugate, Mat& Wff, Mat& Wfb) {
   const Eigen::Index n = lambda.size();
   for (Eigen::Index l = 0; l < n; ++l) {
+    if (conjugate[l] < l) {
+      // (j, l) with j >= l is the conjugate of (conj j, conj l), on or below the diagonal too
+      // (conj l = l - 1, and conj j >= j - 1).
+      for (Eigen::Index j = l; j < n; ++j) {
+        Wff(j, l) = std::conj(Wff(conjugate[j], conjugate[l]));
+        Wfb(j, l) = std::conj(Wfb(conjugate[j], conjugate[l]));
+      }
+      continue;
+    }
     const cd ll = std::conj(lambda[l]);
     const cd el = std::conj(e_tau[l]);
     for (Eigen::Index j = l; j < n; ++j) {
       const cd lj = lambda[j];
       Wff(j, l) = DividedDifferenceFromExponentials(lj + ll, 0.0, e_tau[j] * el, 1.0, tau);
       Wfb(j, l) = DividedDifferenceFromExponentials(lj, ll, e_tau[j], el, tau);
+    }
+  }
+  for (Eigen::Index l = 0; l < n; ++l) {
+    for (Eigen::Index j = l + 1; j < n; ++j) {
       Wff(l, j) = std::conj(Wff(j, l));
       Wfb(l, j) = std::conj(Wfb(j, l));
     }
   }
+}
+
+// The index of each mode's conjugate (itself for a real mode): in the real form a pair's
+// block lists lambda and then conj(lambda), with conjugate eigenvectors. Without the real
+// form every mode is its own class, and nothing is mirrored.
+template <int N>
+Eigen::Matrix<Eigen::Index, N, 1> ConjugateModes(const ModalDecomposition& modes) {
+  const Eigen::Index n = modes.lambda.size(), blocks = modes.block_start.size();
+  Eigen::Matrix<Eigen::Index, N, 1> conjugate(n);
+  for (Eigen::Index k = 0; k < n; ++k) conjugate[k] = k;
+  for (Eigen::Index b = 0; b < blocks; ++b) {
+    const Eigen::Index p = modes.block_start[b];
+    if ((b + 1 < blocks ? modes.block_start[b + 1] : n) - p == 2) {
+      conjugate[p] = p + 1;
+      conjugate[p + 1] = p;
+    }
+  }
+  return conjugate;
+}
+
+// The index of each mode's conjugate by the eigenvalues alone: a complex eigenvalue followed
+// by its exact conjugate (as every decomposition here lists them) pairs with it; any other
+// mode is its own.
+Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> ConjugateEigenvalues(const Eigen::VectorXcd& lambda) {
+  const Eigen::Index n = lambda.size();
+  Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> conjugate(n);
+  for (Eigen::Index k = 0; k < n; ++k) conjugate[k] = k;
+  for (Eigen::Index k = 0; k + 1 < n; ++k) {
+    if (lambda[k].imag() != 0.0 && lambda[k + 1] == std::conj(lambda[k])) {
+      conjugate[k] = k + 1;
+      conjugate[k + 1] = k;
+      ++k;
+    }
+  }
+  return conjugate;
 }
 
 }  // namespace
@@ -194,6 +244,7 @@ struct SpectralImpl {
     Eigen::Matrix<cd, N2, N2> K = Eigen::Matrix<cd, N2, N2>::Zero(2 * n, 2 * n);
     auto Kff = K.topLeftCorner(n, n), Kfb = K.topRightCorner(n, n), Kbb = K.bottomRightCorner(n, n);
     const std::vector<Vec> beta = PreviewBetas<Vec>(hits, V, loop.S);
+    const Eigen::Matrix<Eigen::Index, N, 1> conjugate = ConjugateModes<N>(modes);
     Vec q = Vec::Zero(n);
     double t_a = 0.0;
     size_t next = JumpsAtStart(hits, U, q);
@@ -208,15 +259,17 @@ struct SpectralImpl {
         // Particular solution of q' = Lambda q - M p: q_k = sum_m X_km e^{lambda_m (t_b - t)},
         // X = MI diag(pb).
         c = q - MI * pb.cwiseProduct(e_tau);
-        IntervalIntegrals(lambda, e_tau, tau, Wff, Wfb);
-        // Forward-forward and backward-backward (Wbb = Wff), forward-backward.
+        IntervalIntegrals(lambda, e_tau, tau, conjugate, Wff, Wfb);
+        // Forward-forward and backward-backward (Wbb = Wff), Hermitian: the lower triangle;
+        // forward-backward: the columns of one mode of each conjugate pair.
         for (Eigen::Index l = 0; l < n; ++l) {
           const cd cl = std::conj(c[l]), pl = std::conj(pb[l]);
-          for (Eigen::Index j = 0; j < n; ++j) {
+          for (Eigen::Index j = l; j < n; ++j) {
             Kff(j, l) += c[j] * cl * Wff(j, l);
-            Kfb(j, l) += c[j] * pl * Wfb(j, l);
             Kbb(j, l) += pb[j] * pl * Wff(j, l);
           }
+          if (conjugate[l] < l) continue;
+          for (Eigen::Index j = 0; j < n; ++j) Kfb(j, l) += c[j] * pl * Wfb(j, l);
         }
         q = e_tau.cwiseProduct(c) + MI * pb;
       }
@@ -228,8 +281,20 @@ struct SpectralImpl {
     }
     // Tail: q(s) = e^{Lambda s} q_a, integral of e^{(lambda_j + conj lambda_l) s} = -1/(...).
     for (Eigen::Index l = 0; l < n; ++l) {
-      for (Eigen::Index j = 0; j < n; ++j) {
+      for (Eigen::Index j = l; j < n; ++j) {
         Kff(j, l) -= q[j] * std::conj(q[l]) / (lambda[j] + std::conj(lambda[l]));
+      }
+    }
+    // The parts not accumulated: Kff and Kbb are Hermitian; c, pb and the interval
+    // integrals are conjugate-symmetric (the conjugate mode's entry is the conjugate), so
+    // Kfb(conj j, conj l) = conj Kfb(j, l).
+    for (Eigen::Index l = 0; l < n; ++l) {
+      for (Eigen::Index j = l + 1; j < n; ++j) {
+        Kff(l, j) = std::conj(Kff(j, l));
+        Kbb(l, j) = std::conj(Kbb(j, l));
+      }
+      if (conjugate[l] < l) {
+        for (Eigen::Index j = 0; j < n; ++j) Kfb(j, l) = std::conj(Kfb(conjugate[j], conjugate[l]));
       }
     }
     K.bottomLeftCorner(n, n) = K.topRightCorner(n, n).adjoint();
@@ -340,6 +405,7 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
                                          const Eigen::Ref<const Eigen::MatrixXd>& Or) {
   using CM = Eigen::MatrixXcd;
   using CV = Eigen::VectorXcd;
+  using RM = Eigen::MatrixXd;
   const Eigen::Index n = loop.Ac.rows(), p = Ox.rows();
   std::sort(hits.begin(), hits.end(),
             [](const RoadStepHit& a, const RoadStepHit& b) { return a.time < b.time; });
@@ -347,6 +413,19 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   CheckStable(lambda);
   const CM& V = modes.V;
   const CM& U = modes.U;
+  // The output of mode j, o_j(s) = Ox v_j u_j x(s) (and its preview part), does not depend on
+  // how v_j is scaled, so the conjugate mode's is the conjugate wherever its eigenvalue is:
+  // the sums over mode pairs (j, l) below run over one mode l of each pair (`first`, weight
+  // 2) and the real modes (weight 1), and take the real part; the other columns of B are
+  // conjugates too.
+  const Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> conjugate = ConjugateEigenvalues(lambda);
+  std::vector<Eigen::Index> first;
+  for (Eigen::Index l = 0; l < n; ++l) {
+    if (conjugate[l] >= l) first.push_back(l);
+  }
+  const Eigen::Index r = static_cast<Eigen::Index>(first.size());
+  Eigen::VectorXd weight(r);
+  for (Eigen::Index i = 0; i < r; ++i) weight[i] = conjugate[first[i]] == first[i] ? 1.0 : 2.0;
   // Outputs o = Ox x + Or r with x = V q and r = U' p: o = OxV q + OrU p.
   // Real times complex as two real products (a lazy mixed product with the transpose was
   // a fifth of the call).
@@ -354,8 +433,8 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   // took the heap past glibc's trim threshold, and the page faults of regrowing it cost
   // about as much as the arithmetic (measured: 190 against 120 us per call at n = 32).
   thread_local struct {
-    CM inverse_sum, X, Wff, Wfb, tail, M;
-    Eigen::MatrixXd V_re, V_im, Ut_re, Ut_im;
+    CM inverse_sum, X, Wff, Wfb, M, Wff_first, Wfb_first, X_first;
+    RM V_re, V_im, Ut_re, Ut_im;
   } work;
   CM OxV(p, n), OrU(p, n);
   work.V_re = V.real();
@@ -377,7 +456,7 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   CV q = CV::Zero(n);
   double t_a = 0.0;
   size_t next = JumpsAtStart(hits, U, q);
-  CM G = CM::Zero(p, p);
+  RM G = RM::Zero(p, p);
   CV e_tau(n), c(n), pb(n);
   CM& X = work.X;
   CM& Wff = work.Wff;
@@ -385,6 +464,11 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   X.resize(n, n);
   Wff.resize(n, n);
   Wfb.resize(n, n);
+  // Re(P diag(weight) Q^H) over the columns `first` of Q (P already restricted to them).
+  auto weighted_real = [&](const CM& P, const CM& Q_first) {
+    return RM((P * weight.asDiagonal()).lazyProduct(Q_first.adjoint()).real());
+  };
+  CM F(p, n), F_first(p, r), B(p, n), B_first(p, r);
   while (next < hits.size()) {
     const double t_b = hits[next].time;
     const double tau = t_b - t_a;
@@ -397,15 +481,24 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
       // o(s) = F e^{Lambda s} 1 + B e^{Lambda (tau - s)} 1.
       // The products with p rows are lazy: Eigen's blocked kernel costs more than it saves
       // at p = 3.
-      const CM F = OxV * c.asDiagonal();
-      CM B = OxV.lazyProduct(X);
-      B.noalias() += OrU * pb.asDiagonal();
-      IntervalIntegrals(lambda, e_tau, tau, Wff, Wfb);
-      const CM FWfb = F.lazyProduct(Wfb), FWff = F.lazyProduct(Wff), BWff = B.lazyProduct(Wff);
-      const CM cross = FWfb.lazyProduct(B.adjoint());
-      G.noalias() += FWff.lazyProduct(F.adjoint());
-      G.noalias() += BWff.lazyProduct(B.adjoint());
-      G += cross + cross.adjoint();
+      F = OxV * c.asDiagonal();
+      work.X_first = X(Eigen::all, first);
+      B_first = OxV.lazyProduct(work.X_first);
+      for (Eigen::Index i = 0; i < r; ++i) B_first.col(i) += OrU.col(first[i]) * pb[first[i]];
+      for (Eigen::Index i = 0; i < r; ++i) {
+        B.col(first[i]) = B_first.col(i);
+        if (conjugate[first[i]] != first[i]) B.col(conjugate[first[i]]) = B_first.col(i).conjugate();
+      }
+      F_first = F(Eigen::all, first);
+      IntervalIntegrals(lambda, e_tau, tau, conjugate, Wff, Wfb);
+      work.Wff_first = Wff(Eigen::all, first);
+      work.Wfb_first = Wfb(Eigen::all, first);
+      const CM FWfb = F.lazyProduct(work.Wfb_first), FWff = F.lazyProduct(work.Wff_first),
+               BWff = B.lazyProduct(work.Wff_first);
+      const RM cross = weighted_real(FWfb, B_first);
+      G += weighted_real(FWff, F_first);
+      G += weighted_real(BWff, B_first);
+      G += cross + cross.transpose();
       q = e_tau.cwiseProduct(c) + X.rowwise().sum();
     }
     while (next < hits.size() && hits[next].time <= t_b) {
@@ -415,16 +508,16 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
     t_a = t_b;
   }
   // Tail: o(s) = OxV e^{Lambda s} q, integral of e^{(lambda_j + conj lambda_l) s} = -1/(...).
-  const CM F = OxV * q.asDiagonal();
-  CM& tail = work.tail;
-  tail.resize(n, n);
-  for (Eigen::Index l = 0; l < n; ++l) {
-    for (Eigen::Index j = 0; j < n; ++j) tail(j, l) = -1.0 / (lambda[j] + std::conj(lambda[l]));
+  F = OxV * q.asDiagonal();
+  CM& tail = work.Wff_first;
+  tail.resize(n, r);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const cd ll = std::conj(lambda[first[i]]);
+    for (Eigen::Index j = 0; j < n; ++j) tail(j, i) = -1.0 / (lambda[j] + ll);
   }
-  const CM Ftail = F.lazyProduct(tail);
-  G.noalias() += Ftail.lazyProduct(F.adjoint());
-  const Eigen::MatrixXd out = G.real();
-  return 0.5 * (out + out.transpose());
+  F_first = F(Eigen::all, first);
+  G += weighted_real(F.lazyProduct(tail), F_first);
+  return 0.5 * (G + G.transpose());
 }
 
 Eigen::MatrixXd SpectralStepResponseGramian(const PreviewClosedLoop& loop,
