@@ -243,6 +243,15 @@ class FixedPointMap {
     return J.allFinite();
   }
 
+  // Warm-starts the next evaluation from an evaluated iterate's controller and closed loop
+  // instead of the last evaluation's (which may be a rejected trial far from it).
+  void WarmStartFrom(const Iterate& p) {
+    if (!p.value || !p.value->gains.active) return;
+    warm_S_ = p.value->gains.S;
+    warm_modes_ = p.value->response->modes();
+    have_warm_ = true;
+  }
+
   const std::string& last_error() const { return last_error_; }
   SolverFailure last_reason() const { return last_reason_; }
 
@@ -438,6 +447,9 @@ bool RoughnessContinuation(FixedPointMap& map, const LinearizationOptions& opt,
       const Coefficients secant = p.x + ratio * (p.x - previous.x);
       if (Admissible(secant)) guess = secant;
     }
+    // From the accepted point's controller: a rejected step's trials may have left the warm
+    // start far away, where the chord and Newton–Kleinman need not converge.
+    map.WarmStartFrom(p);
     Iterate q;
     bool ok = map.Evaluate(guess, q);
     if (!ok && guess != p.x) ok = map.Evaluate(p.x, q);

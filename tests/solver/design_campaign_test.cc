@@ -4,8 +4,11 @@
 // other design must fail with a typed physical reason.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
 
 #include "base/errors.h"
 #include "linearization/gaussian_bouc_wen.h"
@@ -68,9 +71,31 @@ TEST(DesignCampaign, FiveHundredRandomDesignsConvergeOrSayWhy) {
   RecordProperty("continuation", continued);
   std::printf("%d of %d converged (%d by continuation); worst fixed-point mismatch %.2e over %d "
               "checked\n", converged, kDesigns, continued, worst_mismatch, checked);
-  // 15,000 designs over three seeds: 4 saturated, all others converged (docs/method.md §11).
+  // 15,000 designs over three seeds: 3 saturated, all others converged (docs/method.md §11).
   EXPECT_GE(converged, kDesigns - 1);
   EXPECT_GE(continued, 20);  // the hard ones are in the subset
+}
+
+// Two designs whose linear start is far past the bound (sigma_z 14 and 157 times it), which
+// the continuation reaches only if every attempt starts from the accepted point's
+// controller: after a rejected step the last evaluation is a trial far away, and from its
+// Riccati solution neither the chord nor Newton–Kleinman converges (2484 then stopped at
+// 0.136 % of its roughness). Each solution is a fixed point by the frequency-domain route.
+TEST(DesignCampaign, FarSaturatedStartsAreReachedByContinuation) {
+  for (const auto& [seed, index] : {std::pair<std::uint64_t, int>{1, 2484}, {2, 1840}}) {
+    const Design d = testing::CampaignDesign(seed, index);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ", design " + std::to_string(index));
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+    EXPECT_EQ(s.stage, FixedPointStage::kContinuation);
+    EXPECT_GT(s.initial_saturation, 10.0);
+    EXPECT_LT(std::max(s.front_saturation, s.rear_saturation), 1.0);
+    const HalfCarResponse check =
+        ComputeHalfCarResponse(d.vehicle, s.model, s.gains, d.control, d.road, kCheckMethod);
+    const LinearizedHysteresis f = LinearizeBoucWen(d.vehicle.front.bouc_wen, check.front_stroke);
+    const LinearizedHysteresis r = LinearizeBoucWen(d.vehicle.rear.bouc_wen, check.rear_stroke);
+    EXPECT_LT(RateMismatch(s.front, f, check.front_stroke), 1e-5);
+    EXPECT_LT(RateMismatch(s.rear, r, check.rear_stroke), 1e-5);
+  }
 }
 
 TEST(DesignCampaign, DesignsAreAPureFunctionOfSeedAndIndex) {

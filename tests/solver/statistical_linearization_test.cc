@@ -250,8 +250,8 @@ TEST(StatisticalLinearizationStages, NearlyLinearHysteresisConvergesOnTheRateSca
 }
 
 TEST(StatisticalLinearizationStages, SaturatedHysteresisIsATypedPhysicalFailure) {
-  // Initial sigma_z 1.57 m against a 10 mm bound: no stage solves it.
-  const Design d = testing::CampaignDesign(2, 1840);
+  // Initial sigma_z 0.564 m against a 5.2 mm bound: no stage solves it.
+  const Design d = testing::CampaignDesign(2, 3226);
   try {
     SolveEquivalentLinearization(d);
     FAIL() << "expected a saturation failure";
@@ -259,7 +259,7 @@ TEST(StatisticalLinearizationStages, SaturatedHysteresisIsATypedPhysicalFailure)
     EXPECT_EQ(e.reason(), SolverFailure::kSaturated);
     const std::string what = e.what();
     EXPECT_NE(what.find("the hysteretic displacement saturates"), std::string::npos) << what;
-    EXPECT_NE(what.find("(A/(beta+gamma))^(1/n) = 0.00998 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("(A/(beta+gamma))^(1/n) = 0.00521 m"), std::string::npos) << what;
     EXPECT_NE(what.find("use `simulate`"), std::string::npos) << what;
   }
 }
