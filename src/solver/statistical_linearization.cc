@@ -202,8 +202,8 @@ class FixedPointMap {
     ++sol_.iterations;
     try {
       out.value = std::make_shared<MapValue>(
-          have_warm_ ? EvaluateMap(design_, x, &warm_S_, &warm_modes_)
-                     : EvaluateMap(design_, x, nullptr, nullptr));
+          warm_ ? EvaluateMap(design_, x, &warm_->gains.S, &warm_->response->modes())
+                : EvaluateMap(design_, x, nullptr, nullptr));
     } catch (const SolverError& e) {
       last_error_ = e.what();
       last_reason_ = e.reason();
@@ -217,9 +217,7 @@ class FixedPointMap {
         case CareMethod::kChord: ++sol_.riccati_chord_solves; break;
         case CareMethod::kNewtonKleinman: ++sol_.riccati_newton_solves; break;
       }
-      warm_S_ = g.S;
-      warm_modes_ = out.value->response->modes();
-      have_warm_ = true;
+      warm_ = out.value;
     }
     out.x = x;
     out.f = out.value->next - x;
@@ -247,9 +245,7 @@ class FixedPointMap {
   // instead of the last evaluation's (which may be a rejected trial far from it).
   void WarmStartFrom(const Iterate& p) {
     if (!p.value || !p.value->gains.active) return;
-    warm_S_ = p.value->gains.S;
-    warm_modes_ = p.value->response->modes();
-    have_warm_ = true;
+    warm_ = p.value;
   }
 
   const std::string& last_error() const { return last_error_; }
@@ -259,9 +255,9 @@ class FixedPointMap {
   Design design_;
   const LinearizationOptions& options_;
   EquivalentLinearSolution& sol_;
-  Eigen::MatrixXd warm_S_;
-  ModalDecomposition warm_modes_;
-  bool have_warm_ = false;
+  // The evaluation the next one warm-starts from (its Riccati solution and closed-loop
+  // modes), shared with the iterate that holds it rather than copied.
+  std::shared_ptr<const MapValue> warm_;
   std::string last_error_;
   SolverFailure last_reason_ = SolverFailure::kNumerical;
 };
