@@ -413,11 +413,12 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   CheckStable(lambda);
   const CM& V = modes.V;
   const CM& U = modes.U;
-  // The output of mode j, o_j(s) = Ox v_j u_j x(s) (and its preview part), does not depend on
-  // how v_j is scaled, so the conjugate mode's is the conjugate wherever its eigenvalue is:
-  // the sums over mode pairs (j, l) below run over one mode l of each pair (`first`, weight
-  // 2) and the real modes (weight 1), and take the real part; the other columns of B are
-  // conjugates too.
+  // A real state's conjugate modes have conjugate outputs o_j(s) = Ox v_j u_j x(s) (and
+  // preview parts): for a simple eigenvalue however v_j is scaled, for a repeated one (the
+  // two identical Wk filters) because the decompositions list conjugate eigenvectors for
+  // conjugate eigenvalues (FromRealBasis). So the sums over mode pairs (j, l) below run over
+  // one mode l of each pair (`first`, weight 2) and the real modes (weight 1), and take the
+  // real part; the other columns of B are conjugates too.
   const Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> conjugate = ConjugateEigenvalues(lambda);
   std::vector<Eigen::Index> first;
   for (Eigen::Index l = 0; l < n; ++l) {
