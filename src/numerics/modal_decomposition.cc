@@ -198,6 +198,8 @@ std::optional<ModalDecomposition> RefineImpl(const ModalDecomposition& near,
         return std::nullopt;
       }
     }
+    // No conditioning test here: an ill-conditioned basis shows as corrections that do not
+    // shrink tenfold, and the last step's FromRealBasis checks the final one.
     current.T = next.T;
     current.T_inv = Eigen::PartialPivLU<RMat>(current.T).inverse();
     if (!current.T_inv.allFinite()) return std::nullopt;

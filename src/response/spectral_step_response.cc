@@ -122,8 +122,8 @@ void PreviewCoefficients(const std::vector<RoadStepHit>& hits, size_t next,
 
 // integral_0^tau e^{(lj + conj ll) s} ds and integral_0^tau e^{lj s} e^{conj ll (tau - s)} ds
 // (e_tau = e^{lambda tau}); both are Hermitian in (j, l), and the entry of the conjugate
-// modes (`conjugate`, ConjugateModes) is the conjugate one: only the lower triangle's columns
-// of the first mode of each pair are computed.
+// modes (`conjugate`, ConjugateModes) is the conjugate one: on the lower triangle only the
+// columns of real modes and of the first mode of each pair are computed.
 template <class Mat, class Vec, class Index>
 void IntervalIntegrals(const Eigen::VectorXcd& lambda, const Vec& e_tau, double tau,
                        const Index& conjugate, Mat& Wff, Mat& Wfb) {

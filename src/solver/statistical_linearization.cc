@@ -182,8 +182,9 @@ struct Iterate {
   std::shared_ptr<MapValue> value;  // shared: the best iterate is kept by copy
 };
 
-// The fixed-point map of one design, warm-started from the last successful evaluation, with
-// the evaluation budget and the solution's counters.
+// The fixed-point map of one design, with the evaluation budget and the solution's counters.
+// Each evaluation warm-starts from the last successful one, or from the iterate named by
+// WarmStartFrom (the continuation's accepted point, the line search's current iterate).
 class FixedPointMap {
  public:
   FixedPointMap(const Design& design, const LinearizationOptions& options,
@@ -247,6 +248,8 @@ class FixedPointMap {
     if (!p.value || !p.value->gains.active) return;
     warm_ = p.value;
   }
+  // Done: lets the caller move out of the iterate the warm start shares.
+  void Release() { warm_.reset(); }
 
   const std::string& last_error() const { return last_error_; }
   SolverFailure last_reason() const { return last_reason_; }
@@ -312,6 +315,7 @@ bool GlobalizedNewton(FixedPointMap& map, Iterate& p, double tolerance, int max_
       const Coefficients x = p.x + t * d;
       if (!Admissible(x)) continue;
       Iterate trial;
+      map.WarmStartFrom(p);  // not from a rejected longer trial
       if (!map.Evaluate(x, trial)) {
         if (map.exhausted()) return false;
         continue;
@@ -532,6 +536,7 @@ EquivalentLinearSolution SolveEquivalentLinearization(const Design& d,
   sol.residual = best.change;
   sol.front = {best.x[0], best.x[1]};
   sol.rear = {best.x[2], best.x[3]};
+  map.Release();
   MapValue& v = *best.value;
   sol.model = std::move(v.model);
   sol.gains = std::move(v.gains);

@@ -1,15 +1,23 @@
-# The commands under valgrind's memcheck, which reports reads of memory never written: a
-# result that then depends on what the heap held before, which the sanitizer pass cannot see
-# (AddressSanitizer does not track initialization). On the Release build; labelled `long`
-# so that the sanitizer pass, whose binaries valgrind cannot run, skips them.
-if(HALFCAR_SANITIZE)
+# The commands under valgrind's memcheck. It reports memory used before it was written once
+# the value reaches a branch, an address or a system call (a result that then depends on
+# what the heap held before); AddressSanitizer does not track initialization. Optimized
+# builds only (a Debug build under valgrind takes far too long); the sanitizer build's
+# binaries cannot run under valgrind at all.
+option(HALFCAR_MEMCHECK "Run the memcheck tests (valgrind) with an optimized build" ON)
+if(NOT HALFCAR_MEMCHECK OR HALFCAR_SANITIZE)
+  return()
+endif()
+if(NOT CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  message(STATUS "memcheck tests: off for build type '${CMAKE_BUILD_TYPE}' (Release or RelWithDebInfo only)")
   return()
 endif()
 find_program(HALFCAR_VALGRIND valgrind)
 if(NOT HALFCAR_VALGRIND)
-  message(FATAL_ERROR "valgrind not found: the memcheck tests need it (scripts/setup.sh installs it)")
+  message(FATAL_ERROR "valgrind not found: scripts/setup.sh installs it; or configure with "
+                      "-DHALFCAR_MEMCHECK=OFF to build without the memcheck tests")
 endif()
-set(memcheck ${HALFCAR_VALGRIND} --error-exitcode=3 --quiet
+# Exit code 99 for a memcheck error: halfcar's own are 2 (input) and 3 (numerical failure).
+set(memcheck ${HALFCAR_VALGRIND} --error-exitcode=99 --track-origins=yes --quiet
     --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp)
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 set(halfcar $<TARGET_FILE:halfcar>)
@@ -33,5 +41,7 @@ add_test(NAME Memcheck.HardDesignsSolvedTwice
          COMMAND ${CMAKE_COMMAND} -E env HALFCAR_UNDER_VALGRIND=1
                  ${memcheck} $<TARGET_FILE:statistical_linearization_test>
                  --gtest_filter=StatisticalLinearization.SameDesignGivesTheSameBitsWhateverRanBefore)
+# `long`: the sanitizer pass excludes these by label too.
 set_tests_properties(Memcheck.EvaluateWithEveryGradient Memcheck.Simulate Memcheck.SweepStudy
-                     Memcheck.Fit Memcheck.HardDesignsSolvedTwice PROPERTIES LABELS "memcheck;long" TIMEOUT 900)
+                     Memcheck.Fit Memcheck.HardDesignsSolvedTwice PROPERTIES
+                     LABELS "memcheck;long" TIMEOUT 900)

@@ -154,8 +154,9 @@ TEST(AndersonMixer, RepeatedPointFallsBackToThePlainStep) {
   EXPECT_EQ(next, Eigen::VectorXd(x + 0.5 * f));
 }
 
-// Leaves freed blocks of the small sizes the mixer allocates filled with `value`, so that
-// an allocation the mixer reads before writing sees it.
+// Allocates blocks of the small sizes the mixer allocates, fills them with `value` and frees
+// them: the mixer's next allocations reuse them (beyond the allocator's own first 16 bytes
+// of each, which hold its pointers).
 void LeaveHeapHolding(double value) {
   std::vector<double*> blocks;
   for (int round = 0; round < 8; ++round) {
@@ -172,7 +173,8 @@ void LeaveHeapHolding(double value) {
 // mixer's threshold 1e-12. The step is the least-squares one on the retained direction
 // (against the truncated SVD's), and the same bits whatever the heap held: the threshold
 // must be in force when the decomposition is computed, or the solve uses a part of it that
-// was never computed.
+// was never computed. (With the threshold set afterwards, the comparison with the SVD
+// failed.)
 TEST(AndersonMixer, NearlyCollinearHistoryIsTruncatedTheSameWhateverTheHeapHeld) {
   const Eigen::Vector3d v(1.0, 2.0, -0.5), w(2.0, -1.0, 0.0);  // w orthogonal to v
   const Eigen::Vector3d x0(0.1, 0.2, 0.3), f0(1.0, 1.0, 1.0);

@@ -1,5 +1,6 @@
 #include "solver/statistical_linearization.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <vector>
@@ -65,15 +66,19 @@ TEST(StatisticalLinearization, ClosedLoopModesAreAsAccurateAsAFreshDecomposition
 }
 
 // Same design, same bits, whatever ran before in the process: every design of a campaign
-// slice solved twice, the second time after the freed small blocks of the heap were filled
-// with NaN. (Anderson's least squares once read a part of its decomposition that was never
-// computed, so designs whose history turned collinear took 12, 13 or 14 iterations to
-// slightly different solutions depending on the heap.) Memcheck.HardDesignsSolvedTwice runs
-// it under valgrind, whose instruction emulation does not round the same on every run (two
-// solves of a design there differ in the 12th digit, also without memcheck): with
-// HALFCAR_UNDER_VALGRIND set only memcheck judges.
+// slice solved twice, the second time after other blocks were allocated, filled with NaN
+// and freed, so that the heap holds other leftovers (the allocator keeps its own words in
+// the first 16 bytes of a freed block: those hold pointers, not NaN). Anderson's least
+// squares once read a part of its decomposition that was never computed: 6 of these
+// designs then took 12, 13 or 14 iterations to slightly different solutions (this test
+// failed on them). Memcheck.HardDesignsSolvedTwice runs it under valgrind, which reports
+// any use of unwritten memory in a comparison below. There two solves of a design agree
+// only to about 1e-11, also under valgrind's --tool=none, while natively they agree bit for
+// bit whatever the heap held (the cause is not known). So with HALFCAR_UNDER_VALGRIND set
+// the values are compared to 1e-8 and the iteration counts not at all.
 TEST(StatisticalLinearization, SameDesignGivesTheSameBitsWhateverRanBefore) {
   const bool compare_bits = std::getenv("HALFCAR_UNDER_VALGRIND") == nullptr;
+  auto near = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
   auto dirty_heap = [] {
     std::vector<double*> blocks;
     for (int round = 0; round < 8; ++round) {
@@ -97,7 +102,15 @@ TEST(StatisticalLinearization, SameDesignGivesTheSameBitsWhateverRanBefore) {
     dirty_heap();
     const EquivalentLinearSolution again = SolveEquivalentLinearization(d);
     ++compared;
-    if (!compare_bits) continue;
+    if (!compare_bits) {
+      EXPECT_TRUE(near(again.front.K, first.front.K)) << "design " << i;
+      EXPECT_TRUE(near(again.rear.C, first.rear.C)) << "design " << i;
+      for (Eigen::Index k = 0; k < first.response.covariance.rows(); ++k) {
+        EXPECT_TRUE(near(again.response.covariance(k, k), first.response.covariance(k, k)))
+            << "design " << i << ", output " << k;
+      }
+      continue;
+    }
     EXPECT_EQ(again.iterations, first.iterations) << "design " << i;
     EXPECT_EQ(again.front.K, first.front.K) << "design " << i;
     EXPECT_EQ(again.rear.C, first.rear.C) << "design " << i;
