@@ -1,7 +1,6 @@
 #include "numerics/anderson.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <random>
 #include <vector>
@@ -9,6 +8,8 @@
 #include <Eigen/Dense>
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
+
+#include "support/heap_leftovers.h"
 
 namespace halfcar {
 namespace {
@@ -154,21 +155,6 @@ TEST(AndersonMixer, RepeatedPointFallsBackToThePlainStep) {
   EXPECT_EQ(next, Eigen::VectorXd(x + 0.5 * f));
 }
 
-// Allocates blocks of the small sizes the mixer allocates, fills them with `value` and frees
-// them: the mixer's next allocations reuse them (beyond the allocator's own first 16 bytes
-// of each, which hold its pointers).
-void LeaveHeapHolding(double value) {
-  std::vector<double*> blocks;
-  for (int round = 0; round < 8; ++round) {
-    for (size_t doubles = 1; doubles <= 16; ++doubles) {
-      auto* b = static_cast<double*>(std::malloc(doubles * sizeof(double)));
-      for (size_t i = 0; i < doubles; ++i) b[i] = value;
-      blocks.push_back(b);
-    }
-  }
-  for (double* b : blocks) std::free(b);
-}
-
 // Two residual differences equal to 1e-13 of their size: rank 2 at round-off, rank 1 at the
 // mixer's threshold 1e-12. The step is the least-squares one on the retained direction
 // (against the truncated SVD's), and the same bits whatever the heap held: the threshold
@@ -185,7 +171,7 @@ TEST(AndersonMixer, NearlyCollinearHistoryIsTruncatedTheSameWhateverTheHeapHeld)
     AndersonMixer mixer(2, 1.0);
     mixer.Next(x0, f0);
     mixer.Next(x1, f1);
-    LeaveHeapHolding(heap_value);
+    testing::LeaveHeapHolding(heap_value);  // the sizes the mixer allocates
     return Eigen::VectorXd(mixer.Next(x2, f2));
   };
   const Eigen::VectorXd clean = last_step(0.0);

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +11,7 @@
 #include "linearization/gaussian_bouc_wen.h"
 #include "numerics/modal_decomposition.h"
 #include "support/design_campaign.h"
+#include "support/heap_leftovers.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -79,17 +79,6 @@ TEST(StatisticalLinearization, ClosedLoopModesAreAsAccurateAsAFreshDecomposition
 TEST(StatisticalLinearization, SameDesignGivesTheSameBitsWhateverRanBefore) {
   const bool compare_bits = std::getenv("HALFCAR_UNDER_VALGRIND") == nullptr;
   auto near = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
-  auto dirty_heap = [] {
-    std::vector<double*> blocks;
-    for (int round = 0; round < 8; ++round) {
-      for (size_t doubles = 1; doubles <= 16; ++doubles) {
-        auto* b = static_cast<double*>(std::malloc(doubles * sizeof(double)));
-        for (size_t i = 0; i < doubles; ++i) b[i] = std::numeric_limits<double>::quiet_NaN();
-        blocks.push_back(b);
-      }
-    }
-    for (double* b : blocks) std::free(b);
-  };
   int compared = 0;
   for (int i = 200; i < 260; ++i) {
     const Design d = testing::CampaignDesign(testing::kCampaignSeed, i);
@@ -99,7 +88,7 @@ TEST(StatisticalLinearization, SameDesignGivesTheSameBitsWhateverRanBefore) {
     } catch (const SolverError&) {
       continue;
     }
-    dirty_heap();
+    testing::LeaveHeapHolding(std::numeric_limits<double>::quiet_NaN());
     const EquivalentLinearSolution again = SolveEquivalentLinearization(d);
     ++compared;
     if (!compare_bits) {
