@@ -293,14 +293,29 @@ Coefficients PhysicalWeights(const Iterate& p) {
 // direction for it). Stops at `tolerance`, after `max_steps` steps, or when no step of the
 // line search decreases the merit; returns whether `tolerance` was reached, with `p` the last
 // accepted iterate.
+// A Jacobian costs about three map evaluations, so after the first step I - dG/dx is carried
+// by Broyden's update along the accepted steps; a fresh one is formed when the updated matrix
+// gives a step the line search does not take whole with a fourfold decrease of the merit.
+// The step is then taken again from p (a retry, not counted in `max_steps`).
 bool GlobalizedNewton(FixedPointMap& map, Iterate& p, double tolerance, int max_steps) {
-  int slow_steps = 0;  // consecutive steps that cut the merit by less than 4x
+  int slow_steps = 0;  // consecutive fresh-Jacobian steps that cut the merit by less than 16x
+  Eigen::Matrix4d B;   // I - dG/dx at p: fresh, or updated along the steps since
+  bool have_B = false, fresh = false;
   for (int step = 0; step < max_steps; ++step) {
     if (p.change <= tolerance) return true;
-    Eigen::Matrix4d J;
-    if (!map.Jacobian(p, J)) return false;
-    const Eigen::PartialPivLU<Eigen::Matrix4d> lu(Eigen::Matrix4d::Identity() - J);
-    if (!(lu.rcond() > 1e-14)) return false;
+    if (!have_B) {
+      Eigen::Matrix4d J;
+      if (!map.Jacobian(p, J)) return false;
+      B = Eigen::Matrix4d::Identity() - J;
+      have_B = fresh = true;
+    }
+    const Eigen::PartialPivLU<Eigen::Matrix4d> lu(B);
+    if (!(lu.rcond() > 1e-14)) {
+      if (fresh) return false;
+      have_B = false;
+      --step;
+      continue;
+    }
     Coefficients d = lu.solve(p.f);
     if (!d.allFinite()) return false;
     // A trust region in the coefficients' own scale: no component moves by more than half
@@ -313,26 +328,45 @@ bool GlobalizedNewton(FixedPointMap& map, Iterate& p, double tolerance, int max_
     bool accepted = false;
     for (double t = 1.0; t >= 1.0 / 256; t *= 0.5) {
       const Coefficients x = p.x + t * d;
-      if (!Admissible(x)) continue;
+      if (!Admissible(x)) {
+        if (!fresh) break;
+        continue;
+      }
       Iterate trial;
       map.WarmStartFrom(p);  // not from a rejected longer trial
       if (!map.Evaluate(x, trial)) {
-        if (map.exhausted()) return false;
+        if (map.exhausted() || !fresh) break;
         continue;
       }
       const double trial_merit = trial.f.cwiseProduct(w).squaredNorm();
+      // An updated matrix must earn its keep at the full step.
+      if (!fresh && !(trial_merit <= merit / 4.0)) break;
       if (trial_merit <= (1.0 - 1e-4 * t) * merit) {
         // Newton near a regular root gains far more than 4x per step; creeping progress
         // means a basin that leads elsewhere (K -> 0 with rho -> 0, where the map is
         // degenerate), so give up early and let the caller shorten its step.
-        slow_steps = trial_merit > merit / 16.0 ? slow_steps + 1 : 0;
+        if (fresh) slow_steps = trial_merit > merit / 16.0 ? slow_steps + 1 : 0;
         if (slow_steps >= 3) return false;
+        // Broyden's update of I - dG/dx = -dF/dx along the step, in the coefficients'
+        // relative scale (C and K differ by orders of magnitude).
+        const Coefficients scale = p.x.cwiseAbs();
+        const Coefficients step_x = trial.x - p.x, step_f = trial.f - p.f;
+        const Coefficients u = step_x.cwiseQuotient(scale);
+        const double uu = u.squaredNorm();
+        if (uu > 0.0) {
+          B -= (step_f + B * step_x) * u.cwiseQuotient(scale).transpose() / uu;
+        }
+        fresh = false;
         p = std::move(trial);
         accepted = true;
         break;
       }
     }
-    if (!accepted) return false;
+    if (!accepted) {
+      if (fresh || map.exhausted()) return false;
+      have_B = false;  // the same step again with a fresh Jacobian
+      --step;
+    }
   }
   return p.change <= tolerance;
 }

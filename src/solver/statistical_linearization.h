@@ -27,7 +27,7 @@ struct LinearizationOptions {
   enum class Method { kAnderson, kNewton, kDamped };
   Method method = Method::kAnderson;
   double tolerance = 1e-10;           // relative change of (C_f, K_f, C_r, K_r), in [1e-15, 1e-2]
-  int max_iterations = 200;           // in [1, 100000]
+  int max_iterations = 300;           // in [1, 100000]
   double damping = 0.5;               // in (0, 1]: relaxation of the damped iteration, and of
                                       // the fallback step after a rejected Anderson proposal
   double anderson_mixing = 1.0;       // in (0, 1]: relaxation inside Anderson's update

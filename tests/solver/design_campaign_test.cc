@@ -71,18 +71,20 @@ TEST(DesignCampaign, FiveHundredRandomDesignsConvergeOrSayWhy) {
   RecordProperty("continuation", continued);
   std::printf("%d of %d converged (%d by continuation); worst fixed-point mismatch %.2e over %d "
               "checked\n", converged, kDesigns, continued, worst_mismatch, checked);
-  // 15,000 designs over three seeds: 3 saturated, all others converged (docs/method.md §11).
+  // 15,000 designs over three seeds: 1 saturated, all others converged (docs/method.md §11).
   EXPECT_GE(converged, kDesigns - 1);
   EXPECT_GE(continued, 20);  // the hard ones are in the subset
 }
 
-// Two designs whose linear start is far past the bound (sigma_z 14 and 157 times it), which
-// the continuation reaches only if every attempt starts from the accepted point's
+// Designs whose linear start is far past the bound (sigma_z 14, 157 and 108 times it). The
+// first two the continuation reaches only if every attempt starts from the accepted point's
 // controller: after a rejected step the last evaluation is a trial far away, and from its
 // Riccati solution neither the chord nor Newton–Kleinman converges (2484 then stopped at
-// 0.136 % of its roughness). Each solution is a fixed point by the frequency-domain route.
+// 0.136 % of its roughness). The third takes 271 map evaluations: it was reported saturated
+// when Newton formed a Jacobian at every step and the budget was 200. Each solution is a
+// fixed point by the frequency-domain route.
 TEST(DesignCampaign, FarSaturatedStartsAreReachedByContinuation) {
-  for (const auto& [seed, index] : {std::pair<std::uint64_t, int>{1, 2484}, {2, 1840}}) {
+  for (const auto& [seed, index] : {std::pair<std::uint64_t, int>{1, 2484}, {2, 1840}, {2, 3226}}) {
     const Design d = testing::CampaignDesign(seed, index);
     SCOPED_TRACE("seed " + std::to_string(seed) + ", design " + std::to_string(index));
     const EquivalentLinearSolution s = SolveEquivalentLinearization(d);

@@ -252,8 +252,9 @@ TEST(StatisticalLinearizationStages, NearlyLinearHysteresisConvergesOnTheRateSca
 }
 
 TEST(StatisticalLinearizationStages, SaturatedHysteresisIsATypedPhysicalFailure) {
-  // Initial sigma_z 0.564 m against a 5.2 mm bound: no stage solves it.
-  const Design d = testing::CampaignDesign(2, 3226);
+  // Initial sigma_z 0.129 m against a 72.2 mm bound: the continuation stalls at 17.8 % of
+  // the roughness, well inside the budget (docs/method.md §11).
+  const Design d = testing::CampaignDesign(1, 4681);
   try {
     SolveEquivalentLinearization(d);
     FAIL() << "expected a saturation failure";
@@ -261,7 +262,7 @@ TEST(StatisticalLinearizationStages, SaturatedHysteresisIsATypedPhysicalFailure)
     EXPECT_EQ(e.reason(), SolverFailure::kSaturated);
     const std::string what = e.what();
     EXPECT_NE(what.find("the hysteretic displacement saturates"), std::string::npos) << what;
-    EXPECT_NE(what.find("(A/(beta+gamma))^(1/n) = 0.00521 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("(A/(beta+gamma))^(1/n) = 0.0722 m"), std::string::npos) << what;
     EXPECT_NE(what.find("use `simulate`"), std::string::npos) << what;
   }
 }
