@@ -257,19 +257,22 @@ struct TangentImpl final : StepResponseTangent::Impl {
             dWfb(j, l) = Wfb_a(j, l) * dlp[j] + Wfb_b(j, l) * dll + Wfb_tau(j, l) * dtau;
           }
         }
-        // d(X Wff X^H) = dX Wff X^H + (.)^H + X dWff X^H; d(C Wfb X^H) and its adjoint; the
-        // diagonal scalings elementwise.
-        const Mat T1 = Product(dX, WffXh);
+        // d(X Wff X^H + C Wfb X^H + (C Wfb X^H)^H) = Z + Z^H + Y + Y^H with
+        // Z = (dX Wff + X dWff / 2 + dC Wfb + C dWfb) X^H and Y = C Wfb dX^H (dWff is
+        // Hermitian like Wff, so X dWff X^H is split evenly between Z and Z^H): four complex
+        // products per direction and interval. The diagonal scalings go elementwise.
+        const Mat dXWff = Product(dX, Wff);
         const Mat XdWff = Product(X, dWff);
         Mat dCWfb = c.asDiagonal() * dWfb;
         dCWfb += dc.asDiagonal() * Wfb;
-        const Mat T2 = Product(dCWfb, Xh) + Product(CWfb, Mat(dX.adjoint()));
+        const Mat Z = Product(Mat(dXWff + 0.5 * XdWff + dCWfb), Xh);
+        const Mat Y = Product(CWfb, Mat(dX.adjoint()));
         Mat& dxx = dMxx[p];
-        dxx += T1 + T1.adjoint() + Product(XdWff, Xh) + T2 + T2.adjoint();
+        dxx += Z + Z.adjoint() + Y + Y.adjoint();
         dxx.array() += (dc * c.adjoint() + c * dc.adjoint()).array() * Wff.array() +
                        (c * c.adjoint()).array() * dWff.array();
         if (!state_only) {
-          const Mat dXWffCWfb = Product(dX, Wff) + XdWff + dCWfb;
+          const Mat dXWffCWfb = dXWff + XdWff + dCWfb;
           dMxr[p].array() += dXWffCWfb.array().rowwise() * pb.adjoint().array() +
                              XWffCWfb.array().rowwise() * dpb.adjoint().array();
           dMrr[p].array() += (dpb * pb.adjoint() + pb * dpb.adjoint()).array() * Wff.array() +
