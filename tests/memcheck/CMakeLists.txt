@@ -36,10 +36,10 @@ add_test(NAME Memcheck.Fit
          COMMAND ${memcheck} ${halfcar} fit ${PROJECT_SOURCE_DIR}/studies/fit_example.json
                  -o ${out}/fit/fit.json)
 # Campaign designs whose Anderson history turns collinear (a read of never-computed memory
-# once made their solutions depend on the heap); the bits are compared natively only.
+# once made their solutions depend on the heap) or whose Riccati solve falls back to SLICOT
+# (whose LAPACK rounds by address): solved twice, bit for bit, at valgrind's addresses.
 add_test(NAME Memcheck.HardDesignsSolvedTwice
-         COMMAND ${CMAKE_COMMAND} -E env HALFCAR_UNDER_VALGRIND=1
-                 ${memcheck} $<TARGET_FILE:statistical_linearization_test>
+         COMMAND ${memcheck} $<TARGET_FILE:statistical_linearization_test>
                  --gtest_filter=StatisticalLinearization.SameDesignGivesTheSameBitsWhateverRanBefore)
 # `long`: the sanitizer pass excludes these by label too.
 set_tests_properties(Memcheck.EvaluateWithEveryGradient Memcheck.Simulate Memcheck.SweepStudy

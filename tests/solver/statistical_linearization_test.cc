@@ -1,7 +1,6 @@
 #include "solver/statistical_linearization.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -67,18 +66,17 @@ TEST(StatisticalLinearization, ClosedLoopModesAreAsAccurateAsAFreshDecomposition
 
 // Same design, same bits, whatever ran before in the process: every design of a campaign
 // slice solved twice, the second time after other blocks were allocated, filled with NaN
-// and freed, so that the heap holds other leftovers (the allocator keeps its own words in
-// the first 16 bytes of a freed block: those hold pointers, not NaN). Anderson's least
-// squares once read a part of its decomposition that was never computed: 6 of these
-// designs then took 12, 13 or 14 iterations to slightly different solutions (this test
-// failed on them). Memcheck.HardDesignsSolvedTwice runs it under valgrind, which reports
-// any use of unwritten memory in a comparison below. There two solves of a design agree
-// only to about 1e-11, also under valgrind's --tool=none, while natively they agree bit for
-// bit whatever the heap held (the cause is not known). So with HALFCAR_UNDER_VALGRIND set
-// the values are compared to 1e-8 and the iteration counts not at all.
+// and freed, so that the heap holds other leftovers and the solve's matrices sit at other
+// addresses (the allocator keeps its own words in the first 16 bytes of a freed block: those
+// hold pointers, not NaN). Two defects made this test fail:
+// - Anderson's least squares once read a part of its decomposition that was never computed:
+//   6 of these designs then took 12, 13 or 14 iterations to slightly different solutions;
+// - LAPACK's kernels round by the address of their data: a design whose Riccati solve falls
+//   back to Newton–Kleinman (SLICOT) then differed in the 14th digit, by where the heap had
+//   put its matrices, until every array went to SLICOT through aligned staging.
+// Memcheck.HardDesignsSolvedTwice runs it under valgrind, whose allocator places every block
+// elsewhere and which reports any use of unwritten memory in a comparison below.
 TEST(StatisticalLinearization, SameDesignGivesTheSameBitsWhateverRanBefore) {
-  const bool compare_bits = std::getenv("HALFCAR_UNDER_VALGRIND") == nullptr;
-  auto near = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
   int compared = 0;
   for (int i = 200; i < 260; ++i) {
     const Design d = testing::CampaignDesign(testing::kCampaignSeed, i);
@@ -91,15 +89,6 @@ TEST(StatisticalLinearization, SameDesignGivesTheSameBitsWhateverRanBefore) {
     testing::LeaveHeapHolding(std::numeric_limits<double>::quiet_NaN());
     const EquivalentLinearSolution again = SolveEquivalentLinearization(d);
     ++compared;
-    if (!compare_bits) {
-      EXPECT_TRUE(near(again.front.K, first.front.K)) << "design " << i;
-      EXPECT_TRUE(near(again.rear.C, first.rear.C)) << "design " << i;
-      for (Eigen::Index k = 0; k < first.response.covariance.rows(); ++k) {
-        EXPECT_TRUE(near(again.response.covariance(k, k), first.response.covariance(k, k)))
-            << "design " << i << ", output " << k;
-      }
-      continue;
-    }
     EXPECT_EQ(again.iterations, first.iterations) << "design " << i;
     EXPECT_EQ(again.front.K, first.front.K) << "design " << i;
     EXPECT_EQ(again.rear.C, first.rear.C) << "design " << i;
