@@ -10,13 +10,27 @@
 
 namespace halfcar {
 
+namespace {
+
+// Boost promotes double arguments to long double by default, for the last ulp. That made one
+// linearization at non-integer n cost 4.7 us (the incomplete beta function 1.8 us of it, twice
+// per map evaluation); in double the same functions take a tenth of it, within a few ulp.
+using DoublePrecision =
+    boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+
+double Tgamma(double x) { return boost::math::tgamma(x, DoublePrecision()); }
+double Digamma(double x) { return boost::math::digamma(x, DoublePrecision()); }
+
+}  // namespace
+
 double BoucWenSineIntegral(double n, double rho) {
   rho = std::clamp(rho, -1.0, 1.0);
   if (rho == 0.0) return 0.0;
   const double a = 0.5 * (n + 1.0);
   // integral_l^{pi/2} sin^n = (1/2) B(a, 1/2) [1 - I_{sin^2 l}(a, 1/2)], sin^2 l = 1 - rho^2,
   // and 1 - I_{1-x}(a, b) = I_x(b, a). The integral is odd in rho (l -> pi - l).
-  const double value = boost::math::beta(a, 0.5) * boost::math::ibeta(0.5, a, rho * rho);
+  const double value = boost::math::beta(a, 0.5, DoublePrecision()) *
+                       boost::math::ibeta(0.5, a, rho * rho, DoublePrecision());
   return rho > 0 ? value : -value;
 }
 
@@ -36,8 +50,8 @@ LinearizedHysteresis LinearizeBoucWen(const BoucWenParameters& p,
     return out;
   }
   const double two_n2 = std::pow(2.0, 0.5 * n);
-  const double gamma_a = boost::math::tgamma(0.5 * (n + 2.0)) * two_n2 / M_PI;
-  const double gamma_b = boost::math::tgamma(0.5 * (n + 1.0)) * two_n2 / std::sqrt(M_PI);
+  const double gamma_a = Tgamma(0.5 * (n + 2.0)) * two_n2 / M_PI;
+  const double gamma_b = Tgamma(0.5 * (n + 1.0)) * two_n2 / std::sqrt(M_PI);
   const double Fs = BoucWenSineIntegral(n, rho);
   const double sz_n = std::pow(sz, n);
   const double sz_n1 = std::pow(sz, n - 1.0);
@@ -59,11 +73,11 @@ LinearizationJacobian LinearizeBoucWenJacobian(const BoucWenParameters& p,
   const double rho = std::clamp(s.correlation, -1.0, 1.0);
   const double ln2 = std::log(2.0);
   const double two_n2 = std::pow(2.0, 0.5 * n);
-  const double gamma_a = boost::math::tgamma(0.5 * (n + 2.0)) * two_n2 / M_PI;
-  const double gamma_b = boost::math::tgamma(0.5 * (n + 1.0)) * two_n2 / std::sqrt(M_PI);
+  const double gamma_a = Tgamma(0.5 * (n + 2.0)) * two_n2 / M_PI;
+  const double gamma_b = Tgamma(0.5 * (n + 1.0)) * two_n2 / std::sqrt(M_PI);
   // d ln(gamma_a) / dn and d ln(gamma_b) / dn.
-  const double dlog_a = 0.5 * boost::math::digamma(0.5 * (n + 2.0)) + 0.5 * ln2;
-  const double dlog_b = 0.5 * boost::math::digamma(0.5 * (n + 1.0)) + 0.5 * ln2;
+  const double dlog_a = 0.5 * Digamma(0.5 * (n + 2.0)) + 0.5 * ln2;
+  const double dlog_b = 0.5 * Digamma(0.5 * (n + 1.0)) + 0.5 * ln2;
   const double Fs = BoucWenSineIntegral(n, rho);
   const double one_minus = std::max(1.0 - rho * rho, 0.0);
   const double dFs_drho = 2.0 * std::pow(one_minus, 0.5 * (n - 1.0));

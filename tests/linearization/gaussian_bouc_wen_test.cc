@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/special_functions/beta.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 #include <gtest/gtest.h>
 
@@ -102,6 +103,23 @@ TEST(GaussianBoucWen, SineIntegralMatchesQuadratureForBothSignsOfRho) {
       EXPECT_NEAR(BoucWenSineIntegral(n, rho), direct, 1e-12) << n << " " << rho;
     }
   }
+}
+
+TEST(GaussianBoucWen, SineIntegralInDoubleAgreesWithTheLongDoubleEvaluation) {
+  // The closure evaluates Boost's special functions in double precision (10x faster than the
+  // default promotion to long double): over the exponents of docs/method.md §11 and the whole
+  // range of rho that costs a few ulp, not digits.
+  double worst = 0.0;
+  for (double n = 1.0; n <= 4.0; n += 0.125) {
+    for (double rho = -1.0; rho <= 1.0; rho += 1.0 / 64) {
+      const double a = 0.5 * (n + 1.0);
+      const double promoted = boost::math::beta(a, 0.5) * boost::math::ibeta(0.5, a, rho * rho);
+      const double value = BoucWenSineIntegral(n, rho);
+      ASSERT_EQ(std::signbit(value), rho < 0.0) << n << " " << rho;
+      if (promoted != 0.0) worst = std::max(worst, std::abs(std::abs(value) / promoted - 1.0));
+    }
+  }
+  EXPECT_LT(worst, 4e-15);  // 1.8e-15 measured
 }
 
 TEST(GaussianBoucWen, MonteCarloSamplingAgreesForNonIntegerExponent) {
