@@ -48,12 +48,15 @@ PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParame
   const Eigen::MatrixXd Q = LqrStateWeight(control);
   const Eigen::MatrixXd R = LqrControlWeight(control);
   // Fast routes first, each falling back to the robust one (Newton–Kleinman with SLICOT
-  // Lyapunov solves warm, the Schur method cold).
+  // Lyapunov solves warm, the Schur method cold). A warm start too far for the chord is
+  // solved cold by the eigenvector method before Newton–Kleinman: about 60 against 160 us at
+  // n = 10, and independent of how far the start was.
   std::optional<CareSolution> fast;
-  if (!warm_S) {
-    fast = CareByEigenvectors(model.A, model.G, Q, R, care_options);
-  } else if (warm_closed_loop) {
+  if (warm_S && warm_closed_loop) {
     fast = CareByChord(model.A, model.G, Q, R, *warm_S, *warm_closed_loop, care_options);
+  }
+  if (!fast && (!warm_S || warm_closed_loop)) {
+    fast = CareByEigenvectors(model.A, model.G, Q, R, care_options);
   }
   if (fast) {
     g.care = std::move(*fast);

@@ -34,7 +34,7 @@ Eigen::MatrixXd LqrControlWeight(const ControlParameters& control);
 // Designs the controller on `model`. A cold Riccati solve tries CareByEigenvectors, then the
 // Schur method. `warm_S` (if given) starts it from a nearby solution instead; with
 // `warm_closed_loop` (the modal decomposition of the closed loop that warm_S gave) it runs
-// CareByChord first and Newton–Kleinman only if that fails.
+// CareByChord first, CareByEigenvectors if that fails and Newton–Kleinman from warm_S last.
 // Throws SolverError when no stabilizing solution exists.
 PreviewLqrGains DesignPreviewLqr(const LinearHalfCar& model, const VehicleParameters& vehicle,
                                  const ControlParameters& control, double speed,

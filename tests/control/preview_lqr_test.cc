@@ -21,6 +21,26 @@ TEST(PreviewLqr, HorizonsFollowPreviewDistanceWheelbaseAndSpeed) {
   EXPECT_LT((g.Ac - (m.A - m.G * g.feedback)).norm(), 1e-9 * g.Ac.norm());
 }
 
+// A warm start too far for the chord (control a thousand times dearer) is solved cold by the
+// eigenvector method, not by Newton–Kleinman from the far start; the solution is the Schur
+// method's (SLICOT SB02MD).
+TEST(PreviewLqr, FarWarmStartIsSolvedColdByEigenvectors) {
+  const Design d = testing::SeedDesign();
+  ControlParameters dear = d.control;
+  dear.front.control_force *= 1e3;
+  dear.rear.control_force *= 1e3;
+  const LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {1.5, -0.1}, {1.5, -0.1});
+  const PreviewLqrGains start = DesignPreviewLqr(m, d.vehicle, dear, 20.0);
+  const ModalDecomposition start_modes = Diagonalize(start.Ac);
+  const PreviewLqrGains g =
+      DesignPreviewLqr(m, d.vehicle, d.control, 20.0, &start.S, {}, &start_modes);
+  EXPECT_EQ(g.care.method, CareMethod::kEigenvectors) << ToString(g.care.method);
+  EXPECT_LE(g.care.relative_residual, 1e-13);
+  const CareSolution schur =
+      CareBySchur(m.A, m.G, LqrStateWeight(d.control), LqrControlWeight(d.control));
+  EXPECT_LT((g.S - schur.S).norm(), 1e-10 * schur.S.norm());
+}
+
 TEST(PreviewLqr, PassiveLawHasNoGains) {
   Design d = testing::SeedDesign();
   d.control.law = ControlLaw::kPassive;
