@@ -1,9 +1,13 @@
 // Speed of the inner evaluation (`halfcar evaluate` of studies/seed_vehicle.json) and of
 // its parts: Riccati solves cold (Schur, eigenvectors) and warm (Newton–Kleinman, chord),
-// the closed loop's modal decomposition, a modal Lyapunov solve, the spectral response.
+// the closed loop's modal decomposition, a modal Lyapunov solve, the spectral response; and
+// a slice of the reliability campaign, where the hard designs dominate.
+#include <vector>
+
 #include <benchmark/benchmark.h>
 #include <Eigen/LU>
 
+#include "base/errors.h"
 #include "control/preview_lqr.h"
 #include "numerics/modal_decomposition.h"
 #include "response/half_car_response.h"
@@ -11,6 +15,7 @@
 #include "response/step_response.h"
 #include "solver/sensitivity.h"
 #include "solver/statistical_linearization.h"
+#include "support/design_campaign.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -107,6 +112,31 @@ void BM_EvaluateLongPreviewLowSpeed(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(SolveEquivalentLinearization(d).iterations);
 }
 BENCHMARK(BM_EvaluateLongPreviewLowSpeed)->Unit(benchmark::kMicrosecond);
+
+// The first 200 designs of the reliability campaign (docs/method.md §11): the mix of easy
+// designs and those that need globalized Newton or the roughness continuation, which take most
+// of a campaign's time. Time per iteration is for all 200; the counters are per design.
+void BM_EvaluateCampaignSlice(benchmark::State& state) {
+  std::vector<Design> designs;
+  for (int i = 0; i < 200; ++i) designs.push_back(testing::CampaignDesign(testing::kCampaignSeed, i));
+  long iterations = 0, jacobians = 0, solved = 0;
+  for (auto _ : state) {
+    iterations = jacobians = solved = 0;
+    for (const Design& d : designs) {
+      try {
+        const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+        iterations += s.iterations;
+        jacobians += s.jacobian_evaluations;
+        ++solved;
+      } catch (const SolverError&) {
+      }
+    }
+  }
+  state.counters["solved"] = static_cast<double>(solved);
+  state.counters["map_evaluations_per_design"] = static_cast<double>(iterations) / 200.0;
+  state.counters["jacobians_per_design"] = static_cast<double>(jacobians) / 200.0;
+}
+BENCHMARK(BM_EvaluateCampaignSlice)->Unit(benchmark::kMillisecond);
 
 struct Parts {
   Design d = SeedDesign();
