@@ -13,7 +13,7 @@ namespace internal {
 
 std::complex<double> Phi1(std::complex<double> y) {
   const double x = y.real(), w = y.imag();
-  if (std::abs(y) < 1e-5) {
+  if (std::norm(y) < 1e-10) {  // |y| < 1e-5 without hypot's cost
     return 1.0 + y * (0.5 + y * (1.0 / 6.0 + y * (1.0 / 24.0)));
   }
   // e^{x + i w} - 1 = (expm1(x) cos w - 2 sin^2(w/2)) + i e^x sin w.

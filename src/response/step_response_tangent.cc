@@ -14,7 +14,7 @@ namespace internal {
 std::complex<double> Phi1Derivative(std::complex<double> y) {
   // phi1'(y) = sum_j (j + 1) y^j / (j + 2)!; the closed form (e^y (y - 1) + 1) / y^2 cancels
   // for small |y| (it is the difference of two O(1) terms).
-  if (std::abs(y) < 0.5) {
+  if (std::norm(y) < 0.25) {  // |y| < 0.5 without hypot's cost
     std::complex<double> sum = 0.0, power = 1.0;
     double factorial = 2.0;  // (j + 2)!
     for (int j = 0; j < 18; ++j) {
