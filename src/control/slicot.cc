@@ -36,9 +36,9 @@ const Routines& Loaded() {
 }
 
 // LAPACK's and BLAS's kernels choose how they peel and block their loops by the address of
-// the data, so the same input at another address can round differently: a Newton–Kleinman
-// solve of one design differed in the 14th digit from one solve to the next, by where the
-// heap had put its matrices. Every array therefore goes to SLICOT through 64-byte-aligned
+// the data, so the same input at another address can round differently: after a
+// Newton–Kleinman solve one design's stroke Gramian differed by about 2e-13 relative from one
+// solve to the next, by where the heap had put its matrices. Every array therefore goes to SLICOT through 64-byte-aligned
 // staging, copied in before the call and back after it.
 class AlignedStaging {
  public:
@@ -50,7 +50,7 @@ class AlignedStaging {
   // Copies the arrays in; returns their staged addresses, in the order added.
   std::vector<double*> Stage() {
     storage_.reset(static_cast<double*>(
-        std::aligned_alloc(kLineBytes, std::max<std::size_t>(total_, 1) * sizeof(double))));
+        std::aligned_alloc(kLineBytes, std::max(total_, kDoublesPerLine) * sizeof(double))));
     if (!storage_) throw std::bad_alloc();
     std::vector<double*> staged;
     for (const Array& a : arrays_) {

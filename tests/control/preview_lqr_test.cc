@@ -1,8 +1,14 @@
 #include "control/preview_lqr.h"
 
+#include <algorithm>
+#include <memory>
+#include <vector>
+
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "support/design_campaign.h"
+#include "support/heap_leftovers.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -39,6 +45,32 @@ TEST(PreviewLqr, FarWarmStartIsSolvedColdByEigenvectors) {
   const CareSolution schur =
       CareBySchur(m.A, m.G, LqrStateWeight(d.control), LqrControlWeight(d.control));
   EXPECT_LT((g.S - schur.S).norm(), 1e-10 * schur.S.norm());
+}
+
+// The same Newton–Kleinman solve (SLICOT SB03MD) gives the same bits wherever the heap puts
+// its matrices. Without the aligned staging of control/slicot.cc this one, the second
+// iterate of campaign design 231 warm-started from the first, gave one of two results,
+// depending on what had been allocated before.
+TEST(PreviewLqr, NewtonKleinmanGivesTheSameBitsWhereverItsDataSit) {
+  const Design d = testing::CampaignDesign(testing::kCampaignSeed, 231);
+  ASSERT_EQ(d.control.law, ControlLaw::kPreviewLqr);
+  const BoucWenParameters& f = d.vehicle.front.bouc_wen;
+  const BoucWenParameters& r = d.vehicle.rear.bouc_wen;
+  const LinearHalfCar start = BuildLinearHalfCar(d.vehicle, {f.A, -std::max(0.1 * f.A, 1e-3)},
+                                                 {r.A, -std::max(0.1 * r.A, 1e-3)});
+  const PreviewLqrGains warm = DesignPreviewLqr(start, d.vehicle, d.control, d.road.speed);
+  const LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {0x1.d4f541cd0c78ap+0, -0x1.bfb16887d625fp+0},
+                                             {0x1.cd61965df752ep-1, -0x1.033fd0863942fp+1});
+  // No closed loop given: Newton–Kleinman from the warm start, not the chord.
+  const PreviewLqrGains first = DesignPreviewLqr(m, d.vehicle, d.control, d.road.speed, &warm.S);
+  ASSERT_EQ(first.care.method, CareMethod::kNewtonKleinman);
+  std::vector<std::unique_ptr<char[]>> shifts;
+  for (int k = 0; k < 40; ++k) {
+    shifts.push_back(std::make_unique<char[]>(8 + 16 * (k % 5)));  // moves what comes next
+    if (k % 3 == 0) testing::LeaveHeapHolding(2.0);
+    const PreviewLqrGains again = DesignPreviewLqr(m, d.vehicle, d.control, d.road.speed, &warm.S);
+    ASSERT_EQ(again.S, first.S) << "solve " << k;
+  }
 }
 
 TEST(PreviewLqr, PassiveLawHasNoGains) {

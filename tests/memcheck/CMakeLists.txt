@@ -36,8 +36,8 @@ add_test(NAME Memcheck.Fit
          COMMAND ${memcheck} ${halfcar} fit ${PROJECT_SOURCE_DIR}/studies/fit_example.json
                  -o ${out}/fit/fit.json)
 # Campaign designs whose Anderson history turns collinear (a read of never-computed memory
-# once made their solutions depend on the heap) or whose Riccati solve falls back to SLICOT
-# (whose LAPACK rounds by address): solved twice, bit for bit, at valgrind's addresses.
+# once made their solutions depend on the heap): solved twice, bit for bit, at valgrind's
+# addresses.
 add_test(NAME Memcheck.HardDesignsSolvedTwice
          COMMAND ${memcheck} $<TARGET_FILE:statistical_linearization_test>
                  --gtest_filter=StatisticalLinearization.SameDesignGivesTheSameBitsWhateverRanBefore)

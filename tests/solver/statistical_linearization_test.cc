@@ -71,9 +71,11 @@ TEST(StatisticalLinearization, ClosedLoopModesAreAsAccurateAsAFreshDecomposition
 // hold pointers, not NaN). Two defects made this test fail:
 // - Anderson's least squares once read a part of its decomposition that was never computed:
 //   6 of these designs then took 12, 13 or 14 iterations to slightly different solutions;
-// - LAPACK's kernels round by the address of their data: a design whose Riccati solve falls
-//   back to Newton–Kleinman (SLICOT) then differed in the 14th digit, by where the heap had
-//   put its matrices, until every array went to SLICOT through aligned staging.
+// - SLICOT's rounding depended on where its arrays sat: design 231, whose Riccati solve then
+//   fell back to Newton–Kleinman, differed by about 2e-13 relative, by where the heap had
+//   put its matrices, until every array went to SLICOT through aligned staging. Its solve no
+//   longer takes that route (the eigenvector method comes first);
+//   PreviewLqr.NewtonKleinmanGivesTheSameBitsWhereverItsDataSit checks the route itself.
 // Memcheck.HardDesignsSolvedTwice runs it under valgrind, whose allocator places every block
 // elsewhere and which reports any use of unwritten memory in a comparison below.
 TEST(StatisticalLinearization, SameDesignGivesTheSameBitsWhateverRanBefore) {
