@@ -318,9 +318,10 @@ bool GlobalizedNewton(FixedPointMap& map, Iterate& p, double tolerance, int max_
     }
     Coefficients d = lu.solve(p.f);
     if (!d.allFinite()) return false;
-    // A trust region in the coefficients' own scale: no component moves by more than half
-    // of itself, so that C > 0 and K < 0 hold along the whole step and the line search does
-    // not wander to the K -> 0 boundary, where the map is degenerate.
+    // Only a step beyond 1e300 times the coefficients is cut (to half of them): the line
+    // search and Admissible keep C > 0 and K < 0. Cutting every step to move no component by
+    // more than half of itself was measured to cost designs (700 of the 716 continuation
+    // designs of docs/method.md §11 converged with it, all 716 without).
     const double stretch = d.cwiseQuotient(p.x).cwiseAbs().maxCoeff() / 0.5;
     if (stretch > 1e300) d /= stretch;
     const Coefficients w = PhysicalWeights(p);
