@@ -296,12 +296,12 @@ Coefficients PhysicalWeights(const Iterate& p) {
 // A Jacobian costs about three map evaluations, so after the first step I - dG/dx is carried
 // by Broyden's update along the accepted steps; a fresh one is formed when the updated matrix
 // gives a step the line search does not take whole with a fourfold decrease of the merit.
-// The step is then taken again from p (a retry, not counted in `max_steps`).
+// The step is then taken again from p.
 bool GlobalizedNewton(FixedPointMap& map, Iterate& p, double tolerance, int max_steps) {
   int slow_steps = 0;  // consecutive fresh-Jacobian steps that cut the merit by less than 16x
   Eigen::Matrix4d B;   // I - dG/dx at p: fresh, or updated along the steps since
   bool have_B = false, fresh = false;
-  for (int step = 0; step < max_steps; ++step) {
+  for (int step = 0; step < max_steps;) {  // a retry with a fresh Jacobian is not a step
     if (p.change <= tolerance) return true;
     if (!have_B) {
       Eigen::Matrix4d J;
@@ -313,7 +313,6 @@ bool GlobalizedNewton(FixedPointMap& map, Iterate& p, double tolerance, int max_
     if (!(lu.rcond() > 1e-14)) {
       if (fresh) return false;
       have_B = false;
-      --step;
       continue;
     }
     Coefficients d = lu.solve(p.f);
@@ -366,8 +365,9 @@ bool GlobalizedNewton(FixedPointMap& map, Iterate& p, double tolerance, int max_
     if (!accepted) {
       if (fresh || map.exhausted()) return false;
       have_B = false;  // the same step again with a fresh Jacobian
-      --step;
+      continue;
     }
+    ++step;
   }
   return p.change <= tolerance;
 }

@@ -56,11 +56,13 @@ TEST(PreviewLqr, NewtonKleinmanGivesTheSameBitsWhereverItsDataSit) {
   ASSERT_EQ(d.control.law, ControlLaw::kPreviewLqr);
   const BoucWenParameters& f = d.vehicle.front.bouc_wen;
   const BoucWenParameters& r = d.vehicle.rear.bouc_wen;
+  // The fixed point's start (C = A, K = -0.1 A) and, to the bit, its second iterate.
   const LinearHalfCar start = BuildLinearHalfCar(d.vehicle, {f.A, -std::max(0.1 * f.A, 1e-3)},
                                                  {r.A, -std::max(0.1 * r.A, 1e-3)});
   const PreviewLqrGains warm = DesignPreviewLqr(start, d.vehicle, d.control, d.road.speed);
-  const LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {0x1.d4f541cd0c78ap+0, -0x1.bfb16887d625fp+0},
-                                             {0x1.cd61965df752ep-1, -0x1.033fd0863942fp+1});
+  const LinearHalfCar m =
+      BuildLinearHalfCar(d.vehicle, {0x1.d4f541cd0c78ap+0, -0x1.bfb16887d625fp+0},
+                         {0x1.cd61965df752ep-1, -0x1.033fd0863942fp+1});
   // No closed loop given: Newton–Kleinman from the warm start, not the chord.
   const PreviewLqrGains first = DesignPreviewLqr(m, d.vehicle, d.control, d.road.speed, &warm.S);
   ASSERT_EQ(first.care.method, CareMethod::kNewtonKleinman);
