@@ -315,6 +315,20 @@ std::optional<ModalDecomposition> RefineDiagonalization(const ModalDecomposition
                         : RefineImpl<Eigen::Dynamic>(near, A, max_correction, max_steps);
 }
 
+Eigen::VectorXi ConjugateModes(const ModalDecomposition& modes) {
+  const Eigen::Index n = modes.lambda.size(), blocks = modes.block_start.size();
+  Eigen::VectorXi conjugate(n);
+  for (Eigen::Index k = 0; k < n; ++k) conjugate[k] = static_cast<int>(k);
+  for (Eigen::Index b = 0; b < blocks; ++b) {
+    const int p = modes.block_start[b];
+    if ((b + 1 < blocks ? modes.block_start[b + 1] : n) - p == 2) {
+      conjugate[p] = p + 1;
+      conjugate[p + 1] = p;
+    }
+  }
+  return conjugate;
+}
+
 ModalDecomposition ModalDecompositionFromRealBasis(const Eigen::Ref<const Eigen::MatrixXd>& T,
                                                    const Eigen::VectorXcd& lambda) {
   if (T.rows() != T.cols() || lambda.size() != T.rows()) {

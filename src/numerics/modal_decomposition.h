@@ -23,6 +23,11 @@ struct ModalDecomposition {
   Eigen::MatrixXd D;
 };
 
+// The index of each mode's conjugate (itself for a real mode), from the real form: a pair's
+// block lists lambda and then conj(lambda), with conjugate eigenvectors. Without the real
+// form every mode is its own.
+Eigen::VectorXi ConjugateModes(const ModalDecomposition& modes);
+
 // Throws SolverError when the eigenvalue iteration fails or the eigenvector matrix is
 // numerically singular (A defective or nearly so).
 ModalDecomposition Diagonalize(const Eigen::Ref<const Eigen::MatrixXd>& A);

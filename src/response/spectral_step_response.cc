@@ -154,24 +154,6 @@ void IntervalIntegrals(const Eigen::VectorXcd& lambda, const Vec& e_tau, double 
   }
 }
 
-// The index of each mode's conjugate (itself for a real mode): in the real form a pair's
-// block lists lambda and then conj(lambda), with conjugate eigenvectors. Without the real
-// form every mode is its own class, and nothing is mirrored.
-template <int N>
-Eigen::Matrix<Eigen::Index, N, 1> ConjugateModes(const ModalDecomposition& modes) {
-  const Eigen::Index n = modes.lambda.size(), blocks = modes.block_start.size();
-  Eigen::Matrix<Eigen::Index, N, 1> conjugate(n);
-  for (Eigen::Index k = 0; k < n; ++k) conjugate[k] = k;
-  for (Eigen::Index b = 0; b < blocks; ++b) {
-    const Eigen::Index p = modes.block_start[b];
-    if ((b + 1 < blocks ? modes.block_start[b + 1] : n) - p == 2) {
-      conjugate[p] = p + 1;
-      conjugate[p + 1] = p;
-    }
-  }
-  return conjugate;
-}
-
 // The index of each mode's conjugate by the eigenvalues alone: a complex eigenvalue followed
 // by its exact conjugate (as every decomposition here lists them) pairs with it; any other
 // mode is its own.
@@ -244,7 +226,7 @@ struct SpectralImpl {
     Eigen::Matrix<cd, N2, N2> K = Eigen::Matrix<cd, N2, N2>::Zero(2 * n, 2 * n);
     auto Kff = K.topLeftCorner(n, n), Kfb = K.topRightCorner(n, n), Kbb = K.bottomRightCorner(n, n);
     const std::vector<Vec> beta = PreviewBetas<Vec>(hits, V, loop.S);
-    const Eigen::Matrix<Eigen::Index, N, 1> conjugate = ConjugateModes<N>(modes);
+    const Eigen::VectorXi conjugate = ConjugateModes(modes);
     Vec q = Vec::Zero(n);
     double t_a = 0.0;
     size_t next = JumpsAtStart(hits, U, q);

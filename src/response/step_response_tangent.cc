@@ -28,13 +28,17 @@ std::complex<double> Phi1Derivative(std::complex<double> y) {
 }
 
 DividedDifferencePartials ExpDividedDifferencePartials(std::complex<double> a,
-                                                       std::complex<double> b, double tau) {
+                                                       std::complex<double> b, double tau,
+                                                       std::complex<double> ea,
+                                                       std::complex<double> eb) {
   // W(a, b) is symmetric; factor on the slower-decaying exponent a (Re a >= Re b):
   // W = e^{a tau} tau phi1(y), y = (b - a) tau, every factor bounded.
   const bool swap = a.real() < b.real();
-  if (swap) std::swap(a, b);
+  if (swap) {
+    std::swap(a, b);
+    ea = eb;
+  }
   const std::complex<double> y = (b - a) * tau;
-  const std::complex<double> ea = std::exp(a * tau);
   const std::complex<double> p1 = Phi1(y), dp1 = Phi1Derivative(y);
   DividedDifferencePartials r;
   r.value = ea * tau * p1;
@@ -43,6 +47,12 @@ DividedDifferencePartials ExpDividedDifferencePartials(std::complex<double> a,
   r.dtau = ea * ((1.0 + a * tau) * p1 + y * dp1);
   if (swap) std::swap(r.da, r.db);
   return r;
+}
+
+DividedDifferencePartials ExpDividedDifferencePartials(std::complex<double> a,
+                                                       std::complex<double> b, double tau) {
+  const std::complex<double> e = std::exp((a.real() < b.real() ? b : a) * tau);
+  return ExpDividedDifferencePartials(a, b, tau, e, e);
 }
 
 }  // namespace internal
@@ -129,6 +139,7 @@ struct TangentImpl final : StepResponseTangent::Impl {
     for (std::size_t i : order) hits.push_back(hits_in[i]);
 
     const Eigen::VectorXcd& lambda = modes.lambda;
+    const Eigen::VectorXi conjugate = ConjugateModes(modes);
     V = modes.V;
     U = modes.U;
     const Mat Nc = loop.N.cast<cd>();
@@ -188,6 +199,7 @@ struct TangentImpl final : StepResponseTangent::Impl {
     std::vector<double> dt_a(P, 0.0);
 
     Vec pb(n), e(n), c(n), dpb(n), de(n), dc(n);
+    std::vector<Vec> ahead(hits.size(), Vec(n));
     Mat X(n, n), Wff(n, n), Wfb(n, n), Wff_a(n, n), Wff_tau(n, n), Wfb_a(n, n), Wfb_b(n, n),
         Wfb_tau(n, n), dX(n, n), dWff(n, n), dWfb(n, n);
     while (next < hits.size()) {
@@ -195,11 +207,13 @@ struct TangentImpl final : StepResponseTangent::Impl {
       const double tau = t_b - t_a;
       // On [t_a, t_b) the modal state is q_k(t) = c_k e^{lambda_k (t - t_a)} +
       // sum_m X_km e^{lambda_m (t_b - t)}, the backward part driven by the previewed hits ahead.
+      // e^{lambda_m (T_i - t_b)} of the previewed hits ahead, for pb and every direction's dpb.
       pb.setZero();
       for (std::size_t i = next; i < hits.size(); ++i) {
         if (!hits[i].previewed) continue;
         for (Eigen::Index m = 0; m < n; ++m) {
-          pb[m] += std::exp(lambda[m] * (hits[i].time - t_b)) * beta[i][m];
+          ahead[i][m] = std::exp(lambda[m] * (hits[i].time - t_b));
+          pb[m] += ahead[i][m] * beta[i][m];
         }
       }
       for (Eigen::Index m = 0; m < n; ++m) e[m] = std::exp(lambda[m] * tau);
@@ -207,12 +221,32 @@ struct TangentImpl final : StepResponseTangent::Impl {
         for (Eigen::Index k = 0; k < n; ++k) X(k, m) = M(k, m) * pb[m] / (lambda[k] + lambda[m]);
       }
       c = q - X * e;
+      // The integrals and their partials where they are not mirrors: W_ff is Hermitian
+      // (lambda_l + conj lambda_j is the conjugate of lambda_j + conj lambda_l), and an
+      // entry of W_fb of the conjugate modes (conj j, conj l) is the conjugate one, as are
+      // the partials (W has real Taylor coefficients). Conjugating is exact in floating
+      // point, so the mirrors are the bits a direct evaluation gives.
       for (Eigen::Index l = 0; l < n; ++l) {
         const cd ll = std::conj(lambda[l]);
-        for (Eigen::Index j = 0; j < n; ++j) {
+        for (Eigen::Index j = l; j < n; ++j) {
           const auto ff = internal::ExpDividedDifferencePartials(lambda[j] + ll, 0.0, tau);
-          const auto fb = internal::ExpDividedDifferencePartials(lambda[j], ll, tau);
           Wff(j, l) = ff.value, Wff_a(j, l) = ff.da, Wff_tau(j, l) = ff.dtau;
+          if (j == l) continue;
+          Wff(l, j) = std::conj(ff.value), Wff_a(l, j) = std::conj(ff.da),
+          Wff_tau(l, j) = std::conj(ff.dtau);
+        }
+        if (conjugate[l] < l) {
+          for (Eigen::Index j = 0; j < n; ++j) {
+            const Eigen::Index cj = conjugate[j], cl = conjugate[l];
+            Wfb(j, l) = std::conj(Wfb(cj, cl)), Wfb_a(j, l) = std::conj(Wfb_a(cj, cl));
+            Wfb_b(j, l) = std::conj(Wfb_b(cj, cl)), Wfb_tau(j, l) = std::conj(Wfb_tau(cj, cl));
+          }
+          continue;
+        }
+        // e^{lambda tau} is at hand for both exponents (e^{conj lambda tau} = conj e_l).
+        for (Eigen::Index j = 0; j < n; ++j) {
+          const auto fb = internal::ExpDividedDifferencePartials(lambda[j], ll, tau, e[j],
+                                                                 std::conj(e[l]));
           Wfb(j, l) = fb.value, Wfb_a(j, l) = fb.da, Wfb_b(j, l) = fb.db, Wfb_tau(j, l) = fb.dtau;
         }
       }
@@ -238,8 +272,7 @@ struct TangentImpl final : StepResponseTangent::Impl {
           if (!hits[i].previewed) continue;
           const double s = hits[i].time - t_b, ds = dtime[p][i] - dt_b;
           for (Eigen::Index m = 0; m < n; ++m) {
-            const cd E = std::exp(lambda[m] * s);
-            dpb[m] += E * ((dlp[m] * s + lambda[m] * ds) * beta[i][m] + dbeta[p][i][m]);
+            dpb[m] += ahead[i][m] * ((dlp[m] * s + lambda[m] * ds) * beta[i][m] + dbeta[p][i][m]);
           }
         }
         for (Eigen::Index m = 0; m < n; ++m) de[m] = e[m] * (dlp[m] * tau + lambda[m] * dtau);

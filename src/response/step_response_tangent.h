@@ -80,6 +80,12 @@ struct DividedDifferencePartials {
 };
 DividedDifferencePartials ExpDividedDifferencePartials(std::complex<double> a,
                                                        std::complex<double> b, double tau);
+// The same with ea = e^{a tau} and eb = e^{b tau} given (only the one of the exponent with the
+// larger real part is used).
+DividedDifferencePartials ExpDividedDifferencePartials(std::complex<double> a,
+                                                       std::complex<double> b, double tau,
+                                                       std::complex<double> ea,
+                                                       std::complex<double> eb);
 }  // namespace internal
 
 }  // namespace halfcar

@@ -69,6 +69,41 @@ TEST(Diagonalize, ReconstructsFixedSizeAndDynamicMatrices) {
   }
 }
 
+// Each complex mode's partner has the conjugate eigenvalue and eigenvector, exactly; real
+// modes (and every mode of a decomposition without the real form) are their own.
+TEST(ConjugateModes, PairsEachComplexModeWithItsExactConjugate) {
+  // The test matrices' modes are pairs but for one real mode at odd size; the seed's are
+  // whatever its closed loop has (-1: not checked).
+  const std::pair<Eigen::MatrixXd, int> cases[] = {
+      {StableTestMatrix(10, 3), 10}, {StableTestMatrix(7, 4), 6}, {SeedClosedLoop(), -1}};
+  for (const auto& [A, paired] : cases) {
+    const ModalDecomposition m = Diagonalize(A);
+    const Eigen::VectorXi conjugate = ConjugateModes(m);
+    ASSERT_EQ(conjugate.size(), A.rows());
+    int pairs = 0;
+    for (Eigen::Index k = 0; k < A.rows(); ++k) {
+      const int c = conjugate[k];
+      ASSERT_GE(c, 0);
+      ASSERT_LT(c, A.rows());
+      EXPECT_EQ(conjugate[c], k);
+      if (c == k) {
+        EXPECT_EQ(m.lambda[k].imag(), 0.0);
+        continue;
+      }
+      ++pairs;
+      EXPECT_NE(m.lambda[k].imag(), 0.0);
+      EXPECT_EQ(m.lambda[c], std::conj(m.lambda[k]));
+      EXPECT_EQ(m.V.col(c), m.V.col(k).conjugate());
+    }
+    if (paired >= 0) {
+      EXPECT_EQ(pairs, paired);
+    }
+  }
+  ModalDecomposition complex_only = Diagonalize(StableTestMatrix(4, 5));
+  complex_only.block_start.resize(0);
+  EXPECT_EQ(ConjugateModes(complex_only), Eigen::VectorXi::LinSpaced(4, 0, 3));
+}
+
 TEST(Diagonalize, DefectiveMatrixIsReportedNotReturned) {
   Eigen::MatrixXd J(3, 3);
   J << -1, 1, 0, 0, -1, 1, 0, 0, -1;  // one Jordan block
