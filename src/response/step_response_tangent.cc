@@ -167,9 +167,16 @@ struct TangentImpl final : StepResponseTangent::Impl {
         }
       }
       if (controlled) {
-        const Mat CM = Product(C[p], M);
-        dM[p] = Product(ComplexRealProduct<N>(U, RMat(directions[p].dN)), Ut) - CM -
-                CM.transpose();  // M is symmetric: M C' = (C M)'
+        const Mat CM = Product(C[p], M);  // M is symmetric: M C' = (C M)'
+        // N = B R^-1 B' changes only with the masses, the geometry and the control weights
+        // (not with the Bouc-Wen coefficients of the fixed point's Jacobian): no product
+        // for dN = 0.
+        if (directions[p].dN.cwiseAbs().maxCoeff() > 0.0) {
+          dM[p] = Product(ComplexRealProduct<N>(U, RMat(directions[p].dN)), Ut) - CM -
+                  CM.transpose();
+        } else {
+          dM[p] = -CM - CM.transpose();
+        }
       } else {
         dM[p].setZero(n, n);
       }
