@@ -35,8 +35,9 @@ const Routines& Loaded() {
   return routines;
 }
 
-// LAPACK's and BLAS's kernels choose how they peel and block their loops by the address of
-// the data, so the same input at another address can round differently: after a
+// Optimized LAPACK and BLAS kernels (ATLAS's, which Debian's Ceres pulls in) choose how they
+// peel and block their loops by the address of the data, so the same input at another
+// address can round differently: after a
 // Newton–Kleinman solve one design's stroke Gramian differed by about 2e-13 relative from one
 // solve to the next, by where the heap had put its matrices. Every array therefore goes to SLICOT through 64-byte-aligned
 // staging, copied in before the call and back after it.
