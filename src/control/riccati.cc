@@ -380,7 +380,10 @@ Eigen::MatrixXd CareSensitivity(const ModalDecomposition& closed_loop,
                                 const Eigen::Ref<const Eigen::MatrixXd>& dN,
                                 const Eigen::Ref<const Eigen::MatrixXd>& dQ) {
   const MatrixXd SdA = S * dA;
-  MatrixXd C = SdA.transpose() + SdA - S * dN * S + dQ;
+  // dN = 0 along every direction that leaves B and R alone (the Bouc-Wen coefficients of the
+  // fixed point's Jacobian, most design fields): no S dN S for it.
+  MatrixXd C = dN.cwiseAbs().maxCoeff() > 0.0 ? MatrixXd(SdA.transpose() + SdA - S * dN * S + dQ)
+                                              : MatrixXd(SdA.transpose() + SdA + dQ);
   C = 0.5 * (C + C.transpose()).eval();
   const MatrixXd dS = ModalLyap(closed_loop, C);
   return 0.5 * (dS + dS.transpose());
