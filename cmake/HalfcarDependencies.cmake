@@ -16,7 +16,7 @@ find_package(Pagmo REQUIRED)
 find_package(SQLite3 REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)
-# xxHash, header only (XXH_INLINE_ALL in study/design_evaluator.cc): nothing to link or load.
+# xxHash, header only (XXH_INLINE_ALL in the study sources that hash): nothing to link or load.
 find_path(XXHASH_INCLUDE_DIR xxhash.h)
 if(NOT XXHASH_INCLUDE_DIR)
   message(FATAL_ERROR "xxhash.h not found (scripts/setup.sh installs it: libxxhash-dev)")

@@ -59,7 +59,7 @@ function(halfcar_add_module name)
 endfunction()
 
 # Where plugins live, relative to the install prefix and, in the build tree, to the build
-# directory (optimization/nsga2_backend.cc looks there).
+# directory (base/plugin_loader.cc looks there).
 set(HALFCAR_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/halfcar)
 
 # halfcar_add_plugin(<name> SOURCES <files> [HEADERS_OF <modules>] [MODULES <modules>]

@@ -16,9 +16,9 @@ Eigen::MatrixXd Lyap(const Eigen::Ref<const Eigen::MatrixXd>& A,
   }
   if (n == 0) return Eigen::MatrixXd(0, 0);
   Eigen::MatrixXd a = A;
-  Eigen::MatrixXd c = -0.5 * (Q + Q.transpose());
+  Eigen::MatrixXd c = 0.5 * (Q + Q.transpose());
   double scale = 1.0;
-  const int info = internal::BartelsStewart(n).Solve(true, a, c, scale);
+  const int info = internal::BartelsStewart(n).Solve(internal::LyapunovForm::kLyap, a, c, scale);
   if (info < 0) throw std::logic_error("Lyap: SB03MD argument " + std::to_string(-info));
   if (info > 0 && info <= n) {
     throw SolverError("lyap: real Schur form of A could not be computed (QR failed)");
@@ -46,7 +46,7 @@ namespace internal {
 BartelsStewart::BartelsStewart(int n)
     : n_(n), u_(n, n), wr_(n), wi_(n), dwork_(2 * n * n + 3 * n + 16), iwork_(n * n) {}
 
-int BartelsStewart::Solve(bool transposed, Eigen::MatrixXd& a, Eigen::MatrixXd& c,
+int BartelsStewart::Solve(LyapunovForm form, Eigen::MatrixXd& a, Eigen::MatrixXd& c,
                           double& scale) {
   if (a.rows() != n_ || a.cols() != n_ || c.rows() != n_ || c.cols() != n_) {
     throw std::invalid_argument("BartelsStewart: matrices do not match its size");
@@ -55,7 +55,9 @@ int BartelsStewart::Solve(bool transposed, Eigen::MatrixXd& a, Eigen::MatrixXd& 
   double sep = 0.0, ferr = 0.0;
   int info = 0;
   scale = 1.0;
-  slicot::sb03md("C", "X", "N", transposed ? "T" : "N", &n_, a.data(), &n_, u_.data(), &n_,
+  // SB03MD solves op(A)' X + X op(A) = scale C: C = -Q (exact), op(A) = A' for lyap(A, Q).
+  c = -c;
+  slicot::sb03md("C", "X", "N", form == LyapunovForm::kLyap ? "T" : "N", &n_, a.data(), &n_, u_.data(), &n_,
                  c.data(), &n_, &scale, &sep, &ferr, wr_.data(), wi_.data(), iwork_.data(),
                  dwork_.data(), &ldwork, &info, 1, 1, 1, 1);
   return info;

@@ -19,16 +19,23 @@ double LyapunovRelativeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A,
 
 namespace internal {
 
+// Which of the two forms of the Lyapunov equation (the project's one sign convention:
+// "+ Q = 0"): MATLAB's lyap(A, Q), or lyap(A', Q).
+enum class LyapunovForm {
+  kLyap,            // A X + X A' + Q = 0
+  kLyapTransposed,  // A' X + X A + Q = 0
+};
+
 // SLICOT SB03MD (Bartels–Stewart: real Schur form of A, then a triangular solve), with its
-// workspace kept across solves of one size n (the Newton–Kleinman loop solves several):
-//   transposed = false:  A' X + X A = scale C;    transposed = true:  A X + X A' = scale C.
-// On return `a` holds the real Schur form of A and `c` the solution X (before dividing by
-// `scale`, 0 < scale <= 1, which SB03MD uses to avoid overflow). Returns SB03MD's INFO:
-// 0 success, 1..n QR failed, n + 1 eigenvalues with lambda_i + lambda_j ~ 0.
+// workspace kept across solves of one size n (the Newton–Kleinman loop solves several).
+// On entry `q` holds Q (symmetric); on return `a` holds the real Schur form of A and `q` the
+// solution times `scale` (0 < scale <= 1, which SB03MD uses to avoid overflow): X = q / scale.
+// Returns SB03MD's INFO: 0 success, 1..n QR failed, n + 1 eigenvalues with
+// lambda_i + lambda_j ~ 0.
 class BartelsStewart {
  public:
   explicit BartelsStewart(int n);
-  int Solve(bool transposed, Eigen::MatrixXd& a, Eigen::MatrixXd& c, double& scale);
+  int Solve(LyapunovForm form, Eigen::MatrixXd& a, Eigen::MatrixXd& q, double& scale);
   // Real parts of A's eigenvalues after a Solve (from the Schur form).
   const std::vector<double>& eigenvalue_real_parts() const { return wr_; }
 

@@ -107,10 +107,10 @@ NewtonOutcome NewtonKleinman(const Eigen::Ref<const MatrixXd>& A, const MatrixXd
   for (int k = 0; k < options.max_newton_steps; ++k) {
     const MatrixXd NS = N * S;
     a = A - NS;
-    c = -(Q + S * NS);
+    c = Q + S * NS;
     c = 0.5 * (c + c.transpose()).eval();
     double scale = 1.0;
-    const int info = lyapunov.Solve(false, a, c, scale);
+    const int info = lyapunov.Solve(internal::LyapunovForm::kLyapTransposed, a, c, scale);
     ++out.steps;
     if (info != 0) return out;
     for (double re : lyapunov.eigenvalue_real_parts()) {

@@ -66,7 +66,7 @@ CareSolution CareBySchur(const Eigen::Ref<const Eigen::MatrixXd>& A,
                   const Eigen::Ref<const Eigen::MatrixXd>& Q,
                   const Eigen::Ref<const Eigen::MatrixXd>& R, const CareOptions& options = {});
 
-// As Care, starting Newton–Kleinman from S0 (n x n).
+// The same equation as CareBySchur, by Newton–Kleinman from S0 (n x n, stabilizing).
 CareSolution CareByNewtonKleinman(const Eigen::Ref<const Eigen::MatrixXd>& A,
                       const Eigen::Ref<const Eigen::MatrixXd>& B,
                       const Eigen::Ref<const Eigen::MatrixXd>& Q,
@@ -97,7 +97,7 @@ std::optional<CareSolution> CareByChord(const Eigen::Ref<const Eigen::MatrixXd>&
 // modal decomposition of A - N S, in which CareByChord then polishes S to the target residual.
 // About twice as fast as the Schur method at n = 10, but not backward stable for clustered
 // or defective spectra: returns nullopt when the stable/unstable split is unclear, X1 is
-// ill-conditioned or the polish stalls, and the caller falls back to Care.
+// ill-conditioned or the polish stalls, and the caller falls back to CareBySchur.
 std::optional<CareSolution> CareByEigenvectors(const Eigen::Ref<const Eigen::MatrixXd>& A,
                                                const Eigen::Ref<const Eigen::MatrixXd>& B,
                                                const Eigen::Ref<const Eigen::MatrixXd>& Q,

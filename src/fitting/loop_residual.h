@@ -71,8 +71,8 @@ T SmoothBoucWenRate(const T& A, const T& beta, const T& gamma, const T& n, const
 // The same for Jets, by the chain rule on the scalar parts: the value is computed exactly as
 // for T = double above (same operations, same order, so the same bits: a cost evaluation and
 // a Jacobian evaluation at one point agree), the derivative as one combination of the five
-// inputs' derivative vectors. Jet arithmetic through sqrt, log, exp and two divisions made
-// this 40 % of a fit.
+// inputs' derivative vectors. Jet arithmetic through sqrt, log, exp and two divisions would
+// make this 40 % of a fit.
 template <int N>
 ceres::Jet<double, N> SmoothBoucWenRate(const ceres::Jet<double, N>& A,
                                         const ceres::Jet<double, N>& beta,

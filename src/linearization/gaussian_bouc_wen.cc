@@ -12,9 +12,9 @@ namespace halfcar {
 
 namespace {
 
-// Boost promotes double arguments to long double by default, for the last ulp. That made one
-// linearization at non-integer n cost 4.7 us (the incomplete beta function 1.8 us of it, twice
-// per map evaluation); in double the same functions take a tenth of it, within a few ulp.
+// Boost promotes double arguments to long double by default, for the last ulp: one
+// linearization at non-integer n would cost 4.7 us (the incomplete beta function 1.8 us of it,
+// twice per map evaluation); in double the same functions take a tenth of it, within a few ulp.
 using DoublePrecision =
     boost::math::policies::policy<boost::math::policies::promote_double<false>>;
 

@@ -100,7 +100,7 @@ class NonlinearHalfCar {
   InputMatrix G_, D_;
   // Per axle i the nonzero coefficients of its wheel row and of both body rows of A_ and G_,
   // in the order Rate uses them (the mechanical rows' pattern, checked when built): Rate runs
-  // 4 times per time step of a simulation, where the dense 10 x 10 product was 40 % of it.
+  // 4 times per time step of a simulation, where a dense 10 x 10 product would be 40 % of it.
   struct AxleTerms {
     double wheel[6];       // wheel-velocity row: tyre, stroke, wheel v, body v, z, u
     double body[2][5];     // body-velocity row of axle j: stroke, wheel v, body v, z, u of axle i

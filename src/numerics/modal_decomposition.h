@@ -51,7 +51,8 @@ std::optional<ModalDecomposition> RefineDiagonalization(const ModalDecomposition
                                                         double max_correction = 1e-4,
                                                         int max_steps = 3);
 
-// X solving A' X + X A + C = 0 for the A that `modes` decomposes; C symmetric. Requires
+// X solving A' X + X A + C = 0 (MATLAB's lyap(A', C); the Lyapunov convention of
+// docs/architecture.md) for the A that `modes` decomposes; C symmetric. Requires
 // lambda_k + lambda_l != 0 for all k, l (true for A Hurwitz). With the real form, Y = T'CT
 // solves D'Y + Y D = -T'CT block pair by block pair (in closed form, one or two complex
 // divisions each) and X = T^-T Y T^-1, four real products in all; otherwise the complex route of the header comment. The error grows

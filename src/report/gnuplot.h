@@ -27,7 +27,7 @@ void RemoveOtherFormat(const std::string& file, FigureFormat format);
 bool GnuplotAvailable();
 // The script line that selects the PNG terminal: pngcairo (anti-aliased) where this gnuplot
 // has it, else the libgd "png" terminal. Decided by gnuplot itself when it runs the script,
-// so no gnuplot process is started only to ask (that probe was 0.1 s of every `halfcar fit`).
+// so no gnuplot process is started only to ask (such a probe would cost 0.1 s of a `halfcar fit`).
 const char* GnuplotPngTerminalLine();
 // The script line that selects `format`'s terminal at the figures' size (900 x 650).
 const char* GnuplotTerminalLine(FigureFormat format);

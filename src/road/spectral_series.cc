@@ -16,7 +16,8 @@
 namespace halfcar {
 
 // An unnormalized M-point inverse DFT, y_j = sum_b F_b e^{+2 pi i b j / M}, by FFTW (about 3x
-// Eigen's kissfft at the M = 40000 of the default road, where it was 40 % of a realization).
+// Eigen's kissfft at the M = 40000 of the default road, where kissfft would be 40 % of a
+// realization).
 // The buffers come from fftw_malloc, so every plan sees the same alignment and picks the same
 // codelets: the bits do not depend on where the allocator happened to put an array. FFTW's
 // planner is not thread-safe; planning (FFTW_ESTIMATE: no timing, so deterministic) is

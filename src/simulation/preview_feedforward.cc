@@ -27,7 +27,7 @@ PreviewFeedforward::PreviewFeedforward(const PreviewLqrGains& gains,
   // With Ac = V Lambda U (U = V^-1), Ac' + i w = U' (Lambda + i w) V', so
   //   r(w) = U' diag(1 / (lambda + i w)) V' (e^{i w T} e^{Ac' T} - I) S d
   //        = U' diag((e^{(lambda + i w) T} - 1) / (lambda + i w)) V' S d,
-  // n terms per frequency instead of an n x n LU solve (the solve was 20 % of sampling a
+  // n terms per frequency instead of an n x n LU solve (which would be 20 % of sampling a
   // realization's inputs). A defective closed loop keeps the solve.
   try {
     const ModalDecomposition modes = Diagonalize(gains.Ac);

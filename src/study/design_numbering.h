@@ -4,7 +4,7 @@
 // run of any length. Each key is kept as a 128-bit digest (XXH3; two keys of one digest need
 // about 2^64 designs) in a private temporary SQLite database, which holds up to its page
 // cache (about 2 MB) in memory and the rest in a temporary file: a sweep's memory does not
-// grow with its designs, which in memory took about 60 B each.
+// grow with its designs, which in memory would take about 60 B each.
 #include <string_view>
 
 struct sqlite3;
