@@ -1,7 +1,8 @@
 # Single-objective and Pareto optimization: Ipopt (as the plugin src/plugins/ipopt), NLopt,
 # pagmo2 NSGA-II (as the plugin src/plugins/nsga2); the plugins are loaded on first use.
 halfcar_add_module(optimization
-  SOURCES problem.cc central_difference_gradient.cc evaluation_tracker.cc ipopt_backend.cc
+  SOURCES problem.cc central_difference_gradient.cc evaluation_tracker.cc optimizer_backend.cc
+          ipopt_backend.cc
           nlopt_backend.cc nsga2_backend.cc optimizer.cc pareto_front.cc pareto.cc
   DEPENDS base
   LIBRARIES Eigen3::Eigen NLopt::nlopt Threads::Threads)

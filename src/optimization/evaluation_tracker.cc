@@ -220,6 +220,18 @@ double EvaluationTracker::largest_objective_magnitude() const {
   return largest_magnitude_;
 }
 
+Eigen::VectorXd EvaluationTracker::UnconstrainedObjectives(const ProblemEvaluation& e) const {
+  const Eigen::Index k = static_cast<Eigen::Index>(problem_.objectives.size());
+  if (!e.ok) return Eigen::VectorXd::Constant(k, kFailedObjective);
+  const double violation = MaxViolation(inequalities_, e.metrics);
+  if (violation <= constraint_tolerance_) return MinimizeSenseObjectives(problem_, e.metrics);
+  return Eigen::VectorXd::Constant(k, kInfeasibleObjective * (1 + violation));
+}
+
+bool EvaluationTracker::IsFeasible(const ProblemEvaluation& e) const {
+  return e.ok && MaxViolation(inequalities_, e.metrics) <= constraint_tolerance_;
+}
+
 bool EvaluationTracker::found_feasible() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return have_feasible_;

@@ -71,6 +71,17 @@ class EvaluationTracker {
   // Largest |scaled objective| seen, for FailedObjectiveValue.
   double largest_objective_magnitude() const;
 
+  // Every objective in the minimize sense, for a backend that knows neither constraints nor
+  // failed designs (pagmo's NSGA-II ranks by domination alone): a feasible design keeps its
+  // values, an infeasible one takes kInfeasibleObjective (1 + violation) in each, a failed one
+  // kFailedObjective, so that any feasible design dominates any infeasible one, less violation
+  // dominates more, and every design dominates a failed one (objectives are physical
+  // quantities far below these values).
+  Eigen::VectorXd UnconstrainedObjectives(const ProblemEvaluation& evaluation) const;
+  bool IsFeasible(const ProblemEvaluation& evaluation) const;
+  static constexpr double kInfeasibleObjective = 1e20;
+  static constexpr double kFailedObjective = 1e30;
+
   // Fills the counts, best design, history and wall time of `result` (not the status).
   void FillResult(OptimizationResult& result) const;
   bool found_feasible() const;

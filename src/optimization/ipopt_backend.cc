@@ -7,6 +7,7 @@
 #include "base/errors.h"
 #include "base/plugin_loader.h"
 #include "optimization/ipopt_plugin_abi.h"
+#include "optimization/optimizer_backend.h"
 
 namespace halfcar::internal {
 namespace {
@@ -190,6 +191,27 @@ RunStatus RunIpopt(EvaluationTracker& tracker, GradientProvider& gradient,
     }
   }
   return status;
+}
+
+namespace {
+
+class Ipopt final : public OptimizerBackend {
+ public:
+  std::string_view name() const override { return "ipopt"; }
+  bool UsesGradient(const std::string&) const override { return true; }
+  void Require() const override { RequireIpoptPlugin(); }
+  RunStatus Run(EvaluationTracker& tracker, GradientProvider& gradient,
+                const Eigen::VectorXd& start_unit, const OptimizerOptions& options,
+                unsigned) const override {
+    return RunIpopt(tracker, gradient, start_unit, options);
+  }
+};
+
+}  // namespace
+
+const OptimizerBackend& IpoptBackend() {
+  static const Ipopt backend;
+  return backend;
 }
 
 }  // namespace halfcar::internal

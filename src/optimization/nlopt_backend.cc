@@ -5,6 +5,8 @@
 #include <cstring>
 #include <vector>
 
+#include "optimization/optimizer_backend.h"
+
 namespace halfcar::internal {
 namespace {
 
@@ -212,6 +214,38 @@ RunStatus RunNlopt(EvaluationTracker& tracker, GradientProvider& gradient,
                                         status.termination;
   }
   return status;
+}
+
+namespace {
+
+class Nlopt final : public OptimizerBackend {
+ public:
+  std::string_view name() const override { return "nlopt"; }
+  bool takes_algorithm() const override { return true; }
+  std::string default_algorithm() const override { return "LD_SLSQP"; }
+  std::string CheckAlgorithm(const std::string& algorithm) const override {
+    NloptAlgorithmChoice choice;
+    std::string error;
+    ParseNloptAlgorithm(algorithm, choice, error);
+    return error;
+  }
+  bool UsesGradient(const std::string& algorithm) const override {
+    NloptAlgorithmChoice choice;
+    std::string error;
+    return ParseNloptAlgorithm(algorithm, choice, error) && choice.uses_gradient;
+  }
+  RunStatus Run(EvaluationTracker& tracker, GradientProvider& gradient,
+                const Eigen::VectorXd& start_unit, const OptimizerOptions& options,
+                unsigned seed) const override {
+    return RunNlopt(tracker, gradient, start_unit, options, seed);
+  }
+};
+
+}  // namespace
+
+const OptimizerBackend& NloptBackend() {
+  static const Nlopt backend;
+  return backend;
 }
 
 }  // namespace halfcar::internal

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <exception>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,60 +16,21 @@
 namespace halfcar::internal {
 namespace {
 
-// The problem as the plugin sees it: unit box, objectives in minimize sense. Infeasible designs
-// get every objective 1e20 (1 + violation) and failed ones 1e30, so that any feasible design
-// dominates them and less violation dominates more (pagmo's NSGA-II has no constraints).
-struct Nsga2Context {
-  const Problem* problem = nullptr;
-  std::vector<ScaledInequality> inequalities;
-  double constraint_tolerance = 0;
-  ProgressCallback progress;
-  std::mutex mutex;
-  std::map<std::vector<double>, ProblemEvaluation> evaluated;
-  int evaluations = 0, failed = 0;
-  double best_first = NAN;
-};
-
-// The objective values the plugin minimizes for one decision vector and its evaluation.
-std::vector<double> Fitness(Nsga2Context& context, const std::vector<double>& decision,
-                            const ProblemEvaluation& evaluation) {
-  const Problem& problem = *context.problem;
-  const size_t count = problem.objectives.size();
-  std::vector<double> values(count, 1e30);
-  bool feasible = false;
-  if (evaluation.ok) {
-    const double violation = MaxViolation(context.inequalities, evaluation.metrics);
-    feasible = violation <= context.constraint_tolerance;
-    const Eigen::VectorXd objectives = MinimizeSenseObjectives(problem, evaluation.metrics);
-    for (size_t k = 0; k < count; ++k) {
-      values[k] = feasible ? objectives[k] : 1e20 * (1 + violation);
-    }
-  }
-  std::lock_guard<std::mutex> lock(context.mutex);
-  ++context.evaluations;
-  if (!evaluation.ok) ++context.failed;
-  if (feasible && !(values[0] >= context.best_first)) context.best_first = values[0];
-  context.evaluated[decision] = evaluation;
-  if (context.progress) {
-    const double best = problem.objectives[0].maximize ? -context.best_first
-                                                       : context.best_first;
-    context.progress(context.evaluations, best, !std::isnan(best));
-  }
-  return values;
-}
-
 // HalfcarNsga2Request::batch_objectives: a whole population (the initial one, each
-// generation's offspring) as one batch, spread over threads or ranks by EvaluateBatch and
-// taken in population order. An exception stays with the host (Nsga2Host::error).
+// generation's offspring) as one batch through the run's tracker (spread over threads or
+// ranks by the problem's evaluate_batch, recorded in population order), answered with the
+// tracker's unconstrained objectives. An exception stays with the host (error).
 struct Nsga2Host {
-  Nsga2Context* context = nullptr;
+  EvaluationTracker* tracker = nullptr;
+  const Problem* problem = nullptr;
+  std::map<std::vector<double>, ProblemEvaluation> evaluated;  // by decision vector
   std::exception_ptr error;
 };
 
 int BatchObjectives(void* opaque, const double* decisions, size_t count, double* values) {
   Nsga2Host& host = *static_cast<Nsga2Host*>(opaque);
   try {
-    const Problem& problem = *host.context->problem;
+    const Problem& problem = *host.problem;
     const size_t n = problem.variables.size();
     std::vector<Eigen::VectorXd> xs;
     xs.reserve(count);
@@ -79,12 +38,13 @@ int BatchObjectives(void* opaque, const double* decisions, size_t count, double*
       xs.push_back(FromUnit(problem, Eigen::Map<const Eigen::VectorXd>(
                                          decisions + i * n, static_cast<Eigen::Index>(n))));
     }
-    const std::vector<ProblemEvaluation> results = EvaluateBatch(problem, xs);
+    const std::vector<ProblemEvaluation> results =
+        EvaluateBatch(host.tracker->counted_problem(), xs);
+    const size_t k = problem.objectives.size();
     for (size_t i = 0; i < count; ++i) {
-      const std::vector<double> decision(decisions + i * n, decisions + (i + 1) * n);
-      const std::vector<double> f =
-          Fitness(*host.context, decision, CheckedEvaluation(problem, results[i]));
-      std::copy(f.begin(), f.end(), values + i * f.size());
+      const Eigen::VectorXd f = host.tracker->UnconstrainedObjectives(results[i]);
+      std::copy(f.data(), f.data() + k, values + i * k);
+      host.evaluated[std::vector<double>(decisions + i * n, decisions + (i + 1) * n)] = results[i];
     }
     return 0;
   } catch (...) {
@@ -120,15 +80,13 @@ void RequireNsga2Plugin() { LoadedPlugin(); }
 
 Nsga2Outcome RunNsga2(const Problem& problem, const ParetoOptions& options,
                       ProgressCallback progress) {
-  auto context = std::make_shared<Nsga2Context>();
-  context->problem = &problem;
-  context->inequalities = MakeInequalities(problem);
-  context->constraint_tolerance = options.optimizer.constraint_tolerance;
-  context->progress = std::move(progress);
   const Plugin& plugin = LoadedPlugin();
   // pagmo's NSGA-II needs a population that is a multiple of 4 and at least 8.
   const int population_size = std::max(8, (options.points + 3) / 4 * 4);
-  Nsga2Host host{context.get(), nullptr};
+  // The budget NSGA-II spends: the first population and each generation's offspring.
+  const int budget = population_size * (options.generations + 1);
+  EvaluationTracker tracker(problem, options.optimizer, budget, 0, std::move(progress));
+  Nsga2Host host{&tracker, &problem, {}, nullptr};
   HalfcarNsga2Request request{};
   request.variables = static_cast<int>(problem.variables.size());
   request.objectives = static_cast<int>(problem.objectives.size());
@@ -154,17 +112,15 @@ Nsga2Outcome RunNsga2(const Problem& problem, const ParetoOptions& options,
   for (int i = 0; i < population_size; ++i) {
     const std::vector<double> decision(final_decisions.begin() + static_cast<long>(i * n),
                                        final_decisions.begin() + static_cast<long>((i + 1) * n));
-    const auto it = context->evaluated.find(decision);
-    if (it == context->evaluated.end() || !it->second.ok) continue;
-    if (MaxViolation(context->inequalities, it->second.metrics) >
-        context->constraint_tolerance) {
-      continue;
-    }
+    const auto it = host.evaluated.find(decision);
+    if (it == host.evaluated.end() || !tracker.IsFeasible(it->second)) continue;
     const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(decision.data(), decision.size());
     outcome.feasible.push_back(DesignPoint{FromUnit(problem, u), it->second});
   }
-  outcome.evaluations = context->evaluations;
-  outcome.failed = context->failed;
+  OptimizationResult counts;
+  tracker.FillResult(counts);
+  outcome.evaluations = counts.evaluations;
+  outcome.failed = counts.failed_evaluations;
   return outcome;
 }
 

@@ -1,4 +1,4 @@
-// Optimize and CheckNloptAlgorithm (optimizer.h): option checks, multi-start, dispatch.
+// Optimize (optimizer.h): option checks, multi-start, the run of the options' backend.
 #include "optimization/optimizer.h"
 
 #include <chrono>
@@ -11,8 +11,7 @@
 #include "base/errors.h"
 #include "base/number_rule.h"
 #include "optimization/evaluation_tracker.h"
-#include "optimization/ipopt_backend.h"
-#include "optimization/nlopt_backend.h"
+#include "optimization/optimizer_backend.h"
 
 namespace halfcar {
 namespace {
@@ -33,15 +32,21 @@ bool Better(const Problem& problem, const std::vector<internal::ScaledInequality
 
 }  // namespace
 
-const char* ToString(OptimizerLibrary library) {
-  return library == OptimizerLibrary::kIpopt ? "ipopt" : "nlopt";
+std::vector<std::string> OptimizerLibraries() {
+  std::vector<std::string> names;
+  for (const internal::OptimizerBackend* b : internal::OptimizerBackends()) names.emplace_back(b->name());
+  return names;
 }
 
 bool OptimizerOptions::IsValid(std::string* why) const {
-  if (library == OptimizerLibrary::kNlopt) {
-    if (const std::string error = CheckNloptAlgorithm(algorithm); !error.empty()) {
-      return Invalid(why, NotAllowed("algorithm", "\"" + algorithm + "\"", error));
-    }
+  const internal::OptimizerBackend* backend = internal::FindOptimizerBackend(library);
+  if (!backend) {
+    std::string allowed;
+    for (const std::string& name : OptimizerLibraries()) allowed += (allowed.empty() ? "" : ", ") + name;
+    return Invalid(why, NotAllowed("library", "\"" + library + "\"", "one of " + allowed));
+  }
+  if (const std::string error = backend->CheckAlgorithm(algorithm); !error.empty()) {
+    return Invalid(why, NotAllowed("algorithm", "\"" + algorithm + "\"", error));
   }
   return CheckSetting("relative_tolerance", relative_tolerance, {0.0, 1.0, true, true}, why) &&
          CheckSetting("constraint_tolerance", constraint_tolerance, {0.0, 1.0, true, true},
@@ -57,14 +62,15 @@ const char* ToString(GradientMethod method) {
 }
 
 bool OptimizerOptions::UsesGradient() const {
-  if (library == OptimizerLibrary::kIpopt) return true;
-  internal::NloptAlgorithmChoice choice;
-  std::string error;
-  return internal::ParseNloptAlgorithm(algorithm, choice, error) && choice.uses_gradient;
+  return internal::BackendOf(*this).UsesGradient(AlgorithmName());
 }
 
+bool OptimizerOptions::TakesAlgorithm() const { return internal::BackendOf(*this).takes_algorithm(); }
+
 std::string OptimizerOptions::AlgorithmName() const {
-  return library == OptimizerLibrary::kIpopt ? "ipopt" : algorithm;
+  const internal::OptimizerBackend& backend = internal::BackendOf(*this);
+  if (!backend.takes_algorithm()) return std::string(backend.name());
+  return algorithm.empty() ? backend.default_algorithm() : algorithm;
 }
 
 bool IsFeasible(const Problem& problem, const ProblemEvaluation& evaluation,
@@ -77,16 +83,7 @@ bool IsFeasible(const Problem& problem, const ProblemEvaluation& evaluation,
          constraint_tolerance;
 }
 
-std::string CheckNloptAlgorithm(const std::string& name) {
-  internal::NloptAlgorithmChoice choice;
-  std::string error;
-  internal::ParseNloptAlgorithm(name, choice, error);
-  return error;
-}
-
-void RequireOptimizer(const OptimizerOptions& options) {
-  if (options.library == OptimizerLibrary::kIpopt) internal::RequireIpoptPlugin();
-}
+void RequireOptimizer(const OptimizerOptions& options) { internal::BackendOf(options).Require(); }
 
 OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& options,
                             const Eigen::VectorXd& start_unit, ProgressCallback progress) {
@@ -119,6 +116,9 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
     starts.push_back(u);
   }
 
+  const internal::OptimizerBackend& backend = internal::BackendOf(options);
+  OptimizerOptions resolved = options;
+  resolved.algorithm = backend.takes_algorithm() ? options.AlgorithmName() : "";
   const auto inequalities = internal::MakeInequalities(problem);
   std::unique_ptr<GradientProvider> gradient =
       options.gradient == GradientMethod::kExact && problem.supplies_jacobian
@@ -133,7 +133,7 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
     const int remaining = options.max_evaluations - evaluations;
     const int budget = remaining / static_cast<int>(starts.size() - s);
     if (budget < 1) break;
-    OptimizerOptions run_options = options;
+    OptimizerOptions run_options = resolved;
     run_options.max_evaluations = budget;
     if (options.max_time > 0) {
       const double elapsed =
@@ -142,18 +142,15 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
       run_options.max_time = (options.max_time - elapsed) / static_cast<double>(starts.size() - s);
     }
     internal::EvaluationTracker tracker(problem, run_options, budget, evaluations, progress);
-    const internal::RunStatus status =
-        options.library == OptimizerLibrary::kIpopt
-            ? internal::RunIpopt(tracker, *gradient, starts[s], run_options)
-            : internal::RunNlopt(tracker, *gradient, starts[s], run_options,
-                                 options.seed + static_cast<unsigned>(s));
+    const internal::RunStatus status = backend.Run(tracker, *gradient, starts[s], run_options,
+                                                   options.seed + static_cast<unsigned>(s));
     OptimizationResult run;
     tracker.FillResult(run);
     run.termination = status.termination;
     run.success = status.converged && tracker.found_feasible();
     if (run.message.empty()) run.message = status.message;
     if (options.verbose) {
-      std::cerr << ToString(options.library) << " start " << s + 1 << "/" << starts.size() << ": "
+      std::cerr << options.library << " start " << s + 1 << "/" << starts.size() << ": "
                 << run.termination << ", " << run.evaluations << " evaluations ("
                 << run.failed_evaluations << " failed)";
       if (run.best.ok) {
@@ -191,8 +188,7 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (best.success && best.message.empty()) {
     std::ostringstream message;
-    message << ToString(options.library)
-            << (options.library == OptimizerLibrary::kNlopt ? " " + options.algorithm : "")
+    message << options.library << (backend.takes_algorithm() ? " " + resolved.algorithm : "")
             << " converged (" << best.termination << ") after " << evaluations
             << " evaluations";
     best.message = message.str();

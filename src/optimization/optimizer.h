@@ -1,5 +1,6 @@
 #pragma once
-// Single-objective and Pareto optimization of a Problem with Ipopt, NLopt or pagmo2.
+// Single-objective and Pareto optimization of a Problem with the registered optimizer
+// libraries (Ipopt, NLopt: optimizer_backend.h) or pagmo2's NSGA-II.
 // Optimizers work in unit coordinates (problem.h: ToUnit/FromUnit), so log-scaled weights
 // spanning decades are as well conditioned as linear ones.
 #include <functional>
@@ -13,8 +14,8 @@
 
 namespace halfcar {
 
-// Derivatives of all metrics with respect to the unit coordinates. An interface, so that an
-// exact (adjoint/forward) provider can replace finite differences later.
+// Derivatives of all metrics with respect to the unit coordinates: central differences, or
+// the Jacobian the problem supplies with each evaluation (a study's exact gradients).
 class GradientProvider {
  public:
   virtual ~GradientProvider() = default;
@@ -34,10 +35,9 @@ std::unique_ptr<GradientProvider> MakeCentralDifferenceGradient(int threads = 0,
 // not finite.
 std::unique_ptr<GradientProvider> MakeSuppliedGradient();
 
-enum class OptimizerLibrary { kIpopt, kNlopt };
-const char* ToString(OptimizerLibrary library);  // "ipopt", "nlopt"
+// The names of the registered optimizer libraries ("ipopt", "nlopt"), as a study names them.
+std::vector<std::string> OptimizerLibraries();
 
-// Settings of one optimization (the `optimizer` block of a study; field names are its keys).
 // How gradient-based algorithms get the metrics' derivatives.
 enum class GradientMethod {
   kExact,             // the problem's own Jacobian (Problem::supplies_jacobian); a problem
@@ -46,9 +46,11 @@ enum class GradientMethod {
 };
 const char* ToString(GradientMethod method);  // "exact", "finite_difference"
 
+// Settings of one optimization (the `optimizer` block of a study; field names are its keys).
 struct OptimizerOptions {
-  OptimizerLibrary library = OptimizerLibrary::kIpopt;
-  std::string algorithm = "LD_SLSQP"; // NLopt algorithm name (ignored by Ipopt)
+  std::string library = "ipopt";      // one of OptimizerLibraries()
+  std::string algorithm;              // the library's algorithm ("": its default; NLopt's
+                                      // names, e.g. LD_SLSQP, its default); Ipopt has none
   double relative_tolerance = 1e-6;   // in (0, 1): on the objective / variables
   // In (0, 1): allowed violation of the scaled constraints (metric - bound) / scale for a
   // design to count as feasible; also Ipopt's constr_viol_tol and NLopt's constraint tolerance.
@@ -63,9 +65,12 @@ struct OptimizerOptions {
   // Whether the algorithm uses derivatives (Ipopt, NLopt's LD_/GD_ algorithms and wrappers
   // around them); derivative-free ones never ask for a gradient.
   bool UsesGradient() const;
+  // Whether the library takes an algorithm name.
+  bool TakesAlgorithm() const;
   // On failure *why names the field ("starts: 0 is not allowed (expected ...)").
   bool IsValid(std::string* why) const;
-  // "ipopt" or the NLopt algorithm name, as reports show it.
+  // The algorithm as reports show it: the library's name for a library without algorithms,
+  // else the algorithm (its default when none is given).
   std::string AlgorithmName() const;
 };
 
@@ -75,9 +80,6 @@ struct OptimizerOptions {
 bool IsFeasible(const Problem& problem, const ProblemEvaluation& evaluation,
                 double constraint_tolerance);
 
-// Checks an NLopt algorithm name ("LN_COBYLA", "GN_ISRES", ...); empty string if valid,
-// else the message listing what is allowed.
-std::string CheckNloptAlgorithm(const std::string& name);
 
 struct OptimizationResult {
   bool success = false;          // optimizer reported convergence and the best is feasible
@@ -140,7 +142,7 @@ ParetoResult ComputeParetoFront(const Problem& problem, const ParetoOptions& opt
 
 // Throw InstallationError when the optimization needs a plugin that cannot be loaded
 // (halfcar_ipopt.so for Ipopt, halfcar_nsga2.so for NSGA-II), so that a study can refuse
-// before it creates any file.
+// before it creates any file; std::invalid_argument for a library that is not registered.
 void RequireOptimizer(const OptimizerOptions& options);
 void RequireParetoMethod(const ParetoOptions& options);
 

@@ -52,7 +52,8 @@ double EvaluationsAtMost(const StudySpec& spec) {
 }
 
 
-const std::vector<std::string> kDesignBlocks = {"vehicle", "road", "control", "linearization"};
+const std::vector<std::string> kDesignBlocks = {"vehicle", "road", "control", "health",
+                                                 "linearization"};
 
 const nlohmann::json& ArrayAt(ObjectReader& r, std::string_view key, bool allow_empty = false) {
   const nlohmann::json& v = r.Value(key);
@@ -144,10 +145,8 @@ StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
 
 OptimizerOptions ReadOptimizer(ObjectReader r) {
   OptimizerOptions o;
-  o.library = r.ChoiceOr("library", "ipopt", {"ipopt", "nlopt"}) == "ipopt"
-                  ? OptimizerLibrary::kIpopt
-                  : OptimizerLibrary::kNlopt;
-  if (o.library == OptimizerLibrary::kNlopt) o.algorithm = r.StringOr("algorithm", o.algorithm);
+  o.library = r.ChoiceOr("library", o.library, OptimizerLibraries());
+  if (o.TakesAlgorithm()) o.algorithm = r.StringOr("algorithm", o.AlgorithmName());
   o.relative_tolerance = r.NumberOr("relative_tolerance", o.relative_tolerance);
   o.constraint_tolerance = r.NumberOr("constraint_tolerance", o.constraint_tolerance);
   o.max_evaluations = r.IntegerOr("max_evaluations", o.max_evaluations);

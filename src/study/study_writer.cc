@@ -344,7 +344,7 @@ nlohmann::json StudyWriter::OptimizationJson(const OptimizationResult& r,
 nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
   const OptimizerOptions& options = spec_.optimizer;
   nlohmann::json summary;
-  summary["optimizer"] = {{"library", ToString(options.library)},
+  summary["optimizer"] = {{"library", options.library},
                           {"algorithm", options.AlgorithmName()},
                           {"gradient", !options.UsesGradient() ? "none"
                                        : UsesExactGradient(spec_) ? "exact"
@@ -477,7 +477,7 @@ nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
                            {"wall_time", r.wall_time},
                            {"message", r.message}};
   if (options.method != ParetoMethod::kNsga2) {
-    pareto["optimizer"] = {{"library", ToString(options.optimizer.library)},
+    pareto["optimizer"] = {{"library", options.optimizer.library},
                            {"algorithm", options.optimizer.AlgorithmName()},
                            {"gradient", !options.optimizer.UsesGradient() ? "none"
                                         : UsesExactGradient(spec_)       ? "exact"

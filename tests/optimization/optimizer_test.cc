@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
+#include "optimization/optimizer_backend.h"
 #include "test_problems.h"
 
 namespace halfcar {
@@ -18,7 +19,7 @@ using testing::MakeProblem;
 
 OptimizerOptions Nlopt(const std::string& algorithm, int max_evaluations = 2000) {
   OptimizerOptions options;
-  options.library = OptimizerLibrary::kNlopt;
+  options.library = "nlopt";
   options.algorithm = algorithm;
   options.max_evaluations = max_evaluations;
   return options;
@@ -209,6 +210,11 @@ TEST(Optimize, ProgressReportsEveryEvaluation) {
         last = e;
       });
   EXPECT_EQ(calls, result.evaluations);
+}
+
+// The NLopt backend's check of an algorithm name (what OptimizerOptions::IsValid reports).
+std::string CheckNloptAlgorithm(const std::string& name) {
+  return internal::NloptBackend().CheckAlgorithm(name);
 }
 
 TEST(CheckNloptAlgorithm, UnknownNameListsExamples) {

@@ -69,7 +69,7 @@ TEST(ComputeParetoFront, EpsilonConstraintWithIpoptOnAnalyticFront) {
 TEST(ComputeParetoFront, EpsilonConstraintWithSlsqp) {
   ParetoOptions options;
   options.points = 10;
-  options.optimizer.library = OptimizerLibrary::kNlopt;
+  options.optimizer.library = "nlopt";
   options.optimizer.algorithm = "LD_SLSQP";
   ExpectAnalyticFront(ComputeParetoFront(TwoParabolas(), options), 1e-4, 1e-4, 10);
 }
@@ -176,7 +176,7 @@ TEST(ComputeParetoFront, InvalidOptionsAndProblemsAreRejected) {
   single.objectives.pop_back();
   EXPECT_THROW(ComputeParetoFront(single, ParetoOptions{}), InputError);
   options = ParetoOptions{};
-  options.optimizer.library = OptimizerLibrary::kNlopt;
+  options.optimizer.library = "nlopt";
   options.optimizer.algorithm = "XX";
   std::string why;
   EXPECT_FALSE(options.IsValid(&why));

@@ -47,7 +47,7 @@ TEST(ParseStudySpec, ReadsTheParetoExample) {
   EXPECT_EQ(*s.constraints[0].max, 0.015);
   EXPECT_FALSE(s.constraints[0].min);
   EXPECT_EQ(s.pareto.points, 20);
-  EXPECT_EQ(s.pareto.optimizer.library, OptimizerLibrary::kIpopt);
+  EXPECT_EQ(s.pareto.optimizer.library, "ipopt");
 }
 
 TEST(ParseStudySpec, BaseIsMergedUnderTheStudysOwnBlocks) {
