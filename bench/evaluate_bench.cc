@@ -13,6 +13,7 @@
 #include "response/half_car_response.h"
 #include "response/ride_metrics.h"
 #include "response/step_response.h"
+#include "solver/design_evaluation.h"
 #include "solver/sensitivity.h"
 #include "solver/statistical_linearization.h"
 #include "support/design_campaign.h"
@@ -57,6 +58,29 @@ void BM_EvaluateWithRideMetrics(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EvaluateWithRideMetrics)->Unit(benchmark::kMicrosecond);
+
+// The solver call a study makes per design (EvaluateDesign: the fixed point, the weighted
+// responses and every output's value), over the 231 designs of the default study's sweep
+// (studies/seed_paper.json: 11 speeds x 21 preview distances); time per iteration is for all
+// 231. bench/study_bench's BM_SeedPaperSweepOneThread runs the same designs as a study.
+void BM_EvaluateStudyDesign(benchmark::State& state) {
+  std::vector<Design> designs;
+  for (int v = 0; v <= 10; ++v) {
+    for (int p = 0; p <= 20; ++p) {
+      Design d = SeedDesign();
+      d.road.speed = 5.0 + 2.5 * v;
+      d.control.preview_distance = 0.25 * p;
+      designs.push_back(d);
+    }
+  }
+  for (auto _ : state) {
+    for (const Design& d : designs) benchmark::DoNotOptimize(EvaluateDesign(d, {}).values[0]);
+  }
+  state.counters["us_per_design"] = benchmark::Counter(
+      static_cast<double>(designs.size()) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_EvaluateStudyDesign)->Unit(benchmark::kMillisecond);
 
 // The ride measures alone, at the converged solution.
 void BM_RideMetrics(benchmark::State& state) {

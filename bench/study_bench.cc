@@ -1,5 +1,6 @@
 // Study runs end to end (fresh store each time, no plots): the default study's sweep
-// (Figs. 2-8, 231 designs, 2 threads) and the shipped 30-point Pareto study.
+// (Figs. 2-8, 231 designs, 2 threads, and on one thread) and the shipped 30-point Pareto
+// study.
 #include <unistd.h>
 
 #include <filesystem>
@@ -18,9 +19,11 @@ fs::path ScratchDir(const std::string& name) {
   return fs::temp_directory_path() / ("halfcar_study_bench_" + std::to_string(::getpid())) / name;
 }
 
-void RunFresh(benchmark::State& state, const std::string& study_file, bool without_monte_carlo) {
+void RunFresh(benchmark::State& state, const std::string& study_file, bool without_monte_carlo,
+              int threads = 0) {
   StudySpec spec = LoadStudySpec(std::string(HALFCAR_SOURCE_DIR) + "/studies/" + study_file);
   if (without_monte_carlo) spec.monte_carlo.reset();
+  if (threads > 0) spec.threads = threads;
   RunOptions options;
   options.out_dir = ScratchDir(spec.name).string();
   options.plots = false;
@@ -34,11 +37,21 @@ void RunFresh(benchmark::State& state, const std::string& study_file, bool witho
     evaluations = r.computed;
   }
   state.counters["evaluations"] = static_cast<double>(evaluations);
+  state.counters["us_per_design"] = benchmark::Counter(
+      static_cast<double>(evaluations) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   fs::remove_all(options.out_dir);
 }
 
 void BM_SeedPaperSweep(benchmark::State& state) { RunFresh(state, "seed_paper.json", true); }
 BENCHMARK(BM_SeedPaperSweep)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The same sweep on one thread: its wall time per design against the solver's own
+// (bench/evaluate_bench's BM_EvaluateStudyDesign, the same 231 designs).
+void BM_SeedPaperSweepOneThread(benchmark::State& state) {
+  RunFresh(state, "seed_paper.json", true, 1);
+}
+BENCHMARK(BM_SeedPaperSweepOneThread)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_ComfortVsRoadHoldingPareto(benchmark::State& state) {
   RunFresh(state, "comfort_vs_road_holding.json", false);

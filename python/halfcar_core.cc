@@ -22,6 +22,7 @@
 #include "base/version.h"
 #include "report/csv_table.h"
 #include "report/documents.h"
+#include "report/output_reference.h"
 #include "report/simulation_report.h"
 #include "spec/design_pointer.h"
 #include "spec/json_reader.h"
@@ -424,4 +425,5 @@ PYBIND11_MODULE(_core, m) {
   m.def("load_spec", &LoadSpec, py::arg("file"));
   m.def("read_json", &ReadJson, py::arg("file"));
   m.def("read_table", &ReadTable, py::arg("file"));
+  m.def("outputs", [] { return ToPython(OutputTableToJson()); });
 }

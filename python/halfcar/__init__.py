@@ -11,6 +11,7 @@ JSON documents as plain Python objects (dicts, lists, floats), so a result compa
     fit(fit_spec)             halfcar fit FIT             Bouc-Wen parameters from loops
     read_results(directory)   the files a study run left
     load_spec(path)           a spec file, independent of its directory
+    outputs()                 halfcar outputs             every output: name, unit, meaning
 
 A spec is a dict (the JSON document), or the path of a JSON file (str or os.PathLike). The
 formats are those of the CLI: docs/spec.md (design specs), docs/simulation.md (the
@@ -32,7 +33,7 @@ from . import _core
 
 __version__ = _core.__version__
 
-__all__ = ["evaluate", "simulate", "run_study", "fit", "read_results", "load_spec",
+__all__ = ["evaluate", "simulate", "run_study", "fit", "read_results", "load_spec", "outputs",
            "StudyResult", "SpecError", "SolverError", "__version__"]
 
 
@@ -297,3 +298,20 @@ def load_spec(path):
     Raises SpecError for a missing or malformed file or ``base`` (path "/base").
     """
     return _core.load_spec(os.fsdecode(os.fspath(path)))
+
+
+def outputs():
+    """Every output of ``evaluate`` and ``simulate``: ``halfcar outputs --format json``.
+
+    Returns a pandas DataFrame, one row per output of the library's output table, with the
+    columns ``name`` (its JSON Pointer in the result documents; ``<axle>`` stands for
+    ``front`` or ``rear``, ``<place>`` for ``cg`` or a body point, ``<point>`` for a body
+    point), ``unit`` (SI), ``label`` (as plots name it), ``description``, ``commands`` (the
+    commands that give it), ``differentiable`` (it has an exact derivative,
+    ``evaluate(spec, gradient=...)``), ``kind`` (number, count, label or matrix),
+    ``controlled_only`` (only for ``preview_lqr`` designs) and, for labels, ``labels``.
+    Any number among them names a study metric by its pointer.
+    """
+    import pandas as pd
+
+    return pd.DataFrame(_core.outputs())

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
 
   std::vector<Command> commands = {
       RegisterEvaluateCommand(app),
+      RegisterOutputsCommand(app),
       RegisterFitCommand(app),
       RegisterSimulateCommand(app, cluster),
       RegisterRunCommand(app, cluster),

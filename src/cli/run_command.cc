@@ -60,7 +60,8 @@ int RunOnCluster(const RunCommandOptions& options, const Cluster& cluster) {
   const int threads = options.threads > 0 ? options.threads : spec->threads;
   MonteCarloOptions monte_carlo = spec->monte_carlo_options;
   if (monte_carlo.threads <= 0) monte_carlo.threads = threads;
-  TaskFunction function = MakeStudyTaskFunction(spec->base_dir, monte_carlo);
+  TaskFunction function =
+      MakeStudyTaskFunction(std::make_shared<const StudyDesigns>(StudyDesigns::Of(*spec)), monte_carlo);
   if (cluster.rank() != 0) {
     ServeOrAbort("run", cluster, std::move(function), threads);
     return 0;

@@ -56,8 +56,7 @@ int Finish(const SimulateOptions& options, const SimulateInput& in,
   if (!options.histories_dir.empty()) {
     WriteHistories(options.histories_dir, in.design.design, in.monte_carlo, first);
   }
-  nlohmann::json result = SimulationToJson(in.design.design, in.design.linearization,
-                                           in.monte_carlo, simulation, in.spec);
+  nlohmann::json result = SimulationToJson(in.design.design, in.monte_carlo, simulation, in.spec);
   // How the run was spread (like the wall time, not part of the results).
   result["parallel"] = {{"ranks", ranks}, {"threads_per_rank", simulation.monte_carlo.threads}};
   WriteJsonResult(result, options.output_file);
@@ -111,7 +110,7 @@ int SimulateOnCluster(const SimulateOptions& options, const Cluster& cluster) {
   try {
     in = ReadInput(options);
     if (in->monte_carlo.threads <= 0) in->monte_carlo.threads = cluster.DefaultThreadsPerRank();
-    simulation.linear = SolveEquivalentLinearization(in->design.design, in->design.linearization);
+    simulation.linear = EvaluateDesign(in->design.design, in->design.linearization);
   } catch (...) {
     error = std::current_exception();
   }
@@ -124,13 +123,14 @@ int SimulateOnCluster(const SimulateOptions& options, const Cluster& cluster) {
 
   const Design& design = in->design.design;
   const MonteCarloOptions& mc = in->monte_carlo;
-  TaskFunction function = MakeRealizationTaskFunction(design, simulation.linear, mc);
+  TaskFunction function = MakeRealizationTaskFunction(design, simulation.linear.solution, mc);
   if (cluster.rank() != 0) {
     ServeOrAbort("simulate", cluster, std::move(function), mc.threads);
     return 0;
   }
   simulation.band_limited =
-      BandLimitedHalfCarResponse(design.vehicle, simulation.linear.model, simulation.linear.gains,
+      BandLimitedHalfCarResponse(design.vehicle, simulation.linear.solution.model,
+                                 simulation.linear.solution.gains,
                                  design.control, design.road,
                                  2.0 * M_PI * mc.road.cutoff_frequency,
                                  &simulation.band_limited_weighted);
@@ -139,7 +139,7 @@ int SimulateOnCluster(const SimulateOptions& options, const Cluster& cluster) {
   {
     const std::unique_ptr<TaskExecutor> executor = cluster.MakeExecutor(std::move(function), mc.threads);
     ProgressLine line(options, mc.duration);
-    simulation.monte_carlo = RunMonteCarlo(design, simulation.linear, mc, *executor,
+    simulation.monte_carlo = RunMonteCarlo(design, simulation.linear.solution, mc, *executor,
                                            line.Callback(), histories ? &first : nullptr);
   }
   return Finish(options, *in, simulation, first, cluster.size());

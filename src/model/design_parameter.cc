@@ -23,6 +23,7 @@ Design ZeroDesignTangent() {
   d.road.roughness = d.road.speed = 0;
   d.control.preview_distance = 0;
   d.control.front = d.control.rear = {0, 0, 0};
+  d.health.exposure_hours = 0;
   return d;
 }
 

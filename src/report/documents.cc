@@ -10,7 +10,6 @@
 #include "report/fit_report.h"
 #include "report/loop_plot.h"
 #include "report/simulation_report.h"
-#include "solver/sensitivity.h"
 #include "spec/design_pointer.h"
 #include "spec/fit_spec.h"
 #include "spec/monte_carlo_spec.h"
@@ -24,14 +23,7 @@ nlohmann::json EvaluateDocument(const nlohmann::json& spec, const std::string& b
   const DesignSpec design = ParseDesignSpec(spec, base_dir, {"monte_carlo", "name"});
   const std::vector<DesignParameter> parameters =
       ResolveGradientPointers(gradient, design.design, gradient_option);
-  const EquivalentLinearSolution solution =
-      SolveEquivalentLinearization(design.design, design.linearization);
-  std::optional<DesignSensitivity> sensitivity;
-  if (!parameters.empty()) {
-    sensitivity = ComputeDesignSensitivity(design.design, solution, parameters);
-  }
-  return EvaluationToJson(design.design, design.linearization, solution, spec,
-                          sensitivity ? &*sensitivity : nullptr);
+  return EvaluationToJson(EvaluateDesign(design.design, design.linearization, parameters), spec);
 }
 
 SimulationSpec ReadSimulationSpec(const nlohmann::json& spec, const std::string& base_dir) {
@@ -55,7 +47,7 @@ SimulationRun SimulateDocument(const SimulationSpec& parsed, const nlohmann::jso
   const DesignSpec& d = parsed.design;
   const DesignSimulation simulation = SimulateDesign(
       d.design, d.linearization, parsed.monte_carlo, progress, run.first ? &*run.first : nullptr);
-  run.document = SimulationToJson(d.design, d.linearization, parsed.monte_carlo, simulation, spec);
+  run.document = SimulationToJson(d.design, parsed.monte_carlo, simulation, spec);
   // One process here; `mpirun halfcar simulate` records its ranks the same way.
   run.document["parallel"] = {{"ranks", 1}, {"threads_per_rank", simulation.monte_carlo.threads}};
   return run;

@@ -1,55 +1,55 @@
 #pragma once
-// One inner evaluation of a design: the converged equivalent-linear model with its optimal
-// preview controller and the rms responses (what `halfcar evaluate` prints).
-#include <nlohmann/json.hpp>
-
+// The result documents' output blocks, written from the output table (solver/output_table.h):
+// the `evaluate` document, the output trees simulate shares with it, the gradient block, the
+// units and the plot labels.
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "response/ride_metrics.h"
-#include "solver/sensitivity.h"
-#include "solver/statistical_linearization.h"
+#include <nlohmann/json.hpp>
+
+#include "solver/design_evaluation.h"
 
 namespace halfcar {
 
-// The `evaluate` output document: rms tree, performance_index (controlled laws only),
-// linearization, controller, spec echo and program version.
-// With `gradient`, the document gains its "gradient" block (GradientToJson).
-nlohmann::json EvaluationToJson(const Design& design, const LinearizationOptions& options,
-                                const EquivalentLinearSolution& solution,
-                                const nlohmann::json& spec,
-                                const DesignSensitivity* gradient = nullptr);
+// Writes the values of the layout's entries that `keep` accepts (all when null) into `out` at
+// their pointers, creating objects along the way: numbers, counts as integers, labels as
+// their text, matrices as nested arrays. With `suffix`, the pointer's first token gains it
+// ("/rms/front/..." to "/rms_stderr/front/...").
+using EntryFilter = std::function<bool(const OutputLayout::Entry&)>;
+void WriteOutputs(const OutputLayout& layout, const std::vector<double>& values,
+                  nlohmann::json& out, const EntryFilter& keep = nullptr,
+                  std::string_view suffix = "");
 
-// Adds the ride measures to an evaluate-shaped document: the weighted and point entries of
-// `rms`, and the `comfort`, `road_holding` and `working_space` trees.
-void AddRideMetrics(const RideMetrics& ride, nlohmann::json& out);
-// The resolved road: {"roughness", "iso8608_class", "speed"}; the class is the one the
-// spec named, or the one whose band holds the roughness.
-nlohmann::json RoadToJson(const RoadParameters& road);
+// The `evaluate` output document: every output of the evaluation, its "gradient" block when
+// the evaluation has derivatives, "units" ({pointer: unit} of every number in the document),
+// the spec echo (`spec`, unless null) and the program version.
+nlohmann::json EvaluationToJson(const DesignEvaluation& evaluation, const nlohmann::json& spec);
 
-// Only the `rms` tree (shared by `evaluate` and `simulate`).
-nlohmann::json RmsToJson(const HalfCarResponse& response);
-// The rms-shaped tree of one value per output (output:: order): rms, standard errors, ...
-nlohmann::json OutputTreeToJson(const Eigen::Ref<const Eigen::VectorXd>& values);
+// "gradient": {output pointer: {spec pointer: value}} for the evaluation's differentiable
+// outputs.
+nlohmann::json GradientToJson(const DesignEvaluation& evaluation);
+
+// {pointer: unit} of the numeric outputs `keep` accepts, with `suffix` as in WriteOutputs.
+nlohmann::json UnitsOf(const OutputLayout& layout, const EntryFilter& keep = nullptr,
+                       std::string_view suffix = "");
 
 // The axis label of a metric (a JSON Pointer into the evaluate output): the quantity and its
 // unit, "rms front tyre deflection [m]", "ISO 2631-1 total value at driver [m/s²]"; the
-// pointer itself for anything else.
+// pointer itself for anything the output table does not name.
 std::string MetricLabel(const std::string& pointer);
 // The label of the metric times `scale` (a figure's y_scale): the unit with an SI prefix where
 // one fits ("rms front suspension stroke [mm]" for 1000, m/s² to mm/s², N to kN for 1e-3),
 // else the factor in the unit ("[0.01 -]") or, where its reciprocal is no short number, on the
-// value ("[m] x 3"); the pointer with its factor ("1000 x /controller/spectral_abscissa") when
-// the metric has no label.
+// value ("[m] x 3"); the pointer with its factor ("1000 x /no/such/output") when the metric
+// has no label.
 std::string MetricLabel(const std::string& pointer, double scale);
 // The axis label of a design field by its JSON Pointer ("front damping [N s/m]"); the path
 // itself for anything else.
 std::string VariableLabel(const std::string& path);
 
-// The outputs of `evaluate` that have exact derivatives, by JSON Pointer: the rms tree, the
-// performance index (controlled designs), the equivalent coefficients.
-std::vector<std::string> DifferentiableOutputs(bool controlled);
-// "gradient": {output pointer: {spec pointer: value}} for every differentiable output.
-nlohmann::json GradientToJson(const DesignSensitivity& sensitivity, bool controlled);
+// Whether the output at `pointer` (any design's) has an exact derivative.
+bool IsDifferentiableOutput(const std::string& pointer);
 
 }  // namespace halfcar

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "base/atomic_file.h"
+#include "simulation/simulated_outputs.h"
 #include "road/psd_estimate.h"
 #include "report/evaluation_report.h"
 #include "base/version.h"
@@ -21,74 +23,53 @@ nlohmann::json ZipIntervals(const nlohmann::json& lo, const nlohmann::json& hi) 
   return out;
 }
 
-// The simulated ride measures in the evaluate document's shape (`rms` entries, `comfort`,
-// `road_holding`, `working_space`), from the pooled values or their standard errors.
-// Tyre loads are k_t times the rms tyre deflection; simulated probabilities are fractions of
-// time, crossings are counted.
-void AddSimulatedRide(const Design& design, const RideStatistics& ride,
-                      const Eigen::VectorXd& ride_values, const Eigen::VectorXd& output_values,
-                      nlohmann::json& out) {
-  const RideColumns& c = ride.columns;
-  const VehicleParameters& v = design.vehicle;
-  nlohmann::json& rms = out["rms"];
-  rms["body"]["heave_acceleration_weighted"] = ride_values(RideColumns::kHeaveWeighted);
-  rms["body"]["pitch_acceleration_weighted"] = ride_values(RideColumns::kPitchWeighted);
-  out["comfort"]["cg"] = {{"total_value", ride_values(RideColumns::kCgTotal)}};
-  for (int i = 0; i < c.points; ++i) {
-    const std::string& name = v.points[static_cast<size_t>(i)].name;
-    rms["points"][name] = {{"vertical_acceleration", ride_values(c.PointVertical(i))},
-                           {"vertical_acceleration_weighted", ride_values(c.PointWeighted(i))}};
-    out["comfort"][name] = {{"total_value", ride_values(c.PointTotal(i))}};
-  }
-  const AxleParameters* axles[2] = {&v.front, &v.rear};
-  const double loads[2] = {FrontStaticLoad(v), RearStaticLoad(v)};
-  const int tyre[2] = {output::kFrontTyreDeflection, output::kRearTyreDeflection};
-  const char* names[2] = {"front", "rear"};
-  for (int a = 0; a < 2; ++a) {
-    const double load = axles[a]->tyre_stiffness * output_values(tyre[a]);
-    out["road_holding"][names[a]] = {{"dynamic_load", load},
-                                     {"dynamic_load_coefficient", load / loads[a]},
-                                     {"lift_off_fraction", ride_values(c.LiftOff(a))}};
-    if (axles[a]->rattle_space) {
-      out["working_space"][names[a]] = {
-          {"time_beyond_rattle_space", ride_values(c.BeyondRattleSpace(a))},
-          {"bump_stop_hits_per_km", ride_values(c.BumpStopHitsPerKm(a))}};
-    }
-  }
+bool IsResponse(const OutputLayout::Entry& e) {
+  return e.declaration().group == OutputGroup::kResponse && (e.declaration().commands & kEvaluate);
+}
+
+bool InRmsTree(const OutputLayout::Entry& e) { return e.pointer.rfind("/rms/", 0) == 0; }
+
+// The response outputs of the band-limited linear reference, in layout order.
+std::vector<double> BandLimitedValues(const Design& design, const DesignSimulation& s) {
+  const OutputLayout& layout = *s.linear.layout;
+  std::vector<double> values(static_cast<size_t>(layout.value_count()),
+                             std::numeric_limits<double>::quiet_NaN());
+  FillResponseOutputs(layout, design,
+                      GaussianResponseStatistics(design, s.band_limited.covariance,
+                                                 s.band_limited_weighted,
+                                                 s.band_limited.performance_index),
+                      kEvaluate, values);
+  return values;
 }
 
 }  // namespace
 
-nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions& linearization,
-                                const MonteCarloOptions& options,
+nlohmann::json BandLimitedToJson(const Design& design, const DesignSimulation& s) {
+  nlohmann::json band = nlohmann::json::object();
+  WriteOutputs(*s.linear.layout, BandLimitedValues(design, s), band, IsResponse);
+  return band;
+}
+
+nlohmann::json SimulationToJson(const Design& design, const MonteCarloOptions& options,
                                 const DesignSimulation& simulation, const nlohmann::json& spec) {
-  const EquivalentLinearSolution& linear = simulation.linear;
-  const HalfCarResponse& band_limited = simulation.band_limited;
   const MonteCarloResult& result = simulation.monte_carlo;
-  const RmsStatistics& s = result.statistics;
-  nlohmann::json out;
-  out["rms"] = OutputTreeToJson(s.rms);
-  out["rms_stderr"] = OutputTreeToJson(s.standard_error);
-  out["rms_ci95"] = ZipIntervals(OutputTreeToJson(s.lower), OutputTreeToJson(s.upper));
-  {
-    nlohmann::json value, error;
-    AddSimulatedRide(design, result.ride, result.ride.value, s.rms, value);
-    AddSimulatedRide(design, result.ride, result.ride.standard_error, s.standard_error, error);
-    out["rms"].update(value["rms"], true);
-    out["rms_stderr"].update(error["rms"], true);
-    for (const char* tree : {"comfort", "road_holding", "working_space"}) {
-      if (!value.contains(tree)) continue;
-      out[tree] = value[tree];
-      out[std::string(tree) + "_stderr"] = error[tree];
-    }
-  }
-  out["equivalent_linear"] = EvaluationToJson(design, linearization, linear, spec);
-  nlohmann::json band = {{"cutoff_frequency", options.road.cutoff_frequency},
-                         {"rms", RmsToJson(band_limited)}};
-  AddRideMetrics(RideMetricsFromCovariance(design.vehicle, design.road.speed,
-                                           band_limited.covariance, simulation.band_limited_weighted),
-                 band);
-  if (linear.gains.active) band["performance_index"] = band_limited.performance_index;
+  const SimulatedOutputs simulated = SimulatedOutputValues(design, result);
+  const OutputLayout& layout = *simulated.layout;
+  const EntryFilter keep = SimulatedOutputs::Simulated;
+  nlohmann::json out = nlohmann::json::object();
+  WriteOutputs(layout, simulated.value, out, keep);
+  WriteOutputs(layout, simulated.standard_error, out, keep, "_stderr");
+  nlohmann::json lower = nlohmann::json::object(), upper = nlohmann::json::object();
+  WriteOutputs(layout, simulated.lower, lower, keep);
+  WriteOutputs(layout, simulated.upper, upper, keep);
+  for (const auto& [tree, lo] : lower.items()) out[tree + "_ci95"] = ZipIntervals(lo, upper[tree]);
+  nlohmann::json units = UnitsOf(layout, keep);
+  units.update(UnitsOf(layout, keep, "_stderr"));
+  units.update(UnitsOf(layout, keep, "_ci95"));
+  out["units"] = units;
+  out["equivalent_linear"] = EvaluationToJson(simulation.linear, spec);
+  nlohmann::json band = BandLimitedToJson(design, simulation);
+  band["cutoff_frequency"] = options.road.cutoff_frequency;
   out["band_limited_linear"] = band;
   out["monte_carlo"] = {
       {"duration", options.duration},
@@ -103,11 +84,32 @@ nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions
       {"wall_time", result.wall_time},
       {"simulated_seconds_per_wall_second",
        result.wall_time > 0 ? result.simulated_time / result.wall_time : 0.0}};
-  out["realizations"] = s.realizations;
+  out["realizations"] = result.statistics.realizations;
   out["seed"] = options.seed;
   out["spec"] = spec;
   out["version"] = kVersion;
   return out;
+}
+
+nlohmann::json MonteCarloPointToJson(const Design& design, const DesignSimulation& s) {
+  const SimulatedOutputs simulated = SimulatedOutputValues(design, s.monte_carlo);
+  const OutputLayout& layout = *simulated.layout;
+  const auto simulated_rms = [](const OutputLayout::Entry& e) {
+    return SimulatedOutputs::Simulated(e) && InRmsTree(e);
+  };
+  const auto linear_rms = [](const OutputLayout::Entry& e) { return IsResponse(e) && InRmsTree(e); };
+  nlohmann::json value = nlohmann::json::object(), error = nlohmann::json::object();
+  nlohmann::json linear = nlohmann::json::object(), band = nlohmann::json::object();
+  WriteOutputs(layout, simulated.value, value, simulated_rms);
+  WriteOutputs(layout, simulated.standard_error, error, simulated_rms);
+  WriteOutputs(layout, s.linear.values, linear, linear_rms);
+  WriteOutputs(layout, BandLimitedValues(design, s), band, linear_rms);
+  return {{"rms", value["rms"]},
+          {"rms_stderr", error["rms"]},
+          {"equivalent_linear", linear["rms"]},
+          {"band_limited_linear", band["rms"]},
+          {"realizations", s.monte_carlo.statistics.realizations},
+          {"wall_time", s.monte_carlo.wall_time}};
 }
 
 NumberTable FirstRealizationTable(const FirstRealization& first) {

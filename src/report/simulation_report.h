@@ -10,11 +10,22 @@
 
 namespace halfcar {
 
-// The simulate document: rms, rms_stderr, rms_ci95, equivalent_linear (the evaluate result),
-// band_limited_linear, monte_carlo (settings and run facts), realizations, seed, spec, version.
-nlohmann::json SimulationToJson(const Design& design, const LinearizationOptions& linearization,
-                                const MonteCarloOptions& options,
+// The simulate document: every output simulate gives (the output table's rows marked
+// kSimulate) under the evaluate document's pointers (rms, comfort, road_holding,
+// working_space, health), their standard errors under <tree>_stderr and 95 % intervals as
+// [lower, upper] under <tree>_ci95; units; equivalent_linear (the evaluate document);
+// band_limited_linear (the response outputs of the same closed loop on the band-limited
+// road); monte_carlo (settings and run facts), realizations, seed, spec, version.
+nlohmann::json SimulationToJson(const Design& design, const MonteCarloOptions& options,
                                 const DesignSimulation& simulation, const nlohmann::json& spec);
+
+// The Monte Carlo point of a study's figures: the simulated /rms tree as `rms` and
+// `rms_stderr`, and the same tree of the equivalent-linear and band-limited linear responses
+// as `equivalent_linear` and `band_limited_linear`, with realizations and wall_time.
+nlohmann::json MonteCarloPointToJson(const Design& design, const DesignSimulation& simulation);
+
+// The response outputs of the linear closed loop for the band-limited road, evaluate-shaped.
+nlohmann::json BandLimitedToJson(const Design& design, const DesignSimulation& simulation);
 
 // Named columns of numbers, one row per sample (the histories' CSV files hold them).
 struct NumberTable {

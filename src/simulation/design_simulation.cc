@@ -9,12 +9,13 @@ DesignSimulation SimulateDesign(const Design& design, const LinearizationOptions
                                 const MonteCarloProgressCallback& progress,
                                 FirstRealization* first) {
   DesignSimulation s;
-  s.linear = SolveEquivalentLinearization(design, linearization);
-  s.band_limited = BandLimitedHalfCarResponse(design.vehicle, s.linear.model, s.linear.gains,
+  s.linear = EvaluateDesign(design, linearization);
+  const EquivalentLinearSolution& linear = s.linear.solution;
+  s.band_limited = BandLimitedHalfCarResponse(design.vehicle, linear.model, linear.gains,
                                               design.control, design.road,
                                               2.0 * M_PI * options.road.cutoff_frequency,
                                               &s.band_limited_weighted);
-  s.monte_carlo = RunMonteCarlo(design, s.linear, options, progress, first);
+  s.monte_carlo = RunMonteCarlo(design, linear, options, progress, first);
   return s;
 }
 

@@ -5,12 +5,12 @@
 // realizations pooled into rms with sampling errors.
 #include "simulation/band_limited_response.h"
 #include "simulation/monte_carlo.h"
-#include "solver/statistical_linearization.h"
+#include "solver/design_evaluation.h"
 
 namespace halfcar {
 
 struct DesignSimulation {
-  EquivalentLinearSolution linear;  // the equivalent-linear design whose gains are simulated
+  DesignEvaluation linear;          // the equivalent-linear design whose gains are simulated
   HalfCarResponse band_limited;     // linear response to the road band-limited like the MC road
   Eigen::Matrix3d band_limited_weighted = Eigen::Matrix3d::Zero();  // its ISO 2631-1 weighted
                                                                     // body covariance

@@ -88,15 +88,23 @@ RideStatistics PoolRide(const Eigen::Ref<const Eigen::MatrixXd>& samples, const 
   s.columns = columns;
   s.value.resize(columns.count());
   s.standard_error.resize(columns.count());
+  s.lower.resize(columns.count());
+  s.upper.resize(columns.count());
   const int m = columns.mean_squares();
   const RmsStatistics rms = PoolRms(samples.leftCols(m));
   s.value.head(m) = rms.rms;
   s.standard_error.head(m) = rms.standard_error;
+  s.lower.head(m) = rms.lower;
+  s.upper.head(m) = rms.upper;
+  const double t = StudentTQuantile(rms.level, static_cast<int>(R - 1));
   for (int c = m; c < columns.count(); ++c) {
     const double mean = samples.col(c).mean();
     const double var = (samples.col(c).array() - mean).square().sum() / static_cast<double>(R - 1);
     s.value(c) = mean;
     s.standard_error(c) = std::sqrt(var / static_cast<double>(R));
+    // Means of fractions, rates and fourth powers are >= 0.
+    s.lower(c) = std::max(0.0, mean - t * s.standard_error(c));
+    s.upper(c) = mean + t * s.standard_error(c);
   }
   return s;
 }

@@ -33,7 +33,10 @@ struct RideColumns {
   int BeyondRattleSpace(int axle) const { return mean_squares() + axle; }  // fraction of time
   int BumpStopHitsPerKm(int axle) const { return mean_squares() + 2 + axle; }
   int LiftOff(int axle) const { return mean_squares() + 4 + axle; }        // fraction of time
-  int count() const { return mean_squares() + 6; }
+  // Mean fourth power of the Wk-weighted vertical acceleration [m^4/s^8], place 0 the centre
+  // of gravity, i the (i-1)th point: the vibration dose value's moment.
+  int WeightedFourthPower(int place) const { return mean_squares() + 6 + place; }
+  int count() const { return mean_squares() + 7 + points; }
 };
 
 // What RideAccumulator needs of the vehicle and the time step: the ISO 2631-1 Wk (8 states)
@@ -147,15 +150,19 @@ HALFCAR_LANES_INLINE void BasicRideAccumulator<T>::Add(const T* o, bool kept) {
     T we = f_.we_c[4] * we_state_[4];
     we += f_.we_c[5] * we_state_[5];
     const T pitch_term = kIso2631PitchFactor * kIso2631PitchFactor * we * we;
-    sums_[RideColumns::kHeaveWeighted] += wz * wz;
+    const T wz2 = wz * wz;
+    sums_[RideColumns::kHeaveWeighted] += wz2;
     sums_[RideColumns::kPitchWeighted] += we * we;
-    sums_[RideColumns::kCgTotal] += wz * wz + pitch_term;
+    sums_[RideColumns::kCgTotal] += wz2 + pitch_term;
+    sums_[static_cast<size_t>(c.WeightedFourthPower(0))] += wz2 * wz2;
     for (int i = 0; i < c.points; ++i) {
       const double x = f_.point_x[static_cast<size_t>(i)];
       const T v = heave + x * pitch, vw = wz + x * wp;
+      const T vw2 = vw * vw;
       sums_[static_cast<size_t>(c.PointVertical(i))] += v * v;
-      sums_[static_cast<size_t>(c.PointWeighted(i))] += vw * vw;
-      sums_[static_cast<size_t>(c.PointTotal(i))] += vw * vw + pitch_term;
+      sums_[static_cast<size_t>(c.PointWeighted(i))] += vw2;
+      sums_[static_cast<size_t>(c.PointTotal(i))] += vw2 + pitch_term;
+      sums_[static_cast<size_t>(c.WeightedFourthPower(i + 1))] += vw2 * vw2;
     }
     const T tyre[2] = {o[out::kFrontTyreDeflection], o[out::kRearTyreDeflection]};
     for (int a = 0; a < 2; ++a) {
@@ -182,6 +189,7 @@ struct RideStatistics {
   RideColumns columns;
   Eigen::VectorXd value;           // rms for the mean-square columns, means for the others
   Eigen::VectorXd standard_error;  // of value
+  Eigen::VectorXd lower, upper;    // 95 % confidence interval of value (as PoolRms for rms)
 };
 
 // `samples`: R x columns.count() (R >= 2), one row per realization.

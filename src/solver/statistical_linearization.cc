@@ -224,7 +224,6 @@ class FixedPointMap {
     out.f = out.value->next - x;
     out.change = PhysicalChange(x, out.f, out.value->stroke_covariance);
     sol_.residual = out.change;
-    sol_.residual_history.push_back(out.change);
     return std::isfinite(out.change);
   }
 
@@ -567,7 +566,6 @@ EquivalentLinearSolution SolveEquivalentLinearization(const Design& d,
   const Eigen::Vector2d ratio = SaturationRatios(d, best);
   sol.front_saturation = ratio[0];
   sol.rear_saturation = ratio[1];
-  sol.converged = true;
   sol.residual = best.change;
   sol.front = {best.x[0], best.x[1]};
   sol.rear = {best.x[2], best.x[3]};

@@ -44,8 +44,8 @@ const char* ToString(LinearizationOptions::Method method);
 enum class FixedPointStage { kDirect, kNewton, kContinuation };
 const char* ToString(FixedPointStage stage);
 
+// A converged solution: SolveEquivalentLinearization returns nothing else (it throws).
 struct EquivalentLinearSolution {
-  bool converged = false;
   FixedPointStage stage = FixedPointStage::kDirect;
   int iterations = 0;             // fixed-point map evaluations, all stages
   int jacobian_evaluations = 0;   // dG/dx, for the Newton steps
@@ -59,7 +59,6 @@ struct EquivalentLinearSolution {
   // Final change of (C_f, K_f, C_r, K_r) on the physical scale: per axle
   // max(|dC| sigma_v, |dK| sigma_z) / (|C| sigma_v + |K| sigma_z) (docs/method.md §5).
   double residual = 0;
-  std::vector<double> residual_history;
   // How the Riccati equation was solved, one count per iteration (control/riccati.h): the
   // cold start by eigenvectors (or Schur), the rest by chord steps in the previous closed
   // loop's modes, with Newton–Kleinman and Schur as fallbacks.

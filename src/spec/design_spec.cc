@@ -163,6 +163,12 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
     }
     c.Finish();
   }
+  if (root.Has("health")) {
+    ObjectReader h = root.Object("health");
+    spec.design.health.exposure_hours =
+        h.NumberOr("exposure_hours", spec.design.health.exposure_hours, {0.0, 24.0, true, false});
+    h.Finish();
+  }
   if (root.Has("linearization")) {
     ObjectReader l = root.Object("linearization");
     LinearizationOptions& o = spec.linearization;

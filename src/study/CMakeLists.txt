@@ -1,6 +1,6 @@
 # Design studies: sweeps, optimization, Pareto fronts, the resumable evaluation store.
 halfcar_add_module(study
-  SOURCES evaluation_store.cc output_lock.cc study_tasks.cc design_numbering.cc design_evaluator.cc progress.cc sweep.cc
+  SOURCES study_designs.cc evaluation_store.cc output_lock.cc study_tasks.cc design_numbering.cc design_evaluator.cc progress.cc sweep.cc
           study_problem.cc monte_carlo_points.cc sweep_study.cc optimize_study.cc pareto_study.cc
           study_writer.cc study_runner.cc
   DEPENDS report

@@ -10,19 +10,33 @@
 #include "simulation/monte_carlo_options.h"
 #include "spec/design_pointer.h"
 #include "spec/json_pointer.h"
-#include "study/study_tasks.h"
+
+// xxHash compiled into this file (no library to link or load).
+#define XXH_INLINE_ALL
+#include <xxhash.h>
 
 namespace halfcar {
 
 namespace {
 
-std::string GradientKey(const std::vector<DesignParameter>& parameters) {
-  std::string key;
-  for (const DesignParameter& p : parameters) key += (key.empty() ? "" : ",") + PointerOf(p);
-  return key;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+template <typename T>
+void Append(std::string& out, const T* data, size_t count) {
+  out.append(reinterpret_cast<const char*>(data), count * sizeof(T));
 }
 
 }  // namespace
+
+std::optional<double> DesignOutcome::Value(std::string_view pointer) const {
+  if (!layout) return std::nullopt;
+  const std::optional<int> entry = layout->Find(pointer);
+  if (!entry) return std::nullopt;
+  const OutputLayout::Entry& e = layout->entries()[static_cast<size_t>(*entry)];
+  const OutputKind kind = e.declaration().kind;
+  if (kind != OutputKind::kNumber && kind != OutputKind::kCount) return std::nullopt;
+  return values[static_cast<size_t>(e.offset)];
+}
 
 thread_local DesignEvaluator::Stream* DesignEvaluator::stream_ = nullptr;
 
@@ -35,39 +49,63 @@ const char* ToString(EvaluationSource source) {
   return "?";
 }
 
-DesignEvaluator::DesignEvaluator(nlohmann::json design, std::string base_dir,
-                                 std::vector<std::string> variable_paths, EvaluationStore* store)
-    : design_(std::move(design)), base_dir_(std::move(base_dir)),
-      variable_paths_(std::move(variable_paths)), store_(store),
-      function_(MakeStudyTaskFunction(base_dir_, MonteCarloOptions{})) {
+DesignEvaluator::DesignEvaluator(std::shared_ptr<const StudyDesigns> designs, EvaluationStore* store)
+    : designs_(std::move(designs)), store_(store),
+      function_(MakeStudyTaskFunction(designs_, MonteCarloOptions{})),
+      fixed_values_(designs_->fixed_paths().size(), kNaN) {
   main_.owner = this;
+  SetGradient({});
 }
+
+DesignEvaluator::DesignEvaluator(nlohmann::json design, std::string base_dir,
+                                 std::vector<std::string> variable_paths, EvaluationStore* store,
+                                 std::vector<std::string> fixed_paths)
+    : DesignEvaluator(std::make_shared<const StudyDesigns>(std::move(design), std::move(base_dir),
+                                                           std::move(fixed_paths),
+                                                           std::move(variable_paths)),
+                      store) {}
 
 void DesignEvaluator::SetMetrics(std::vector<std::string> metric_names,
                                  std::vector<std::string> required) {
   metric_names_ = std::move(metric_names);
   required_ = std::move(required);
+  std::lock_guard lock(layouts_mutex_);
+  places_.clear();
 }
 
 void DesignEvaluator::SetGradient(std::vector<DesignParameter> parameters) {
   gradient_ = std::move(parameters);
+  // A record with gradients answers more than one without: they are different records. The
+  // study's designs and the gradient's parameters are named by a digest, the values follow.
+  std::string context = designs_->context() + "\ngradient";
+  for (const DesignParameter& p : gradient_) context += " " + PointerOf(p);
+  const XXH128_hash_t h = XXH3_128bits(context.data(), context.size());
+  key_prefix_.clear();
+  Append(key_prefix_, &h.low64, 1);
+  Append(key_prefix_, &h.high64, 1);
+  std::lock_guard lock(layouts_mutex_);
+  places_.clear();
 }
 
-std::string DesignEvaluator::KeyOf(const nlohmann::json& design) const {
-  // A record with gradients answers more than one without: they are different records.
-  return (gradient_.empty() ? "" : "gradient " + GradientKey(gradient_) + " ") +
-         CanonicalDesignText(design);
+DesignValues DesignEvaluator::ValuesOf(const std::vector<double>& values) const {
+  return {fixed_values_, values, gradient_};
 }
 
-Task DesignEvaluator::TaskOf(const nlohmann::json& design) const {
-  if (gradient_.empty()) return {study_task::kEvaluate, 1, design.dump(), design};
-  nlohmann::json input = {{"design", design}, {"gradient", nlohmann::json::array()}};
-  for (const DesignParameter& p : gradient_) input["gradient"].push_back(PointerOf(p));
-  return {study_task::kEvaluateGradient, 1, input.dump(), input};
+std::string DesignEvaluator::KeyOf(const DesignValues& design) const {
+  std::string key = key_prefix_;
+  Append(key, design.fixed.data(), design.fixed.size());
+  Append(key, design.values.data(), design.values.size());
+  return key;
 }
 
-void DesignEvaluator::SetFixed(std::vector<std::string> paths, std::vector<double> values) {
-  fixed_paths_ = std::move(paths);
+Task DesignEvaluator::TaskOf(const DesignValues& design) const {
+  return {study_task::kEvaluate, 1, EncodeDesignValues(design), {}};
+}
+
+void DesignEvaluator::SetFixed(std::vector<double> values) {
+  if (values.size() != designs_->fixed_paths().size()) {
+    throw std::invalid_argument("DesignEvaluator::SetFixed: one value per fixed path");
+  }
   fixed_values_ = std::move(values);
 }
 
@@ -77,52 +115,102 @@ nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values) cons
 
 nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values,
                                          const std::vector<double>& fixed_values) const {
-  return ApplyVariables(ApplyVariables(design_, fixed_paths_, fixed_values), variable_paths_,
-                        values);
+  return designs_->Document(fixed_values, values);
+}
+
+DesignOutcome DesignEvaluator::OutcomeOf(const std::string& key, const DesignValues& design,
+                                         bool ok, std::string reason, const std::string& output,
+                                         double wall_time) const {
+  DesignOutcome o;
+  o.key = key;
+  o.ok = ok;
+  o.reason = std::move(reason);
+  o.wall_time = wall_time;
+  if (!ok) return o;
+  std::optional<EvaluationValues> decoded = DecodeEvaluationValues(output);
+  if (decoded) {
+    std::lock_guard lock(layouts_mutex_);
+    auto it = layouts_.find(decoded->layout);
+    if (it == layouts_.end()) {
+      // The first outcome of a layout: the one the design's shape gives, if it is that one.
+      try {
+        std::shared_ptr<const OutputLayout> layout =
+            LayoutOf(ShapeOf(designs_->Read(design.fixed, design.values).design));
+        if (layout->id() == decoded->layout) it = layouts_.emplace(layout->id(), layout).first;
+      } catch (const InputError&) {
+      }
+    }
+    if (it != layouts_.end() && static_cast<int>(decoded->values.size()) == it->second->value_count()) {
+      o.layout = it->second;
+      o.values = std::move(decoded->values);
+      o.gradient = std::move(decoded->gradient);
+      return o;
+    }
+  }
+  o.ok = false;
+  o.reason = "evaluation error: the evaluation's outputs are not in the layout of this design";
+  return o;
+}
+
+const DesignEvaluator::MetricPlaces& DesignEvaluator::PlacesIn(
+    const std::shared_ptr<const OutputLayout>& layout) const {
+  std::lock_guard lock(layouts_mutex_);
+  auto [it, inserted] = places_.try_emplace(layout->id());
+  if (!inserted) return it->second;
+  MetricPlaces& p = it->second;
+  std::vector<int> differentiable_row(layout->entries().size(), -1);
+  for (size_t r = 0; r < layout->differentiable().size(); ++r) {
+    differentiable_row[static_cast<size_t>(layout->differentiable()[r])] = static_cast<int>(r);
+  }
+  for (const std::string& name : metric_names_) {
+    const std::optional<int> entry = layout->Find(name);
+    const OutputKind kind = entry ? layout->entries()[static_cast<size_t>(*entry)].declaration().kind
+                                  : OutputKind::kLabel;
+    const bool number = kind == OutputKind::kNumber || kind == OutputKind::kCount;
+    p.offset.push_back(number ? layout->entries()[static_cast<size_t>(*entry)].offset : -1);
+    p.gradient_row.push_back(number ? differentiable_row[static_cast<size_t>(*entry)] : -1);
+  }
+  for (const std::string& metric : required_) {
+    const auto at = std::find(metric_names_.begin(), metric_names_.end(), metric);
+    p.required.push_back(at == metric_names_.end() ? -1 : static_cast<int>(at - metric_names_.begin()));
+  }
+  return p;
 }
 
 // Delivers a batch's computed outcomes: stored (a transaction per 0.2 s of their computing,
 // and one when the batch ends) and handed to whoever waits for them.
 class DesignEvaluator::BatchSink final : public TaskSink {
  public:
-  BatchSink(DesignEvaluator& evaluator, const std::vector<std::string>& keys,
-            const std::vector<size_t>& task_design, const std::function<void(long)>& done,
-            long settled)
-      : evaluator_(evaluator), keys_(keys), task_design_(task_design), done_(done),
-        settled_(settled) {}
+  BatchSink(DesignEvaluator& evaluator, const std::vector<DesignValues>& designs,
+            const std::vector<std::string>& keys, const std::vector<size_t>& task_design,
+            const std::function<void(long)>& done, long settled)
+      : evaluator_(evaluator), designs_(designs), keys_(keys), task_design_(task_design),
+        done_(done), settled_(settled) {}
 
   void Deliver(size_t index, TaskOutcome outcome) override {
-    DesignOutcome o;
-    o.key = keys_[task_design_[index]];
-    o.ok = outcome.ok();
-    o.reason = std::move(outcome.reason);
-    o.wall_time = outcome.wall_time;
-    if (o.ok) {
-      if (auto* document = std::any_cast<nlohmann::json>(&outcome.local)) {
-        o.output = std::move(*document);
-      } else {
-        o.output = nlohmann::json::parse(outcome.output);
-      }
-    }
+    const size_t k = task_design_[index];
     if (evaluator_.store_) {
-      evaluator_.store_->Buffer(o.key, {o.ok, o.reason, o.ok ? outcome.output : std::string(),
-                                        o.wall_time});
-      buffered_seconds_ += std::max(o.wall_time, 0.0);
+      evaluator_.store_->Buffer(keys_[k], {outcome.ok(), outcome.reason,
+                                           outcome.ok() ? outcome.output : std::string(),
+                                           outcome.wall_time});
+      buffered_seconds_ += std::max(outcome.wall_time, 0.0);
     }
+    DesignOutcome o = evaluator_.OutcomeOf(keys_[k], designs_[k], outcome.ok(),
+                                           std::move(outcome.reason), outcome.output,
+                                           outcome.wall_time);
     ++evaluator_.computed_;
     {
       std::lock_guard lock(evaluator_.mutex_);
       evaluator_.computed_here_[static_cast<size_t>(evaluator_.DesignIdLocked(o.key))] = true;
     }
-    const std::string key = o.key;  // `o` is moved into the call
-    evaluator_.Complete(key, std::move(o));
+    evaluator_.Complete(keys_[k], std::move(o));
     if (done_) done_(++settled_);
   }
 
   // Commits once the outcomes buffered since the last commit took kCommitEvery of computing
-  // (and Settle once more when the batch ends): a commit per design was 7 % of a sweep's
-  // time, and Ctrl-C or kill -9 loses less than that much computing, which the next run
-  // repeats. A design that alone took longer is committed as it arrives.
+  // (and Settle once more when the batch ends): a transaction per design would cost more
+  // than many designs' computing, and Ctrl-C or kill -9 loses less than that much computing,
+  // which the next run repeats. A design that alone took longer is committed as it arrives.
   void Flush() override {
     if (!evaluator_.store_ || buffered_seconds_ < kCommitEvery) return;
     evaluator_.store_->Commit();
@@ -131,6 +219,7 @@ class DesignEvaluator::BatchSink final : public TaskSink {
 
  private:
   DesignEvaluator& evaluator_;
+  const std::vector<DesignValues>& designs_;
   const std::vector<std::string>& keys_;
   const std::vector<size_t>& task_design_;
   const std::function<void(long)>& done_;
@@ -149,7 +238,7 @@ void DesignEvaluator::Complete(const std::string& key, DesignOutcome outcome) {
   settled_.notify_all();
 }
 
-std::vector<DesignOutcome> DesignEvaluator::Settle(const std::vector<nlohmann::json>& designs,
+std::vector<DesignOutcome> DesignEvaluator::Settle(const std::vector<DesignValues>& designs,
                                                    const std::vector<std::string>& keys,
                                                    TaskExecutor& executor,
                                                    const std::function<void(long)>& done) {
@@ -181,17 +270,13 @@ std::vector<DesignOutcome> DesignEvaluator::Settle(const std::vector<nlohmann::j
         task_design.push_back(k);
         continue;
       }
-      DesignOutcome o;
-      o.ok = stored->ok;
-      o.reason = stored->reason;
-      o.output = o.ok ? nlohmann::json::parse(stored->output) : nlohmann::json();
-      o.wall_time = stored->wall_time;
+      DesignOutcome o = OutcomeOf(keys[k], designs[k], stored->ok, stored->reason,
+                                  stored->output, stored->wall_time);
       o.from_store = true;
-      o.key = keys[k];
       Complete(keys[k], std::move(o));
       if (done) done(++settled);
     }
-    BatchSink sink(*this, keys, task_design, done, settled);
+    BatchSink sink(*this, designs, keys, task_design, done, settled);
     if (!tasks.empty()) executor.Run(tasks, sink);
     if (store_) store_->Commit();
   } catch (...) {
@@ -243,7 +328,7 @@ std::vector<std::vector<long>> DesignEvaluator::ReservePositions(long count, lon
 }
 
 DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values) {
-  const nlohmann::json design = DesignAt(values);
+  const DesignValues design = ValuesOf(values);
   LocalTaskExecutor here(function_, 1);
   return Settle({design}, {KeyOf(design)}, here, nullptr).front();
 }
@@ -253,33 +338,27 @@ ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
   e.ok = outcome.ok;
   e.reason = outcome.reason;
   e.wall_time = outcome.wall_time;
-  e.metrics = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(metric_names_.size()),
-                                        std::numeric_limits<double>::quiet_NaN());
-  if (!outcome.ok) return e;
-  for (size_t i = 0; i < metric_names_.size(); ++i) {
-    if (auto v = ReadMetric(outcome.output, metric_names_[i])) e.metrics[i] = *v;
-  }
+  const Eigen::Index m = static_cast<Eigen::Index>(metric_names_.size());
+  e.metrics = Eigen::VectorXd::Constant(m, kNaN);
   if (!gradient_.empty()) {
-    const nlohmann::json* g = outcome.output.contains("gradient") ? &outcome.output["gradient"] : nullptr;
-    e.jacobian = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(metric_names_.size()),
-                                           static_cast<Eigen::Index>(gradient_.size()),
-                                           std::numeric_limits<double>::quiet_NaN());
-    for (size_t i = 0; g && i < metric_names_.size(); ++i) {
-      const auto row = g->find(metric_names_[i]);
-      if (row == g->end()) continue;
-      for (size_t k = 0; k < gradient_.size(); ++k) {
-        const auto v = row->find(PointerOf(gradient_[k]));
-        if (v != row->end() && v->is_number()) {
-          e.jacobian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = v->get<double>();
-        }
-      }
+    e.jacobian = Eigen::MatrixXd::Constant(m, static_cast<Eigen::Index>(gradient_.size()), kNaN);
+  }
+  if (!outcome.ok) return e;
+  const MetricPlaces& places = PlacesIn(outcome.layout);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const int offset = places.offset[static_cast<size_t>(i)];
+    if (offset >= 0) e.metrics[i] = outcome.values[static_cast<size_t>(offset)];
+    const int row = places.gradient_row[static_cast<size_t>(i)];
+    if (!gradient_.empty() && row >= 0 && row < outcome.gradient.rows() &&
+        outcome.gradient.cols() == e.jacobian.cols()) {
+      e.jacobian.row(i) = outcome.gradient.row(row);
     }
   }
-  for (const auto& metric : required_) {
-    const auto v = ReadMetric(outcome.output, metric);
-    if (!v || !std::isfinite(*v)) {
+  for (size_t k = 0; k < required_.size(); ++k) {
+    const int i = places.required[k];
+    if (i < 0 || !std::isfinite(e.metrics[i])) {
       e.ok = false;
-      e.reason = "metric " + metric + " is not a finite number in this design's output";
+      e.reason = "metric " + required_[k] + " is not a finite number in this design's output";
       break;
     }
   }
@@ -288,11 +367,10 @@ ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
 
 ProblemEvaluation DesignEvaluator::Evaluate(const std::vector<double>& values, long order) {
   std::vector<long> position = ReservePositions(1, order).front();
-  const nlohmann::json design = DesignAt(values);
+  const DesignValues design = ValuesOf(values);
   LocalTaskExecutor here(function_, 1);
   const DesignOutcome outcome =
-      Settle({design}, {KeyOf(design)}, executor_ ? *executor_ : here, nullptr)
-          .front();
+      Settle({design}, {KeyOf(design)}, executor_ ? *executor_ : here, nullptr).front();
   std::lock_guard lock(mutex_);
   RecordLocked(outcome, values, std::move(position));
   return Metrics(outcome);
@@ -305,12 +383,12 @@ std::vector<ProblemEvaluation> DesignEvaluator::EvaluateBatch(
       ReservePositions(static_cast<long>(points.size()), first_order);
   // Each distinct design is settled once, for the first point that names it.
   std::vector<size_t> first_of(points.size());
-  std::vector<nlohmann::json> designs;
+  std::vector<DesignValues> designs;
   std::vector<std::string> keys;
   {
     std::map<std::string, size_t> seen;
     for (size_t i = 0; i < points.size(); ++i) {
-      nlohmann::json design = DesignAt(points[i]);
+      DesignValues design = ValuesOf(points[i]);
       std::string key = KeyOf(design);
       const auto [it, inserted] = seen.emplace(key, keys.size());
       if (inserted) {

@@ -1,9 +1,11 @@
 #pragma once
-// Evaluates study designs: applies variable values to the design document by JSON Pointer,
-// serves the designs the evaluation store has, computes the others (on this process's
-// threads, or through a TaskExecutor over the ranks of an MPI job) and stores their
-// outcomes. Failures (invalid design, no stabilizing controller, linearization not
-// converged) are outcomes with a reason, never exceptions.
+// Evaluates study designs: a design is the study's base with values at its paths
+// (StudyDesigns); the evaluator serves the designs the evaluation store has, computes the
+// others (on this process's threads, or through a TaskExecutor over the ranks of an MPI job)
+// and stores their outcomes. Designs, tasks, outcomes and store records are values, not
+// documents: a metric is resolved to its place among an evaluation's outputs once per output
+// layout. Failures (invalid design, no stabilizing controller, linearization not converged)
+// are outcomes with a reason, never exceptions.
 //
 // Rows are recorded in an order that does not depend on where or when anything ran: a batch
 // in the order of its points, independent jobs (RunIndependent) as if they had run one after
@@ -22,21 +24,31 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "model/design_parameter.h"
 #include "base/task_executor.h"
+#include "model/design_parameter.h"
 #include "optimization/problem.h"
+#include "solver/output_table.h"
 #include "study/design_numbering.h"
 #include "study/evaluation_store.h"
+#include "study/study_designs.h"
+#include "study/study_tasks.h"
 
 namespace halfcar {
 
 struct DesignOutcome {
   bool ok = false;
   std::string reason;
-  nlohmann::json output;  // the evaluate output without its spec echo (null on failure)
+  // The evaluation's outputs (empty on failure): values in the layout's order, derivatives
+  // of its differentiable outputs along the gradient's parameters (with exact gradients).
+  std::shared_ptr<const OutputLayout> layout;
+  std::vector<double> values;
+  Eigen::MatrixXd gradient;
   double wall_time = 0;   // [s] of the computation (the original one if from the store)
   bool from_store = false;
-  std::string key;        // canonical design text
+  std::string key;        // the store key (bytes)
+
+  // The value at `pointer`, if the outputs have a number there.
+  std::optional<double> Value(std::string_view pointer) const;
 };
 
 // Where a recorded evaluation came from.
@@ -58,16 +70,22 @@ struct EvaluationRecord {
 
 class DesignEvaluator {
  public:
-  // `store` may be null (no resume). `required` metrics must be numbers in every successful
-  // output, else the evaluation fails (e.g. /performance_index of a passive design).
+  // `store` may be null (no resume).
+  DesignEvaluator(std::shared_ptr<const StudyDesigns> designs, EvaluationStore* store);
+  // The designs of `design` with values at `variable_paths` (and, set by SetFixed, at
+  // `fixed_paths`).
   DesignEvaluator(nlohmann::json design, std::string base_dir,
-                  std::vector<std::string> variable_paths, EvaluationStore* store);
+                  std::vector<std::string> variable_paths, EvaluationStore* store,
+                  std::vector<std::string> fixed_paths = {});
 
   // Computes through `executor` (running MakeStudyTaskFunction, study_tasks.h), which must
   // outlive the evaluations; null (the default): on this process, each batch on the
   // `threads` it is given and single evaluations in the calling thread.
   void SetExecutor(TaskExecutor* executor) { executor_ = executor; }
   TaskExecutor* executor() const { return executor_; }
+  // The metrics of every evaluation, by JSON Pointer into the evaluate output. `required`
+  // metrics must be finite numbers in every successful output, else the evaluation fails
+  // (e.g. /performance_index of a passive design). Not thread-safe.
   void SetMetrics(std::vector<std::string> metric_names, std::vector<std::string> required);
   // Exact derivatives of every output with respect to the variables (which must all name
   // continuous design fields, in this order): each evaluation then also carries its
@@ -75,8 +93,10 @@ class DesignEvaluator {
   // gradients are kept apart in the store. Not thread-safe.
   void SetGradient(std::vector<DesignParameter> parameters);
   bool gradient() const { return !gradient_.empty(); }
-  // Values applied before the variables (the for_each path); not thread-safe.
-  void SetFixed(std::vector<std::string> paths, std::vector<double> values);
+  // The values at the fixed (for_each) paths of the designs evaluated from now on; not
+  // thread-safe.
+  void SetFixed(std::vector<double> values);
+  const StudyDesigns& designs() const { return *designs_; }
 
   // The complete design document at these variable values.
   nlohmann::json DesignAt(const std::vector<double>& values) const;
@@ -104,8 +124,8 @@ class DesignEvaluator {
   ProblemEvaluation Metrics(const DesignOutcome& outcome) const;
 
   const std::vector<std::string>& metric_names() const { return metric_names_; }
-  const std::vector<std::string>& variable_paths() const { return variable_paths_; }
-  const std::vector<std::string>& fixed_paths() const { return fixed_paths_; }
+  const std::vector<std::string>& variable_paths() const { return designs_->variable_paths(); }
+  const std::vector<std::string>& fixed_paths() const { return designs_->fixed_paths(); }
   // The rows recorded and not yet taken, sorted by order.
   std::vector<EvaluationRecord> records() const;
   // The same, forgotten here: what a long sweep hands on (to evaluations.csv) chunk by chunk,
@@ -142,22 +162,38 @@ class DesignEvaluator {
   };
   class BatchSink;
 
-  // The store key of a design: its canonical text, prefixed with the gradient's parameters
-  // when exact gradients are on.
-  std::string KeyOf(const nlohmann::json& design) const;
-  // The task that computes it (with its gradient when exact gradients are on).
-  Task TaskOf(const nlohmann::json& design) const;
+  // Where each metric sits among the values of one output layout, and the row of its
+  // derivatives among the layout's differentiable outputs (-1: none).
+  struct MetricPlaces {
+    std::vector<int> offset, gradient_row;
+    std::vector<int> required;  // indices into the metrics
+  };
 
-  nlohmann::json design_;
-  std::string base_dir_;
-  std::vector<std::string> variable_paths_;
+  // The design at these values with the current fixed values and gradient.
+  DesignValues ValuesOf(const std::vector<double>& values) const;
+  // The store key of a design: the study's digest (its designs, the gradient's parameters),
+  // then the values' bytes.
+  std::string KeyOf(const DesignValues& design) const;
+  // The task that computes it (with its gradient when exact gradients are on).
+  Task TaskOf(const DesignValues& design) const;
+  // The outcome of a record (computed now or stored): decoded, its layout found; a record
+  // that does not decode is a failed outcome saying so.
+  DesignOutcome OutcomeOf(const std::string& key, const DesignValues& design, bool ok,
+                          std::string reason, const std::string& output, double wall_time) const;
+  const MetricPlaces& PlacesIn(const std::shared_ptr<const OutputLayout>& layout) const;
+
+  std::shared_ptr<const StudyDesigns> designs_;
   EvaluationStore* store_;
   TaskExecutor* executor_ = nullptr;
   TaskFunction function_;
   std::vector<std::string> metric_names_, required_;
   std::vector<DesignParameter> gradient_;
-  std::vector<std::string> fixed_paths_;
+  std::string key_prefix_;  // KeyOf's digest
   std::vector<double> fixed_values_;
+  // Layouts by id, and the metrics' places in each (filled on first use).
+  mutable std::mutex layouts_mutex_;
+  mutable std::map<std::uint64_t, std::shared_ptr<const OutputLayout>> layouts_;
+  mutable std::map<std::uint64_t, MetricPlaces> places_;
   mutable std::mutex mutex_;
   std::condition_variable settled_;
   std::vector<Row> rows_;
@@ -182,7 +218,7 @@ class DesignEvaluator {
   std::vector<std::vector<long>> ReservePositions(long count, long first_order);
   // The outcomes of `designs` (distinct `keys`), from the store, from a batch already
   // settling them or computed through `executor`.
-  std::vector<DesignOutcome> Settle(const std::vector<nlohmann::json>& designs,
+  std::vector<DesignOutcome> Settle(const std::vector<DesignValues>& designs,
                                     const std::vector<std::string>& keys, TaskExecutor& executor,
                                     const std::function<void(long)>& done);
   void Complete(const std::string& key, DesignOutcome outcome);

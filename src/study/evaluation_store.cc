@@ -9,6 +9,10 @@
 #include "base/errors.h"
 #include "base/version.h"
 
+// xxHash compiled into this file (no library to link or load).
+#define XXH_INLINE_ALL
+#include <xxhash.h>
+
 namespace halfcar {
 
 namespace {
@@ -37,34 +41,39 @@ void Exec(sqlite3* db, const char* sql, const std::string& file) {
   }
 }
 
-std::string Text(sqlite3_stmt* stmt, int column) {
-  const unsigned char* text = sqlite3_column_text(stmt, column);
-  return text ? reinterpret_cast<const char*>(text) : "";
+std::string Bytes(sqlite3_stmt* stmt, int column) {
+  const void* data = sqlite3_column_blob(stmt, column);
+  const int size = sqlite3_column_bytes(stmt, column);
+  return data ? std::string(static_cast<const char*>(data), static_cast<size_t>(size)) : "";
 }
 
 // Records are keyed by program version and design: a store written by another version of
 // halfcar (whose solver may give other numbers) is never reused, only recomputed.
-std::string Key(const std::string& design) { return std::string(kVersion) + "\n" + design; }
+std::string Key(std::string_view design) {
+  std::string key(kVersion);
+  key += '\n';
+  key += design;
+  return key;
+}
 
-// The layout this code writes (PRAGMA user_version): 2 added the checksum column.
-constexpr int kSchemaVersion = 2;
+// The layout this code writes (PRAGMA user_version): 2 added the checksum column, 3 made keys
+// and outputs bytes.
+constexpr int kSchemaVersion = 3;
 
-// FNV-1a over a record's fields: SQLite checks its pages' structure, not their content, so a
+// XXH3 over a record's fields: SQLite checks its pages' structure, not their content, so a
 // flipped byte inside a stored number would otherwise come back as a wrong result.
 std::int64_t Checksum(const std::string& key, const StoredEvaluation& e) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  const auto mix = [&](const void* data, size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < size; ++i) h = (h ^ bytes[i]) * 0x100000001b3ULL;
-  };
+  XXH3_state_t state;
+  XXH3_64bits_reset(&state);
   const std::uint64_t sizes[3] = {key.size(), e.reason.size(), e.output.size()};
-  mix(sizes, sizeof sizes);
-  mix(key.data(), key.size());
-  mix(e.reason.data(), e.reason.size());
-  mix(e.output.data(), e.output.size());
+  XXH3_64bits_update(&state, sizes, sizeof sizes);
+  XXH3_64bits_update(&state, key.data(), key.size());
+  XXH3_64bits_update(&state, e.reason.data(), e.reason.size());
+  XXH3_64bits_update(&state, e.output.data(), e.output.size());
   const unsigned char ok = e.ok ? 1 : 0;
-  mix(&ok, 1);
-  mix(&e.wall_time, sizeof e.wall_time);
+  XXH3_64bits_update(&state, &ok, 1);
+  XXH3_64bits_update(&state, &e.wall_time, sizeof e.wall_time);
+  const std::uint64_t h = XXH3_64bits_digest(&state);
   std::int64_t signed_h;
   std::memcpy(&signed_h, &h, sizeof h);
   return signed_h;
@@ -167,8 +176,8 @@ std::string EvaluationStore::Open() {
       Exec(db_, "DROP TABLE IF EXISTS evaluations", file_);
       Exec(db_,
            "CREATE TABLE evaluations ("
-           " design TEXT PRIMARY KEY, ok INTEGER NOT NULL, reason TEXT NOT NULL,"
-           " output TEXT NOT NULL, wall_time REAL NOT NULL, checksum INTEGER NOT NULL)",
+           " design BLOB PRIMARY KEY, ok INTEGER NOT NULL, reason TEXT NOT NULL,"
+           " output BLOB NOT NULL, wall_time REAL NOT NULL, checksum INTEGER NOT NULL)",
            file_);
       Exec(db_, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str(), file_);
     }
@@ -214,20 +223,20 @@ struct ResetOnExit {
 
 }  // namespace
 
-std::optional<StoredEvaluation> EvaluationStore::Find(const std::string& design) const {
+std::optional<StoredEvaluation> EvaluationStore::Find(std::string_view design) const {
   std::lock_guard lock(mutex_);
   sqlite3_stmt* s = PreparedLocked(
       find_, "SELECT ok, reason, output, wall_time, checksum FROM evaluations WHERE design = ?");
   const ResetOnExit reset{s};
   const std::string key = Key(design);
-  sqlite3_bind_text(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
+  sqlite3_bind_blob(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
   const int rc = sqlite3_step(s);
   if (rc == SQLITE_DONE) return std::nullopt;
   if (rc != SQLITE_ROW) throw InputError(file_ + ": evaluation store error: " + sqlite3_errmsg(db_));
   StoredEvaluation e;
   e.ok = sqlite3_column_int(s, 0) != 0;
-  e.reason = Text(s, 1);
-  e.output = Text(s, 2);
+  e.reason = Bytes(s, 1);
+  e.output = Bytes(s, 2);
   e.wall_time = sqlite3_column_double(s, 3);
   if (sqlite3_column_int64(s, 4) != Checksum(key, e)) {
     ++damaged_records_;  // recomputed, and overwritten when the new result is stored
@@ -236,13 +245,13 @@ std::optional<StoredEvaluation> EvaluationStore::Find(const std::string& design)
   return e;
 }
 
-void EvaluationStore::Put(const std::string& design, const StoredEvaluation& e) {
+void EvaluationStore::Put(std::string_view design, const StoredEvaluation& e) {
   std::lock_guard lock(mutex_);
   WriteLocked(design, e);
   CommitLocked();
 }
 
-void EvaluationStore::Buffer(const std::string& design, const StoredEvaluation& e) {
+void EvaluationStore::Buffer(std::string_view design, const StoredEvaluation& e) {
   std::lock_guard lock(mutex_);
   WriteLocked(design, e);
 }
@@ -252,7 +261,7 @@ void EvaluationStore::Commit() {
   CommitLocked();
 }
 
-void EvaluationStore::WriteLocked(const std::string& design, const StoredEvaluation& e) {
+void EvaluationStore::WriteLocked(std::string_view design, const StoredEvaluation& e) {
   if (!open_transaction_) {
     Exec(db_, "BEGIN", file_);
     open_transaction_ = true;
@@ -263,10 +272,10 @@ void EvaluationStore::WriteLocked(const std::string& design, const StoredEvaluat
       " VALUES (?, ?, ?, ?, ?, ?)");
   const ResetOnExit reset{s};
   const std::string key = Key(design);
-  sqlite3_bind_text(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
+  sqlite3_bind_blob(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
   sqlite3_bind_int(s, 2, e.ok ? 1 : 0);
   sqlite3_bind_text(s, 3, e.reason.data(), static_cast<int>(e.reason.size()), SQLITE_STATIC);
-  sqlite3_bind_text(s, 4, e.output.data(), static_cast<int>(e.output.size()), SQLITE_STATIC);
+  sqlite3_bind_blob(s, 4, e.output.data(), static_cast<int>(e.output.size()), SQLITE_STATIC);
   sqlite3_bind_double(s, 5, e.wall_time);
   sqlite3_bind_int64(s, 6, Checksum(key, e));
   if (sqlite3_step(s) != SQLITE_DONE) {

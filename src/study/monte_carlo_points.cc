@@ -90,7 +90,8 @@ MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& sto
   }
   std::vector<TaskOutcome> failures(keys.size());
   PointSink sink(out, store, keys, task_point, failures, report, settled);
-  LocalTaskExecutor here(MakeStudyTaskFunction(spec.base_dir, spec.monte_carlo_options),
+  LocalTaskExecutor here(MakeStudyTaskFunction(std::make_shared<const StudyDesigns>(StudyDesigns::Of(spec)),
+                                               spec.monte_carlo_options),
                          spec.monte_carlo_options.threads);
   if (!tasks.empty()) (executor ? *executor : here).Run(tasks, sink);
   // As if the points had run in order: the first failure stops the study.

@@ -19,7 +19,7 @@ OptimizeStudyResult RunOptimizeStudy(const StudySpec& spec, const StudyProblem& 
   r.for_each_values = each.values;
   Eigen::VectorXd start;
   for (double value : each.values) {
-    evaluator.SetFixed({each.path}, {value});
+    evaluator.SetFixed({value});
     Progress report("optimize " + each.path + " = " + FormatNumber(value),
                     options.max_evaluations, progress);
     OptimizationResult run = Optimize(problem.problem, options, start, report.OptimizerCallback());

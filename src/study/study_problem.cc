@@ -15,9 +15,9 @@ namespace halfcar {
 
 namespace {
 
-// The evaluate output of the first design resolves every metric the study names.
-nlohmann::json CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
-                            const std::vector<double>& first) {
+// The outputs of the first design resolve every metric the study names.
+DesignOutcome CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
+                           const std::vector<double>& first) {
   const DesignOutcome probe = evaluator.EvaluateDesign(first);
   if (!probe.ok) {
     throw SolverError("the study's first design cannot be evaluated, so its metrics cannot be "
@@ -27,7 +27,7 @@ nlohmann::json CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
       "a JSON Pointer to a number in the evaluate output (e.g. /rms/body/heave_acceleration, "
       "/rms/front/tyre_deflection, /performance_index)";
   auto check = [&](const std::string& path, const std::string& metric) {
-    if (!ReadMetric(probe.output, metric)) Fail(path, metric, expected);
+    if (!probe.Value(metric)) Fail(path, metric, expected);
   };
   for (size_t i = 0; i < spec.objectives.size(); ++i) {
     check("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric);
@@ -42,7 +42,7 @@ nlohmann::json CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
     check("/study/monte_carlo/figures/" + std::to_string(i) + "/y",
           spec.monte_carlo->figures[i].y);
   }
-  return probe.output;
+  return probe;
 }
 
 std::vector<double> ToStd(const Eigen::VectorXd& x) { return {x.data(), x.data() + x.size()}; }
@@ -65,9 +65,10 @@ std::vector<DesignParameter> GradientParameters(const StudySpec& spec) {
     }
     parameters.push_back(*p);
   }
-  const std::vector<std::string> outputs = DifferentiableOutputs(Controlled(spec));
   auto check = [&](const std::string& path, const std::string& metric) {
-    if (std::find(outputs.begin(), outputs.end(), metric) == outputs.end()) {
+    const std::optional<OutputMatch> output = MatchOutput(metric);
+    if (!output || !output->declaration->differentiable ||
+        (output->declaration->controlled_only && !Controlled(spec))) {
       Fail(path, metric,
            "a metric with an exact derivative: the unweighted rms of the axles and of the body "
            "at the centre of gravity, /performance_index or /linearization/<axle>/C_eq, K_eq" +
@@ -113,10 +114,13 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
   StudyProblem s;
   const bool exact = UsesExactGradient(spec);
   if (exact) evaluator.SetGradient(GradientParameters(spec));
-  s.first_output = CheckMetrics(spec, evaluator, FirstDesignValues(spec));
-  // /road echoes the design's own road (the resolved roughness and the speed): an input the
-  // variables and for_each columns already hold, not a response.
-  s.metrics = NumericLeaves(s.first_output, {"/spec", "/version", "/gradient", "/road"});
+  const DesignOutcome first = CheckMetrics(spec, evaluator, FirstDesignValues(spec));
+  // Every number of the evaluate document, in its order. /road echoes the design's own road
+  // (the resolved roughness and the speed): an input the variables and for_each columns
+  // already hold, not a response.
+  nlohmann::json document = nlohmann::json::object();
+  WriteOutputs(*first.layout, first.values, document);
+  s.metrics = NumericLeaves(document, {"/road"});
   std::vector<std::string> required;
   for (const auto& o : spec.objectives) required.push_back(o.metric);
   for (const auto& k : spec.constraints) required.push_back(k.metric);

@@ -15,7 +15,6 @@ namespace halfcar {
 struct StudyProblem {
   Problem problem;                   // evaluate and evaluate_batch record every design
   std::vector<std::string> metrics;  // every number of the evaluate output, by JSON Pointer
-  nlohmann::json first_output;       // the evaluate output of the study's first design
 
   // Index of `metric` in `metrics` (and in ProblemEvaluation::metrics).
   int MetricIndex(const std::string& metric) const;

@@ -35,7 +35,8 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
-    throw InputError("--out: " + dir.string() + " cannot be created as a directory (" + ec.message() + ")");
+    throw InputError("the output directory " + dir.string() + " cannot be created (" +
+                     ec.message() + ")");
   }
   const OutputDirectoryLock lock(dir.string());
   EvaluationStore store((dir / "evaluations.sqlite").string());
@@ -46,11 +47,9 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   const long stored_before = store.Count();
   const int threads = options.threads > 0 ? options.threads : spec.threads;
 
-  std::vector<std::string> paths;
-  for (const auto& v : spec.variables) paths.push_back(v.path);
-  DesignEvaluator evaluator(spec.design, spec.base_dir, paths, &store);
+  DesignEvaluator evaluator(std::make_shared<const StudyDesigns>(StudyDesigns::Of(spec)), &store);
   evaluator.SetExecutor(options.executor);
-  if (spec.for_each) evaluator.SetFixed({spec.for_each->path}, {spec.for_each->values.front()});
+  if (spec.for_each) evaluator.SetFixed({spec.for_each->values.front()});
   const StudyProblem problem = MakeStudyProblem(spec, evaluator, threads);
 
   StudyWriter writer(spec, problem, evaluator, dir, options.plots, options.plot_format);

@@ -1,58 +1,74 @@
 #include "study/study_tasks.h"
 
 #include <chrono>
+#include <cstring>
 #include <optional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "base/errors.h"
-#include "report/evaluation_report.h"
 #include "report/simulation_report.h"
 #include "simulation/design_simulation.h"
-#include "solver/sensitivity.h"
-#include "spec/design_pointer.h"
+#include "solver/design_evaluation.h"
 #include "spec/design_spec.h"
 
 namespace halfcar {
 
 namespace {
 
-const nlohmann::json& DesignOf(const Task& task, nlohmann::json& parsed) {
-  if (const auto* local = std::any_cast<nlohmann::json>(&task.local)) return *local;
-  parsed = nlohmann::json::parse(task.input);
-  return parsed;
-}
-
-// The parameters of a kEvaluateGradient task.
-std::vector<DesignParameter> GradientOf(const nlohmann::json& pointers) {
-  std::vector<DesignParameter> parameters;
-  for (const nlohmann::json& pointer : pointers) {
-    const std::optional<DesignParameter> p = DesignParameterAt(pointer.get<std::string>());
-    if (!p) throw InputError(pointer.get<std::string>() + " is not a continuous design field");
-    parameters.push_back(*p);
+// Little helpers for the binary records: counts as uint32, doubles and ids as in memory.
+class Writer {
+ public:
+  explicit Writer(size_t bytes) { out_.reserve(bytes); }
+  template <typename T>
+  void Put(const T& v) {
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
-  return parameters;
-}
+  void Put(const double* v, size_t n) {
+    out_.append(reinterpret_cast<const char*>(v), n * sizeof(double));
+  }
+  std::string Take() { return std::move(out_); }
 
-// `gradient` null: no derivatives; else the pointers of the fields to differentiate along.
-TaskOutcome Evaluate(const std::string& base_dir, const nlohmann::json& design,
-                     const nlohmann::json* gradient) {
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
+  template <typename T>
+  bool Get(T& v) {
+    if (bytes_.size() < sizeof v) return false;
+    std::memcpy(&v, bytes_.data(), sizeof v);
+    bytes_.remove_prefix(sizeof v);
+    return true;
+  }
+  bool Get(double* v, size_t n) {
+    if (n > bytes_.size() / sizeof(double)) return false;
+    if (n > 0) std::memcpy(v, bytes_.data(), n * sizeof(double));
+    bytes_.remove_prefix(n * sizeof(double));
+    return true;
+  }
+  bool done() const { return bytes_.empty(); }
+
+ private:
+  std::string_view bytes_;
+};
+
+constexpr std::uint32_t kDesignMagic = 0x31564448;      // "HDV1"
+constexpr std::uint32_t kEvaluationMagic = 0x31564548;  // "HEV1"
+
+// `gradient` empty: no derivatives.
+TaskOutcome Evaluate(const StudyDesigns& designs, const Task& task) {
   TaskOutcome o;
   const auto start = std::chrono::steady_clock::now();
   try {
-    const DesignSpec d = ParseDesignSpec(design, base_dir);
-    const EquivalentLinearSolution e = SolveEquivalentLinearization(d.design, d.linearization);
-    nlohmann::json output;
-    if (gradient) {
-      const DesignSensitivity s = ComputeDesignSensitivity(d.design, e, GradientOf(*gradient));
-      output = EvaluationToJson(d.design, d.linearization, e, nullptr, &s);
-    } else {
-      output = EvaluationToJson(d.design, d.linearization, e, nullptr);
-    }
-    output.erase("spec");
-    o.output = output.dump();
-    o.local = std::move(output);
+    const std::optional<DesignValues> in = DecodeDesignValues(task.input);
+    if (!in) throw std::invalid_argument("a design task whose input is not a design's values");
+    const DesignSpec d = designs.Read(in->fixed, in->values);
+    const DesignEvaluation e = EvaluateDesign(d.design, d.linearization, in->gradient);
+    o.output = EncodeEvaluationValues({e.layout->id(), e.values, e.gradient});
   } catch (const InputError& e) {
     o.failure = TaskFailure::kInput;
     o.reason = std::string("invalid design: ") + e.what();
@@ -69,20 +85,17 @@ TaskOutcome Evaluate(const std::string& base_dir, const nlohmann::json& design,
 
 // On at most `threads` threads (what the executor gives the task; the realizations' numbers do
 // not depend on it).
-TaskOutcome Simulate(const std::string& base_dir, MonteCarloOptions options,
-                     const nlohmann::json& design_json, int threads) {
+TaskOutcome Simulate(const std::string& base_dir, MonteCarloOptions options, const Task& task,
+                     int threads) {
   if (threads > 0 && (options.threads <= 0 || options.threads > threads)) options.threads = threads;
   TaskOutcome o;
   try {
-    const DesignSpec design = ParseDesignSpec(design_json, base_dir);
+    nlohmann::json parsed;
+    const auto* local = std::any_cast<nlohmann::json>(&task.local);
+    if (!local) parsed = nlohmann::json::parse(task.input);
+    const DesignSpec design = ParseDesignSpec(local ? *local : parsed, base_dir);
     const DesignSimulation s = SimulateDesign(design.design, design.linearization, options);
-    const RmsStatistics& statistics = s.monte_carlo.statistics;
-    nlohmann::json result = {{"rms", OutputTreeToJson(statistics.rms)},
-                             {"rms_stderr", OutputTreeToJson(statistics.standard_error)},
-                             {"equivalent_linear", RmsToJson(s.linear.response)},
-                             {"band_limited_linear", RmsToJson(s.band_limited)},
-                             {"realizations", statistics.realizations},
-                             {"wall_time", s.monte_carlo.wall_time}};
+    nlohmann::json result = MonteCarloPointToJson(design.design, s);
     o.output = result.dump();
     o.wall_time = s.monte_carlo.wall_time;
     o.local = std::move(result);
@@ -98,15 +111,82 @@ TaskOutcome Simulate(const std::string& base_dir, MonteCarloOptions options,
 
 }  // namespace
 
-TaskFunction MakeStudyTaskFunction(std::string base_dir, MonteCarloOptions monte_carlo) {
-  return [base_dir = std::move(base_dir), monte_carlo](const Task& task, int threads) {
-    nlohmann::json parsed;
-    const nlohmann::json& design = DesignOf(task, parsed);
-    if (task.kind == study_task::kSimulate) return Simulate(base_dir, monte_carlo, design, threads);
-    if (task.kind == study_task::kEvaluateGradient) {
-      return Evaluate(base_dir, design.at("design"), &design.at("gradient"));
+std::string EncodeDesignValues(const DesignValues& d) {
+  Writer w(16 + 8 * (d.fixed.size() + d.values.size()) + 2 * d.gradient.size());
+  w.Put(kDesignMagic);
+  w.Put(static_cast<std::uint32_t>(d.fixed.size()));
+  w.Put(static_cast<std::uint32_t>(d.values.size()));
+  w.Put(static_cast<std::uint32_t>(d.gradient.size()));
+  w.Put(d.fixed.data(), d.fixed.size());
+  w.Put(d.values.data(), d.values.size());
+  for (const DesignParameter& p : d.gradient) {
+    w.Put(static_cast<std::uint8_t>(p.field));
+    w.Put(static_cast<std::uint8_t>(p.axle));
+  }
+  return w.Take();
+}
+
+std::optional<DesignValues> DecodeDesignValues(std::string_view bytes) {
+  Reader r(bytes);
+  std::uint32_t magic = 0, fixed = 0, values = 0, parameters = 0;
+  if (!r.Get(magic) || magic != kDesignMagic || !r.Get(fixed) || !r.Get(values) ||
+      !r.Get(parameters) || fixed + static_cast<std::uint64_t>(values) > bytes.size()) {
+    return std::nullopt;
+  }
+  DesignValues d;
+  d.fixed.resize(fixed);
+  d.values.resize(values);
+  if (!r.Get(d.fixed.data(), fixed) || !r.Get(d.values.data(), values)) return std::nullopt;
+  for (std::uint32_t k = 0; k < parameters; ++k) {
+    std::uint8_t field = 0, axle = 0;
+    if (!r.Get(field) || !r.Get(axle) || field > static_cast<std::uint8_t>(DesignField::kWeightControlForce) ||
+        axle > 1) {
+      return std::nullopt;
     }
-    return Evaluate(base_dir, design, nullptr);
+    d.gradient.push_back({static_cast<DesignField>(field), axle});
+  }
+  if (!r.done()) return std::nullopt;
+  return d;
+}
+
+std::string EncodeEvaluationValues(const EvaluationValues& e) {
+  const size_t g = static_cast<size_t>(e.gradient.size());
+  Writer w(28 + 8 * (e.values.size() + g));
+  w.Put(kEvaluationMagic);
+  w.Put(e.layout);
+  w.Put(static_cast<std::uint32_t>(e.values.size()));
+  w.Put(static_cast<std::uint32_t>(e.gradient.rows()));
+  w.Put(static_cast<std::uint32_t>(e.gradient.cols()));
+  w.Put(e.values.data(), e.values.size());
+  w.Put(e.gradient.data(), g);
+  return w.Take();
+}
+
+std::optional<EvaluationValues> DecodeEvaluationValues(std::string_view bytes) {
+  Reader r(bytes);
+  std::uint32_t magic = 0, values = 0, rows = 0, columns = 0;
+  EvaluationValues e;
+  if (!r.Get(magic) || magic != kEvaluationMagic || !r.Get(e.layout) || !r.Get(values) ||
+      !r.Get(rows) || !r.Get(columns) ||
+      values + static_cast<std::uint64_t>(rows) * columns > bytes.size()) {
+    return std::nullopt;
+  }
+  e.values.resize(values);
+  e.gradient.resize(rows, columns);
+  if (!r.Get(e.values.data(), values) ||
+      !r.Get(e.gradient.data(), static_cast<size_t>(e.gradient.size())) || !r.done()) {
+    return std::nullopt;
+  }
+  return e;
+}
+
+TaskFunction MakeStudyTaskFunction(std::shared_ptr<const StudyDesigns> designs,
+                                   MonteCarloOptions monte_carlo) {
+  return [designs = std::move(designs), monte_carlo](const Task& task, int threads) {
+    if (task.kind == study_task::kSimulate) {
+      return Simulate(designs->base_dir(), monte_carlo, task, threads);
+    }
+    return Evaluate(*designs, task);
   };
 }
 

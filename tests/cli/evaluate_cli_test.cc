@@ -1,5 +1,6 @@
 // `halfcar evaluate` end to end: output document, and one test per class of bad input
 // (exit code 2, one line naming the JSON path, the value and what is allowed, no output file).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -37,11 +38,53 @@ TEST(EvaluateCli, WritesTheDocumentedKeysAndEchoesSpecAndVersion) {
   EXPECT_GT(doc["rms"]["body"]["heave_acceleration"].get<double>(), 0.0);
   EXPECT_GT(doc["rms"]["body"]["pitch_acceleration"].get<double>(), 0.0);
   EXPECT_GT(doc["performance_index"].get<double>(), 0.0);
-  EXPECT_TRUE(doc["linearization"]["converged"].get<bool>());
   EXPECT_GT(doc["linearization"]["iterations"].get<int>(), 0);
   EXPECT_LT(doc["linearization"]["front"]["K_eq"].get<double>(), 0.0);
   EXPECT_EQ(doc["spec"], SeedSpec());
   EXPECT_FALSE(doc["version"].get<std::string>().empty());
+
+  // Every output `halfcar outputs` lists for evaluate is in the document (the seed vehicle
+  // has no points and no rattle spaces: <axle> is front and rear, <place> cg), and every
+  // number in it has its unit under the same pointer.
+  const auto listed = RunHalfcar("outputs --format json");
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  int checked = 0;
+  for (const json& row : json::parse(listed.out)) {
+    const std::string name = row["name"];
+    const auto commands = row["commands"].get<std::vector<std::string>>();
+    if (std::find(commands.begin(), commands.end(), "evaluate") == commands.end() ||
+        name.find("<point>") != std::string::npos || name.find("/working_space/") == 0) {
+      continue;
+    }
+    std::vector<std::string> pointers;
+    for (const char* instance : {"front", "rear", "cg"}) {
+      std::string p = name;
+      for (const char* placeholder : {"<axle>", "<place>"}) {
+        if (const size_t at = p.find(placeholder); at != std::string::npos) {
+          if ((std::string(placeholder) == "<axle>") == (std::string(instance) == "cg")) continue;
+          p.replace(at, std::string(placeholder).size(), instance);
+        }
+      }
+      if (p.find('<') == std::string::npos &&
+          std::find(pointers.begin(), pointers.end(), p) == pointers.end()) {
+        pointers.push_back(p);
+      }
+    }
+    for (const std::string& p : pointers) {
+      SCOPED_TRACE(p);
+      ASSERT_TRUE(doc.contains(json::json_pointer(p)));
+      ++checked;
+      const json& value = doc.at(json::json_pointer(p));
+      if (row["kind"] == "label") {
+        const auto labels = row["labels"].get<std::vector<std::string>>();
+        EXPECT_NE(std::find(labels.begin(), labels.end(), value.get<std::string>()), labels.end());
+      } else if (row["kind"] != "matrix") {
+        EXPECT_TRUE(value.is_number());
+        EXPECT_EQ(doc["units"][p], row["unit"]);
+      }
+    }
+  }
+  EXPECT_GE(checked, 50);  // 53 outputs of 32 rows
 }
 
 TEST(EvaluateCli, PassiveLawNeedsNoWeightsAndOmitsPerformanceIndex) {

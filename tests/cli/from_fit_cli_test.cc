@@ -90,6 +90,11 @@ void ExpectSameRms(const json& actual, const json& expected) {
   }
 }
 
+// The rms tree the library gives for `design`.
+json RmsOf(const Design& design) {
+  return EvaluationToJson(EvaluateDesign(design, {}), nullptr)["rms"];
+}
+
 TEST_F(FromFitCli, FitRecoversTheSpringTheExampleLoopsWereMadeWith) {
   // docs/fitting.md: the loops come from stiffness 20000, alpha 0.6, damping 800, A 1,
   // beta 700, gamma 2100, n 1.5 with 1 % force noise; A is the gauge.
@@ -108,10 +113,9 @@ TEST_F(FromFitCli, EvaluateLinearizesTheFittedSprings) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = ReadJsonFile(out);
   EXPECT_EQ(doc["spec"], spec);  // the spec as written: from_fit, not the resolved numbers
-  EXPECT_TRUE(doc["linearization"]["converged"].get<bool>());
 
   const EquivalentLinearSolution direct = SolveEquivalentLinearization(FittedDesign());
-  ExpectSameRms(doc["rms"], RmsToJson(direct.response));
+  ExpectSameRms(doc["rms"], RmsOf(FittedDesign()));
   EXPECT_EQ(doc["linearization"]["front"]["C_eq"].get<double>(), direct.front.C);
   EXPECT_EQ(doc["linearization"]["front"]["K_eq"].get<double>(), direct.front.K);
   EXPECT_EQ(doc["linearization"]["rear"]["C_eq"].get<double>(), direct.rear.C);
@@ -136,7 +140,7 @@ TEST_F(FromFitCli, DampingNextToFromFitOverridesTheFittedOne) {
   Design design = FittedDesign();
   ASSERT_NE(design.vehicle.front.damping, 1500.0);  // else the override would prove nothing
   design.vehicle.front.damping = 1500;
-  ExpectSameRms(doc["rms"], RmsToJson(SolveEquivalentLinearization(design).response));
+  ExpectSameRms(doc["rms"], RmsOf(design));
   // Only the front damper changed: the rear still has the fitted one, and the response moved.
   const EquivalentLinearSolution fitted = SolveEquivalentLinearization(FittedDesign());
   EXPECT_NE(doc["rms"]["front"]["suspension_stroke"].get<double>(),
@@ -157,9 +161,9 @@ TEST_F(FromFitCli, SimulateReportsRmsWithStandardErrorsForTheFittedDesign) {
 
   // The equivalent-linear reference is the fitted design's, exactly what evaluate gives.
   const EquivalentLinearSolution direct = SolveEquivalentLinearization(FittedDesign());
-  ExpectSameRms(doc["equivalent_linear"]["rms"], RmsToJson(direct.response));
+  ExpectSameRms(doc["equivalent_linear"]["rms"], RmsOf(FittedDesign()));
 
-  const json linear = RmsToJson(direct.response);
+  const json linear = RmsOf(FittedDesign());
   for (const char* group : {"front", "rear", "body"}) {
     for (auto it = linear[group].begin(); it != linear[group].end(); ++it) {
       SCOPED_TRACE(std::string(group) + "/" + it.key());

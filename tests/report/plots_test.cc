@@ -48,7 +48,13 @@ TEST(MetricLabel, NamesTheQuantityAndItsUnit) {
   EXPECT_EQ(MetricLabel("/rms/points/rear_seat/vertical_acceleration_weighted"),
             "ISO 2631-1 Wk-weighted rms vertical acceleration at rear_seat [m/s²]");
   // Anything else keeps its pointer: never a wrong label.
-  EXPECT_EQ(MetricLabel("/controller/spectral_abscissa"), "/controller/spectral_abscissa");
+  EXPECT_EQ(MetricLabel("/controller/spectral_abscissa"), "spectral abscissa [1/s]");
+  EXPECT_EQ(MetricLabel("/health/driver/vibration_dose_value"),
+            "vibration dose value at driver [m/s^1.75]");
+  EXPECT_EQ(MetricLabel("/comfort/cg/reaction"),
+            "ISO 2631-1 comfort reaction at the centre of gravity");
+  EXPECT_EQ(MetricLabel("/rms/middle/tyre_deflection"), "/rms/middle/tyre_deflection");
+  EXPECT_EQ(MetricLabel("/no/such/output"), "/no/such/output");
   EXPECT_EQ(MetricLabel("/comfort/a/b/total_value"), "/comfort/a/b/total_value");
   // A figure's y_scale goes into the unit: an SI prefix where one fits, else the factor.
   EXPECT_EQ(MetricLabel("/rms/front/suspension_stroke", 1000), "rms front suspension stroke [mm]");
@@ -67,7 +73,8 @@ TEST(MetricLabel, NamesTheQuantityAndItsUnit) {
   EXPECT_EQ(MetricLabel("/rms/front/suspension_stroke", 3), "rms front suspension stroke [m] x 3");
   EXPECT_EQ(MetricLabel("/rms/front/suspension_stroke", 1e4),
             "rms front suspension stroke [1e-04 m]");
-  EXPECT_EQ(MetricLabel("/controller/spectral_abscissa", 2), "2 x /controller/spectral_abscissa");
+  EXPECT_EQ(MetricLabel("/controller/spectral_abscissa", 2), "spectral abscissa [0.5 1/s]");
+  EXPECT_EQ(MetricLabel("/no/such/output", 2), "2 x /no/such/output");
   EXPECT_EQ(VariableLabel("/vehicle/front/damping"), "front damping [N s/m]");
   EXPECT_EQ(VariableLabel("/control/preview_distance"), "preview distance [m]");
   EXPECT_EQ(VariableLabel("/no/such/field"), "/no/such/field");

@@ -1,3 +1,5 @@
 halfcar_add_test(statistical_linearization_test)
 halfcar_add_test(sensitivity_test)
 halfcar_add_test(design_campaign_test)
+halfcar_add_test(output_table_test)
+halfcar_add_test(design_evaluation_test)

@@ -214,12 +214,15 @@ TEST(DesignEvaluator, ParallelEvaluationEqualsSerial) {
   }
 }
 
-// Computes a batch the way another rank would: from the task text alone (no parsed
-// document), in reverse order, delivering in groups.
+// Computes a batch the way another rank would: from the task's bytes alone, with a function
+// of its own built from the same study, in reverse order, delivering in groups.
 class FromTextExecutor final : public TaskExecutor {
  public:
   void Run(const std::vector<Task>& tasks, TaskSink& sink) override {
-    const TaskFunction function = MakeStudyTaskFunction("", MonteCarloOptions{});
+    const TaskFunction function = MakeStudyTaskFunction(
+        std::make_shared<const StudyDesigns>(testing::SeedSpec(), "", std::vector<std::string>{},
+                                             std::vector<std::string>{"/control/preview_distance"}),
+        MonteCarloOptions{});
     for (size_t k = tasks.size(); k-- > 0;) {
       Task copy = tasks[k];
       copy.local.reset();

@@ -171,8 +171,8 @@ TEST(EvaluationStore, ARecordWhoseContentChangedIsNotReturned) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(db,
-                           "UPDATE evaluations SET output = replace(output, '0.002', '0.003') "
-                           "WHERE design LIKE '%design 2'",
+                           "UPDATE evaluations SET output = CAST(replace(CAST(output AS TEXT), "
+                           "'0.002', '0.003') AS BLOB) WHERE CAST(design AS TEXT) LIKE '%design 2'",
                            nullptr, nullptr, nullptr),
               SQLITE_OK);
     EXPECT_EQ(sqlite3_changes(db), 1);

@@ -1,0 +1,92 @@
+#include "study/study_designs.h"
+
+#include <cmath>
+
+#include "spec/design_pointer.h"
+#include "spec/json_pointer.h"
+
+namespace halfcar {
+
+namespace {
+
+bool IsBoucWenSum(DesignField f) { return f == DesignField::kBoucWenBeta || f == DesignField::kBoucWenGamma; }
+
+// The rules ReadDesignSpec states between fields, for the fields a study can set: beta +
+// gamma >= 0 of each law, and every body point within a wheelbase beyond either axle.
+bool KeepsRules(const Design& d, bool laws, bool points) {
+  if (laws) {
+    for (const AxleParameters* a : {&d.vehicle.front, &d.vehicle.rear}) {
+      if (a->bouc_wen.beta + a->bouc_wen.gamma < 0) return false;
+    }
+  }
+  if (points) {
+    const double a = d.vehicle.front.cg_distance, b = d.vehicle.rear.cg_distance, L = a + b;
+    for (const BodyPoint& p : d.vehicle.points) {
+      if (!NumberRule::Closed(-(b + L), a + L).Admits(p.x)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
+                           std::vector<std::string> fixed_paths,
+                           std::vector<std::string> variable_paths)
+    : base_(std::move(base)), base_dir_(std::move(base_dir)),
+      fixed_paths_(std::move(fixed_paths)), variable_paths_(std::move(variable_paths)) {
+  context_ = CanonicalDesignText(base_);
+  for (const auto* paths : {&fixed_paths_, &variable_paths_}) {
+    context_ += "\n";
+    for (const std::string& p : *paths) context_ += p + "\n";
+  }
+  // Field by field only where every path names a continuous field and the base reads as it
+  // is (a base whose variables fill missing fields is read from each document).
+  const bool has_class = base_.contains("road") && base_["road"].is_object() &&
+                         base_["road"].contains("iso8608_class");
+  for (const auto* paths : {&fixed_paths_, &variable_paths_}) {
+    for (const std::string& path : *paths) {
+      const std::optional<DesignParameter> p = DesignParameterAt(path);
+      // A roughness beside a class is an error the reader states.
+      if (!p || (has_class && p->field == DesignField::kRoughness)) return;
+      fields_.push_back(*p);
+    }
+  }
+  try {
+    read_base_ = ParseDesignSpec(base_, base_dir_);
+  } catch (const InputError&) {
+    fields_.clear();
+  }
+}
+
+StudyDesigns StudyDesigns::Of(const StudySpec& spec) {
+  std::vector<std::string> fixed, variables;
+  if (spec.for_each) fixed.push_back(spec.for_each->path);
+  for (const StudyVariable& v : spec.variables) variables.push_back(v.path);
+  return StudyDesigns(spec.design, spec.base_dir, std::move(fixed), std::move(variables));
+}
+
+nlohmann::json StudyDesigns::Document(const std::vector<double>& fixed,
+                                      const std::vector<double>& values) const {
+  return ApplyVariables(ApplyVariables(base_, fixed_paths_, fixed), variable_paths_, values);
+}
+
+DesignSpec StudyDesigns::Read(const std::vector<double>& fixed,
+                              const std::vector<double>& values) const {
+  if (read_base_ && fixed.size() == fixed_paths_.size() && values.size() == variable_paths_.size()) {
+    DesignSpec d = *read_base_;
+    bool in_range = true, laws = false, points = false;
+    for (size_t i = 0; i < fields_.size() && in_range; ++i) {
+      const double v = i < fixed.size() ? fixed[i] : values[i - fixed.size()];
+      const DesignField field = fields_[i].field;
+      in_range = RangeOf(field).Admits(v);
+      laws = laws || IsBoucWenSum(field);
+      points = points || field == DesignField::kCgDistance;
+      ValueOf(d.design, fields_[i]) = v;
+    }
+    if (in_range && KeepsRules(d.design, laws, points)) return d;
+  }
+  return ParseDesignSpec(Document(fixed, values), base_dir_);
+}
+
+}  // namespace halfcar
