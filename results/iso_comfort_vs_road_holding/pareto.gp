@@ -7,6 +7,6 @@ set xlabel 'ISO 2631-1 total value at driver [m/s²]' noenhanced
 set ylabel 'front dynamic load coefficient [-]' noenhanced
 set grid
 set key top right noenhanced
-plot 'evaluations.csv' skip 1 using 7:46 with points pt 7 ps 0.3 lc rgb '#b0b0b0' title 'all evaluations', \
+plot 'evaluations.csv' skip 1 using 7:55 with points pt 7 ps 0.3 lc rgb '#b0b0b0' title 'all evaluations', \
      'pareto.csv' skip 1 using 5:6 with linespoints pt 7 ps 0.8 lw 2 lc rgb '#1f77b4' title 'non-dominated', \
      'pareto_knee.csv' skip 1 using 5:6 with points pt 9 ps 2.5 lc rgb '#d62728' title 'knee'
