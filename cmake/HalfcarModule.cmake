@@ -36,6 +36,8 @@ function(halfcar_add_module name)
   add_library(${target} STATIC ${M_SOURCES})
   add_library(halfcar::${name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  # The headers are C++20: a program linking any module is compiled as C++20 at least.
+  target_compile_features(${target} PUBLIC cxx_std_20)
   # The Python extension and the fit plugin are shared objects that take in the static
   # libraries.
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)

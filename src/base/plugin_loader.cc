@@ -13,19 +13,27 @@ std::vector<std::filesystem::path> PluginCandidates(const std::string& file_name
   if (const char* dir = std::getenv("HALFCAR_PLUGIN_DIR"); dir != nullptr && *dir != '\0') {
     return {fs::path(dir) / file_name};
   }
-  std::vector<fs::path> candidates;
   // The object holding this code: the executable, or the Python extension.
+  fs::path self;
   Dl_info info;
   if (dladdr(reinterpret_cast<void*>(&PluginCandidates), &info) != 0 &&
       info.dli_fname != nullptr && *info.dli_fname != '\0') {
     std::error_code ec;
-    fs::path self = fs::canonical(fs::path(info.dli_fname), ec);
+    self = fs::canonical(fs::path(info.dli_fname), ec);
     if (ec) self = fs::path(info.dli_fname);
-    const fs::path here = self.parent_path();
-    const std::string build = HALFCAR_BUILD_DIR "/";
-    if (self.string().compare(0, build.size(), build) == 0) {
-      candidates.push_back(fs::path(HALFCAR_BUILD_PLUGIN_DIR) / file_name);
+  }
+  std::vector<fs::path> candidates;
+  const std::string build = HALFCAR_BUILD_DIR "/";
+  if (!self.empty() && self.string().compare(0, build.size(), build) == 0) {
+    candidates.push_back(fs::path(HALFCAR_BUILD_PLUGIN_DIR) / file_name);
+  }
+  if (halfcar_installed_plugin_dir != nullptr) {
+    if (const char* dir = halfcar_installed_plugin_dir(); dir != nullptr && *dir != '\0') {
+      candidates.push_back(fs::path(dir) / file_name);
     }
+  }
+  if (!self.empty()) {
+    const fs::path here = self.parent_path();
     candidates.push_back(here / file_name);
     candidates.push_back((here / HALFCAR_RELATIVE_PLUGIN_DIR / file_name).lexically_normal());
   }

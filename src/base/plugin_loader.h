@@ -7,12 +7,22 @@
 #include <string>
 #include <vector>
 
+// The plugin directory of the installation a program was built against: halfcarConfig.cmake
+// adds a generated source defining it to every target that links halfcar::base, with the
+// directory of the installation it found (wherever that was installed or moved to before the
+// program was configured). Linked into a program, the static libraries know only the
+// program's location and the prefix halfcar was configured with. A program built without
+// CMake may define it itself. Weak: null in halfcar's own executables and extensions.
+extern "C" const char* halfcar_installed_plugin_dir() __attribute__((weak));
+
 namespace halfcar {
 
 // Where `file_name` is looked for, in order: $HALFCAR_PLUGIN_DIR alone when that is set;
 // otherwise the build tree's plugin directory when the calling executable or extension lives
-// in the build tree, its own directory, the install tree's plugin directory relative to it,
-// and the configured install prefix's.
+// in the build tree; the plugin directory of the installation a program was built against
+// (halfcar_installed_plugin_dir, which the installed package config defines in every target
+// linking halfcar::base); the calling object's own directory, the install tree's plugin
+// directory relative to it, and the configured install prefix's.
 std::vector<std::filesystem::path> PluginCandidates(const std::string& file_name);
 
 // A plugin opened once and kept for the life of the process (its libraries' thread pools and

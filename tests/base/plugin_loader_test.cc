@@ -5,6 +5,7 @@
 #include <dlfcn.h>
 #include <stdlib.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -14,6 +15,13 @@
 
 #include "control/slicot_plugin_abi.h"
 #include "support/study_builders.h"
+
+// The hook the installed package config generates for a program built against an installed
+// tree (base/plugin_loader.h), here pointing wherever a test sets it ("": nowhere).
+namespace {
+std::string installed_plugin_dir;
+}  // namespace
+extern "C" const char* halfcar_installed_plugin_dir() { return installed_plugin_dir.c_str(); }
 
 namespace halfcar {
 namespace {
@@ -44,6 +52,24 @@ TEST(PluginLoader, TheBuildTreeIsSearchedFirstForAnExecutableInIt) {
   // Opened locally: SLICOT's own symbols do not join the process's global scope.
   EXPECT_EQ(dlsym(RTLD_DEFAULT, "sb02md_"), nullptr);
   EXPECT_EQ(plugin.Symbol("no_such_symbol"), nullptr);
+}
+
+TEST(PluginLoader, TheInstallationTheProgramWasBuiltAgainstComesNext) {
+  const std::vector<fs::path> without = PluginCandidates("halfcar_slicot.so");
+  installed_plugin_dir = "/scratch/prefix/lib/halfcar";
+  const std::vector<fs::path> with = PluginCandidates("halfcar_slicot.so");
+  installed_plugin_dir.clear();
+  ASSERT_EQ(with.size(), without.size() + 1);
+  EXPECT_EQ(with[0], without[0]);  // this executable lives in the build tree
+  EXPECT_EQ(with[1], fs::path("/scratch/prefix/lib/halfcar/halfcar_slicot.so"));
+  EXPECT_TRUE(std::equal(with.begin() + 2, with.end(), without.begin() + 1));
+  // The environment still overrides it.
+  const fs::path dir = testing::FreshDir("plugin_loader_hook_env");
+  const PluginDir env(dir);
+  installed_plugin_dir = "/scratch/prefix/lib/halfcar";
+  EXPECT_EQ(PluginCandidates("halfcar_slicot.so"),
+            std::vector<fs::path>{dir / "halfcar_slicot.so"});
+  installed_plugin_dir.clear();
 }
 
 TEST(PluginLoader, TheDirectoryInTheEnvironmentIsTheOnlyPlaceLookedIn) {
