@@ -1,7 +1,12 @@
-# A downstream project using an installed halfcar: only the solver core, no JSON.
+# A downstream project of an installed halfcar (tests/install/run_consumer.sh): the CAREX
+# collection by the Schur route, which loads the SLICOT plugin at run time. CAREX's
+# generator BB01AD is SLICOT's, so this program links SLICOT itself; halfcar's own solves go
+# through its plugin.
 cmake_minimum_required(VERSION 3.25)
-project(halfcar_consumer LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
+project(halfcar_carex_consumer LANGUAGES CXX)
+set(HALFCAR_SOURCE_DIR "" CACHE PATH "halfcar's source tree (tests/support/carex.*)")
 find_package(halfcar 0.2 REQUIRED)
-add_executable(consumer main.cc)
-target_link_libraries(consumer PRIVATE halfcar::solver)
+find_library(SLICOT_LIBRARY slicot REQUIRED)
+add_executable(carex_schur carex_schur.cc ${HALFCAR_SOURCE_DIR}/tests/support/carex.cc)
+target_include_directories(carex_schur PRIVATE ${HALFCAR_SOURCE_DIR}/tests)
+target_link_libraries(carex_schur PRIVATE halfcar::control ${SLICOT_LIBRARY})
