@@ -29,9 +29,13 @@ if(HALFCAR_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# halfcar_add_module(<name> SOURCES <files> [DEPENDS <modules>] [LIBRARIES <targets>])
+# halfcar_add_module(<name> SOURCES <files> [DEPENDS <modules>] [LIBRARIES <targets>]
+#                    [INTERNAL_HEADERS <files>])
+# Every header of the folder is installed (the API) except the INTERNAL_HEADERS: the plugins'
+# interfaces, the optimizer backends and what only the module's own sources include. No
+# installed header may include an internal one (tests/install compiles them all alone).
 function(halfcar_add_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;DEPENDS;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(M "" "" "SOURCES;DEPENDS;LIBRARIES;INTERNAL_HEADERS" ${ARGN})
   set(target halfcar_${name})
   add_library(${target} STATIC ${M_SOURCES})
   add_library(halfcar::${name} ALIAS ${target})
@@ -55,9 +59,13 @@ function(halfcar_add_module name)
   set_property(GLOBAL PROPERTY HALFCAR_MODULE_LIBRARIES_${name} "${M_LIBRARIES}")
   install(TARGETS ${target} EXPORT halfcarTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  set(excluded PATTERN "tools" EXCLUDE)
+  foreach(header IN LISTS M_INTERNAL_HEADERS)
+    list(APPEND excluded PATTERN ${header} EXCLUDE)
+  endforeach()
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/halfcar/${name}
-          FILES_MATCHING PATTERN "*.h" PATTERN "tools" EXCLUDE)
+          FILES_MATCHING PATTERN "*.h" ${excluded})
 endfunction()
 
 # Where plugins live, relative to the install prefix and, in the build tree, to the build

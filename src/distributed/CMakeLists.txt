@@ -4,7 +4,8 @@
 # cluster of one rank.
 halfcar_add_module(distributed
   SOURCES cluster.cc
-  DEPENDS base)
+  DEPENDS base
+  INTERNAL_HEADERS cluster_backend.h)
 if(HALFCAR_WITH_MPI)
   target_compile_definitions(halfcar_distributed PRIVATE HALFCAR_WITH_MPI)
 endif()

@@ -6,7 +6,8 @@ halfcar_add_module(fitting
   SOURCES loop_data.cc fit_parameters.cc fit_options.cc fit_quality.cc initial_guess.cc
           bouc_wen_fit.cc synthetic_loops.cc
   DEPENDS model
-  LIBRARIES Ceres::ceres)
+  LIBRARIES Ceres::ceres
+  INTERNAL_HEADERS fit_plugin_abi.h loop_residual.h)
 
 # Writes synthetic test-rig loops (scripts/make_fit_data.sh makes the shipped data with it).
 add_executable(halfcar_make_loops tools/make_loops.cc)

@@ -5,4 +5,6 @@ halfcar_add_module(optimization
           ipopt_backend.cc
           nlopt_backend.cc nsga2_backend.cc optimizer.cc pareto_front.cc pareto.cc
   DEPENDS base
-  LIBRARIES Eigen3::Eigen NLopt::nlopt Threads::Threads)
+  LIBRARIES Eigen3::Eigen NLopt::nlopt Threads::Threads
+  INTERNAL_HEADERS evaluation_tracker.h optimizer_backend.h ipopt_backend.h nlopt_backend.h
+                   nsga2_backend.h ipopt_plugin_abi.h nsga2_plugin_abi.h)

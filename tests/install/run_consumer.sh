@@ -3,8 +3,9 @@
 # except where it is the remedy tried:
 #   1. installs the build tree under a scratch prefix the build was not configured with;
 #   2. builds the C++ guide's examples (examples/cpp, docs/cpp.md) and the CAREX consumer
-#      (tests/install/consumer) against it with find_package(halfcar), checks the examples'
-#      link lines and runs them: lqr and CAREX's Schur solves load the SLICOT plugin, which
+#      (tests/install/consumer, which also compiles every installed header) against it with
+#      find_package(halfcar), checks that no internal header was installed and the examples'
+#      link lines, and runs them: lqr and CAREX's Schur solves load the SLICOT plugin, which
 #      must be the scratch prefix's;
 #   3. moves the installed tree: the installed executable finds its plugins relative to
 #      itself (a fit loads the Ceres plugin), the CAREX consumer configured afresh finds the
@@ -37,6 +38,14 @@ expect_plugin_under() {  # OUTPUT PREFIX
 }
 
 cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
+# The installed headers are the API: the plugins' interfaces and the optimizer backends are
+# not among them (the consumer project compiles every header that is).
+for internal in control/slicot.h control/slicot_plugin_abi.h optimization/optimizer_backend.h \
+                optimization/evaluation_tracker.h optimization/ipopt_plugin_abi.h \
+                fitting/fit_plugin_abi.h fitting/loop_residual.h distributed/cluster_backend.h; do
+  [ ! -e "$scratch/prefix/include/halfcar/$internal" ] || fail "internal header installed: $internal"
+done
+[ -e "$scratch/prefix/include/halfcar/solver/design_evaluation.h" ] || fail "no solver/design_evaluation.h"
 configure "$source/examples/cpp" "$scratch/prefix" "$scratch/examples"
 configure "$here/consumer" "$scratch/prefix" "$scratch/carex" -DHALFCAR_SOURCE_DIR="$source"
 cmake --build "$scratch/examples" --parallel 2 >/dev/null
