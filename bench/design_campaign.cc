@@ -4,6 +4,8 @@
 //   design_campaign [N = 5000] [failures.csv]
 // The optional CSV has a row per design: converged, the solver's stage, iterations, time and,
 // for the others, the reason and message.
+#include "support/design_campaign.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -16,7 +18,6 @@
 
 #include "base/errors.h"
 #include "solver/statistical_linearization.h"
-#include "support/design_campaign.h"
 
 int main(int argc, char** argv) {
   using namespace halfcar;

@@ -4,8 +4,8 @@
 // a slice of the reliability campaign, where the hard designs dominate.
 #include <vector>
 
-#include <benchmark/benchmark.h>
 #include <Eigen/LU>
+#include <benchmark/benchmark.h>
 
 #include "base/errors.h"
 #include "control/preview_lqr.h"

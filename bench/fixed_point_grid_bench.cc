@@ -2,10 +2,10 @@
 // {0.5, 5, 50, 200, 1000} 1/m^n, n in {1, 2, 3}, roughness in {1e-6, 1e-5, 1e-4} m, speed in
 // {5, 20, 40} m/s, passive and preview LQR, on the seed vehicle. Counters: designs converged,
 // failed, mean and worst iterations over the converged ones; time per design.
-#include <benchmark/benchmark.h>
-
 #include <algorithm>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "base/errors.h"
 #include "solver/statistical_linearization.h"

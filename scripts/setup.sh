@@ -11,7 +11,7 @@ packages=(
   coinor-libipopt-dev libnlopt-cxx-dev libceres-dev libpagmo-dev
   libsqlite3-dev libxxhash-dev gnuplot-nox
   libopenmpi-dev openmpi-bin
-  libgtest-dev libgmock-dev libbenchmark-dev valgrind
+  libgtest-dev libgmock-dev libbenchmark-dev valgrind clang-format
   python3-jsonschema
   python3-dev pybind11-dev
   python3-numpy python3-pandas python3-pytest python3-scipy python3-matplotlib python3-distributed

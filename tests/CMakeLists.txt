@@ -36,7 +36,7 @@ endif()
 
 foreach(module base numerics model linearization control response solver road simulation
                optimization fitting spec report study distributed cli layers install schema
-               memcheck docs)
+               memcheck docs style)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

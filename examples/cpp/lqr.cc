@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <optional>
 
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 
 #include "base/errors.h"
 #include "control/riccati.h"

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/command.h"
 #include "base/errors.h"
 #include "base/version.h"
+#include "cli/command.h"
 
 namespace {
 

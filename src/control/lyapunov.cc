@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/slicot.h"
 #include "base/errors.h"
+#include "control/slicot.h"
 
 namespace halfcar {
 

@@ -10,8 +10,8 @@
 #include <Eigen/Core>
 
 #include "control/riccati.h"
-#include "model/half_car_model.h"
 #include "model/control_parameters.h"
+#include "model/half_car_model.h"
 
 namespace halfcar {
 

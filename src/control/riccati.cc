@@ -11,10 +11,10 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "control/lyapunov.h"
-#include "control/slicot.h"
 #include "base/errors.h"
 #include "base/number_rule.h"
+#include "control/lyapunov.h"
+#include "control/slicot.h"
 
 namespace halfcar {
 

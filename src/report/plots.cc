@@ -1,10 +1,10 @@
 #include "report/plots.h"
 
-#include "report/gnuplot.h"
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+
+#include "report/gnuplot.h"
 
 namespace halfcar {
 

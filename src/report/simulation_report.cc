@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "base/atomic_file.h"
-#include "simulation/simulated_outputs.h"
-#include "road/psd_estimate.h"
-#include "report/evaluation_report.h"
 #include "base/version.h"
+#include "report/evaluation_report.h"
+#include "road/psd_estimate.h"
+#include "simulation/simulated_outputs.h"
 
 namespace halfcar {
 

@@ -7,10 +7,10 @@
 #include <Eigen/Core>
 
 #include "control/preview_lqr.h"
-#include "response/step_response.h"
 #include "linearization/gaussian_bouc_wen.h"
 #include "model/half_car_model.h"
 #include "model/road_parameters.h"
+#include "response/step_response.h"
 
 namespace halfcar {
 

@@ -2,7 +2,6 @@
 #include <cmath>
 #include <sstream>
 
-
 #include "base/errors.h"
 #include "numerics/complex_product.h"
 #include "response/step_response.h"

@@ -1,15 +1,15 @@
 #include "road/spectral_series.h"
 
-#include <cmath>
+#include <fftw3.h>
+
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <cstring>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
-
-#include <fftw3.h>
 
 #include "numerics/lanes.h"
 

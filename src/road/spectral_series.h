@@ -20,7 +20,6 @@
 
 #include <Eigen/Core>
 
-
 namespace halfcar {
 
 struct SpectralSeries {

@@ -1,7 +1,7 @@
 #include "simulation/half_car_simulation.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <sstream>
 #include <stdexcept>

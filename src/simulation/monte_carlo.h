@@ -11,12 +11,11 @@
 #include <Eigen/Core>
 
 #include "base/task_executor.h"
-
-#include "solver/statistical_linearization.h"
 #include "simulation/half_car_simulation.h"
 #include "simulation/monte_carlo_options.h"
 #include "simulation/ride_statistics.h"
 #include "simulation/rms_statistics.h"
+#include "solver/statistical_linearization.h"
 
 namespace halfcar {
 

@@ -12,8 +12,8 @@
 #include "model/vehicle.h"
 #include "numerics/lanes.h"
 #include "numerics/linear_filter.h"
-#include "response/iso2631_weighting.h"
 #include "response/half_car_response.h"
+#include "response/iso2631_weighting.h"
 
 namespace halfcar {
 

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "control/preview_lqr.h"
-#include "response/half_car_response.h"
 #include "model/design.h"
+#include "response/half_car_response.h"
 
 namespace halfcar {
 

@@ -1,12 +1,12 @@
 #include "spec/json_reader.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
-#include <limits>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace halfcar {

@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "spec/json_reader.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
+#include "spec/json_reader.h"
 
 namespace halfcar {
 

@@ -5,14 +5,14 @@
 
 #include "base/errors.h"
 #include "base/version.h"
-#include "study/design_evaluator.h"
+#include "control/slicot.h"
 #include "optimization/optimizer.h"
+#include "study/design_evaluator.h"
 #include "study/evaluation_store.h"
 #include "study/optimize_study.h"
 #include "study/output_lock.h"
 #include "study/pareto_study.h"
 #include "study/study_problem.h"
-#include "control/slicot.h"
 #include "study/study_writer.h"
 #include "study/sweep_study.h"
 

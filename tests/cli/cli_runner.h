@@ -1,5 +1,8 @@
 #pragma once
 // Runs the halfcar executable in a child shell and captures exit code, stdout and stderr.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -7,9 +10,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace halfcar::testing {
 

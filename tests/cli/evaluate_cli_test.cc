@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_runner.h"
+#include "spec/json_reader.h"
 #include "support/seed_vehicle.h"
 #include "support/study_builders.h"
-#include "spec/json_reader.h"
 
 namespace halfcar {
 namespace {

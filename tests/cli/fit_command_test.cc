@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "support/fit_loops.h"
 #include "fitting/synthetic_loops.h"
+#include "support/fit_loops.h"
 
 namespace halfcar {
 namespace {

@@ -6,6 +6,8 @@
 // Against: the solution BB01AD knows (1.1, 1.2, 2.1, 2.3-2.6, 3.2), else a long-double
 // Newton–Kleinman solution started from the Schur answer (its last changes, an estimate of
 // its error, must be below a hundredth of the bound tested against it).
+#include "support/carex.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -22,7 +24,6 @@
 #include "base/errors.h"
 #include "control/riccati.h"
 #include "numerics/modal_decomposition.h"
-#include "support/carex.h"
 
 namespace halfcar {
 namespace {

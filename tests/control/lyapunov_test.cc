@@ -1,7 +1,7 @@
 #include "control/lyapunov.h"
 
-#include <gtest/gtest.h>
 #include <Eigen/LU>
+#include <gtest/gtest.h>
 #include <unsupported/Eigen/KroneckerProduct>
 
 #include "base/errors.h"

@@ -3,8 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "control/preview_lqr.h"
 #include "base/errors.h"
+#include "control/preview_lqr.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {

@@ -1,6 +1,8 @@
 // The cluster executor under mpirun: rank 0 runs the tests with one executor over every rank,
 // the other ranks serve it until the tests are done. Without MPI (or not under mpirun) the
 // cluster has one rank and the executor computes on this process's threads.
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -13,7 +15,6 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "distributed/cluster.h"
 

@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "support/fit_loops.h"
-#include "fitting/synthetic_loops.h"
 #include "base/errors.h"
+#include "fitting/synthetic_loops.h"
 #include "spec/design_spec.h"
+#include "support/fit_loops.h"
 
 namespace halfcar {
 namespace {

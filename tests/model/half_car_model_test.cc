@@ -1,13 +1,11 @@
 #include "model/half_car_model.h"
 
-#include <random>
-
 #include <cstring>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "numerics/lanes.h"
-
 #include "support/seed_vehicle.h"
 
 namespace halfcar {

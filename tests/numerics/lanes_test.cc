@@ -3,8 +3,8 @@
 #include "numerics/lanes.h"
 
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 

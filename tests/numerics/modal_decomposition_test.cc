@@ -5,9 +5,9 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "base/errors.h"
 #include "control/lyapunov.h"
 #include "control/preview_lqr.h"
-#include "base/errors.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {

@@ -1,11 +1,11 @@
 #include "report/csv_table.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <cstdlib>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>

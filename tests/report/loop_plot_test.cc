@@ -1,11 +1,10 @@
 #include "report/loop_plot.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-
-#include <cmath>
 
 #include <gtest/gtest.h>
 

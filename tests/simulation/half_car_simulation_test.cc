@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
 #include <Eigen/LU>
+#include <gtest/gtest.h>
 
 #include "base/errors.h"
-#include "solver/statistical_linearization.h"
 #include "simulation/monte_carlo.h"
+#include "solver/statistical_linearization.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {

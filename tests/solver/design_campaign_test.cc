@@ -2,7 +2,7 @@
 // designs of tests/support/design_campaign.h. Every converged solution is checked as a fixed
 // point by a second route (the Van Loan Gramian, not the spectral one the solver uses); every
 // other design must fail with a typed physical reason.
-#include <gtest/gtest.h>
+#include "support/design_campaign.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,10 +10,11 @@
 #include <string>
 #include <utility>
 
+#include <gtest/gtest.h>
+
 #include "base/errors.h"
 #include "linearization/gaussian_bouc_wen.h"
 #include "solver/statistical_linearization.h"
-#include "support/design_campaign.h"
 
 namespace halfcar {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "control/riccati.h"
 #include "base/errors.h"
+#include "control/riccati.h"
 #include "linearization/gaussian_bouc_wen.h"
 #include "numerics/modal_decomposition.h"
 #include "support/design_campaign.h"

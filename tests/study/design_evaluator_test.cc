@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
-#include "spec/design_spec.h"
-#include "report/evaluation_report.h"
-#include "spec/json_pointer.h"
 #include "base/parallel_for.h"
+#include "report/evaluation_report.h"
+#include "spec/design_spec.h"
+#include "spec/json_pointer.h"
 #include "study/study_tasks.h"
 #include "study/sweep.h"
 #include "support/study_builders.h"

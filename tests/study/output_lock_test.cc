@@ -1,11 +1,12 @@
 #include "study/output_lock.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "base/errors.h"
 

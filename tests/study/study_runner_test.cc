@@ -1,7 +1,6 @@
 #include "study/study_runner.h"
 
 #include <algorithm>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,8 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
-#include "spec/json_reader.h"
 #include "spec/design_spec.h"
+#include "spec/json_reader.h"
 #include "study/sweep_study.h"
 #include "support/study_builders.h"
 

@@ -6,9 +6,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "fitting/synthetic_loops.h"
-#include "base/errors.h"
 #include "base/atomic_file.h"
+#include "base/errors.h"
+#include "fitting/synthetic_loops.h"
 
 int main(int argc, char** argv) {
   using namespace halfcar;

@@ -1,14 +1,10 @@
 // The fit plugin: the Ceres solve behind fitting/fit_plugin_abi.h. Built as a loadable module
 // (halfcar_ceres_fit.so) that only fitting/bouc_wen_fit.cc opens, on the first fit.
-#include <cstring>
-
-#include "fitting/bouc_wen_fit.h"
-#include "fitting/fit_plugin_abi.h"
-
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -21,10 +17,12 @@
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
 
-#include "fitting/initial_guess.h"
-#include "fitting/loop_residual.h"
 #include "base/errors.h"
 #include "base/parallel_for.h"
+#include "fitting/bouc_wen_fit.h"
+#include "fitting/fit_plugin_abi.h"
+#include "fitting/initial_guess.h"
+#include "fitting/loop_residual.h"
 
 namespace halfcar {
 

@@ -1,13 +1,13 @@
 // The Ipopt plugin: Ipopt's interior-point method behind the C interface of
 // optimization/ipopt_plugin_abi.h. Built as a loadable module (halfcar_ipopt.so) that only
 // optimization/ipopt_backend.cc opens, on the first Ipopt run.
-#include <IpIpoptApplication.hpp>
-#include <IpTNLP.hpp>
-
 #include <algorithm>
 #include <cstring>
 #include <exception>
 #include <string>
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
 
 #include "optimization/ipopt_plugin_abi.h"
 
