@@ -41,42 +41,75 @@ void Exec(sqlite3* db, const char* sql, const std::string& file) {
   }
 }
 
-std::string Bytes(sqlite3_stmt* stmt, int column) {
+// The layout this code writes (PRAGMA user_version): 2 added the checksum column, 3 groups of
+// records with their keys apart.
+constexpr int kSchemaVersion = 3;
+// The most records a group row holds.
+constexpr size_t kGroupSize = 256;
+// A key's entry in a group's keys: digest (2 x 8 bytes), offset and size of the record.
+constexpr size_t kKeyEntry = 24;
+
+template <typename T>
+void Append(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <typename T>
+bool Take(std::string_view& in, T& v) {
+  if (in.size() < sizeof v) return false;
+  std::memcpy(&v, in.data(), sizeof v);
+  in.remove_prefix(sizeof v);
+  return true;
+}
+bool TakeBytes(std::string_view& in, std::string_view& bytes) {
+  std::uint32_t size = 0;
+  if (!Take(in, size) || in.size() < size) return false;
+  bytes = in.substr(0, size);
+  in.remove_prefix(size);
+  return true;
+}
+
+// A record's bytes: key, ok, reason, output, wall time, then XXH3 of all of it. SQLite
+// checks its pages' structure, not their content, so a flipped byte inside a stored number
+// would otherwise come back as a wrong result.
+void AppendRecord(std::string& out, std::string_view key, const StoredEvaluation& e) {
+  const size_t start = out.size();
+  Append(out, static_cast<std::uint32_t>(key.size()));
+  out.append(key);
+  Append(out, static_cast<std::uint8_t>(e.ok ? 1 : 0));
+  Append(out, static_cast<std::uint32_t>(e.reason.size()));
+  out.append(e.reason);
+  Append(out, static_cast<std::uint32_t>(e.output.size()));
+  out.append(e.output);
+  Append(out, e.wall_time);
+  Append(out, static_cast<std::uint64_t>(XXH3_64bits(out.data() + start, out.size() - start)));
+}
+
+// The record of `key` in `bytes`; nullopt if the bytes are not its whole, unchanged record.
+std::optional<StoredEvaluation> ParseRecord(std::string_view bytes, std::string_view key) {
+  std::string_view in = bytes, stored_key, reason, output;
+  std::uint8_t ok = 0;
+  StoredEvaluation e;
+  std::uint64_t checksum = 0;
+  if (!TakeBytes(in, stored_key) || !Take(in, ok) || !TakeBytes(in, reason) ||
+      !TakeBytes(in, output) || !Take(in, e.wall_time)) {
+    return std::nullopt;
+  }
+  const size_t covered = bytes.size() - in.size();
+  if (!Take(in, checksum) || !in.empty() || checksum != XXH3_64bits(bytes.data(), covered) ||
+      stored_key != key) {
+    return std::nullopt;
+  }
+  e.ok = ok != 0;
+  e.reason = std::string(reason);
+  e.output = std::string(output);
+  return e;
+}
+
+std::string_view ColumnBytes(sqlite3_stmt* stmt, int column) {
   const void* data = sqlite3_column_blob(stmt, column);
   const int size = sqlite3_column_bytes(stmt, column);
-  return data ? std::string(static_cast<const char*>(data), static_cast<size_t>(size)) : "";
-}
-
-// Records are keyed by program version and design: a store written by another version of
-// halfcar (whose solver may give other numbers) is never reused, only recomputed.
-std::string Key(std::string_view design) {
-  std::string key(kVersion);
-  key += '\n';
-  key += design;
-  return key;
-}
-
-// The layout this code writes (PRAGMA user_version): 2 added the checksum column, 3 made keys
-// and outputs bytes.
-constexpr int kSchemaVersion = 3;
-
-// XXH3 over a record's fields: SQLite checks its pages' structure, not their content, so a
-// flipped byte inside a stored number would otherwise come back as a wrong result.
-std::int64_t Checksum(const std::string& key, const StoredEvaluation& e) {
-  XXH3_state_t state;
-  XXH3_64bits_reset(&state);
-  const std::uint64_t sizes[3] = {key.size(), e.reason.size(), e.output.size()};
-  XXH3_64bits_update(&state, sizes, sizeof sizes);
-  XXH3_64bits_update(&state, key.data(), key.size());
-  XXH3_64bits_update(&state, e.reason.data(), e.reason.size());
-  XXH3_64bits_update(&state, e.output.data(), e.output.size());
-  const unsigned char ok = e.ok ? 1 : 0;
-  XXH3_64bits_update(&state, &ok, 1);
-  XXH3_64bits_update(&state, &e.wall_time, sizeof e.wall_time);
-  const std::uint64_t h = XXH3_64bits_digest(&state);
-  std::int64_t signed_h;
-  std::memcpy(&signed_h, &h, sizeof h);
-  return signed_h;
+  return data ? std::string_view(static_cast<const char*>(data), static_cast<size_t>(size))
+              : std::string_view();
 }
 
 int UserVersion(sqlite3* db, const std::string& file) {
@@ -169,15 +202,18 @@ std::string EvaluationStore::Open() {
     // One write transaction, so that a process opening the store at the same time sees either
     // no table or the whole layout, never an unversioned one it would take for an old layout.
     // A sound store of this layout needs no write (a reader may open it while a run writes).
-    if (UserVersion(db_, file_) == kSchemaVersion) return "";
+    if (UserVersion(db_, file_) == kSchemaVersion) {
+      ReadIndexLocked();
+      return "";
+    }
     Exec(db_, "BEGIN IMMEDIATE", file_);
     if (UserVersion(db_, file_) != kSchemaVersion) {
-      // A new file, or an older layout whose records carry no checksum: recomputed.
+      // A new file, or an older layout: its records are recomputed.
       Exec(db_, "DROP TABLE IF EXISTS evaluations", file_);
+      Exec(db_, "DROP TABLE IF EXISTS record_groups", file_);
       Exec(db_,
-           "CREATE TABLE evaluations ("
-           " design BLOB PRIMARY KEY, ok INTEGER NOT NULL, reason TEXT NOT NULL,"
-           " output BLOB NOT NULL, wall_time REAL NOT NULL, checksum INTEGER NOT NULL)",
+           "CREATE TABLE record_groups (id INTEGER PRIMARY KEY, version TEXT NOT NULL,"
+           " keys BLOB NOT NULL, records BLOB NOT NULL)",
            file_);
       Exec(db_, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str(), file_);
     }
@@ -195,9 +231,38 @@ EvaluationStore::~EvaluationStore() {
   } catch (const InputError&) {
     // Records that cannot be committed are not stored: a rerun computes them again.
   }
-  sqlite3_finalize(find_);
+  sqlite3_finalize(select_);
   sqlite3_finalize(insert_);
   sqlite3_close(db_);
+}
+
+EvaluationStore::Digest EvaluationStore::DigestOf(std::string_view design) {
+  const XXH128_hash_t h = XXH3_128bits(design.data(), design.size());
+  return {h.low64, h.high64};
+}
+
+void EvaluationStore::ReadIndexLocked() {
+  Statement s(db_, "SELECT id, version, keys FROM record_groups ORDER BY id", file_);
+  int rc;
+  while ((rc = sqlite3_step(s.get())) == SQLITE_ROW) {
+    const std::int64_t group = sqlite3_column_int64(s.get(), 0);
+    next_group_ = std::max(next_group_, group + 1);
+    // Records of another version of halfcar are not reused: its solver may give other numbers.
+    if (reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 1)) != std::string_view(kVersion)) {
+      continue;
+    }
+    std::string_view keys = ColumnBytes(s.get(), 2);
+    while (keys.size() >= kKeyEntry) {
+      Digest d;
+      Place p{group, 0, 0};
+      Take(keys, d.low);
+      Take(keys, d.high);
+      Take(keys, p.offset);
+      Take(keys, p.size);
+      index_[d] = p;
+    }
+  }
+  if (rc != SQLITE_DONE) throw InputError(file_ + ": evaluation store error: " + sqlite3_errmsg(db_));
 }
 
 sqlite3_stmt* EvaluationStore::PreparedLocked(sqlite3_stmt*& statement, const char* sql) const {
@@ -225,23 +290,31 @@ struct ResetOnExit {
 
 std::optional<StoredEvaluation> EvaluationStore::Find(std::string_view design) const {
   std::lock_guard lock(mutex_);
-  sqlite3_stmt* s = PreparedLocked(
-      find_, "SELECT ok, reason, output, wall_time, checksum FROM evaluations WHERE design = ?");
-  const ResetOnExit reset{s};
-  const std::string key = Key(design);
-  sqlite3_bind_blob(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
-  const int rc = sqlite3_step(s);
-  if (rc == SQLITE_DONE) return std::nullopt;
-  if (rc != SQLITE_ROW) throw InputError(file_ + ": evaluation store error: " + sqlite3_errmsg(db_));
-  StoredEvaluation e;
-  e.ok = sqlite3_column_int(s, 0) != 0;
-  e.reason = Bytes(s, 1);
-  e.output = Bytes(s, 2);
-  e.wall_time = sqlite3_column_double(s, 3);
-  if (sqlite3_column_int64(s, 4) != Checksum(key, e)) {
-    ++damaged_records_;  // recomputed, and overwritten when the new result is stored
-    return std::nullopt;
+  const auto it = index_.find(DigestOf(design));
+  if (it == index_.end()) return std::nullopt;
+  const Place& p = it->second;
+  std::string_view records;
+  if (p.group < 0) {
+    records = pending_records_;
+  } else {
+    if (cached_group_ != p.group) {
+      sqlite3_stmt* s = PreparedLocked(select_, "SELECT records FROM record_groups WHERE id = ?");
+      const ResetOnExit reset{s};
+      sqlite3_bind_int64(s, 1, p.group);
+      const int rc = sqlite3_step(s);
+      if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
+        throw InputError(file_ + ": evaluation store error: " + sqlite3_errmsg(db_));
+      }
+      cached_records_ = rc == SQLITE_ROW ? std::string(ColumnBytes(s, 0)) : std::string();
+      cached_group_ = p.group;
+    }
+    records = cached_records_;
   }
+  std::optional<StoredEvaluation> e;
+  if (static_cast<size_t>(p.offset) + p.size <= records.size()) {
+    e = ParseRecord(records.substr(p.offset, p.size), design);
+  }
+  if (!e) ++damaged_records_;  // recomputed, and replaced when the new result is stored
   return e;
 }
 
@@ -262,28 +335,57 @@ void EvaluationStore::Commit() {
 }
 
 void EvaluationStore::WriteLocked(std::string_view design, const StoredEvaluation& e) {
+  const Digest d = DigestOf(design);
+  const size_t offset = pending_records_.size();
+  AppendRecord(pending_records_, design, e);
+  const Place p{-1, static_cast<std::uint32_t>(offset),
+                static_cast<std::uint32_t>(pending_records_.size() - offset)};
+  Append(pending_keys_, d.low);
+  Append(pending_keys_, d.high);
+  Append(pending_keys_, p.offset);
+  Append(pending_keys_, p.size);
+  index_[d] = p;
+  if (pending_keys_.size() >= kGroupSize * kKeyEntry) WriteGroupLocked();
+}
+
+void EvaluationStore::WriteGroupLocked() {
+  if (pending_keys_.empty()) return;
   if (!open_transaction_) {
     Exec(db_, "BEGIN", file_);
     open_transaction_ = true;
   }
   sqlite3_stmt* s = PreparedLocked(
-      insert_,
-      "INSERT OR REPLACE INTO evaluations (design, ok, reason, output, wall_time, checksum)"
-      " VALUES (?, ?, ?, ?, ?, ?)");
-  const ResetOnExit reset{s};
-  const std::string key = Key(design);
-  sqlite3_bind_blob(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_STATIC);
-  sqlite3_bind_int(s, 2, e.ok ? 1 : 0);
-  sqlite3_bind_text(s, 3, e.reason.data(), static_cast<int>(e.reason.size()), SQLITE_STATIC);
-  sqlite3_bind_blob(s, 4, e.output.data(), static_cast<int>(e.output.size()), SQLITE_STATIC);
-  sqlite3_bind_double(s, 5, e.wall_time);
-  sqlite3_bind_int64(s, 6, Checksum(key, e));
-  if (sqlite3_step(s) != SQLITE_DONE) {
-    throw InputError(file_ + ": cannot write the evaluation store: " + sqlite3_errmsg(db_));
+      insert_, "INSERT INTO record_groups (id, version, keys, records) VALUES (?, ?, ?, ?)");
+  {
+    const ResetOnExit reset{s};
+    sqlite3_bind_int64(s, 1, next_group_);
+    sqlite3_bind_text(s, 2, kVersion, -1, SQLITE_STATIC);
+    sqlite3_bind_blob(s, 3, pending_keys_.data(), static_cast<int>(pending_keys_.size()), SQLITE_STATIC);
+    sqlite3_bind_blob(s, 4, pending_records_.data(), static_cast<int>(pending_records_.size()),
+                      SQLITE_STATIC);
+    if (sqlite3_step(s) != SQLITE_DONE) {
+      throw InputError(file_ + ": cannot write the evaluation store: " + sqlite3_errmsg(db_));
+    }
   }
+  // The written records now sit in the new row (unless a later one of the key replaced them).
+  std::string_view keys = pending_keys_;
+  while (keys.size() >= kKeyEntry) {
+    Digest d;
+    std::uint32_t offset = 0, size = 0;
+    Take(keys, d.low);
+    Take(keys, d.high);
+    Take(keys, offset);
+    Take(keys, size);
+    Place& p = index_[d];
+    if (p.group < 0 && p.offset == offset) p.group = next_group_;
+  }
+  ++next_group_;
+  pending_keys_.clear();
+  pending_records_.clear();
 }
 
 void EvaluationStore::CommitLocked() {
+  WriteGroupLocked();
   if (!open_transaction_) return;
   // Cleared first: a failed COMMIT leaves SQLite to roll the transaction back.
   open_transaction_ = false;
@@ -297,9 +399,7 @@ long long EvaluationStore::damaged_records() const {
 
 long long EvaluationStore::Count() const {
   std::lock_guard lock(mutex_);
-  Statement s(db_, "SELECT COUNT(*) FROM evaluations", file_);
-  if (sqlite3_step(s.get()) != SQLITE_ROW) return 0;
-  return sqlite3_column_int64(s.get(), 0);
+  return static_cast<long long>(index_.size());
 }
 
 }  // namespace halfcar

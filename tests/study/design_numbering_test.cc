@@ -21,9 +21,9 @@ TEST(DesignNumbering, NumbersKeysInTheOrderFirstSeen) {
   EXPECT_EQ(n.size(), 5);
 }
 
-// More keys than the page cache holds (the rest goes to the temporary file): every number as
-// a map of the keys themselves gives it, asked again in another order.
-TEST(DesignNumbering, ManyKeysBeyondTheCacheKeepTheirNumbers) {
+// Many keys (the table grows several times): every number as a map of the keys themselves
+// gives it, asked again in another order.
+TEST(DesignNumbering, ManyKeysKeepTheirNumbersAsTheTableGrows) {
   DesignNumbering n;
   std::map<std::string, long> expected;
   const long count = 120000;
@@ -42,7 +42,7 @@ TEST(DesignNumbering, ManyKeysBeyondTheCacheKeepTheirNumbers) {
 }
 
 // Two numberings (two evaluators) are independent.
-TEST(DesignNumbering, EachHasItsOwnDatabase) {
+TEST(DesignNumbering, EachHasItsOwnNumbers) {
   DesignNumbering a, b;
   EXPECT_EQ(a.NumberOf("x"), 0);
   EXPECT_EQ(a.NumberOf("y"), 1);

@@ -63,19 +63,20 @@ TEST(EvaluationStore, RecordsOfAnotherProgramVersionAreNotReused) {
   {
     EvaluationStore store(file.string());
     store.Put("d", {true, "", "{}", 1.0});
+    store.Put("e", {true, "", "{\"older\":1}", 1.0});
   }
-  // The same design written by another version (its key carries that version).
+  // The group holding "e" relabelled as written by another version of halfcar.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db,
-                         "INSERT INTO evaluations VALUES ('0.0.1\ne', 1, '', '{\"old\":1}', 1.0, 0);"
-                         "INSERT INTO evaluations VALUES ('e', 1, '', '{\"older\":1}', 1.0, 0);",
-                         nullptr, nullptr, nullptr),
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE record_groups SET version = '0.0.1' WHERE id = 2", nullptr,
+                         nullptr, nullptr),
             SQLITE_OK);
+  EXPECT_EQ(sqlite3_changes(db), 1);
   sqlite3_close(db);
   EvaluationStore again(file.string());
   EXPECT_TRUE(again.Find("d"));
   EXPECT_FALSE(again.Find("e"));
+  EXPECT_EQ(again.Count(), 1);
 }
 
 TEST(EvaluationStore, ConcurrentWritersLoseNothing) {
@@ -171,11 +172,25 @@ TEST(EvaluationStore, ARecordWhoseContentChangedIsNotReturned) {
     // One digit of a stored result changed behind the store's back.
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db,
-                           "UPDATE evaluations SET output = CAST(replace(CAST(output AS TEXT), "
-                           "'0.002', '0.003') AS BLOB) WHERE CAST(design AS TEXT) LIKE '%design 2'",
-                           nullptr, nullptr, nullptr),
+    sqlite3_stmt* read = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT id, records FROM record_groups", -1, &read, nullptr),
               SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(read), SQLITE_ROW);
+    const sqlite3_int64 id = sqlite3_column_int64(read, 0);
+    std::string records(static_cast<const char*>(sqlite3_column_blob(read, 1)),
+                        static_cast<size_t>(sqlite3_column_bytes(read, 1)));
+    sqlite3_finalize(read);
+    const size_t at = records.find("0.002");
+    ASSERT_NE(at, std::string::npos);
+    records[at + 4] = '3';
+    sqlite3_stmt* write = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, "UPDATE record_groups SET records = ? WHERE id = ?", -1,
+                                 &write, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_blob(write, 1, records.data(), static_cast<int>(records.size()), SQLITE_STATIC);
+    sqlite3_bind_int64(write, 2, id);
+    ASSERT_EQ(sqlite3_step(write), SQLITE_DONE);
+    sqlite3_finalize(write);
     EXPECT_EQ(sqlite3_changes(db), 1);
     sqlite3_close(db);
   }
@@ -187,6 +202,36 @@ TEST(EvaluationStore, ARecordWhoseContentChangedIsNotReturned) {
   // Storing the recomputed result replaces the damaged record.
   store.Put("design 2", {true, "", "{\"rms\": 0.002}", 0.5});
   EXPECT_EQ(store.Find("design 2")->output, "{\"rms\": 0.002}");
+  EXPECT_EQ(EvaluationStore(file.string()).Find("design 2")->output, "{\"rms\": 0.002}");
+}
+
+// More records than a group holds, in several commits, some replaced: every one found as last
+// written after reopening.
+TEST(EvaluationStore, ManyGroupsReadBackTheLatestRecordOfEachKey) {
+  const fs::path file = TempFile("g.sqlite");
+  {
+    EvaluationStore store(file.string());
+    for (int i = 0; i < 1000; ++i) {
+      store.Buffer("k" + std::to_string(i), {i % 7 != 0, i % 7 ? "" : "failed", std::string(i % 50, 'x'), 0.001 * i});
+      if (i % 300 == 299) store.Commit();
+    }
+    for (int i = 0; i < 1000; i += 10) store.Buffer("k" + std::to_string(i), {true, "", "again", 1.0});
+  }
+  EvaluationStore store(file.string());
+  EXPECT_EQ(store.Count(), 1000);
+  for (int i = 999; i >= 0; --i) {
+    const auto e = store.Find("k" + std::to_string(i));
+    ASSERT_TRUE(e) << i;
+    if (i % 10 == 0) {
+      EXPECT_EQ(e->output, "again") << i;
+    } else {
+      EXPECT_EQ(e->ok, i % 7 != 0) << i;
+      EXPECT_EQ(e->output, std::string(i % 50, 'x')) << i;
+      EXPECT_EQ(e->wall_time, 0.001 * i) << i;
+    }
+  }
+  EXPECT_FALSE(store.Find("k1000"));
+  EXPECT_EQ(store.damaged_records(), 0);
 }
 
 TEST(EvaluationStore, AStoreOfTheOlderLayoutIsEmptiedNotMisread) {
