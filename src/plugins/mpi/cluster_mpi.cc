@@ -38,6 +38,12 @@ constexpr int kTagStop = 3;     // rank 0 -> worker: no more tasks
 // core (Open MPI polls), which ranks sharing a node cannot afford.
 constexpr auto kPoll = std::chrono::microseconds(50);
 constexpr auto kIdlePollMax = std::chrono::microseconds(400);
+// How often a loop whose rank is computing looks for messages. It is woken by every outcome
+// its own threads produce, and a worker holds kBuffer tasks per thread beyond the ones
+// running, so a longer sleep costs no idle time; 50 us here cost a 2-rank sweep of 0.25-ms
+// designs about a fifth of its speed in wake-ups.
+constexpr auto kBusyPoll = std::chrono::microseconds(1000);
+constexpr size_t kBuffer = 4;
 // At most this many tasks per message.
 constexpr size_t kMaxChunk = 64;
 
@@ -450,7 +456,7 @@ class ClusterExecutor final : public TaskExecutor {
       if (active) continue;
       const auto woken = [&] { return stop_ || new_work_ || !local_outcomes_.empty(); };
       if (remote_work) {
-        wake_.wait_for(lock, kPoll, woken);
+        wake_.wait_for(lock, kBusyPoll, woken);
       } else {
         wake_.wait(lock, woken);
       }
@@ -460,9 +466,9 @@ class ClusterExecutor final : public TaskExecutor {
   }
 
   // Sends chunks to the ranks that run low: one-thread tasks when a rank holds no more than
-  // its thread count (the rest is its buffer against the round trip); tasks that can use
-  // more threads as far as the threads the rank's held tasks leave free allow (no buffer: such
-  // a task runs long enough that a round trip is nothing beside it).
+  // kBuffer times its thread count (its buffer against the round trip and the busy poll);
+  // tasks that can use more threads as far as the threads the rank's held tasks leave free
+  // allow (no buffer: such a task runs long enough that a round trip is nothing beside it).
   bool Dispatch(Sender& sender) {
     bool sent = false;
     for (int w = 1; w < size_; ++w) {
@@ -471,7 +477,7 @@ class ClusterExecutor final : public TaskExecutor {
       const size_t queued = pool_.queued();
       if (queued == 0) break;
       const bool multi = pool_.front_need() > 1;
-      if (multi ? held_threads >= threads_ : held > static_cast<size_t>(threads_)) continue;
+      if (multi ? held_threads >= threads_ : held > kBuffer * static_cast<size_t>(threads_)) continue;
       const size_t slots = static_cast<size_t>(size_) * static_cast<size_t>(threads_);
       const size_t chunk =
           std::clamp(queued / (2 * slots), static_cast<size_t>(threads_), kMaxChunk);
@@ -625,7 +631,7 @@ void MpiCluster::Serve(TaskFunction function, int threads) const {
     }
     // Computing: woken by each outcome, polling for messages; idle: backing off.
     std::unique_lock lock(mutex);
-    wake.wait_for(lock, held.empty() ? idle_poll : kPoll, [&] { return !finished.empty(); });
+    wake.wait_for(lock, held.empty() ? idle_poll : kBusyPoll, [&] { return !finished.empty(); });
     if (held.empty()) idle_poll = std::min(idle_poll * 2, kIdlePollMax);
   }
   sender.Finish();
