@@ -93,6 +93,15 @@ struct TangentImpl final : StepResponseTangent::Impl {
   // dPxx = Re(V Txx V^H), dPxr = Re(V Txr conj(U)), dPrr = Re(U' Trr conj(U)).
   std::vector<Mat> Txx, Txr, Trr;
   bool state_only = false;
+  // Per-direction work of Build, kept with the object: the thread reuses it (StepResponseTangent
+  // keeps a spare), since allocating about 200 kB afresh on every call took glibc's heap past
+  // its trim threshold and back, and the page faults cost a quarter of the sensitivities.
+  std::vector<Eigen::Matrix<cd, N, 1>> dl;
+  std::vector<Mat> C, dM, dMxx, dMxr, dMrr;
+  std::vector<std::vector<Vec>> dbeta;
+  std::vector<std::vector<double>> dtime;
+  std::vector<Vec> beta, dq, ahead;
+  std::vector<double> dt_a;
 
   static Mat Product(const Mat& A, const Mat& B) { return ComplexProduct<N>(A, B); }
 
@@ -146,17 +155,22 @@ struct TangentImpl final : StepResponseTangent::Impl {
     const Mat Ut = U.transpose();
     const Mat M = Product(Product(U, Nc), Ut);
     const bool controlled = loop.N.cwiseAbs().maxCoeff() > 0.0;
-    std::vector<Vec> beta(hits.size());
+    beta.resize(hits.size());
     for (std::size_t i = 0; i < hits.size(); ++i) {
       if (hits[i].previewed) beta[i] = V.transpose() * (loop.S * hits[i].jump).template cast<cd>();
     }
 
     // Per direction: the modes' change (dlambda, dV = V C, dU = -C U) and what it makes of
     // M = U N U' and beta_i = V' S d_i.
-    std::vector<Eigen::Matrix<cd, N, 1>> dl(P);
-    std::vector<Mat> C(P), dM(P);
-    std::vector<std::vector<Vec>> dbeta(P, std::vector<Vec>(hits.size()));
-    std::vector<std::vector<double>> dtime(P, std::vector<double>(hits.size()));
+    dl.resize(P);
+    C.resize(P);
+    dM.resize(P);
+    dbeta.resize(P);
+    dtime.resize(P);
+    for (std::size_t p = 0; p < P; ++p) {
+      dbeta[p].resize(hits.size());
+      dtime[p].resize(hits.size());
+    }
     for (std::size_t p = 0; p < P; ++p) {
       const Mat F = Product(U, RealComplexProduct<N>(RMat(directions[p].dAc), V));
       dl[p] = F.diagonal();
@@ -190,9 +204,17 @@ struct TangentImpl final : StepResponseTangent::Impl {
     }
 
     Mat Mxx = Mat::Zero(n, n), Mxr = Mat::Zero(n, n), Mrr = Mat::Zero(n, n);
-    std::vector<Mat> dMxx(P, Mat::Zero(n, n)), dMxr(P, Mat::Zero(n, n)), dMrr(P, Mat::Zero(n, n));
+    dMxx.resize(P);
+    dMxr.resize(P);
+    dMrr.resize(P);
+    for (std::size_t p = 0; p < P; ++p) {
+      dMxx[p].setZero(n, n);
+      dMxr[p].setZero(n, n);
+      dMrr[p].setZero(n, n);
+    }
     Vec q = Vec::Zero(n);
-    std::vector<Vec> dq(P, Vec::Zero(n));
+    dq.resize(P);
+    for (std::size_t p = 0; p < P; ++p) dq[p].setZero(n);
     auto jump = [&](std::size_t i) {
       const Vec Ud = U * hits[i].jump.template cast<cd>();
       q += Ud;
@@ -203,10 +225,11 @@ struct TangentImpl final : StepResponseTangent::Impl {
     // (empty) preview interval, whose length can still change.
     while (next < hits.size() && hits[next].time <= 0.0 && !hits[next].previewed) jump(next++);
     double t_a = 0.0;
-    std::vector<double> dt_a(P, 0.0);
+    dt_a.assign(P, 0.0);
 
     Vec pb(n), e(n), c(n), dpb(n), de(n), dc(n);
-    std::vector<Vec> ahead(hits.size(), Vec(n));
+    ahead.resize(hits.size());
+    for (Vec& a : ahead) a.resize(n);
     Mat X(n, n), Wff(n, n), Wfb(n, n), Wff_a(n, n), Wff_tau(n, n), Wfb_a(n, n), Wfb_b(n, n),
         Wfb_tau(n, n), dX(n, n), dWff(n, n), dWfb(n, n);
     while (next < hits.size()) {
@@ -362,13 +385,19 @@ struct TangentImpl final : StepResponseTangent::Impl {
 
 }  // namespace
 
+namespace {
+// The thread's spare half-car implementation, with its work storage (see TangentImpl).
+thread_local std::unique_ptr<TangentImpl<10>> spare_impl;
+}  // namespace
+
 StepResponseTangent::StepResponseTangent(const PreviewClosedLoop& loop,
                                          const ModalDecomposition& modes,
                                          const std::vector<RoadStepHit>& hits,
                                          const std::vector<ClosedLoopTangent>& directions,
                                          bool state_only) {
   if (loop.Ac.rows() == 10) {
-    auto impl = std::make_unique<TangentImpl<10>>();
+    std::unique_ptr<TangentImpl<10>> impl =
+        spare_impl ? std::move(spare_impl) : std::make_unique<TangentImpl<10>>();
     impl->Build(loop, modes, hits, directions, state_only);
     impl_ = std::move(impl);
   } else {
@@ -378,7 +407,12 @@ StepResponseTangent::StepResponseTangent(const PreviewClosedLoop& loop,
   }
 }
 
-StepResponseTangent::~StepResponseTangent() = default;
+StepResponseTangent::~StepResponseTangent() {
+  if (auto* fixed = dynamic_cast<TangentImpl<10>*>(impl_.get()); fixed && !spare_impl) {
+    impl_.release();
+    spare_impl.reset(fixed);
+  }
+}
 StepResponseTangent::StepResponseTangent(StepResponseTangent&&) noexcept = default;
 StepResponseTangent& StepResponseTangent::operator=(StepResponseTangent&&) noexcept = default;
 
