@@ -1,3 +1,4 @@
 halfcar_add_test(anderson_test)
 halfcar_add_test(modal_decomposition_test)
 halfcar_add_test(lanes_test)
+halfcar_add_test(complex_product_test)
