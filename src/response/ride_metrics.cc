@@ -62,6 +62,18 @@ double RiceCrossingRate(double level, double sigma, double sigma_rate) {
   return sigma_rate / (2.0 * M_PI * sigma) * std::exp(-0.5 * u * u);
 }
 
+const std::vector<LinearFilter>& WeightedBodyFilters() {
+  static const std::vector<LinearFilter> filters = {Iso2631Filter(Iso2631Weighting::kWk),
+                                                    Iso2631Filter(Iso2631Weighting::kWk),
+                                                    Iso2631Filter(Iso2631Weighting::kWe)};
+  return filters;
+}
+
+const ModalDecomposition& WeightedBodyFilterModes() {
+  static const ModalDecomposition modes = FilterModes(WeightedBodyFilters());
+  return modes;
+}
+
 Eigen::Matrix3d WeightedBodyCovariance(const VehicleParameters& vehicle,
                                        const LinearHalfCar& model, const PreviewLqrGains& gains,
                                        const RoadParameters& road,
@@ -69,19 +81,14 @@ Eigen::Matrix3d WeightedBodyCovariance(const VehicleParameters& vehicle,
   Eigen::MatrixXd Ox, Or;
   HalfCarOutputMatrices(vehicle, gains, Ox, Or);
   Eigen::MatrixXd Ox3(weighted::kCount, Ox.cols()), Or3(weighted::kCount, Or.cols());
-  Ox3 << Ox.row(output::kHeaveAcceleration), Ox.row(output::kPitchAcceleration),
-      Ox.row(output::kPitchAcceleration);
-  Or3 << Or.row(output::kHeaveAcceleration), Or.row(output::kPitchAcceleration),
-      Or.row(output::kPitchAcceleration);
-  // The filters and their modes are constants: built once.
-  static const std::vector<LinearFilter> filters = {Iso2631Filter(Iso2631Weighting::kWk),
-                                                    Iso2631Filter(Iso2631Weighting::kWk),
-                                                    Iso2631Filter(Iso2631Weighting::kWe)};
-  static const ModalDecomposition filter_modes = FilterModes(filters);
+  for (int i = 0; i < weighted::kCount; ++i) {
+    Ox3.row(i) = Ox.row(weighted::kOutputRows[i]);
+    Or3.row(i) = Or.row(weighted::kOutputRows[i]);
+  }
   const Eigen::MatrixXd gram =
       FilteredStepResponseGramian(PreviewClosedLoop{gains.Ac, gains.N, gains.S},
-                                  HalfCarRoadHits(model, gains), Ox3, Or3, filters, loop_modes,
-                                  &filter_modes);
+                                  HalfCarRoadHits(model, gains), Ox3, Or3, WeightedBodyFilters(),
+                                  loop_modes, &WeightedBodyFilterModes());
   return 2.0 * M_PI * road.roughness * road.speed * gram;
 }
 

@@ -16,6 +16,8 @@
 #include "model/half_car_model.h"
 #include "model/road_parameters.h"
 #include "model/vehicle.h"
+#include "numerics/linear_filter.h"
+#include "numerics/modal_decomposition.h"
 #include "response/half_car_response.h"
 
 namespace halfcar {
@@ -27,7 +29,16 @@ inline constexpr int kHeaveWk = 0;  // [m/s^2]
 inline constexpr int kPitchWk = 1;  // [rad/s^2]
 inline constexpr int kPitchWe = 2;  // [rad/s^2]
 inline constexpr int kCount = 3;
+// The output:: row each weighted output filters.
+inline constexpr int kOutputRows[kCount] = {output::kHeaveAcceleration,
+                                            output::kPitchAcceleration,
+                                            output::kPitchAcceleration};
 }  // namespace weighted
+
+// The weighting filter of each weighted output (weighted:: order: Wk, Wk, We) and the
+// decomposition of their block-diagonal system (FilterModes): constants, built once.
+const std::vector<LinearFilter>& WeightedBodyFilters();
+const ModalDecomposition& WeightedBodyFilterModes();
 
 struct PointComfort {
   std::string name;               // "cg" for the centre of gravity
