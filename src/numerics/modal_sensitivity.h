@@ -18,4 +18,14 @@ struct ModalTangent {
 ModalTangent DifferentiateModes(const ModalDecomposition& modes,
                                 const Eigen::Ref<const Eigen::MatrixXd>& dA);
 
+// The adjoint of DifferentiateModes: for a scalar J of the modes with gradient (lambda bar,
+// V bar, U bar) in the inner product <X, Y> = Re sum conj(X) Y, the gradient A bar (real) with
+// respect to the matrix, <A bar, dA> = <lambda bar, d lambda> + <V bar, dV> + <U bar, dU>:
+//   C bar = V^H V bar - U bar U^H,  F bar_kk = lambda bar_k,
+//   F bar_jk = C bar_jk / conj(lambda_k - lambda_j) (j != k),  A bar = Re(U^H F bar V^H).
+Eigen::MatrixXd ModesAdjoint(const ModalDecomposition& modes,
+                             const Eigen::Ref<const Eigen::VectorXcd>& lambda_bar,
+                             const Eigen::Ref<const Eigen::MatrixXcd>& V_bar,
+                             const Eigen::Ref<const Eigen::MatrixXcd>& U_bar);
+
 }  // namespace halfcar
