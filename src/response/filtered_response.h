@@ -14,7 +14,9 @@
 #include <Eigen/Core>
 
 #include "numerics/linear_filter.h"
+#include "numerics/modal_sensitivity.h"
 #include "response/step_response.h"
+#include "response/step_response_tangent.h"
 
 namespace halfcar {
 
@@ -44,6 +46,21 @@ ModalDecomposition AugmentedModes(const ModalDecomposition& loop_modes,
 // The decomposition of the filters' block-diagonal A_w, filter by filter.
 ModalDecomposition FilterModes(const std::vector<LinearFilter>& filters);
 
+// The first-order change of AugmentedModes along a change of the closed loop (its modes'
+// change `loop_tangent`, DifferentiateModes of dAc) and of the coupling E (dE); the filter
+// modes are constant. With Delta_pk = lambda_k - mu_p and G = (U_w E V) ./ Delta (the block
+// below the closed loop's eigenvectors, [v_k; V_w G e_k]):
+//   d lambda = [d lambda_loop; 0],   dG = (U_w dE V + U_w E dV - G diag(d lambda_loop)) ./ Delta,
+//   dV_aug = [[dV, 0], [V_w dG, 0]],  dU_aug = [[dU, 0], [-(dG U + G dU), 0]].
+// This is the change of the assembled decomposition itself (its normalization follows the
+// closed loop's), which DifferentiateModes of the augmented matrix gives up to each
+// eigenvector's own direction; the projectors v_k u_k agree.
+ModalTangent DifferentiateAugmentedModes(const ModalDecomposition& loop_modes,
+                                         const ModalTangent& loop_tangent,
+                                         const ModalDecomposition& filter_modes,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& E,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& dE);
+
 // integral_0^inf f f' dt of the filtered outputs (p x p), by the spectral route. With
 // `loop_modes` (the decomposition of loop.Ac), the augmented decomposition is assembled by
 // AugmentedModes (with `filter_modes`, FilterModes(filters), if given) and the Gramian
@@ -56,5 +73,38 @@ Eigen::MatrixXd FilteredStepResponseGramian(const PreviewClosedLoop& loop,
                                             const std::vector<LinearFilter>& filters,
                                             const ModalDecomposition* loop_modes = nullptr,
                                             const ModalDecomposition* filter_modes = nullptr);
+
+// FilteredStepResponseGramian (its value, the same bits) and its adjoint: for seeds Gbar_k
+// (p x p, symmetric) the closed-loop gradients (ClosedLoopGradient, whose Ox, Or are those of
+// the p filtered outputs' inputs) of J_k = sum_ab (Gbar_k)_ab G_ab, one pass for all seeds.
+// The augmented route's modal gradient (ProjectedGramianAdjoint over the closed loop's modes,
+// the filters' being constant) is carried back through the assembly of AugmentedModes, the
+// augmented output maps and N: the closed loop's modes, M = U N U', the hits and Ox, Or.
+// `loop_modes` decomposes loop.Ac; a previewed hit at t = 0 is treated as in
+// StepResponseTangent.
+class FilteredGramianAdjoint {
+ public:
+  FilteredGramianAdjoint(const PreviewClosedLoop& loop, const std::vector<RoadStepHit>& hits,
+                         const Eigen::Ref<const Eigen::MatrixXd>& Ox,
+                         const Eigen::Ref<const Eigen::MatrixXd>& Or,
+                         const std::vector<LinearFilter>& filters,
+                         const ModalDecomposition& loop_modes,
+                         const ModalDecomposition& filter_modes);
+  const Eigen::MatrixXd& value() const { return value_; }
+  std::vector<ClosedLoopGradient> Gradients(const std::vector<Eigen::MatrixXd>& seeds) const;
+
+ private:
+  PreviewClosedLoop loop_;
+  std::vector<RoadStepHit> hits_;
+  Eigen::MatrixXd Ox_, Or_;
+  std::vector<LinearFilter> filters_;
+  ModalDecomposition loop_modes_;
+  AugmentedStepResponse augmented_;
+  ModalDecomposition modes_;        // the augmented decomposition
+  Eigen::MatrixXcd coupling_;       // G
+  Eigen::MatrixXcd UwBw_;           // U_w B_w (m x p): filter mode p is driven by its output row
+  Eigen::MatrixXd value_;
+  internal::ProjectedGramianRecord record_;
+};
 
 }  // namespace halfcar

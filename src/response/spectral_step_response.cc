@@ -1,11 +1,12 @@
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
-
 
 #include "base/errors.h"
 #include "numerics/complex_product.h"
 #include "response/step_response.h"
+#include "response/step_response_tangent.h"
 
 namespace halfcar {
 
@@ -385,12 +386,45 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
                                          const ModalDecomposition& modes,
                                          const Eigen::Ref<const Eigen::MatrixXd>& Ox,
                                          const Eigen::Ref<const Eigen::MatrixXd>& Or) {
+  return internal::RecordedProjectedSpectralGramian(loop, std::move(hits), modes, Ox, Or, nullptr);
+}
+
+namespace internal {
+
+namespace {
+
+// The record's order of the hits: by time, the unpreviewed first where times are equal (the
+// value's order too, where a previewed hit at t = 0 jumps at the start like the others).
+std::vector<std::size_t> RecordOrder(const std::vector<RoadStepHit>& hits) {
+  std::vector<std::size_t> order(hits.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (hits[a].time != hits[b].time) return hits[a].time < hits[b].time;
+    return !hits[a].previewed && hits[b].previewed;
+  });
+  return order;
+}
+
+}  // namespace
+
+Eigen::MatrixXd RecordedProjectedSpectralGramian(const PreviewClosedLoop& loop,
+                                                 std::vector<RoadStepHit> hits,
+                                                 const ModalDecomposition& modes,
+                                                 const Eigen::Ref<const Eigen::MatrixXd>& Ox,
+                                                 const Eigen::Ref<const Eigen::MatrixXd>& Or,
+                                                 ProjectedGramianRecord* record) {
   using CM = Eigen::MatrixXcd;
   using CV = Eigen::VectorXcd;
   using RM = Eigen::MatrixXd;
   const Eigen::Index n = loop.Ac.rows(), p = Ox.rows();
-  std::sort(hits.begin(), hits.end(),
-            [](const RoadStepHit& a, const RoadStepHit& b) { return a.time < b.time; });
+  {
+    const std::vector<std::size_t> order = RecordOrder(hits);
+    std::vector<RoadStepHit> sorted;
+    sorted.reserve(hits.size());
+    for (std::size_t i : order) sorted.push_back(std::move(hits[i]));
+    hits = std::move(sorted);
+    if (record) record->order = order;
+  }
   const CV& lambda = modes.lambda;
   CheckStable(lambda);
   const CM& V = modes.V;
@@ -436,6 +470,48 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
     for (Eigen::Index k = 0; k < n; ++k) inverse_sum(k, m) = 1.0 / (lambda[k] + lambda[m]);
   }
   const std::vector<CV> beta = PreviewBetas<CV>(hits, V, loop.S);
+  if (record) {
+    ProjectedGramianRecord& r = *record;
+    r.time.resize(hits.size());
+    r.previewed.resize(hits.size());
+    r.jump.resize(hits.size());
+    for (size_t i = 0; i < hits.size(); ++i) {
+      r.time[i] = hits[i].time;
+      r.previewed[i] = hits[i].previewed;
+      r.jump[i] = U * hits[i].jump.cast<cd>();
+    }
+    r.beta = beta;
+    r.lambda = lambda;
+    r.OxV = OxV;
+    r.OrU = OrU;
+    r.MI = M.cwiseProduct(inverse_sum);
+    r.intervals.clear();
+    // A previewed hit at t = 0 ends an interval of zero length after the unpreviewed hits at
+    // t = 0: e = 1, W_ff = W_fb = 0, and the state it leaves is the one it found.
+    r.jumps_at_start = 0;
+    CV q0 = CV::Zero(n);
+    while (r.jumps_at_start < hits.size() && hits[r.jumps_at_start].time <= 0.0 &&
+           !hits[r.jumps_at_start].previewed) {
+      q0 += r.jump[r.jumps_at_start++];
+    }
+    const size_t k0 = r.jumps_at_start;
+    if (k0 < hits.size() && hits[k0].time <= 0.0) {
+      ProjectedGramianRecord::Interval z;
+      z.end = k0;
+      z.pb = CV::Zero(n);
+      for (size_t i = k0; i < hits.size(); ++i) {
+        if (!hits[i].previewed) continue;
+        for (Eigen::Index m = 0; m < n; ++m) z.pb[m] += std::exp(lambda[m] * hits[i].time) * beta[i][m];
+      }
+      z.e = CV::Ones(n);
+      z.c = q0 - r.MI * z.pb;
+      z.F = OxV * z.c.asDiagonal();
+      z.B = (OxV * r.MI + OrU) * z.pb.asDiagonal();
+      z.Wff = CM::Zero(n, n);
+      z.Wfb = CM::Zero(n, n);
+      r.intervals.push_back(std::move(z));
+    }
+  }
   CV q = CV::Zero(n);
   double t_a = 0.0;
   size_t next = JumpsAtStart(hits, U, q);
@@ -482,6 +558,20 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
       G += weighted_real(FWff, F_first);
       G += weighted_real(BWff, B_first);
       G += cross + cross.transpose();
+      if (record) {
+        ProjectedGramianRecord::Interval r;
+        r.end = next;
+        r.t_a = t_a;
+        r.t_b = t_b;
+        r.pb = pb;
+        r.e = e_tau;
+        r.c = c;
+        r.F = F;
+        r.B = B;
+        r.Wff = Wff;
+        r.Wfb = Wfb;
+        record->intervals.push_back(std::move(r));
+      }
       q = e_tau.cwiseProduct(c) + X.rowwise().sum();
     }
     while (next < hits.size() && hits[next].time <= t_b) {
@@ -500,8 +590,11 @@ Eigen::MatrixXd ProjectedSpectralGramian(const PreviewClosedLoop& loop,
   }
   F_first = F(Eigen::all, first);
   G += weighted_real(F.lazyProduct(tail), F_first);
+  if (record) record->q_tail = q;
   return 0.5 * (G + G.transpose());
 }
+
+}  // namespace internal
 
 Eigen::MatrixXd SpectralStepResponseGramian(const PreviewClosedLoop& loop,
                                             const std::vector<RoadStepHit>& hits,

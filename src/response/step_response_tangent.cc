@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "numerics/complex_product.h"
+#include "numerics/modal_sensitivity.h"
 
 namespace halfcar {
 
@@ -155,6 +156,7 @@ struct TangentImpl final : StepResponseTangent::Impl {
     const Mat Ut = U.transpose();
     const Mat M = Product(Product(U, Nc), Ut);
     const bool controlled = loop.N.cwiseAbs().maxCoeff() > 0.0;
+    const bool symmetric_N = (loop.N - loop.N.transpose()).norm() <= 1e-12 * loop.N.norm();
     beta.resize(hits.size());
     for (std::size_t i = 0; i < hits.size(); ++i) {
       if (hits[i].previewed) beta[i] = V.transpose() * (loop.S * hits[i].jump).template cast<cd>();
@@ -181,15 +183,17 @@ struct TangentImpl final : StepResponseTangent::Impl {
         }
       }
       if (controlled) {
-        const Mat CM = Product(C[p], M);  // M is symmetric: M C' = (C M)'
+        // dM = U dN U' - C M - M C'; for a symmetric N (the closed loop's B R^-1 B'),
+        // M C' = (C M)'. An augmented system's N is not symmetric.
+        const Mat CM = Product(C[p], M);
+        const Mat MCt = symmetric_N ? Mat(CM.transpose()) : Product(M, Mat(C[p].transpose()));
         // N = B R^-1 B' changes only with the masses, the geometry and the control weights
         // (not with the Bouc-Wen coefficients of the fixed point's Jacobian): no product
         // for dN = 0.
         if (directions[p].dN.cwiseAbs().maxCoeff() > 0.0) {
-          dM[p] = Product(ComplexRealProduct<N>(U, RMat(directions[p].dN)), Ut) - CM -
-                  CM.transpose();
+          dM[p] = Product(ComplexRealProduct<N>(U, RMat(directions[p].dN)), Ut) - CM - MCt;
         } else {
-          dM[p] = -CM - CM.transpose();
+          dM[p] = -CM - MCt;
         }
       } else {
         dM[p].setZero(n, n);
@@ -425,6 +429,273 @@ Eigen::MatrixXd StepResponseTangent::StateOutputTangent(
 StepResponseGramians StepResponseTangent::Combined(
     const Eigen::Ref<const Eigen::VectorXd>& weights) const {
   return impl_->Combined(weights);
+}
+
+namespace {
+
+// dW/da and dW/db of W(a, b, tau) = (e^{a tau} - e^{b tau}) / (a - b) from its value and the
+// exponentials: (tau e^{a tau} - W) / (a - b) and (W - tau e^{b tau}) / (a - b), one division;
+// near coinciding exponents (|a - b| tau < 1/2) the series of ExpDividedDifferencePartials.
+struct ExponentPartials {
+  cd da, db;
+};
+inline ExponentPartials PartialsFromValue(cd a, cd b, double tau, cd W, cd ea, cd eb) {
+  const cd d = a - b;
+  if (std::norm(d) * tau * tau < 0.25) {
+    const internal::DividedDifferencePartials p = internal::ExpDividedDifferencePartials(a, b, tau, ea, eb);
+    return {p.da, p.db};
+  }
+  const cd inverse = 1.0 / d;
+  return {(tau * ea - W) * inverse, (W - tau * eb) * inverse};
+}
+
+// sum_a conj(X_aj) Y_aj for each column j < m.
+Eigen::VectorXcd ColumnDots(const Eigen::MatrixXcd& X, const Eigen::MatrixXcd& Y, Eigen::Index m) {
+  return (X.leftCols(m).conjugate().cwiseProduct(Y.leftCols(m))).colwise().sum().transpose();
+}
+
+}  // namespace
+
+std::vector<ModalGramianGradient> ProjectedGramianAdjoint(
+    const internal::ProjectedGramianRecord& r, const std::vector<Eigen::MatrixXd>& seeds,
+    Eigen::Index m) {
+  using CM = Eigen::MatrixXcd;
+  using CV = Eigen::VectorXcd;
+  const Eigen::Index n = r.lambda.size(), p = r.OxV.rows();
+  const std::size_t hits = r.time.size(), K = seeds.size(), I = r.intervals.size();
+  const CV& lambda = r.lambda;
+  // Y = Ox V MI + Or U': the backward part is B = Y diag(pb) on every interval.
+  const CM Y = r.OxV * r.MI.leftCols(m) + r.OrU.leftCols(m);
+
+  std::vector<ModalGramianGradient> out(K);
+  for (ModalGramianGradient& g : out) {
+    g.lambda = CV::Zero(n);
+    g.OxV = CM::Zero(p, n);
+    g.OrU = CM::Zero(p, n);
+    g.M = CM::Zero(n, n);
+    g.beta.assign(hits, CV::Zero(n));
+    g.jump.assign(hits, CV::Zero(n));
+    g.time.assign(hits, 0.0);
+  }
+  std::vector<CV> qbar(K);
+  std::vector<CM> MIbar(K, CM::Zero(n, m)), Ybar(K, CM::Zero(p, m));
+  // In the record's order; mapped to the caller's at the end.
+  std::vector<std::vector<CV>> betabar(K, std::vector<CV>(hits)), jumpbar(K, std::vector<CV>(hits));
+  std::vector<std::vector<double>> timebar(K, std::vector<double>(hits, 0.0));
+  for (std::size_t k = 0; k < K; ++k) {
+    for (std::size_t i = 0; i < hits; ++i) {
+      betabar[k][i] = CV::Zero(n);
+      jumpbar[k][i] = CV::Zero(n);
+    }
+  }
+
+  // The tail: G += F_T T F_T^H, F_T = OxV diag(q_T), T_jl = -1 / (lambda_j + conj lambda_l).
+  {
+    const CM F = r.OxV * r.q_tail.asDiagonal();
+    CM T(n, n), T2conjT(n, m);
+    for (Eigen::Index l = 0; l < n; ++l) {
+      for (Eigen::Index j = 0; j < n; ++j) T(j, l) = -1.0 / (lambda[j] + std::conj(lambda[l]));
+    }
+    // d T_jl = T_jl^2 (d lambda_j + conj d lambda_l); (T2conjT)_lj = conj(T_jl^2).
+    for (Eigen::Index j = 0; j < m; ++j) {
+      for (Eigen::Index l = 0; l < n; ++l) T2conjT(l, j) = std::conj(T(j, l) * T(j, l));
+    }
+    const CM Phi = 2.0 * F * T;         // F bar = Gbar Phi (T is Hermitian)
+    const CM Lambda = F * T2conjT;      // lambda bar_j = 2 sum_a conj(F_aj) (Gbar Lambda)_aj
+    for (std::size_t k = 0; k < K; ++k) {
+      const CM Fbar = seeds[k] * Phi;
+      out[k].OxV += Fbar * r.q_tail.conjugate().asDiagonal();
+      qbar[k] = ColumnDots(r.OxV, Fbar, n);
+      out[k].lambda.head(m) += 2.0 * ColumnDots(F, seeds[k] * Lambda, m);
+    }
+  }
+
+  for (std::size_t iv = I; iv-- > 0;) {
+    const internal::ProjectedGramianRecord::Interval& v = r.intervals[iv];
+    const double tau = v.t_b - v.t_a;
+    // The hits that jump at the end of this interval, before the next one (or the tail).
+    const std::size_t jump_end = iv + 1 < I ? r.intervals[iv + 1].end : hits;
+    for (std::size_t k = 0; k < K; ++k) {
+      for (std::size_t i = v.end; i < jump_end; ++i) jumpbar[k][i] += qbar[k];
+    }
+    // Partials of the interval integrals for the moving modes: W_ff(j, l) = W(lambda_j +
+    // conj lambda_l, 0) in its first index (the second by Hermitian symmetry), W_fb(j, l) =
+    // W(lambda_j, conj lambda_l) in both.
+    CM WaConjT(n, m), WfbaConjT(m, m), Wfbb(n, m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      for (Eigen::Index l = 0; l < n; ++l) {
+        const cd a = lambda[j] + std::conj(lambda[l]);
+        WaConjT(l, j) = std::conj(
+            PartialsFromValue(a, 0.0, tau, v.Wff(j, l), v.e[j] * std::conj(v.e[l]), 1.0).da);
+      }
+    }
+    for (Eigen::Index l = 0; l < m; ++l) {
+      const cd b = std::conj(lambda[l]), eb = std::conj(v.e[l]);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const ExponentPartials d = PartialsFromValue(lambda[j], b, tau, v.Wfb(j, l), v.e[j], eb);
+        Wfbb(j, l) = d.db;
+        if (j < m) WfbaConjT(l, j) = std::conj(d.da);
+      }
+    }
+    // Seed-independent parts: F bar = Gbar PhiF, B bar = Gbar PhiB, the eigenvalue terms and
+    // the interval length's, whose seeds enter linearly.
+    const CM Bm = v.B.leftCols(m);
+    const CM PhiF = 2.0 * (v.F * v.Wff + Bm * v.Wfb.leftCols(m).adjoint());
+    const CM PhiB = 2.0 * (Bm * v.Wff.topLeftCorner(m, m) + v.F * v.Wfb.leftCols(m));
+    const CM LambdaF = v.F * WaConjT + Bm * WfbaConjT;
+    const CM LambdaB = Bm * WaConjT.topRows(m) + v.F * Wfbb;
+    // d W_ff / d tau = e_j conj(e_l); d W_fb / d tau = e_j + conj(lambda_l) W_fb(j, l).
+    const CV Fe = v.F * v.e, Be = Bm * v.e.head(m), B1 = Bm.rowwise().sum();
+    const CM Psi = Fe * Fe.adjoint() + Be * Be.adjoint() +
+                   2.0 * (Fe * B1.adjoint() +
+                          v.F * v.Wfb.leftCols(m) * lambda.head(m).conjugate().asDiagonal() * Bm.adjoint());
+    const CV pbe = v.pb.cwiseProduct(v.e);
+    const auto MIm = r.MI.leftCols(m);
+    for (std::size_t k = 0; k < K; ++k) {
+      const Eigen::MatrixXd& Gbar = seeds[k];
+      CV& qb = qbar[k];
+      const CM Fbar = Gbar * PhiF, Bbar = Gbar * PhiB;
+      ModalGramianGradient& g = out[k];
+      g.lambda.head(m) += 2.0 * (ColumnDots(v.F, Gbar * LambdaF, m) + ColumnDots(Bm, Gbar * LambdaB, m));
+      double taubar = (Gbar.cast<cd>().cwiseProduct(Psi)).sum().real();
+      // q_b = e o c + MI pb.
+      CV cbar = v.e.conjugate().cwiseProduct(qb) + ColumnDots(r.OxV, Fbar, n);
+      CV ebar = v.c.conjugate().cwiseProduct(qb);
+      MIbar[k] += qb * v.pb.head(m).adjoint();
+      CV pbbar = MIm.adjoint() * qb + ColumnDots(Y, Bbar, m);
+      g.OxV += Fbar * v.c.conjugate().asDiagonal();
+      Ybar[k] += Bbar * v.pb.head(m).conjugate().asDiagonal();
+      // c = q_a - MI (pb o e).
+      const CV w = -(MIm.adjoint() * cbar);
+      MIbar[k] -= cbar * pbe.head(m).adjoint();
+      pbbar += v.e.head(m).conjugate().cwiseProduct(w);
+      ebar.head(m) += v.pb.head(m).conjugate().cwiseProduct(w);
+      // e = e^{lambda tau}.
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j < m) g.lambda[j] += std::conj(tau * v.e[j]) * ebar[j];
+        taubar += (std::conj(ebar[j]) * lambda[j] * v.e[j]).real();
+      }
+      // pb = sum over the previewed hits ahead of e^{lambda s_i} o beta_i, s_i = T_i - t_b.
+      double tbbar = taubar;
+      for (std::size_t i = v.end; i < hits; ++i) {
+        if (!r.previewed[i]) continue;
+        const double si = r.time[i] - v.t_b;
+        double sbar = 0.0;
+        for (Eigen::Index j = 0; j < m; ++j) {
+          const cd ahead = std::exp(lambda[j] * si);
+          betabar[k][i][j] += std::conj(ahead) * pbbar[j];
+          const cd ab = ahead * r.beta[i][j];
+          g.lambda[j] += std::conj(si * ab) * pbbar[j];
+          sbar += (std::conj(pbbar[j]) * lambda[j] * ab).real();
+        }
+        timebar[k][i] += sbar;
+        tbbar -= sbar;
+      }
+      timebar[k][v.end] += tbbar;
+      if (iv > 0) timebar[k][r.intervals[iv - 1].end] -= taubar;
+      qb = cbar;
+    }
+  }
+  const CM MIm = r.MI.leftCols(m);
+  for (std::size_t k = 0; k < K; ++k) {
+    for (std::size_t i = 0; i < std::min(r.jumps_at_start, hits); ++i) jumpbar[k][i] += qbar[k];
+    ModalGramianGradient& g = out[k];
+    // Y = OxV MI + OrU.
+    g.OxV += Ybar[k] * MIm.adjoint();
+    MIbar[k] += r.OxV.adjoint() * Ybar[k];
+    g.OrU.leftCols(m) = Ybar[k];
+    // MI = M o IS with IS_km = 1 / (lambda_k + lambda_m), d IS = -IS^2 (d lambda_k + d lambda_m).
+    for (Eigen::Index c = 0; c < m; ++c) {
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const cd is = 1.0 / (lambda[j] + lambda[c]);
+        g.M(j, c) = MIbar[k](j, c) * std::conj(is);
+        const cd t = -MIbar[k](j, c) * std::conj(r.MI(j, c) * is);
+        if (j < m) g.lambda[j] += t;
+        g.lambda[c] += t;
+      }
+    }
+    for (std::size_t i = 0; i < hits; ++i) {
+      g.beta[r.order[i]] = betabar[k][i];
+      g.jump[r.order[i]] = jumpbar[k][i];
+      g.time[r.order[i]] = timebar[k][i];
+    }
+  }
+  return out;
+}
+
+ClosedLoopGradient ClosedLoopGradientOf(const PreviewClosedLoop& loop,
+                                        const ModalDecomposition& modes,
+                                        const std::vector<RoadStepHit>& hits,
+                                        const ClosedLoopModalGradient& g) {
+  using CM = Eigen::MatrixXcd;
+  const CM& V = modes.V;
+  const CM& U = modes.U;
+  const Eigen::MatrixXcd Nc = loop.N.cast<cd>();
+  CM Vbar = g.V, Ubar = g.U;
+  ClosedLoopGradient out;
+  out.S = Eigen::MatrixXd::Zero(loop.S.rows(), loop.S.cols());
+  out.time = g.time;
+  out.Ox = g.Ox;
+  out.Or = g.Or;
+  for (std::size_t i = 0; i < hits.size(); ++i) {
+    const Eigen::VectorXd& d = hits[i].jump;
+    // u_i = U d_i.
+    if (g.jump[i].size()) Ubar += g.jump[i] * d.transpose();
+    // beta_i = V' (S d_i).
+    if (hits[i].previewed && g.beta[i].size()) {
+      const Eigen::VectorXd w = loop.S * d;
+      Vbar += w * g.beta[i].transpose();
+      out.S += (V * g.beta[i].conjugate()).real() * d.transpose();
+    }
+  }
+  // M = U N U'.
+  const CM UcN = U.conjugate() * Nc;
+  Ubar += g.M * UcN + g.M.transpose() * UcN;
+  out.N = (U.adjoint() * g.M * U.conjugate()).real();
+  out.Ac = ModesAdjoint(modes, g.lambda, Vbar, Ubar);
+  return out;
+}
+
+double Contract(const ClosedLoopGradient& g, const ClosedLoopTangent& d,
+                const Eigen::Ref<const Eigen::MatrixXd>& dOx,
+                const Eigen::Ref<const Eigen::MatrixXd>& dOr) {
+  double J = g.Ac.cwiseProduct(d.dAc).sum() + g.N.cwiseProduct(d.dN).sum() +
+             g.S.cwiseProduct(d.dS).sum() + g.Ox.cwiseProduct(dOx).sum() +
+             g.Or.cwiseProduct(dOr).sum();
+  for (std::size_t i = 0; i < g.time.size(); ++i) J += g.time[i] * d.dtime[i];
+  return J;
+}
+
+SpectralGramianAdjoint::SpectralGramianAdjoint(const PreviewClosedLoop& loop,
+                                               const ModalDecomposition& modes,
+                                               const std::vector<RoadStepHit>& hits,
+                                               const Eigen::Ref<const Eigen::MatrixXd>& Ox,
+                                               const Eigen::Ref<const Eigen::MatrixXd>& Or)
+    : loop_(loop), modes_(modes), hits_(hits), Ox_(Ox), Or_(Or) {
+  value_ = internal::RecordedProjectedSpectralGramian(loop, hits, modes, Ox, Or, &record_);
+}
+
+std::vector<ClosedLoopGradient> SpectralGramianAdjoint::Gradients(
+    const std::vector<Eigen::MatrixXd>& seeds) const {
+  const Eigen::Index n = modes_.lambda.size();
+  const std::vector<ModalGramianGradient> modal = ProjectedGramianAdjoint(record_, seeds, n);
+  std::vector<ClosedLoopGradient> out;
+  out.reserve(modal.size());
+  for (const ModalGramianGradient& m : modal) {
+    ClosedLoopModalGradient g;
+    g.lambda = m.lambda;
+    // OxV = Ox V, OrU = Or U'.
+    g.V = Ox_.transpose() * m.OxV;
+    g.U = m.OrU.transpose() * Or_;
+    g.M = m.M;
+    g.beta = m.beta;
+    g.jump = m.jump;
+    g.time = m.time;
+    g.Ox = (m.OxV * modes_.V.adjoint()).real();
+    g.Or = (m.OrU * modes_.U.conjugate()).real();
+    out.push_back(ClosedLoopGradientOf(loop_, modes_, hits_, g));
+  }
+  return out;
 }
 
 Eigen::MatrixXd OutputGramian(const StepResponseGramians& g,
