@@ -262,8 +262,9 @@ Eigen::MatrixXd ModalLyapReal(const ModalDecomposition& modes,
       const Eigen::Index p = (i + 1 < blocks ? modes.block_start[i + 1] : n) - ci;
       const double ai = D(ci, ci), bi = p == 2 ? D(ci, ci + 1) : 0.0;
       SolveBlockSylvester(Ct, ci, p, ai, bi, cj, q, aj, bj, Y);
-      // Y is symmetric with C.
-      Y.block(cj, ci, q, p) = Y.block(ci, cj, p, q).transpose();
+      // Y is symmetric with C: the mirror block, unless this block is its own mirror (i == j),
+      // which the solve has filled whole.
+      if (i != j) Y.block(cj, ci, q, p) = Y.block(ci, cj, p, q).transpose();
     }
   }
   const RMat YTi = Y.lazyProduct(T_inv);
