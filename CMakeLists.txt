@@ -22,6 +22,7 @@ set(CMAKE_SKIP_BUILD_RPATH ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(HalfcarDependencies)
+include(HalfcarSanitize)
 include(HalfcarPython)
 include(HalfcarModule)
 

@@ -16,11 +16,6 @@ function(halfcar_set_warnings target)
   endif()
 endfunction()
 
-if(HALFCAR_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
 if(HALFCAR_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "HALFCAR_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")

@@ -1,0 +1,21 @@
+# The sanitizer build (HALFCAR_SANITIZE=ON): AddressSanitizer (with LeakSanitizer) and
+# UndefinedBehaviorSanitizer on every target, with Eigen allocating as Debian's libceres does.
+if(NOT HALFCAR_SANITIZE)
+  return()
+endif()
+
+add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                    -fno-sanitize-recover=undefined)
+add_link_options(-fsanitize=address,undefined)
+
+# Eigen takes a dynamic matrix's memory from plain malloc where malloc already aligns to its 16
+# bytes (glibc, 64 bits), except when compiled with AddressSanitizer: there it allocates 16
+# bytes more and returns an offset pointer (Eigen/src/Core/util/Memory.h tests
+# __SANITIZE_ADDRESS__). The fit plugin links Debian's static libceres.a, compiled without the
+# sanitizer, and the linker keeps one copy of each of Eigen's inline functions for both: Ceres's
+# covariance resized a matrix with our copy and freed it with its own inlined free ("attempting
+# free on address which was not malloc()-ed"). AddressSanitizer's malloc aligns to 16 bytes as
+# glibc's does (Eigen asserts it on every allocation in this build), so plain malloc is right
+# here too and both sides agree; src/plugins/ceres_fit/tools/eigen_agreement_check.cc checks it
+# at build time.
+add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
