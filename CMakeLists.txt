@@ -13,6 +13,8 @@ option(HALFCAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HALFCAR_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(HALFCAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HALFCAR_FUZZ "Build the fuzz/ targets as libFuzzer executables (clang only)" OFF)
+option(HALFCAR_REQUIRE_ALL
+       "Fail configuring when an optional component (MPI, pybind11, gnuplot, ...) is missing (CI)" OFF)
 
 # Every shared library halfcar links is on the system's search path. CMake's build-tree
 # RUNPATH (Open MPI's directory and an empty entry, which means the working directory) only

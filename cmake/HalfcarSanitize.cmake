@@ -1,5 +1,7 @@
 # The sanitizer build (HALFCAR_SANITIZE=ON): AddressSanitizer (with LeakSanitizer) and
-# UndefinedBehaviorSanitizer on every target, with Eigen allocating as Debian's libceres does.
+# UndefinedBehaviorSanitizer on every target, what its tests need to run under them, and the
+# check that Eigen allocates in it as Debian's libceres does (docs/architecture.md,
+# "Sanitizers").
 if(NOT HALFCAR_SANITIZE)
   return()
 endif()
@@ -19,3 +21,18 @@ add_link_options(-fsanitize=address,undefined)
 # here too and both sides agree; src/plugins/ceres_fit/tools/eigen_agreement_check.cc checks it
 # at build time.
 add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+
+# The runtime an interpreter not built with the sanitizer must preload to load the sanitized
+# Python extension (tests/python).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(_halfcar_asan_runtime libasan.so)
+else()
+  set(_halfcar_asan_runtime libclang_rt.asan-${CMAKE_SYSTEM_PROCESSOR}.so)
+endif()
+execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${_halfcar_asan_runtime}
+                OUTPUT_VARIABLE HALFCAR_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+get_filename_component(HALFCAR_ASAN_RUNTIME "${HALFCAR_ASAN_RUNTIME}" REALPATH)
+if(NOT EXISTS "${HALFCAR_ASAN_RUNTIME}" OR IS_DIRECTORY "${HALFCAR_ASAN_RUNTIME}")
+  message(FATAL_ERROR "HALFCAR_SANITIZE: ${CMAKE_CXX_COMPILER} does not know its AddressSanitizer "
+                      "runtime ${_halfcar_asan_runtime}")
+endif()

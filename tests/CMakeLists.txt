@@ -10,6 +10,14 @@ add_library(halfcar_test_main STATIC support/test_main.cc)
 target_link_libraries(halfcar_test_main PUBLIC GTest::gtest)
 halfcar_set_warnings(halfcar_test_main)
 
+# With HALFCAR_REQUIRE_ALL a test that cannot run here fails instead of skipping (a skip is a
+# test left out): support/skip.h's HALFCAR_SKIP_TEST.
+function(halfcar_test_requires_all target)
+  if(HALFCAR_REQUIRE_ALL)
+    target_compile_definitions(${target} PRIVATE HALFCAR_REQUIRE_ALL)
+  endif()
+endfunction()
+
 function(halfcar_add_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE halfcar_study GTest::gtest halfcar_test_main ${ARGN})
@@ -19,6 +27,7 @@ function(halfcar_add_test name)
     HALFCAR_BINARY="$<TARGET_FILE:halfcar>")
   halfcar_set_warnings(${name})
   add_dependencies(${name} halfcar)
+  halfcar_test_requires_all(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -17,6 +17,7 @@ if(HALFCAR_WITH_MPI)
     HALFCAR_MPIEXEC="${MPIEXEC_EXECUTABLE}"
     HALFCAR_MPIEXEC_FLAGS="${mpiexec_flags}")
   halfcar_set_warnings(mpi_cli_test)
+  halfcar_test_requires_all(mpi_cli_test)
   add_dependencies(mpi_cli_test halfcar)
   gtest_discover_tests(mpi_cli_test DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "mpi;long" TIMEOUT 600)

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/fit_loops.h"
+#include "support/skip.h"
 #include "fitting/synthetic_loops.h"
 
 namespace halfcar {
@@ -77,7 +78,7 @@ TEST(FitCommand, PlotFormatPngOrSvgOnly) {
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_EQ(bad.output, "halfcar: error: --plot-format: gif not in {svg,png}\n");
   EXPECT_FALSE(fs::exists(dir / "bad.json"));
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) HALFCAR_SKIP_TEST("gnuplot not installed");
   const auto r = testing::Run("fit " + spec + " --plot-format png -o " + (dir / "png" / "fit.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "png" / "fit.json"));

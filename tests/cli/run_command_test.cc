@@ -16,6 +16,7 @@
 #include "study/evaluation_store.h"
 #include "study/output_lock.h"
 #include "support/plugin_dir.h"
+#include "support/skip.h"
 #include "support/study_builders.h"
 
 namespace halfcar {
@@ -362,7 +363,7 @@ class FullDisk : public ::testing::Test {
     const std::string command = "mount -t tmpfs -o size=" + std::to_string(kBytes) + " tmpfs " +
                                 mount_.string() + " 2>/dev/null";
     mounted_ = std::system(command.c_str()) == 0;
-    if (!mounted_) GTEST_SKIP() << "cannot mount a tmpfs here (needs root): not tested";
+    if (!mounted_) HALFCAR_SKIP_TEST("cannot mount a tmpfs here (needs root): not tested");
   }
   void TearDown() override {
     if (mounted_) std::system(("umount " + mount_.string()).c_str());

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/skip.h"
+
 namespace halfcar {
 namespace {
 
@@ -39,7 +41,7 @@ TEST(LoopPlot, WritesPngOrExplainsWhyNot) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     EXPECT_FALSE(o.written);
     EXPECT_NE(o.message.find("gnuplot"), std::string::npos);
-    GTEST_SKIP() << "gnuplot not installed";
+    HALFCAR_SKIP_TEST("gnuplot not installed");
   }
   ASSERT_TRUE(o.written) << o.message;
   std::ifstream in(png, std::ios::binary);
@@ -52,7 +54,7 @@ TEST(LoopPlot, WritesPngOrExplainsWhyNot) {
 // The default format: a whole SVG document (its closing tag written), axes with their units,
 // the title as given, both series, and no temporary file left.
 TEST(LoopPlot, WritesSvgWithUnitsOnTheAxes) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) HALFCAR_SKIP_TEST("gnuplot not installed");
   const LoopData l = Tiny();
   const std::string svg = FreshFigurePath("loop.svg");
   const PlotOutcome o = WriteLoopPlot(l, l.force, svg, "loop 1: rig_a.csv", FigureFormat::kSvg);

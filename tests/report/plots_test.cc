@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "report/evaluation_report.h"
+#include "support/skip.h"
 #include "support/study_builders.h"
 
 namespace halfcar {
@@ -85,7 +86,7 @@ TEST(WritePlot, WritesAPngOrSaysWhyNot) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     EXPECT_FALSE(outcome.written);
     EXPECT_NE(outcome.message.find("gnuplot"), std::string::npos);
-    GTEST_SKIP() << "gnuplot not installed";
+    HALFCAR_SKIP_TEST("gnuplot not installed");
   }
   ASSERT_TRUE(outcome.written) << outcome.message;
   std::ifstream in(png, std::ios::binary);

@@ -16,6 +16,7 @@
 #include "spec/json_reader.h"
 #include "spec/design_spec.h"
 #include "study/sweep_study.h"
+#include "support/skip.h"
 #include "support/study_builders.h"
 
 namespace halfcar {
@@ -166,7 +167,7 @@ TEST(RunStudy, FiguresDrawnSideBySideAreEachTheirOwnAndWarnInOrder) {
 // labels), its kept script draws SVG, the PNG of an earlier run into the same directory is
 // gone, and summary.json names the SVG.
 TEST(RunStudy, FiguresInSvgWhenAsked) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) HALFCAR_SKIP_TEST("gnuplot not installed");
   const StudySpec spec = ParseStudySpec(QuarterCarSweep(), "");
   const auto dir = testing::FreshDir("runner_figures_svg");
   RunOptions options;
