@@ -17,7 +17,12 @@ if(NOT HALFCAR_VALGRIND)
                       "-DHALFCAR_MEMCHECK=OFF to build without the memcheck tests")
 endif()
 # Exit code 99 for a memcheck error: halfcar's own are 2 (input) and 3 (numerical failure).
+# A block no pointer reaches at exit (a definite leak, direct or indirect) is an error too;
+# blocks still reachable through globals (the plugins' libraries, kept loaded for the life of
+# the process, and their caches) are not leaks.
 set(memcheck ${HALFCAR_VALGRIND} --error-exitcode=99 --track-origins=yes --quiet
+    --leak-check=full --show-leak-kinds=definite,indirect
+    --errors-for-leak-kinds=definite,indirect
     --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp)
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 set(halfcar $<TARGET_FILE:halfcar>)
