@@ -45,7 +45,7 @@ endif()
 
 foreach(module base numerics model linearization control response solver road simulation
                optimization fitting spec report study distributed cli layers install schema
-               memcheck)
+               memcheck reference)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

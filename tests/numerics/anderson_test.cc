@@ -141,7 +141,8 @@ TEST(AndersonMixer, DepthOneIsTheSecantMethodOnAScalarProblem) {
     x_prev = x;
     x = next;
   }
-  // The secant method's superlinear order: 6 steps reach the Dottie number cos(x) = x.
+  // The secant method's superlinear order: 6 steps reach the Dottie number cos(x) = x
+  // (scipy.optimize.brentq's root, tests/reference/reference_values.py).
   EXPECT_NEAR(x, 0.7390851332151607, 1e-12);
 }
 

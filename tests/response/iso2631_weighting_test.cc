@@ -9,7 +9,9 @@
 namespace halfcar {
 namespace {
 
-// |W| rounded to the standard's three digits (ISO 2631-1:1997 Table A.2 / ISO 8041).
+// |W| rounded to the standard's three digits (ISO 2631-1:1997 Table A.2 / ISO 8041); the
+// table's values are also what tests/reference/reference_values.py computes from the
+// standard's Annex A filter definitions.
 double ThreeDigits(double x) { return std::round(x * 1000.0) / 1000.0; }
 
 TEST(Iso2631Weighting, WkMatchesTheStandardsTable) {

@@ -104,8 +104,9 @@ TEST(RideMetrics, RoadHoldingFromStaticAndDynamicTyreLoads) {
   const AxleRoadHolding& f = s.ride.front_road_holding;
   EXPECT_NEAR(f.dynamic_load, v.front.tyre_stiffness * s.e.response.front.tyre_deflection, 1e-9 * f.dynamic_load);
   EXPECT_DOUBLE_EQ(f.dynamic_load_coefficient, f.dynamic_load / f.static_load);
-  // Phi(-1 / coefficient), against the tabulated normal tail at 2 and 3 sigma.
-  EXPECT_NEAR(GaussianLowerTail(2.0, 1.0), 0.022750131948179, 1e-15);
+  // Phi(-1 / coefficient), against the normal tail at 2 and 3 sigma (scipy.stats.norm.cdf,
+  // tests/reference/reference_values.py).
+  EXPECT_NEAR(GaussianLowerTail(2.0, 1.0), 0.0227501319481792, 1e-15);
   EXPECT_NEAR(GaussianLowerTail(3.0, 1.0), 0.0013498980316301, 1e-16);
   EXPECT_NEAR(f.lift_off_probability, GaussianLowerTail(1.0 / f.dynamic_load_coefficient, 1.0), 1e-15);
 }

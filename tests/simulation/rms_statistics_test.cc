@@ -9,6 +9,7 @@
 namespace halfcar {
 namespace {
 
+// The quantiles as scipy.stats prints them (tests/reference/reference_values.py).
 TEST(RmsStatistics, StudentQuantileMatchesTables) {
   EXPECT_NEAR(StudentTQuantile(0.95, 9), 2.262157, 1e-6);
   EXPECT_NEAR(StudentTQuantile(0.99, 20), 2.845340, 1e-6);

@@ -17,7 +17,9 @@ namespace halfcar {
 namespace {
 
 TEST(StatisticalLinearization, SeedVehicleWholeChainMatchesReferenceFigures) {
-  // docs/method.md §6 (independently computed): n = 1, V = 20, P_d = 2, wheelbase preview.
+  // docs/method.md §6: n = 1, V = 20, P_d = 2, wheelbase preview. The figures are those
+  // tests/reference/reference_values.py prints from bench/reference/scipy_evaluate.py (the
+  // method in plain SciPy), to 5 digits.
   const EquivalentLinearSolution s = SolveEquivalentLinearization(testing::SeedDesign());
   ASSERT_TRUE(s.converged);
   const HalfCarResponse& r = s.response;

@@ -440,7 +440,8 @@ TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
   const auto rows = ReadCsv(std::filesystem::path(options.out_dir) / "stroke_mc.csv");
   ASSERT_EQ(rows.size(), 2u);
   ASSERT_EQ(rows[1].size(), 5u);
-  // Seed vehicle at 20 m/s, P_d = 2 m: 7.9984 mm (docs/method.md §6).
+  // Seed vehicle at 20 m/s, P_d = 2 m: 7.9984 mm (docs/method.md §6; the SciPy route of
+  // tests/reference/reference_values.py).
   EXPECT_NEAR(std::stod(rows[1][1]), 7.9984e-3, 1e-7);
   const double simulated = std::stod(rows[1][3]), error = std::stod(rows[1][4]);
   EXPECT_GT(error, 0);
