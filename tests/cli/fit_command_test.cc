@@ -1,7 +1,12 @@
 // End-to-end: halfcar fit on CSV files written from the simulator.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +18,13 @@ namespace halfcar {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The result file's keys, one place each.
+constexpr const char* kParameters = "parameters";
+constexpr const char* kStdErrors = "std_errors";
+constexpr const char* kLoops = "loops";
+constexpr const char* kInitialZ = "initial_z";
+constexpr const char* kInitialZStdError = "initial_z_std_error";
 
 SharedVector Truth() {
   SharedVector p{};
@@ -52,10 +64,21 @@ TEST(FitCommand, WritesResultWithAllBlocksAndPlots) {
   EXPECT_EQ(j["spec"]["bounds"]["n"][1], 4);
   EXPECT_EQ(j["solver"]["termination"], "CONVERGENCE");
   EXPECT_NE(j["solver"]["brief_report"].get<std::string>().find("Ceres Solver Report"), std::string::npos);
+  // Every estimated parameter, and each loop's z(0) (0 in the simulator), within 4 of its
+  // standard errors of the truth: 9 comparisons, each failing by chance with probability
+  // 6e-5 for a Gaussian estimate (FitCommand.StandardErrorsAreWhatTheNoiseGives bounds the
+  // standard errors themselves).
   const SharedVector truth = Truth();
-  for (int p : {fit_parameter::kStiffness, fit_parameter::kAlpha, fit_parameter::kGamma}) {
-    const double est = j["parameters"][ParamName(p)], se = j["std_errors"][ParamName(p)];
-    EXPECT_LE(std::abs(est - truth[p]), 4 * se) << ParamName(p);
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) {
+    if (p == fit_parameter::kA) continue;  // fixed
+    const double est = j[kParameters][ParamName(p)], se = j[kStdErrors][ParamName(p)];
+    ASSERT_GT(se, 0.0) << ParamName(p);
+    EXPECT_LE(std::abs(est - truth[p]), 4 * se) << ParamName(p) << " = " << est << " +- " << se;
+  }
+  for (const auto& loop : j[kLoops]) {
+    const double z0 = loop[kInitialZ], se = loop[kInitialZStdError];
+    ASSERT_GT(se, 0.0);
+    EXPECT_LE(std::abs(z0), 4 * se) << z0 << " +- " << se;
   }
   EXPECT_EQ(j["suspension"]["stiffness"], j["parameters"]["stiffness"]);
   EXPECT_EQ(j["bouc_wen"]["gamma"], j["parameters"]["gamma"]);
@@ -66,6 +89,105 @@ TEST(FitCommand, WritesResultWithAllBlocksAndPlots) {
       EXPECT_EQ(j["loops"][l]["plot"], svg);  // SVG by default, relative to the result file
       EXPECT_TRUE(fs::exists(dir / "out" / svg)) << svg;
     }
+  }
+}
+
+// The standard errors the fit reports are the ones its noise gives. With z(0) held at the
+// simulator's 0, A at 1 and n at its true value, six parameters are estimated and the reported
+// covariance is
+//   s^2 (J'J)^-1,  s^2 = RSS / (N - 6),
+// J the Jacobian of the model force at the estimate. The prediction takes J by central
+// differences of the test-rig simulator (SimulateLoop: its own integrator, no code shared
+// with the fit) at the reported estimate, and the expected s^2 from the noise each loop was
+// given (1 % of its clean force range, sigma_l): with H = J (J'J)^-1 J' and h_l the trace of H
+// over loop l's rows,
+//   E[RSS] = sum_l sigma_l^2 (n_l - h_l),   var(RSS) ~ 2 sum_l sigma_l^4 (n_l - h_l).
+// Everything but s is then fixed, so reported / predicted = s / sqrt(E[s^2]) up to the
+// differences between the two integrators (about 1e-5 of the force); its relative standard
+// deviation is sqrt(var(RSS)) / (2 E[RSS]) (1.5 % here), and the check allows 4 of them.
+// Estimates are also within 4 sigma of the truth (6 comparisons). n is held because with it
+// free, gamma (in m^-n) and n are correlated to 0.998 along a curved valley, across which a
+// covariance, linear by nature, no longer describes the scatter of the estimates: at this
+// noise gamma then misses the truth by more than 4 of its standard errors, though they are
+// what the noise gives.
+TEST(FitCommand, StandardErrorsAreWhatTheNoiseGives) {
+  SharedVector truth{};
+  truth[fit_parameter::kStiffness] = 20000; truth[fit_parameter::kAlpha] = 0.6;
+  truth[fit_parameter::kDamping] = 800; truth[fit_parameter::kA] = 1;
+  truth[fit_parameter::kBeta] = 700; truth[fit_parameter::kGamma] = 2100;
+  truth[fit_parameter::kN] = 1.5; truth[fit_parameter::kForceOffset] = 15;
+  const double noise = 0.01, amplitudes[2] = {0.006, 0.015};
+  const fs::path dir = testing::FreshDir("fit_cli_sigma");
+  fs::create_directories(dir / "data");
+  std::vector<SyntheticLoopSpec> specs;
+  for (int l = 0; l < 2; ++l) {
+    SyntheticLoopSpec spec;
+    spec.amplitude = amplitudes[l]; spec.samples = 1500; spec.force_noise = noise; spec.seed = 60 + l;
+    specs.push_back(spec);
+    testing::WriteCsv(SimulateLoop(truth, spec), dir / "data" / ("loop" + std::to_string(l) + ".csv"));
+  }
+  std::ofstream(dir / "FIT.json") << R"({"loops": [
+      {"file": "data/loop0.csv", "time": "time", "displacement": "stroke", "force": "load"},
+      {"file": "data/loop1.csv", "time": "time", "displacement": "stroke", "force": "load"}],
+    "fixed": {"A": 1.0, "n": 1.5, "initial_z": 0}})";
+  const auto r = testing::Run("fit " + (dir / "FIT.json").string() + " --no-plots -o " +
+                              (dir / "out" / "fit.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "out" / "fit.json"));
+
+  std::vector<int> free;
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) {
+    if (p != fit_parameter::kA && p != fit_parameter::kN) free.push_back(p);
+  }
+  SharedVector estimate{};
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) estimate[p] = j[kParameters][ParamName(p)];
+  // The clean model force of every loop at parameters q, stacked.
+  auto force = [&](const SharedVector& q) {
+    std::vector<double> f;
+    for (SyntheticLoopSpec spec : specs) {
+      spec.force_noise = 0;
+      const LoopData loop = SimulateLoop(q, spec);
+      f.insert(f.end(), loop.force.begin(), loop.force.end());
+    }
+    return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size())).eval();
+  };
+  const Eigen::Index rows = force(estimate).size(), q = static_cast<Eigen::Index>(free.size());
+  Eigen::MatrixXd J(rows, q);
+  for (Eigen::Index c = 0; c < q; ++c) {
+    const int p = free[static_cast<size_t>(c)];
+    const double h = 1e-5 * std::max(std::abs(estimate[p]), 1.0);
+    SharedVector up = estimate, down = estimate;
+    up[p] += h;
+    down[p] -= h;
+    J.col(c) = (force(up) - force(down)) / (2 * h);
+  }
+  const Eigen::MatrixXd gram_inverse = (J.transpose() * J).inverse();
+  const Eigen::MatrixXd hat_rows = (J * gram_inverse).cwiseProduct(J);  // row sums: diag(H)
+  double expected_rss = 0, rss_variance = 0;
+  Eigen::Index row = 0;
+  for (const SyntheticLoopSpec& spec : specs) {
+    SyntheticLoopSpec clean = spec;
+    clean.force_noise = 0;
+    const LoopData loop = SimulateLoop(truth, clean);
+    const auto [lo, hi] = std::minmax_element(loop.force.begin(), loop.force.end());
+    const double sigma = noise * (*hi - *lo);
+    const Eigen::Index n = static_cast<Eigen::Index>(loop.size());
+    const double h = hat_rows.middleRows(row, n).sum();
+    expected_rss += sigma * sigma * (static_cast<double>(n) - h);
+    rss_variance += 2 * std::pow(sigma, 4) * (static_cast<double>(n) - h);
+    row += n;
+  }
+  const double expected_s2 = expected_rss / static_cast<double>(rows - q);
+  const double relative_sd = std::sqrt(rss_variance) / (2 * expected_rss);
+  ASSERT_LT(relative_sd, 0.02);  // the bound below is informative (8 % or better)
+  for (Eigen::Index c = 0; c < q; ++c) {
+    const int p = free[static_cast<size_t>(c)];
+    const double reported = j[kStdErrors][ParamName(p)];
+    const double predicted = std::sqrt(expected_s2 * gram_inverse(c, c));
+    EXPECT_NEAR(reported / predicted, 1.0, 4 * relative_sd)
+        << ParamName(p) << ": reported " << reported << ", predicted " << predicted;
+    EXPECT_LE(std::abs(estimate[p] - truth[p]), 4 * reported)
+        << ParamName(p) << " = " << estimate[p] << " +- " << reported << ", true " << truth[p];
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include "cli/cli_runner.h"
 #include "report/evaluation_report.h"
+#include "simulation/rms_statistics.h"
 #include "solver/statistical_linearization.h"
 #include "spec/json_reader.h"
 #include "support/seed_vehicle.h"
@@ -90,15 +91,28 @@ void ExpectSameRms(const json& actual, const json& expected) {
   }
 }
 
+// The spring scripts/make_fit_data.sh made the example loops with (1 % force noise).
+const std::pair<const char*, double> kExampleSpring[] = {
+    {"stiffness", 20000}, {"alpha", 0.6}, {"damping", 800}, {"A", 1},
+    {"beta", 700}, {"gamma", 2100}, {"n", 1.5}, {"force_offset", 15}};
+
 TEST_F(FromFitCli, FitRecoversTheSpringTheExampleLoopsWereMadeWith) {
-  // docs/fitting.md: the loops come from stiffness 20000, alpha 0.6, damping 800, A 1,
-  // beta 700, gamma 2100, n 1.5 with 1 % force noise; A is the gauge.
+  // A is the gauge (held at 1); every other parameter within 4 of its reported standard
+  // errors of the spring the data were made with (7 comparisons, each failing by chance with
+  // probability 6e-5 for a Gaussian estimate; FitCommand.StandardErrorsAreWhatTheNoiseGives
+  // bounds the standard errors themselves).
   const json fit = json::parse(std::ifstream(FitFile()));
-  EXPECT_NEAR(fit["suspension"]["stiffness"].get<double>(), 20000, 0.05 * 20000);
-  EXPECT_NEAR(fit["suspension"]["alpha"].get<double>(), 0.6, 0.05);
-  EXPECT_NEAR(fit["suspension"]["damping"].get<double>(), 800, 0.1 * 800);
+  for (const auto& [name, truth] : kExampleSpring) {
+    SCOPED_TRACE(name);
+    if (fit["std_errors"][name].is_null()) {
+      EXPECT_EQ(fit["parameters"][name].get<double>(), truth);  // fixed
+      continue;
+    }
+    const double estimate = fit["parameters"][name], se = fit["std_errors"][name];
+    EXPECT_GT(se, 0.0);
+    EXPECT_LE(std::abs(estimate - truth), 4 * se) << estimate << " +- " << se;
+  }
   EXPECT_EQ(fit["bouc_wen"]["A"].get<double>(), 1.0);
-  EXPECT_NEAR(fit["bouc_wen"]["n"].get<double>(), 1.5, 0.1);
 }
 
 TEST_F(FromFitCli, EvaluateLinearizesTheFittedSprings) {
@@ -143,31 +157,38 @@ TEST_F(FromFitCli, DampingNextToFromFitOverridesTheFittedOne) {
             fitted.response.front.suspension_stroke);
 }
 
+// The simulate document's keys, one place each.
+constexpr const char* kRms = "rms";
+constexpr const char* kRmsStderr = "rms_stderr";
+constexpr const char* kBandLimited = "band_limited_linear";
+
 TEST_F(FromFitCli, SimulateReportsRmsWithStandardErrorsForTheFittedDesign) {
   json spec = FromFitSpec();
-  spec["monte_carlo"] = {{"realizations", 2}, {"duration", 4}, {"transient", 1}, {"seed", 5},
-                         {"threads", 2}};
+  const int realizations = 8;
+  spec["monte_carlo"] = {{"realizations", realizations}, {"duration", 42}, {"transient", 2},
+                         {"seed", 5}, {"threads", 2}};
   const std::string out = (dir_ / "simulate.json").string();
   const auto r = RunHalfcar("simulate " + WriteSpec("simulate.json", spec) + " -o " + out +
                             " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = ReadJsonFile(out);
   EXPECT_EQ(doc["spec"], spec);
-  EXPECT_EQ(doc["realizations"], 2);
+  EXPECT_EQ(doc["realizations"], realizations);
 
   // The equivalent-linear reference is the fitted design's, exactly what evaluate gives.
-  const EquivalentLinearSolution direct = SolveEquivalentLinearization(FittedDesign());
+  const Design fitted = FittedDesign();
+  const EquivalentLinearSolution direct = SolveEquivalentLinearization(fitted);
   ExpectSameRms(doc["equivalent_linear"]["rms"], RmsToJson(direct.response));
 
   const json linear = RmsToJson(direct.response);
   for (const char* group : {"front", "rear", "body"}) {
     for (auto it = linear[group].begin(); it != linear[group].end(); ++it) {
       SCOPED_TRACE(std::string(group) + "/" + it.key());
-      const double rms = doc["rms"][group][it.key()].get<double>();
-      const double stderr_ = doc["rms_stderr"][group][it.key()].get<double>();
+      const double rms = doc[kRms][group][it.key()].get<double>();
+      const double stderr_ = doc[kRmsStderr][group][it.key()].get<double>();
       const json& ci = doc["rms_ci95"][group][it.key()];
       EXPECT_GT(rms, 0.0);
-      // Two different road realizations: a positive, finite sampling error.
+      // Different road realizations: a positive, finite sampling error.
       EXPECT_GT(stderr_, 0.0);
       EXPECT_TRUE(std::isfinite(stderr_));
       ASSERT_EQ(ci.size(), 2u);
@@ -175,15 +196,44 @@ TEST_F(FromFitCli, SimulateReportsRmsWithStandardErrorsForTheFittedDesign) {
       EXPECT_GE(ci[1].get<double>(), rms);
     }
   }
-  // The nonlinear simulation of the fitted springs stays near their equivalent-linear
-  // model (3 s of statistics per realization: loose, yet the seed's spring, whose z rms is
-  // about four times the fitted one's, would fall outside).
+  // The nonlinear simulation of the fitted springs against their band-limited equivalent-linear
+  // model (the same road cut-off, so the white-noise theory's extra road content is not a
+  // difference). Two sources of difference remain:
+  // - sampling: the pooled rms lies within t standard errors of its expectation, t the
+  //   Student quantile with R - 1 degrees of freedom at level 1 - 1e-3 for the 8 comparisons
+  //   together (Bonferroni);
+  // - the Gaussian closure, which describes the hysteretic displacement z only on average:
+  //   the mechanical outputs, on which z acts only through (1 - alpha) k z, agree to within
+  //   1 % of their value even with strong hysteresis (docs/method.md §7; 0.4 % at most on
+  //   this spring), which the bound adds.
+  const double t = StudentTQuantile(1 - 1e-3 / (2 * 8), realizations - 1);
+  const double closure = 0.01;
+  const json& band = doc[kBandLimited][kRms];
+  auto expect_close = [&](const char* group, const char* q) {
+    const double mc = doc[kRms][group][q], se = doc[kRmsStderr][group][q], ref = band[group][q];
+    EXPECT_NEAR(mc, ref, t * se + closure * ref)
+        << group << "/" << q << ": simulated " << mc << " +- " << se << ", linear " << ref;
+  };
   for (const char* axle : {"front", "rear"}) {
-    for (const char* q : {"suspension_stroke", "hysteretic_displacement"}) {
-      const double ratio = doc["rms"][axle][q].get<double>() / linear[axle][q].get<double>();
-      EXPECT_GT(ratio, 0.5) << axle << "/" << q;
-      EXPECT_LT(ratio, 2.0) << axle << "/" << q;
+    for (const char* q : {"suspension_stroke", "tyre_deflection", "control_force"}) {
+      expect_close(axle, q);
     }
+  }
+  expect_close("body", "heave_acceleration");
+  expect_close("body", "pitch_acceleration");
+  // z itself: the closure underestimates the rms of a saturating z (by 17-19 % on this spring,
+  // as in MonteCarlo.StrongHysteresisSeparatesZFromTheEquivalentLinearValue), and no z
+  // exceeds the Bouc–Wen law's ultimate value z_u = (A / (beta + gamma))^(1/n). A simulation
+  // of another spring (the seed's, whose z rms is about four times the fitted one's) or of a
+  // linear z would fall outside.
+  const BoucWenParameters& law = fitted.vehicle.front.bouc_wen;
+  const double z_ultimate = std::pow(law.A / (law.beta + law.gamma), 1 / law.n);
+  for (const char* axle : {"front", "rear"}) {
+    const double mc = doc[kRms][axle]["hysteretic_displacement"];
+    const double se = doc[kRmsStderr][axle]["hysteretic_displacement"];
+    const double ref = band[axle]["hysteretic_displacement"];
+    EXPECT_GT(mc - ref, t * se) << axle << ": simulated " << mc << " +- " << se << ", linear " << ref;
+    EXPECT_LT(mc, z_ultimate) << axle;
   }
 }
 

@@ -11,7 +11,8 @@ it, next to the test file that holds it:
   ISO 2631-1 weightings            the standard's Annex A band-limiting, transition and step
                                    factors evaluated at s = i 2 pi f, to its table's 3 digits;
   normal tails, t quantiles        scipy.stats.norm, scipy.stats.t;
-  the Dottie number                scipy.optimize.brentq on cos(x) - x.
+  the Dottie number                scipy.optimize.brentq on cos(x) - x;
+  the example spring               scripts/make_fit_data.sh, which made data/fit/ with it.
 
 Usage: /usr/bin/python3 tests/reference/reference_values.py [--check]
   without options  prints "file<TAB>literal<TAB>what" for every value;
@@ -22,6 +23,7 @@ import argparse
 import json
 import math
 import pathlib
+import re
 import sys
 
 import scipy.optimize
@@ -104,8 +106,17 @@ def dottie():
     return [("tests/numerics/anderson_test.cc", repr(x), "the root of cos(x) = x")]
 
 
+def example_spring():
+    """The spring scripts/make_fit_data.sh made data/fit/ with, read from that script."""
+    text = (ROOT / "scripts" / "make_fit_data.sh").read_text()
+    spring = dict(re.findall(r"--(stiffness|alpha|damping|A|beta|gamma|n|force-offset) (\S+)", text))
+    test = "tests/cli/from_fit_cli_test.cc"
+    return [(test, f"{{\"{key.replace('-', '_')}\", {value}}}", f"example spring {key}")
+            for key, value in spring.items()]
+
+
 def all_rows():
-    return seed_vehicle_chain() + iso_tables() + statistics() + dottie()
+    return seed_vehicle_chain() + iso_tables() + statistics() + dottie() + example_spring()
 
 
 def main():

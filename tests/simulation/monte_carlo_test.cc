@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "simulation/band_limited_response.h"
+#include "simulation/rms_statistics.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -71,7 +72,10 @@ TEST(MonteCarlo, LinearVehicleAgreesWithTheLinearTheory) {
 // Strong hysteresis (beta = gamma = 100 1/m, z saturates near A / 200 = 7.5 mm): the
 // Gaussian closure underestimates the rms of z, while stroke and tyre deflection, which z
 // influences only through (1 - alpha) k, stay close. A simulation agreeing on z here would not
-// be integrating the Bouc–Wen law.
+// be integrating the Bouc–Wen law. The sampling part of each bound is t standard errors, t the
+// Student quantile with R - 1 degrees of freedom at level 1 - 1e-3 over the 6 comparisons
+// (Bonferroni); the closure's own error on the mechanical outputs is allowed 1 % of the value
+// (docs/method.md §7: they agree to about 1 % with strong hysteresis).
 TEST(MonteCarlo, StrongHysteresisSeparatesZFromTheEquivalentLinearValue) {
   nlohmann::json spec = testing::SeedSpec();
   for (const char* axle : {"front", "rear"}) {
@@ -89,13 +93,21 @@ TEST(MonteCarlo, StrongHysteresisSeparatesZFromTheEquivalentLinearValue) {
   const Eigen::VectorXd linear = Diagonal(BandLimitedHalfCarResponse(
       design.vehicle, lin.model, lin.gains, design.control, design.road, 2 * M_PI * 100));
   const RmsStatistics& s = mc.statistics;
+  const double t = StudentTQuantile(1 - 1e-3 / (2 * 6), opt.realizations - 1);
+  // z: above the closure's value by more than sampling explains, by a fraction of the order
+  // of the 10 % docs/method.md §7 gives, and below the law's bound (A / (beta + gamma))^(1/n),
+  // which no z exceeds.
+  const BoucWenParameters& law = design.vehicle.front.bouc_wen;
+  const double z_ultimate = std::pow(law.A / (law.beta + law.gamma), 1 / law.n);
   for (int z : {output::kFrontHysteretic, output::kRearHysteretic}) {
+    EXPECT_GT(s.rms(z) - linear(z), t * s.standard_error(z)) << z;
     EXPECT_GT(s.rms(z), 1.05 * linear(z)) << z;
-    EXPECT_GT(s.rms(z) - linear(z), 10 * s.standard_error(z)) << z;
+    EXPECT_LT(s.rms(z), z_ultimate) << z;
   }
   for (int c : {output::kFrontStroke, output::kRearStroke, output::kFrontTyreDeflection,
                 output::kRearTyreDeflection}) {
-    EXPECT_NEAR(s.rms(c) / linear(c), 1.0, 0.01) << c;
+    EXPECT_NEAR(s.rms(c), linear(c), t * s.standard_error(c) + 0.01 * linear(c))
+        << c << ": simulated " << s.rms(c) << " se " << s.standard_error(c) << " linear " << linear(c);
   }
 }
 

@@ -13,6 +13,7 @@
 #include "response/ride_metrics.h"
 #include "simulation/band_limited_response.h"
 #include "simulation/monte_carlo.h"
+#include "simulation/rms_statistics.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -177,9 +178,64 @@ TEST(RideStatistics, LinearVehicleAgreesWithTheBandLimitedTheory) {
   expect(c.BeyondRattleSpace(1), theory.rear_working_space->exceedance_probability, "rear beyond");
   expect(c.BumpStopHitsPerKm(0), theory.front_working_space->bump_stop_hits_per_km, "front hits");
   expect(c.BumpStopHitsPerKm(1), theory.rear_working_space->bump_stop_hits_per_km, "rear hits");
-  // The seed car on a class-C road does not lift a wheel: nothing is counted, nothing expected.
+  // The seed car on a class-C road does not lift a wheel: nothing is counted, nothing expected
+  // (RideStatistics.LiftOffIsCountedAsOftenAsTheLinearTheorySays counts one that does).
   EXPECT_LT(theory.front_road_holding.lift_off_probability, 1e-6);
   EXPECT_EQ(s.value(c.LiftOff(0)), 0.0);
+}
+
+// A wheel that lifts off, counted. The linear vehicle (alpha = 1, linear tyre) on a road rough
+// enough for a dynamic load coefficient of 0.5 at the front: its tyre deflection is a
+// stationary Gaussian process whose standard deviation the band-limited theory gives exactly,
+// so the fraction of time it exceeds static load / k_t has the expectation
+//   P = Phi(-1 / coefficient)   (2.3 % at the front).
+// Each realization's time fraction is an unbiased estimate of P; over R independent
+// realizations their mean lies within t_{R-1} standard errors (the standard error from their
+// scatter) of P, at level 1 - 1e-3 for both axles together (Bonferroni: 2.5e-4 a side each).
+TEST(RideStatistics, LiftOffIsCountedAsOftenAsTheLinearTheorySays) {
+  Design design = testing::SeedDesign(2.0, 1.0);
+  const double cutoff = 2 * M_PI * 100;
+  {
+    const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+    const HalfCarResponse band = BandLimitedHalfCarResponse(
+        design.vehicle, lin.model, lin.gains, design.control, design.road, cutoff);
+    const double coefficient = design.vehicle.front.tyre_stiffness * band.front.tyre_deflection /
+                               FrontStaticLoad(design.vehicle);
+    // rms responses grow with the square root of the roughness.
+    design.road.roughness *= std::pow(0.5 / coefficient, 2);
+  }
+  const EquivalentLinearSolution lin = SolveEquivalentLinearization(design);
+  MonteCarloOptions opt;
+  opt.realizations = 12;
+  opt.duration = 65;
+  opt.transient = 5;
+  opt.seed = 11;
+  opt.threads = 2;
+  const MonteCarloResult mc = RunMonteCarlo(design, lin, opt);
+  Eigen::Matrix3d weighted;
+  const HalfCarResponse band = BandLimitedHalfCarResponse(
+      design.vehicle, lin.model, lin.gains, design.control, design.road, cutoff, &weighted);
+  const RideMetrics theory =
+      RideMetricsFromCovariance(design.vehicle, design.road.speed, band.covariance, weighted);
+  EXPECT_NEAR(theory.front_road_holding.dynamic_load_coefficient, 0.5, 1e-9);
+  const RideStatistics& s = mc.ride;
+  const double t = StudentTQuantile(1 - 1e-3 / 2, opt.realizations - 1);
+  const struct {
+    const char* axle;
+    int column;
+    double expected;
+  } axles[] = {{"front", s.columns.LiftOff(0), theory.front_road_holding.lift_off_probability},
+               {"rear", s.columns.LiftOff(1), theory.rear_road_holding.lift_off_probability}};
+  for (const auto& a : axles) {
+    SCOPED_TRACE(a.axle);
+    ASSERT_GT(a.expected, 1e-3);  // wheels that do lift off, often enough to count
+    EXPECT_GT(s.standard_error(a.column), 0.0);
+    // The check is informative: to 15 % of the probability or better (a static deflection
+    // off by 5 % moves P by 20 %).
+    EXPECT_LT(t * s.standard_error(a.column), 0.15 * a.expected);
+    EXPECT_NEAR(s.value(a.column), a.expected, t * s.standard_error(a.column))
+        << "simulated " << s.value(a.column) << " se " << s.standard_error(a.column);
+  }
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "base/errors.h"
 #include "spec/json_reader.h"
+#include "simulation/rms_statistics.h"
 #include "spec/design_spec.h"
 #include "study/sweep_study.h"
 #include "support/skip.h"
@@ -420,11 +421,13 @@ TEST(RunStudy, ForEachReportsEveryRunWithItsOwnValue) {
 }
 
 // The Monte Carlo figures: the linear column is the evaluate result, the simulation agrees
-// with it within sampling and band-limit error, and a rerun simulates nothing again.
+// with the band-limited column within its sampling error, and a rerun simulates nothing again.
 TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
   nlohmann::json doc = testing::SeedSpec();
   doc["name"] = "mc";
-  doc["monte_carlo"] = {{"realizations", 3}, {"duration", 12}, {"transient", 2}, {"seed", 7}};
+  const int realizations = 8;
+  doc["monte_carlo"] = {{"realizations", realizations}, {"duration", 42}, {"transient", 2},
+                        {"seed", 7}};
   doc["study"] = nlohmann::json::parse(R"({
     "kind": "sweep",
     "variables": [{"path": "/control/preview_distance", "values": [0, 2]}],
@@ -443,9 +446,17 @@ TEST(RunStudy, MonteCarloFiguresAreStoredAndAgreeWithTheLinearModel) {
   // Seed vehicle at 20 m/s, P_d = 2 m: 7.9984 mm (docs/method.md §6; the SciPy route of
   // tests/reference/reference_values.py).
   EXPECT_NEAR(std::stod(rows[1][1]), 7.9984e-3, 1e-7);
+  // Columns: x, equivalent linear, band-limited linear, simulated, its standard error. The
+  // seed vehicle's springs are nearly linear (beta = gamma = 0.5 1/m against strokes of
+  // millimetres), so the closure's error is far below the sampling error, and the
+  // band-limited column has the simulation's road cut-off: the simulated rms lies within t
+  // standard errors of it, t the Student quantile with R - 1 degrees of freedom at level
+  // 1 - 1e-4 (t = 7.6: 0.7 % of the value here).
   const double simulated = std::stod(rows[1][3]), error = std::stod(rows[1][4]);
   EXPECT_GT(error, 0);
-  EXPECT_NEAR(simulated, std::stod(rows[1][2]), std::max(4 * error, 0.03 * simulated));
+  const double t = StudentTQuantile(1 - 1e-4 / 2, realizations - 1);
+  EXPECT_LT(t * error, 0.01 * simulated);  // informative
+  EXPECT_NEAR(simulated, std::stod(rows[1][2]), t * error);
   const RunResult second = RunStudy(ParseStudySpec(doc, ""), options);
   EXPECT_EQ(second.summary["monte_carlo"]["computed"], 0);
   EXPECT_EQ(second.summary["monte_carlo"]["from_store"], 1);
