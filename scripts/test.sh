@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite:
-#   1. build/           Release, warnings as errors: every test (C++, Python, MPI, scripts,
+#   1. build/           Release, warnings as errors, every optional component required
+#                       (HALFCAR_REQUIRE_ALL: a missing one fails the configuration, a test
+#                       that would skip fails): every test (C++, Python, MPI, scripts,
 #                       schema, install);
 #   2. build-sanitize/  (HALFCAR_SANITIZE_TESTS=1 only) Debug (-O1) with AddressSanitizer +
 #                       UndefinedBehaviorSanitizer: every test but those labelled `long`.
-#                       Not on by default: with Debian's libceres it reports a bad free inside
-#                       ceres::Covariance (the fit's uncertainty), and the pass takes about
-#                       45 minutes on 2 cores.
+#                       Not on by default: the pass takes about 45 minutes on 2 cores.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="$(nproc)"
 "$root/scripts/setup.sh"
 
-cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release -DHALFCAR_WERROR=ON >/dev/null
+cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release -DHALFCAR_WERROR=ON \
+      -DHALFCAR_REQUIRE_ALL=ON >/dev/null
 cmake --build "$root/build" --parallel "$jobs"
 (cd "$root/build" && ctest --output-on-failure --parallel "$jobs" --timeout 1200)
 

@@ -56,5 +56,3 @@ while(python_tests)
     set_tests_properties(Python.${name} PROPERTIES FAIL_REGULAR_EXPRESSION "[0-9]+ skipped")
   endif()
 endwhile()
-# Its timing (two threads against one) needs the machine to itself.
-set_tests_properties(Python.Concurrency PROPERTIES RUN_SERIAL TRUE)

@@ -1,8 +1,7 @@
 """The GIL is released inside the solver and no process-wide lock serializes calls, so threads
-evaluate in parallel (the speedup itself is measured by bench/python_evaluate_bench.py
---threads: on a shared virtual machine it depends on the host, and a timed test of it failed
-when the host was busy); results are plain picklable data, so dask.distributed ships them
-between processes."""
+evaluate in parallel; results are plain picklable data, so dask.distributed ships them between
+processes. Overlap is counted, not timed (the speedup itself is a benchmark:
+bench/python_evaluate_bench.py --threads)."""
 import concurrent.futures
 import json
 import pickle
@@ -27,70 +26,54 @@ def specs(count):
     return out
 
 
+LONG_SWEEP_DESIGNS = 400
+
+
 def long_sweep(name):
-    """A study of 400 seed-vehicle designs on one thread: one C++ call of about 0.3-1 s."""
+    """A study of LONG_SWEEP_DESIGNS seed-vehicle designs on one thread: one C++ call."""
     study = halfcar.load_spec(STUDIES / "seed_vehicle.json")
     study["name"] = name
     study["study"] = {"kind": "sweep", "threads": 1, "variables": [
-        {"path": "/road/speed", "values": [5 + 0.05 * i for i in range(400)]}]}
+        {"path": "/road/speed", "values": [5 + 0.05 * i for i in range(LONG_SWEEP_DESIGNS)]}]}
     return study
 
 
-def test_the_gil_is_released_while_the_solver_runs():
-    # A Python thread keeps counting while another thread is inside a long C++ call; with the
-    # GIL held through the call it would not count at all (true on any number of cores).
-    study = long_sweep("gil")
-    done = threading.Event()
-    ticks_during = []
-
-    def count():
-        while not done.is_set():
-            ticks_during.append(time.perf_counter())
-
-    counter = threading.Thread(target=count)
-    start = time.perf_counter()
-    counter.start()
-    halfcar.run_study(study, progress=False)
-    end = time.perf_counter()
-    done.set()
-    counter.join()
-    inside = [t for t in ticks_during if start + 0.1 * (end - start) < t < end - 0.1 * (end - start)]
-    assert end - start > 0.05
-    assert len(inside) > 1000, f"{len(inside)} ticks while run_study ran {end - start:.2f} s"
-
-
 def test_a_second_thread_evaluates_throughout_a_long_call():
-    # Whatever the number of free cores: a lock held through a call (the GIL or one of the
-    # library's own) would stop a second thread's evaluations for as long as the call
-    # computes. Without one they go on all through it, the operating system sharing one core
-    # between the threads if need be; the longest pause is then a scheduling slice, far below
-    # what the long call takes alone.
-    study = long_sweep("lock")
-    begin = time.perf_counter()
-    halfcar.run_study(study, progress=False)
-    alone = time.perf_counter() - begin
+    # A second thread evaluates one design after another while the main thread's run_study
+    # computes 400. Each of its evaluations runs Python (the spec in, the result out) and the
+    # solver, so it can finish during the long call only if that call released the GIL and
+    # holds no lock of the library's own. Counted between the call's start and its return:
+    # - nothing held: of the order of 400 (one design each, the two threads sharing the cores;
+    #   half of that when one core is shared by both);
+    # - the GIL or a library lock held through the C++ part: at most the evaluation under way
+    #   when the call began, plus those that fit into the call's own Python work (reading the
+    #   study, building the DataFrames: a few designs' worth).
+    # The bound, a tenth of the designs, lies between the two by a factor of five or more on
+    # either side, whatever the number of cores and the load.
+    study = long_sweep("overlap")
     done = threading.Event()
     finished = []
 
     def evaluate_meanwhile():
         while not done.is_set():
             halfcar.evaluate(SEED)
-            finished.append(time.perf_counter())
+            finished.append(1)
 
     other = threading.Thread(target=evaluate_meanwhile)
     other.start()
-    while not finished:
-        time.sleep(0.001)  # the other thread is evaluating before the long call starts
-    start = time.perf_counter()
-    halfcar.run_study(study, progress=False)
-    end = time.perf_counter()
-    done.set()
-    other.join()
-    marks = [start] + [t for t in finished if start < t < end] + [end]
-    pause = max(b - a for a, b in zip(marks, marks[1:]))
-    assert pause < 0.5 * alone, (
-        f"no evaluation finished for {pause:.3f} s of a {end - start:.3f} s call "
-        f"({len(marks) - 2} finished during it; the call alone takes {alone:.3f} s)")
+    try:
+        while not finished:
+            time.sleep(0.001)  # the other thread is evaluating before the call
+        before = len(finished)
+        result = halfcar.run_study(study, progress=False)
+        during = len(finished) - before
+    finally:
+        done.set()
+        other.join()
+    assert len(result.evaluations) == LONG_SWEEP_DESIGNS
+    assert during >= LONG_SWEEP_DESIGNS // 10, (
+        f"{during} evaluations finished in another thread while run_study computed "
+        f"{LONG_SWEEP_DESIGNS} designs")
 
 
 def test_threads_give_the_same_results():

@@ -58,7 +58,7 @@ def seed_vehicle_chain():
         (test, significant(lin["front"]["K_eq"], 5), "front K_eq [1/s]"),
         ("tests/study/study_runner_test.cc",
          significant(1e3 * rms["front"]["suspension_stroke"], 5) + "e-3", "front stroke [m]"),
-        ("tests/install/consumer/main.cc",
+        ("tests/install/run_consumer.sh",
          significant(1e3 * rms["front"]["tyre_deflection"], 5) + "e-3", "front tyre deflection [m]"),
     ]
     return rows

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -264,6 +265,7 @@ TEST(DifferentiateAugmentedModes, MatchesRichardsonDifferencesOfTheAssembledMode
   // The random direction moves eigenvalues by up to several hundred per unit step, and the
   // two slow hysteretic modes are 1e-3 1/s apart: h keeps the moves far below that spacing.
   const double h = 1e-6;
+  const double kRoundingFactor = 4 * std::numeric_limits<double>::epsilon();
   const ModalDecomposition p1 = at(h), m1 = at(-h), p2 = at(h / 2), m2 = at(-h / 2);
   const ModalDecomposition x = AugmentedModes(l.modes, filter_modes, E);
   double worst_lambda = 0, worst_projector = 0;
@@ -289,13 +291,18 @@ TEST(DifferentiateAugmentedModes, MatchesRichardsonDifferencesOfTheAssembledMode
     }
     const cd dl = (4.0 * (eigenvalue(p2) - eigenvalue(m2)) / h - (eigenvalue(p1) - eigenvalue(m1)) / (2 * h)) / 3.0;
     worst_lambda = std::max(worst_lambda, std::abs(t.dlambda[k] - dl) / std::abs(dl));
-    EXPECT_NEAR(std::abs(t.dlambda[k] - dl), 0.0, 1e-7 * std::abs(dl)) << k;
+    // A backward-stable eigensolver gives each eigenvalue to about eps ||Ac|| (these modes are
+    // well conditioned), so the differences carry about eps ||Ac|| / h of rounding: 6e-6 here,
+    // above the relative 1e-7 where the derivative is smallest (|d lambda| = 24: 2.4e-6).
+    const double rounding = kRoundingFactor * a.loop.Ac.norm() / h;
+    EXPECT_NEAR(std::abs(t.dlambda[k] - dl), 0.0, 1e-7 * std::abs(dl) + rounding) << k;
     const Eigen::MatrixXcd dP = (4.0 * (projector(p2) - projector(m2)) / h -
                                  (projector(p1) - projector(m1)) / (2 * h)) / 3.0;
     const Eigen::MatrixXcd exact = t.dV.col(k) * x.U.row(k) + x.V.col(k) * t.dU.row(k);
     worst_projector = std::max(worst_projector, (exact - dP).norm() / dP.norm());
     EXPECT_LT((exact - dP).norm(), 1e-6 * dP.norm()) << k;
   }
+  RecordProperty("eigenvalue_rounding", std::to_string(kRoundingFactor * a.loop.Ac.norm() / h));
   RecordProperty("worst_eigenvalue_error", std::to_string(worst_lambda));
   RecordProperty("worst_projector_error", std::to_string(worst_projector));
 }
