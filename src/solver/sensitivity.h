@@ -27,8 +27,9 @@
 namespace halfcar {
 
 struct SensitivityOptions {
-  // Also d W / dp of the ISO-weighted body covariance (WeightedBodyCovariance).
-  bool weighted_covariance = true;
+  // Also d W / dp of the ISO-weighted body covariance (WeightedBodyCovariance). Off by
+  // default: it doubles the pass's cost (bench/evaluate_bench BM_Sensitivity10).
+  bool weighted_covariance = false;
 };
 
 struct DesignSensitivity {

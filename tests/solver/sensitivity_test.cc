@@ -185,7 +185,9 @@ void ExpectWeightedSensitivitiesMatch(const Design& d, const std::string& label)
   tight.max_iterations = 1000;
   const EquivalentLinearSolution sol = SolveEquivalentLinearization(d, tight);
   const std::vector<DesignParameter> parameters = AllDesignParameters();
-  const DesignSensitivity s = ComputeDesignSensitivity(d, sol, parameters);
+  SensitivityOptions with_weighted;
+  with_weighted.weighted_covariance = true;
+  const DesignSensitivity s = ComputeDesignSensitivity(d, sol, parameters, with_weighted);
   const Eigen::Matrix3d W = WeightedBodyCovariance(d.vehicle, sol.model, sol.gains, d.road, &sol.closed_loop);
   // The value the sensitivities carry is WeightedBodyCovariance's, bit for bit.
   EXPECT_TRUE((s.weighted_covariance_value.array() == W.array()).all()) << label;
@@ -298,7 +300,9 @@ void ExpectReducedRoutesMatchTheFullRoute(const Design& d, const std::string& la
   std::mt19937 rng(20261224);
   const std::vector<CovarianceSeed> seeds = SampleSeeds(rng);
   const std::vector<DesignParameter> parameters = AllDesignParameters();
-  const DesignSensitivity full = ComputeDesignSensitivity(d, sol, parameters);
+  SensitivityOptions with_weighted;
+  with_weighted.weighted_covariance = true;
+  const DesignSensitivity full = ComputeDesignSensitivity(d, sol, parameters, with_weighted);
   const Eigen::MatrixXd& P = sol.response.covariance;
   const Eigen::Matrix3d& W = full.weighted_covariance_value;
   for (SensitivityRoute route : {SensitivityRoute::kForward, SensitivityRoute::kAdjoint}) {
