@@ -8,3 +8,5 @@ target_compile_definitions(plugin_loader_test PRIVATE
   HALFCAR_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${HALFCAR_PLUGIN_DIR}")
 add_dependencies(plugin_loader_test halfcar_slicot)
 halfcar_add_test(atomic_file_test)
+halfcar_add_test(sha256_test)
+halfcar_add_test(did_you_mean_test)
