@@ -4,7 +4,7 @@
 # Ceres library.
 halfcar_add_module(fitting
   SOURCES loop_data.cc fit_parameters.cc fit_options.cc fit_quality.cc initial_guess.cc
-          bouc_wen_fit.cc synthetic_loops.cc
+          bouc_wen_fit.cc synthetic_loops.cc fit_plausibility.cc
   DEPENDS model
   LIBRARIES Ceres::ceres
   INTERNAL_HEADERS fit_plugin_abi.h loop_residual.h)
