@@ -224,7 +224,7 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_for
         again into it resumes without recomputing any design. None: a temporary directory,
         read and deleted before returning (nothing is kept, nothing resumes).
     threads: parallel evaluations in sweeps and gradient batches; 0 takes the study's
-        ``threads`` (default 2). The results do not depend on it.
+        ``threads`` (default 0: all hardware threads). The results do not depend on it.
     progress: one-line progress reports on the process's standard error (the terminal that
         runs the interpreter or notebook server), as the CLI prints them.
     plots: draw the figures with gnuplot (default: True when ``out`` is given).

@@ -9,8 +9,10 @@
 
 namespace halfcar {
 
+int HardwareThreads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
 void ParallelFor(long count, int threads, const std::function<void(long)>& work) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads <= 0) threads = HardwareThreads();
   std::atomic<long> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;

@@ -10,4 +10,7 @@ namespace halfcar {
 // no further indices are handed out; it is rethrown once all threads have stopped.
 void ParallelFor(long count, int threads, const std::function<void(long)>& work);
 
+// The machine's hardware threads (at least 1): what a thread count of 0 stands for.
+int HardwareThreads();
+
 }  // namespace halfcar

@@ -57,7 +57,10 @@ int RunOnCluster(const RunCommandOptions& options, const Cluster& cluster) {
   }
   if (!agreed.all_ok) throw InputError("the study cannot be read on every rank (see above)");
 
-  const int threads = options.threads > 0 ? options.threads : spec->threads;
+  // The study's `threads` 0: the node's hardware threads shared among its ranks.
+  const int threads = options.threads > 0 ? options.threads
+                      : spec->threads > 0  ? spec->threads
+                                           : cluster.DefaultThreadsPerRank();
   MonteCarloOptions monte_carlo = spec->monte_carlo_options;
   if (monte_carlo.threads <= 0) monte_carlo.threads = threads;
   TaskFunction function =
@@ -93,7 +96,8 @@ Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster) {
                   "output directory (default results/<study name>/); holds the evaluation "
                   "store, so rerunning into the same directory resumes");
   app->add_option("--threads,--threads-per-rank", options->threads,
-                  "parallel evaluations per rank (default: the study's `threads`, 2)")
+                  "parallel evaluations per rank (default: the study's `threads`; 0 there, the "
+                  "default: all hardware threads, shared among the node's ranks)")
       ->check(CLI::Range(1, 256));
   app->add_flag("--no-plots", options->no_plots, "write CSV only, do not run gnuplot");
   app->add_option("--plot-format", options->plot_format,

@@ -238,7 +238,7 @@ StudyKind ReadKind(ObjectReader& s) {
 }
 
 int ReadThreads(ObjectReader& s, int fallback) {
-  return s.IntegerOr("threads", fallback, NumberRule::Count(1, 256));
+  return s.IntegerOr("threads", fallback, NumberRule::Count(0, 256));
 }
 
 // Reads against spec.design, spec.base_dir and spec.kind.

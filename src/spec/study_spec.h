@@ -88,7 +88,7 @@ struct StudySpec {
   std::optional<MonteCarloFigures> monte_carlo;
   MonteCarloOptions monte_carlo_options;  // the top-level `monte_carlo` block
   nlohmann::json monte_carlo_block;       // as given (part of the store key), {} if absent
-  int threads = 2;           // parallel design evaluations in sweeps
+  int threads = 0;           // parallel design evaluations; 0 = all hardware threads
 };
 
 // Validates and reads a study document. `base_dir` is the study file's directory (`base`

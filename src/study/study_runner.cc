@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "base/errors.h"
+#include "base/parallel_for.h"
 #include "base/version.h"
 #include "study/design_evaluator.h"
 #include "optimization/optimizer.h"
@@ -45,7 +46,9 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
     store_warnings.push_back("evaluations.sqlite: " + store.recovery());
   }
   const long stored_before = store.Count();
-  const int threads = options.threads > 0 ? options.threads : spec.threads;
+  const int threads = options.threads > 0 ? options.threads
+                      : spec.threads > 0  ? spec.threads
+                                          : HardwareThreads();
 
   DesignEvaluator evaluator(std::make_shared<const StudyDesigns>(StudyDesigns::Of(spec)), &store);
   evaluator.SetExecutor(options.executor);

@@ -277,7 +277,7 @@ def bad_cases():
         Case("study: missing study block", W, D("/study"), expect="/study"),
         Case("study: unknown kind", W, S("/study/kind", "grid")),
         Case("study: unknown key in the study block", W, S("/study/variabels", [])),
-        Case("study: threads 0", W, S("/study/threads", 0)),
+        Case("study: threads -1", W, S("/study/threads", -1)),
         Case("study: threads 257", W, S("/study/threads", 257)),
         Case("study: no variables", W, S("/study/variables", [])),
         Case("study: unknown variable path", W, S("/study/variables/0/path", "/road/sped")),
