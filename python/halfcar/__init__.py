@@ -28,13 +28,14 @@ import os
 import tempfile
 import warnings as _warnings
 
-from ._errors import SolverError, SpecError
+from ._errors import InfeasibleStudyWarning, SolverError, SpecError
 from . import _core
 
 __version__ = _core.__version__
 
 __all__ = ["evaluate", "simulate", "run_study", "fit", "read_results", "load_spec", "outputs",
-           "StudyResult", "SpecError", "SolverError", "__version__"]
+           "StudyResult", "SpecError", "SolverError", "InfeasibleStudyWarning",
+           "__version__"]
 
 
 def _route(spec, base_dir):
@@ -147,7 +148,13 @@ class StudyResult:
         evaluate output (columns named by their JSON Pointers, e.g.
         ``/rms/body/heave_acceleration``; NaN where the evaluation failed), then ``status``
         ("ok" or "failed"), ``reason``, ``wall_time`` [s] and ``source`` ("computed",
-        "store" or "repeat").
+        "store" or "repeat"). The labels of the output (``/road/iso8608_class``,
+        ``/comfort/cg/reaction``, ...) and a variable of strings (``/control/law``) are columns
+        of str; a study with constraints has ``feasible`` (bool).
+    units: dict of evaluations_units.csv, ``{column: SI unit}`` for every column of
+        ``evaluations`` ("" for text; None for a folder written before it existed).
+    feasible: whether a design met the study's constraints (an optimize study: in every run);
+        False is the CLI's exit code 5, and run_study then warns (InfeasibleStudyWarning).
     pareto: DataFrame of pareto.csv (the non-dominated designs: variables, objectives,
         constraint metrics) for a Pareto study, else None.
     summary: dict of summary.json: counts, wall time, the best design or the optimizer's
@@ -160,18 +167,22 @@ class StudyResult:
     directory: the results folder, or None when run_study wrote into a temporary one.
     """
 
-    def __init__(self, summary, evaluations, pareto, best_design, tables, directory):
+    def __init__(self, summary, evaluations, pareto, best_design, tables, directory,
+                 units=None):
         self.summary = summary
         self.evaluations = evaluations
         self.pareto = pareto
         self.best_design = best_design
         self.tables = tables
         self.directory = directory
+        self.units = units
+        self.feasible = bool(summary.get("feasible", True))
 
     def __repr__(self):
         counts = self.summary.get("evaluations", {})
         return (f"<StudyResult {self.summary.get('name')!r} ({self.summary.get('kind')}): "
                 f"{len(self.evaluations)} evaluations, {counts.get('failed', 0)} failed"
+                + ("" if self.feasible else ", no feasible design")
                 + (f", in {self.directory}>" if self.directory else ">"))
 
 
@@ -192,10 +203,26 @@ def _read_results(directory, shown_directory):
     evaluations = tables.pop("evaluations")
     if "evaluation" in evaluations.columns:
         evaluations = evaluations.set_index("evaluation")
+    if "feasible" in evaluations.columns:
+        evaluations["feasible"] = (evaluations["feasible"]
+                                   .map({"true": True, "false": False}).astype(bool))
+    units_table = tables.pop("evaluations_units", None)
+    units = None
+    if units_table is not None:
+        units = {str(c): ("" if u is None else str(u))
+                 for c, u in zip(units_table["column"], units_table["unit"])}
     pareto = tables.pop("pareto", None)
     best_file = os.path.join(directory, "best_design.json")
     best_design = _core.read_json(best_file) if os.path.isfile(best_file) else None
-    return StudyResult(summary, evaluations, pareto, best_design, tables, shown_directory)
+    return StudyResult(summary, evaluations, pareto, best_design, tables, shown_directory, units)
+
+
+def _warn_if_infeasible(result):
+    if not result.feasible:
+        _warnings.warn(f"halfcar run: {result.summary.get('name')}: infeasible: "
+                       f"{result.summary.get('infeasible', 'no design met the constraints')}",
+                       InfeasibleStudyWarning, stacklevel=3)
+    return result
 
 
 def read_results(directory):
@@ -235,7 +262,9 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_for
     Returns a StudyResult. Raises SpecError for a bad study (also for metric pointers the
     first design's output lacks), SolverError when the first design cannot be evaluated at
     all, ValueError for threads or plot_format out of range; later failures are rows with
-    status "failed" and their reason. Releases the GIL
+    status "failed" and their reason. A study that ends without a design meeting its
+    constraints (the CLI's exit code 5) returns its result with ``feasible`` False and warns
+    (InfeasibleStudyWarning, the CLI's line). Releases the GIL
     while it runs (a KeyboardInterrupt takes effect when the run returns).
     """
     if not isinstance(threads, int) or isinstance(threads, bool) or not 0 <= threads <= 256:
@@ -249,11 +278,11 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_for
         with tempfile.TemporaryDirectory(prefix="halfcar_study_") as tmp:
             _core.run_study(document, file, base, tmp, threads, bool(progress), bool(plots),
                             plot_format)
-            return _read_results(tmp, None)
+            return _warn_if_infeasible(_read_results(tmp, None))
     out = os.fsdecode(os.fspath(out))
     _core.run_study(document, file, base, out, threads, bool(progress),
                     True if plots is None else bool(plots), plot_format)
-    return _read_results(out, out)
+    return _warn_if_infeasible(_read_results(out, out))
 
 
 def fit(fit_spec, *, plot_dir=None, plot_format="svg", base_dir=None):

@@ -1,4 +1,5 @@
-"""The two kinds of failure a halfcar call reports (the CLI's exit codes 2 and 3)."""
+"""The two kinds of failure a halfcar call reports (the CLI's exit codes 2 and 3), and the
+warnings of a run that ended but whose result is not what was asked for (exit code 5)."""
 
 
 class SpecError(ValueError):
@@ -28,3 +29,10 @@ class SolverError(RuntimeError):
     simulation, a fit without any finite start. ``str(error)`` says what failed and with which
     residual, as the CLI's ``halfcar <command>: solver failed:`` line does."""
 
+
+
+class InfeasibleStudyWarning(UserWarning):
+    """A study ran to its end without a design meeting its constraints: ``halfcar run``'s exit
+    code 5. run_study issues it with the CLI's line (the least violation and where);
+    ``StudyResult.feasible`` is then False, and ``best_design`` is the least infeasible design,
+    marked ``"feasible": False``."""

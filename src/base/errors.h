@@ -98,5 +98,8 @@ class SolverError : public std::runtime_error {
 inline constexpr int kExitInputError = 2;
 inline constexpr int kExitSolverError = 3;
 inline constexpr int kExitInstallationError = 4;
+// A study that ran to its end without a design meeting its constraints: its files are all
+// written, its best design is the least infeasible one and says so.
+inline constexpr int kExitInfeasible = 5;
 
 }  // namespace halfcar

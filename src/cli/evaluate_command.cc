@@ -36,9 +36,12 @@ Command RegisterEvaluateCommand(CLI::App& parent) {
   return {app, [options]() {
             const std::string base =
                 std::filesystem::path(options->spec_file).parent_path().string();
-            WriteJsonResult(EvaluateDocument(ReadJsonFile(options->spec_file), base,
-                                             options->gradient, "--gradient"),
-                            options->output_file);
+            const nlohmann::json document = EvaluateDocument(
+                ReadJsonFile(options->spec_file), base, options->gradient, "--gradient");
+            WriteJsonResult(document, options->output_file);
+            for (const auto& w : document["warnings"]) {
+              std::cerr << "halfcar evaluate: warning: " << w.get<std::string>() << "\n";
+            }
             return 0;
           }};
 }

@@ -27,6 +27,11 @@ int Report(const StudySpec& spec, const RunCommandOptions& options, const RunRes
             << r.computed << " computed, " << r.from_store << " from the store, " << r.repeated
             << " repeated, " << r.failed << " failed) in " << r.summary.value("wall_time", 0.0)
             << " s; results in " << dir << "\n";
+  if (!r.feasible) {
+    // The study ran to its end, but what it found does not meet its constraints.
+    std::cerr << "halfcar run: " << spec.name << ": infeasible: " << OneLine(r.infeasibility) << "\n";
+    return kExitInfeasible;
+  }
   return 0;
 }
 
@@ -89,7 +94,9 @@ Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster) {
       "Run a design study: a sweep, an optimization (Ipopt or NLopt) or a Pareto front over "
       "design fields named by JSON Pointer. Writes evaluations.csv, summary.json, CSV and PNG "
       "(or SVG) plots into the output directory, and resumes from its evaluation store. Under mpirun "
-      "the evaluations are spread over the ranks (docs/parallel.md).");
+      "the evaluations are spread over the ranks (docs/parallel.md). Exit codes: 0 done; 2 bad "
+      "input; 3 numerical failure; 4 installation error; 5 done, but no design met the "
+      "constraints (best_design.json is the least infeasible, marked \"feasible\": false).");
   app->add_option("study", options->study_file, "study spec (JSON; see docs/studies.md)")
       ->required();
   app->add_option("-o,--out", options->out_dir,

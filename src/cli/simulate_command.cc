@@ -40,6 +40,7 @@ SimulateInput ReadInput(const SimulateOptions& options) {
   in.spec = ReadJsonFile(options.spec_file);
   const std::string base = std::filesystem::path(options.spec_file).parent_path().string();
   SimulationSpec parsed = ReadSimulationSpec(in.spec, base);
+  in.spec = InlineFittedSprings(in.spec, base);  // the echo records the spring values used
   in.design = std::move(parsed.design);
   in.monte_carlo = parsed.monte_carlo;
   if (options.threads > 0) in.monte_carlo.threads = options.threads;
@@ -60,6 +61,13 @@ int Finish(const SimulateOptions& options, const SimulateInput& in,
   // How the run was spread (like the wall time, not part of the results).
   result["parallel"] = {{"ranks", ranks}, {"threads_per_rank", simulation.monte_carlo.threads}};
   WriteJsonResult(result, options.output_file);
+  // The warnings (the deviation's among them when outputs are beyond it), else the one line
+  // that says how close the simulation came to the linear reference.
+  for (const auto& w : result["warnings"]) {
+    std::cerr << "halfcar simulate: warning: " << w.get<std::string>() << "\n";
+  }
+  if (!result["deviation"]["beyond"].empty() || options.quiet) return 0;
+  std::cerr << "halfcar simulate: " << result["deviation"]["summary"].get<std::string>() << "\n";
   return 0;
 }
 
@@ -154,8 +162,10 @@ Command RegisterSimulateCommand(CLI::App& parent, const Cluster& cluster) {
       "Monte Carlo validation of a design: random roads by the spectral representation, the "
       "nonlinear Bouc-Wen half car integrated (RK4) under the preview LQR of the converged "
       "equivalent-linear model, pooled rms with standard errors and 95% intervals next to "
-      "the equivalent-linear and band-limited linear values. Writes JSON. Under mpirun the "
-      "realizations are spread over the ranks (docs/parallel.md).");
+      "the equivalent-linear and band-limited linear values, and their deviation from the "
+      "band-limited linear values (in percent and in standard errors; one line on stderr, a "
+      "warning naming the outputs beyond 3 standard errors and 5 %). Writes JSON. Under "
+      "mpirun the realizations are spread over the ranks (docs/parallel.md).");
   app->add_option("spec", options->spec_file,
                   "design spec with an optional monte_carlo block (JSON; see docs/simulation.md)")
       ->required();
@@ -167,7 +177,8 @@ Command RegisterSimulateCommand(CLI::App& parent, const Cluster& cluster) {
                   "realizations simulated at once per rank (default: the monte_carlo block's "
                   "`threads`; 0 there: the node's hardware threads shared among its ranks)")
       ->check(CLI::Range(1, 1024));
-  app->add_flag("--quiet", options->quiet, "no progress on stderr");
+  app->add_flag("--quiet", options->quiet,
+                "no progress and no deviation summary on stderr (warnings still)");
   return {app,
           [options, &cluster]() {
             return cluster.distributed() ? SimulateOnCluster(*options, cluster)

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -81,6 +82,14 @@ bool IsFeasible(const Problem& problem, const ProblemEvaluation& evaluation,
   }
   return internal::MaxViolation(internal::MakeInequalities(problem), evaluation.metrics) <=
          constraint_tolerance;
+}
+
+double ConstraintViolation(const Problem& problem, const ProblemEvaluation& evaluation) {
+  if (!evaluation.ok) return std::numeric_limits<double>::infinity();
+  for (const Constraint& c : problem.constraints) {
+    if (!std::isfinite(evaluation.metrics[c.metric])) return std::numeric_limits<double>::infinity();
+  }
+  return internal::MaxViolation(internal::MakeInequalities(problem), evaluation.metrics);
 }
 
 void RequireOptimizer(const OptimizerOptions& options) { internal::BackendOf(options).Require(); }

@@ -79,6 +79,9 @@ struct OptimizerOptions {
 // `constraint_tolerance`.
 bool IsFeasible(const Problem& problem, const ProblemEvaluation& evaluation,
                 double constraint_tolerance);
+// The largest scaled violation (metric - bound) / scale of the evaluation's constraints, 0
+// when it meets them all; infinity for a failed evaluation or a non-finite constrained metric.
+double ConstraintViolation(const Problem& problem, const ProblemEvaluation& evaluation);
 
 
 struct OptimizationResult {

@@ -1,15 +1,18 @@
 #include "report/documents.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "base/errors.h"
 #include "base/parallel_for.h"
 #include "fitting/bouc_wen_fit.h"
+#include "fitting/fit_plausibility.h"
 #include "report/evaluation_report.h"
 #include "report/fit_report.h"
 #include "report/loop_plot.h"
 #include "report/simulation_report.h"
+#include "solver/plausibility.h"
 #include "spec/design_pointer.h"
 #include "spec/fit_spec.h"
 #include "spec/monte_carlo_spec.h"
@@ -20,10 +23,15 @@ nlohmann::json EvaluateDocument(const nlohmann::json& spec, const std::string& b
                                 const std::vector<std::string>& gradient,
                                 const std::string& gradient_option) {
   // Blocks used by other commands may sit in the same file.
-  const DesignSpec design = ParseDesignSpec(spec, base_dir, {"monte_carlo", "name"});
+  const DesignSpec design =
+      ParseDesignSpec(spec, base_dir, {"monte_carlo", "name", "feasible", "constraint_violation"});
   const std::vector<DesignParameter> parameters =
       ResolveGradientPointers(gradient, design.design, gradient_option);
-  return EvaluationToJson(EvaluateDesign(design.design, design.linearization, parameters), spec);
+  const DesignEvaluation evaluation = EvaluateDesign(design.design, design.linearization, parameters);
+  // The echo records the spring values used, not only where they came from.
+  nlohmann::json document = EvaluationToJson(evaluation, InlineFittedSprings(spec, base_dir));
+  document["warnings"] = PlausibilityWarnings(design.design, evaluation);
+  return document;
 }
 
 SimulationSpec ReadSimulationSpec(const nlohmann::json& spec, const std::string& base_dir) {
@@ -31,8 +39,10 @@ SimulationSpec ReadSimulationSpec(const nlohmann::json& spec, const std::string&
   ObjectReader root(spec, "");
   parsed.design = ReadDesignSpec(root, base_dir);
   parsed.monte_carlo = ReadMonteCarloBlock(root);
-  root.Find("name");
+  // A study's best design may be simulated as it is: its name and feasibility annotations.
+  for (const char* key : {"name", "feasible", "constraint_violation"}) root.Find(key);
   root.Finish();
+  parsed.base_dir = base_dir;
   return parsed;
 }
 
@@ -47,7 +57,8 @@ SimulationRun SimulateDocument(const SimulationSpec& parsed, const nlohmann::jso
   const DesignSpec& d = parsed.design;
   const DesignSimulation simulation = SimulateDesign(
       d.design, d.linearization, parsed.monte_carlo, progress, run.first ? &*run.first : nullptr);
-  run.document = SimulationToJson(d.design, parsed.monte_carlo, simulation, spec);
+  run.document = SimulationToJson(d.design, parsed.monte_carlo, simulation,
+                                  InlineFittedSprings(spec, parsed.base_dir));
   // One process here; `mpirun halfcar simulate` records its ranks the same way.
   run.document["parallel"] = {{"ranks", 1}, {"threads_per_rank", simulation.monte_carlo.threads}};
   return run;
@@ -75,8 +86,12 @@ FitRun FitDocument(const nlohmann::json& spec_json, const std::string& base_dir,
     const int processes = static_cast<int>(std::min<size_t>(loops.size(), 8));
     ParallelFor(static_cast<long>(loops.size()), processes, [&](long i) {
       const size_t l = static_cast<size_t>(i);
+      // The title carries the loop's fit quality, so that a figure alone says how good it is.
+      const FitQuality& q = result.loop_quality[l];
+      char quality[96];
+      std::snprintf(quality, sizeof quality, " (RMSE %.4g N, R² %.4f)", q.rmse, q.r2);
       outcomes[l] = WriteLoopPlot(loops[l], result.model_force[l], figure(l).string(),
-                                  "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file,
+                                  "loop " + std::to_string(l + 1) + ": " + spec.loops[l].file + quality,
                                   plots.format);
     });
     for (size_t l = 0; l < loops.size(); ++l) {
@@ -92,10 +107,13 @@ FitRun FitDocument(const nlohmann::json& spec_json, const std::string& base_dir,
       }
     }
   }
+  // Plausibility (units) first, then the plots'.
+  std::vector<std::string> warnings = FitPlausibilityWarnings(loops, result);
+  warnings.insert(warnings.end(), plot_warnings.begin(), plot_warnings.end());
   FitRun run;
-  run.document = FitReportJson(spec, spec_json, result, plot_files, plot_warnings);
+  run.document = FitReportJson(spec, spec_json, result, plot_files, warnings);
   run.warnings = result.warnings;
-  run.warnings.insert(run.warnings.end(), plot_warnings.begin(), plot_warnings.end());
+  run.warnings.insert(run.warnings.end(), warnings.begin(), warnings.end());
   return run;
 }
 

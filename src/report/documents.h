@@ -17,7 +17,8 @@
 namespace halfcar {
 
 // The `evaluate` document (report/evaluation_report.h) of a design spec. The spec may carry a
-// `monte_carlo` block and a `name` (they belong to other commands and are not read).
+// `monte_carlo` block and a `name` (they belong to other commands and are not read). The
+// document's `spec` is the spec with its fitted springs inline (InlineFittedSprings).
 // `gradient`: JSON Pointers of spec fields (or "all", spec/design_pointer.h) whose exact
 // derivatives the document gains as its "gradient" block; a pointer that names no such field
 // throws InputError "<gradient_option>: ..." whose pointer() is that pointer.
@@ -30,6 +31,7 @@ nlohmann::json EvaluateDocument(const nlohmann::json& spec, const std::string& b
 struct SimulationSpec {
   DesignSpec design;
   MonteCarloOptions monte_carlo;
+  std::string base_dir;  // what the spec's relative files resolve against
 };
 SimulationSpec ReadSimulationSpec(const nlohmann::json& spec, const std::string& base_dir);
 
@@ -38,7 +40,8 @@ struct SimulationRun {
   std::optional<FirstRealization> first;   // realization 0's histories, when asked for
 };
 
-// The `simulate` document of `parsed`, read from `spec` (echoed in the document).
+// The `simulate` document of `parsed`, read from `spec` (echoed in the document, its fitted
+// springs inline).
 // `histories`: keep realization 0's time histories in SimulationRun::first.
 SimulationRun SimulateDocument(const SimulationSpec& parsed, const nlohmann::json& spec,
                                bool histories,

@@ -138,10 +138,54 @@ std::string MetricLabel(const std::string& pointer, double scale) {
   return quantity + " [" + unit + "] x " + FormatNumber(scale);
 }
 
+namespace {
+
+// The quantity a design field is ("front damping", "ISO 8608 road class"), or "".
+std::string VariableQuantity(const std::string& path) {
+  if (const std::optional<DesignParameter> p = DesignParameterAt(path)) return Describe(*p);
+  if (const DesignChoiceField* choice = DesignChoiceAt(path)) {
+    return choice->choice == DesignChoice::kRoadClass ? "ISO 8608 road class" : "control law";
+  }
+  if (path == "/monte_carlo/actuator") return "actuator";
+  for (const char* axle : {"front", "rear"}) {
+    if (path == std::string("/vehicle/") + axle + "/rattle_space") return std::string(axle) + " rattle space";
+  }
+  if (path == "/health/exposure_hours") return "daily exposure time";
+  return "";
+}
+
+}  // namespace
+
+std::string VariableUnit(const std::string& path) {
+  if (const std::optional<DesignParameter> p = DesignParameterAt(path)) return UnitOf(p->field);
+  if (path == "/vehicle/front/rattle_space" || path == "/vehicle/rear/rattle_space") return "m";
+  if (path == "/health/exposure_hours") return "h";
+  return "";
+}
+
+std::string MetricUnit(const std::string& pointer) {
+  const std::optional<OutputMatch> match = MatchOutput(pointer);
+  return match ? std::string(match->declaration->unit) : "";
+}
+
 std::string VariableLabel(const std::string& path) {
-  const std::optional<DesignParameter> p = DesignParameterAt(path);
-  if (!p) return path;
-  return Describe(*p) + " [" + UnitOf(p->field) + "]";
+  const std::string quantity = VariableQuantity(path);
+  if (quantity.empty()) return path;
+  const std::string unit = VariableUnit(path);
+  return unit.empty() ? quantity : quantity + " [" + unit + "]";
+}
+
+std::string VariableValueLabel(const std::string& path, double value) {
+  const std::string quantity = VariableQuantity(path);
+  std::string text;
+  if (path == "/monte_carlo/actuator") {
+    text = value == 0 ? "active" : "semi_active_clipped";
+  } else {
+    text = DesignValueText(path, value);
+  }
+  if (quantity.empty()) return path + " = " + text;
+  const std::string unit = VariableUnit(path);
+  return quantity + " = " + text + (unit.empty() || unit == "-" ? "" : " " + unit);
 }
 
 bool IsDifferentiableOutput(const std::string& pointer) {

@@ -45,9 +45,17 @@ std::string MetricLabel(const std::string& pointer);
 // value ("[m] x 3"); the pointer with its factor ("1000 x /no/such/output") when the metric
 // has no label.
 std::string MetricLabel(const std::string& pointer, double scale);
-// The axis label of a design field by its JSON Pointer ("front damping [N s/m]"); the path
-// itself for anything else.
+// The axis label of a design field by its JSON Pointer ("front damping [N s/m]", "ISO 8608
+// road class"); the path itself for anything else.
 std::string VariableLabel(const std::string& path);
+// A value of that field in words, for a legend: "preview distance = 2 m", "ISO 8608 road
+// class = C" (a choice field's value is its index, design_pointer.h); "path = value" for
+// anything else.
+std::string VariableValueLabel(const std::string& path, double value);
+// The SI unit of a design field ("N s/m"; "" for a field of strings or an unknown path) and
+// of an output ("m/s²"; "" for a label or anything the output table does not name).
+std::string VariableUnit(const std::string& path);
+std::string MetricUnit(const std::string& pointer);
 
 // Whether the output at `pointer` (any design's) has an exact derivative.
 bool IsDifferentiableOutput(const std::string& pointer);

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "report/plots.h"
+
 namespace halfcar {
 
 namespace fs = std::filesystem;
@@ -34,10 +36,11 @@ PlotOutcome WriteLoopPlot(const LoopData& loop, const std::vector<double>& model
         << "set output " << GnuplotQuote(partial) << "\n"
         << "set title " << GnuplotQuote(title) << " noenhanced\n"
         << "set xlabel 'displacement x [mm]'\nset ylabel 'force F [N]'\nset grid\n"
-        << "set key top left\n"
+        << "set key outside below center horizontal height 1\n"
         << "plot " << GnuplotQuote(data.string())
-        << " using 1:2 with points pt 7 ps 0.3 lc rgb '#7f7f7f' title 'measured', \\\n"
-        << "     '' using 1:3 with lines lw 2 lc rgb '#d62728' title 'fitted'\n";
+        << " using 1:2 with points pt 7 ps 0.3 lc rgb '#909090' title 'measured', \\\n"
+        << "     '' using 1:3 with lines lw 2 lc rgb " << GnuplotQuote(PlotColour(0))
+        << " title 'fitted'\n";
   }
   const PlotOutcome outcome = RunGnuplot(script.string(), "", partial, file);
   std::error_code ec;

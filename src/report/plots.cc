@@ -2,13 +2,54 @@
 
 #include "report/gnuplot.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 namespace halfcar {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                    "#E69F00", "#56B4E9", "#000000"};
+constexpr int kPaletteSize = static_cast<int>(sizeof kPalette / sizeof kPalette[0]);
+
+// Whether the CSV file (header skipped) has a row whose `x` and `y` columns (1-based) are
+// finite numbers. Unreadable: true (gnuplot will say what is wrong).
+bool HasFinitePoint(const fs::path& file, int x, int y) {
+  std::ifstream in(file);
+  if (!in) return true;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    size_t start = 0;
+    while (start <= line.size()) {
+      const size_t comma = std::min(line.find(',', start), line.size());
+      fields.push_back(line.substr(start, comma - start));
+      start = comma + 1;
+    }
+    const auto finite = [&](int column) {
+      if (column < 1 || static_cast<size_t>(column) > fields.size()) return false;
+      char* end = nullptr;
+      const std::string& f = fields[static_cast<size_t>(column - 1)];
+      const double v = std::strtod(f.c_str(), &end);
+      return !f.empty() && end == f.c_str() + f.size() && std::isfinite(v);
+    };
+    if (finite(x) && finite(y)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+const char* PlotColour(int k) { return kPalette[((k % kPaletteSize) + kPaletteSize) % kPaletteSize]; }
 
 std::string GnuplotScript(const PlotSpec& plot, const std::string& file, FigureFormat format) {
   std::string s;
@@ -16,6 +57,11 @@ std::string GnuplotScript(const PlotSpec& plot, const std::string& file, FigureF
   s += "set output " + GnuplotQuote(file) + "\n";
   s += "set datafile separator ','\n";
   s += "set datafile missing 'NaN'\n";
+  // The palette for curves that name no colour of their own.
+  for (int k = 0; k < kPaletteSize; ++k) {
+    s += "set linetype " + std::to_string(k + 1) + " lc rgb " + GnuplotQuote(kPalette[k]) + "\n";
+  }
+  s += "set linetype cycle " + std::to_string(kPaletteSize) + "\n";
   s += "set title " + GnuplotQuote(plot.title) + " noenhanced\n";
   s += "set xlabel " + GnuplotQuote(plot.x_label) + " noenhanced\n";
   s += "set ylabel " + GnuplotQuote(plot.y_label) + " noenhanced\n";
@@ -31,7 +77,12 @@ std::string GnuplotScript(const PlotSpec& plot, const std::string& file, FigureF
     // Data files are referenced by name relative to the script's directory.
     // Appended piece by piece: GCC 12 reports a false -Wrestrict for ":" + std::string.
     s.append(GnuplotQuote(fs::path(c.data_file).filename().string())).append(" skip 1 using ");
-    s.append(std::to_string(c.x_column)).append(":").append(std::to_string(c.y_column));
+    if (c.condition.empty()) {
+      s.append(std::to_string(c.x_column)).append(":").append(std::to_string(c.y_column));
+    } else {
+      s.append("((").append(c.condition).append(") ? column(").append(std::to_string(c.x_column));
+      s.append(") : NaN):").append(std::to_string(c.y_column));
+    }
     if (c.error_column > 0) s.append(":").append(std::to_string(c.error_column));
     if (c.color_column > 0) s.append(":").append(std::to_string(c.color_column));
     s.append(" with ").append(c.style).append(" title ").append(GnuplotQuote(c.title));
@@ -40,9 +91,22 @@ std::string GnuplotScript(const PlotSpec& plot, const std::string& file, FigureF
   return s;
 }
 
-PlotOutcome WritePlot(const PlotSpec& plot, const std::string& file, FigureFormat format) {
+PlotOutcome WritePlot(const PlotSpec& given, const std::string& file, FigureFormat format) {
   const fs::path figure(file);
   const fs::path dir = figure.parent_path().empty() ? fs::path(".") : figure.parent_path();
+  // Only curves with something to draw: gnuplot fails on a plot whose every point is NaN.
+  PlotSpec plot = given;
+  plot.curves.clear();
+  for (const PlotCurve& c : given.curves) {
+    if (HasFinitePoint(dir / fs::path(c.data_file).filename(), c.x_column, c.y_column)) {
+      plot.curves.push_back(c);
+    }
+  }
+  if (plot.curves.empty()) {
+    std::error_code ec;
+    fs::remove(figure, ec);  // an earlier run's figure would show what this run does not have
+    return {false, "no plot " + file + ": its data has no finite value to draw"};
+  }
   // The kept script draws the final name; gnuplot runs a copy that draws a temporary one.
   const fs::path script = fs::path(file).replace_extension(".gp");
   {

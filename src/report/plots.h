@@ -17,24 +17,33 @@ struct PlotCurve {
   std::string style = "linespoints";  // gnuplot `with` clause, e.g. "points pt 7"
   int error_column = 0;   // > 0: x:y:error (for `yerrorbars`)
   int color_column = 0;   // > 0: x:y:colour (for a `palette` style)
+  std::string condition = "";  // a gnuplot expression: only the rows where it holds are drawn
 };
 
 struct PlotSpec {
   std::string title, x_label, y_label;
   std::vector<PlotCurve> curves;
   bool log_x = false, log_y = false;
-  std::string key = "top right";  // gnuplot `set key` position
+  // gnuplot `set key` placement: outside the data, below the axes, so that a legend never
+  // covers a curve.
+  std::string key = "outside below center horizontal height 1";
   std::string settings;           // extra gnuplot commands before `plot` (e.g. a range)
 };
 
 using PlotOutcome = PlotOutcome;
+
+// The colours of the figures' curves, in order: the Okabe-Ito palette, which readers with
+// any common colour-vision deficiency tell apart, without its yellow (hard to see on white).
+// Seven colours; the k-th curve takes colour k mod 7.
+const char* PlotColour(int k);
 
 // The gnuplot script that draws `plot` into `file` in `format`.
 std::string GnuplotScript(const PlotSpec& plot, const std::string& file,
                           FigureFormat format = FigureFormat::kPng);
 
 // Writes <file without its extension>.gp and runs gnuplot on it; the figure appears
-// atomically.
+// atomically. A curve whose data file has no finite point is left out; a plot with none left
+// is not drawn, and the outcome says so in one line (gnuplot would fail on it).
 PlotOutcome WritePlot(const PlotSpec& plot, const std::string& file,
                       FigureFormat format = FigureFormat::kPng);
 

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <sstream>
 
 #include "base/atomic_file.h"
 #include "simulation/simulated_outputs.h"
+#include "solver/plausibility.h"
+#include "spec/json_pointer.h"
 #include "road/psd_estimate.h"
 #include "report/evaluation_report.h"
 #include "base/version.h"
@@ -50,6 +53,71 @@ nlohmann::json BandLimitedToJson(const Design& design, const DesignSimulation& s
   return band;
 }
 
+SimulationDeviation DeviationOf(const Design& design, const DesignSimulation& s) {
+  const SimulatedOutputs simulated = SimulatedOutputValues(design, s.monte_carlo);
+  const OutputLayout& layout = *simulated.layout;
+  const std::vector<double> band = BandLimitedValues(design, s);
+  const size_t n = static_cast<size_t>(layout.value_count());
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> relative(n, kNaN), errors(n, kNaN);
+  const auto compared = [](const OutputLayout::Entry& e) {
+    return SimulatedOutputs::Simulated(e) && IsResponse(e) && e.declaration().kind == OutputKind::kNumber;
+  };
+  SimulationDeviation out;
+  std::vector<std::string> beyond_text;
+  std::string largest;
+  double largest_relative = -1;
+  int count = 0;
+  nlohmann::json beyond = nlohmann::json::array();
+  const auto percent = [](double r) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%+.3g %%", 100.0 * r);
+    return std::string(text);
+  };
+  const auto se_text = [](double z) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3g s.e.", z);
+    return std::string(text);
+  };
+  for (const OutputLayout::Entry& e : layout.entries()) {
+    if (!compared(e)) continue;
+    const size_t i = static_cast<size_t>(e.offset);
+    const double mc = simulated.value[i], se = simulated.standard_error[i], ref = band[i];
+    ++count;
+    if (ref != 0 && std::isfinite(ref) && std::isfinite(mc)) relative[i] = mc / ref - 1;
+    if (se > 0 && std::isfinite(se) && std::isfinite(ref)) errors[i] = (mc - ref) / se;
+    if (!std::isfinite(relative[i]) || !std::isfinite(errors[i])) continue;
+    const std::string text = e.pointer + " " + percent(relative[i]) + " (" + se_text(errors[i]) + ")";
+    if (std::abs(relative[i]) > kDeviationRelative && std::abs(errors[i]) > kDeviationStandardErrors) {
+      beyond.push_back(e.pointer);
+      beyond_text.push_back(text);
+    } else if (std::abs(relative[i]) > largest_relative) {
+      largest_relative = std::abs(relative[i]);
+      largest = text;
+    }
+  }
+  char thresholds[96];
+  std::snprintf(thresholds, sizeof thresholds, "%g standard errors and %g %%", kDeviationStandardErrors,
+                100 * kDeviationRelative);
+  if (!beyond_text.empty()) {
+    out.beyond = true;
+    out.summary = "Monte Carlo differs from the band-limited linear reference by more than " +
+                  std::string(thresholds) + " in " + std::to_string(beyond_text.size()) + " of " +
+                  std::to_string(count) + " outputs: ";
+    for (size_t k = 0; k < beyond_text.size(); ++k) out.summary += (k ? ", " : "") + beyond_text[k];
+    out.summary += "; the equivalent linearization does not describe the nonlinear car there";
+  } else {
+    out.summary = "Monte Carlo agrees with the band-limited linear reference in all " +
+                  std::to_string(count) + " outputs compared (none beyond both " +
+                  std::string(thresholds) + (largest.empty() ? "" : "; largest: " + largest) + ")";
+  }
+  nlohmann::json rel = nlohmann::json::object(), se = nlohmann::json::object();
+  WriteOutputs(layout, relative, rel, compared);
+  WriteOutputs(layout, errors, se, compared);
+  out.block = {{"relative", rel}, {"standard_errors", se}, {"beyond", beyond}, {"summary", out.summary}};
+  return out;
+}
+
 nlohmann::json SimulationToJson(const Design& design, const MonteCarloOptions& options,
                                 const DesignSimulation& simulation, const nlohmann::json& spec) {
   const MonteCarloResult& result = simulation.monte_carlo;
@@ -63,14 +131,25 @@ nlohmann::json SimulationToJson(const Design& design, const MonteCarloOptions& o
   WriteOutputs(layout, simulated.lower, lower, keep);
   WriteOutputs(layout, simulated.upper, upper, keep);
   for (const auto& [tree, lo] : lower.items()) out[tree + "_ci95"] = ZipIntervals(lo, upper[tree]);
+  const SimulationDeviation deviation = DeviationOf(design, simulation);
   nlohmann::json units = UnitsOf(layout, keep);
   units.update(UnitsOf(layout, keep, "_stderr"));
   units.update(UnitsOf(layout, keep, "_ci95"));
+  // The deviations are ratios: "-" for each output they compare.
+  for (const char* tree : {"relative", "standard_errors"}) {
+    for (const std::string& leaf : NumericLeaves(deviation.block[tree])) {
+      units["/deviation/" + std::string(tree) + leaf] = "-";
+    }
+  }
   out["units"] = units;
   out["equivalent_linear"] = EvaluationToJson(simulation.linear, spec);
   nlohmann::json band = BandLimitedToJson(design, simulation);
   band["cutoff_frequency"] = options.road.cutoff_frequency;
   out["band_limited_linear"] = band;
+  out["deviation"] = deviation.block;
+  std::vector<std::string> warnings = PlausibilityWarnings(design, simulation.linear);
+  if (deviation.beyond) warnings.push_back(deviation.summary);
+  out["warnings"] = warnings;
   out["monte_carlo"] = {
       {"duration", options.duration},
       {"time_step", options.time_step},

@@ -15,9 +15,26 @@ namespace halfcar {
 // working_space, health), their standard errors under <tree>_stderr and 95 % intervals as
 // [lower, upper] under <tree>_ci95; units; equivalent_linear (the evaluate document);
 // band_limited_linear (the response outputs of the same closed loop on the band-limited
-// road); monte_carlo (settings and run facts), realizations, seed, spec, version.
+// road); deviation (SimulationDeviation); warnings (the design's plausibility warnings,
+// solver/plausibility.h, and the deviation's when outputs are beyond it); monte_carlo
+// (settings and run facts), realizations, seed, spec, version.
 nlohmann::json SimulationToJson(const Design& design, const MonteCarloOptions& options,
                                 const DesignSimulation& simulation, const nlohmann::json& spec);
+
+// How far the Monte Carlo lies from the band-limited linear reference, output by output:
+// `relative`, Monte Carlo over reference minus 1, and `standard_errors`, the difference in
+// Monte Carlo standard errors (trees shaped as the outputs; null where undefined: a zero
+// reference, a zero standard error); `beyond`, the outputs farther than both
+// kDeviationStandardErrors and kDeviationRelative; `summary`, one line saying so (or naming
+// the largest deviation when none is beyond).
+inline constexpr double kDeviationStandardErrors = 3.0;
+inline constexpr double kDeviationRelative = 0.05;
+struct SimulationDeviation {
+  nlohmann::json block;  // {relative, standard_errors, beyond, summary}
+  bool beyond = false;   // some output is beyond both thresholds
+  std::string summary;
+};
+SimulationDeviation DeviationOf(const Design& design, const DesignSimulation& simulation);
 
 // The Monte Carlo point of a study's figures: the simulated /rms tree as `rms` and
 // `rms_stderr`, and the same tree of the equivalent-linear and band-limited linear responses

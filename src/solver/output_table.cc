@@ -301,8 +301,10 @@ std::vector<Row> MakeRows() {
                  return (a == 0 ? s.solution->front : s.solution->rear).K;
                }),
       Solution(decl(Id::kSaturation, "/linearization/<axle>/saturation", "-", "<axle> saturation",
-                    "sigma_z / z_u, z_u = (A/(beta+gamma))^(1/n) the bound of the hysteretic "
-                    "displacement; the Gaussian closure keeps it below about 0.63",
+                    "sigma_z / z_u: the rms hysteretic displacement as a share of the largest "
+                    "the spring can have, z_u = (A/(beta+gamma))^(1/n); near 0 the hysteresis "
+                    "is barely used, above 0.5 the spring rides on its bound much of the time "
+                    "(a warning); the Gaussian closure keeps it below about 0.63",
                     S::kAxle, kEvaluate, false),
                [](const Design&, const SolutionSummary& s, int a, int) {
                  return a == 0 ? s.solution->front_saturation : s.solution->rear_saturation;

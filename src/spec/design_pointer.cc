@@ -1,8 +1,12 @@
 #include "spec/design_pointer.h"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include "base/errors.h"
+#include "base/number_text.h"
+#include "spec/json_pointer.h"
 #include "spec/json_reader.h"
 
 namespace halfcar {
@@ -106,6 +110,85 @@ std::vector<DesignParameter> ResolveGradientPointers(const std::vector<std::stri
     }
     add(*p);
   }
+  return out;
+}
+
+const std::vector<DesignChoiceField>& DesignChoiceFields() {
+  static const std::vector<DesignChoiceField> fields = {
+      {DesignChoice::kRoadClass, "/road/iso8608_class", {"A", "B", "C", "D", "E", "F", "G", "H"}},
+      {DesignChoice::kControlLaw, "/control/law", {"passive", "preview_lqr"}},
+  };
+  return fields;
+}
+
+const DesignChoiceField* DesignChoiceAt(const std::string& pointer) {
+  for (const DesignChoiceField& f : DesignChoiceFields()) {
+    if (f.pointer == pointer) return &f;
+  }
+  return nullptr;
+}
+
+std::optional<int> ChoiceIndex(const DesignChoiceField& field, const std::string& text) {
+  const auto it = std::find(field.choices.begin(), field.choices.end(), text);
+  if (it == field.choices.end()) return std::nullopt;
+  return static_cast<int>(it - field.choices.begin());
+}
+
+namespace {
+
+const std::string& ChoiceText(const DesignChoiceField& field, double value) {
+  if (!(value >= 0) || value >= static_cast<double>(field.choices.size()) ||
+      value != std::floor(value)) {
+    throw std::invalid_argument(field.pointer + ": " + FormatNumber(value) +
+                                " is no index of a choice");
+  }
+  return field.choices[static_cast<size_t>(value)];
+}
+
+}  // namespace
+
+nlohmann::json ApplyDesignValues(const nlohmann::json& design,
+                                 const std::vector<std::string>& pointers,
+                                 const std::vector<double>& values) {
+  if (pointers.size() != values.size()) {
+    throw std::invalid_argument("ApplyDesignValues: pointers and values differ in length");
+  }
+  nlohmann::json out = design;
+  for (size_t i = 0; i < pointers.size(); ++i) {
+    const DesignChoiceField* choice = DesignChoiceAt(pointers[i]);
+    if (!choice) {
+      out[nlohmann::json::json_pointer(pointers[i])] = values[i];
+      continue;
+    }
+    out[nlohmann::json::json_pointer(pointers[i])] = ChoiceText(*choice, values[i]);
+    if (choice->choice == DesignChoice::kRoadClass && out["road"].is_object()) {
+      out["road"].erase("roughness");
+    }
+  }
+  return out;
+}
+
+nlohmann::json DesignValueJson(const std::string& pointer, double value) {
+  if (const DesignChoiceField* choice = DesignChoiceAt(pointer)) return ChoiceText(*choice, value);
+  return value;
+}
+
+std::string DesignValueText(const std::string& pointer, double value) {
+  if (const DesignChoiceField* choice = DesignChoiceAt(pointer)) return ChoiceText(*choice, value);
+  return FormatNumber(value);
+}
+
+std::vector<std::string> DesignVariablePointers(const nlohmann::json& design) {
+  std::vector<std::string> out;
+  const auto add = [&out](const std::string& p) {
+    if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+  };
+  for (const DesignParameter& p : AllDesignParameters()) add(PointerOf(p));
+  for (const DesignChoiceField& f : DesignChoiceFields()) add(f.pointer);
+  add("/vehicle/front/rattle_space");
+  add("/vehicle/rear/rattle_space");
+  add("/health/exposure_hours");
+  for (const std::string& p : NumericLeaves(design)) add(p);
   return out;
 }
 

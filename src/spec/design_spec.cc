@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <set>
 
+#include "base/sha256.h"
 #include "model/design_parameter.h"
 #include "model/iso8608_road_class.h"
 
@@ -28,18 +29,22 @@ BoucWenParameters ReadBoucWen(ObjectReader r) {
   return p;
 }
 
+// The fit result file `from_fit` names (relative to the spec), which must exist.
+std::string FitResultFile(ObjectReader& r, const std::string& base_dir) {
+  const std::string name = r.String("from_fit");
+  const std::string file = ResolveSpecPath(name, base_dir);
+  if (name.empty() || !IsRegularFile(file)) {
+    Fail(r.PathOf("from_fit"), name,
+         "a fit result file (halfcar fit -o) relative to the spec; " + file + " does not exist");
+  }
+  return file;
+}
+
 // The spring of a fit result (`halfcar fit`): its `suspension` and `bouc_wen` blocks.
 void ReadSpringFromFit(ObjectReader& r, const std::string& base_dir, AxleParameters* a) {
-  namespace fs = std::filesystem;
-  const std::string name = r.String("from_fit");
-  const fs::path file = ResolveSpecPath(name, base_dir);
-  if (name.empty() || !IsRegularFile(file.string())) {
-    Fail(r.PathOf("from_fit"), name,
-             "a fit result file (halfcar fit -o) relative to the spec; " + file.string() +
-                 " does not exist");
-  }
-  const nlohmann::json fit = ReadJsonFile(file.string());
-  const std::string where = file.string() + "#";
+  const std::string file = FitResultFile(r, base_dir);
+  const nlohmann::json fit = ReadJsonFile(file);
+  const std::string where = file + "#";
   ObjectReader root(fit, where);
   ObjectReader suspension = root.Object("suspension");
   a->stiffness = suspension.Number("stiffness", RangeOf(DesignField::kStiffness));
@@ -47,6 +52,16 @@ void ReadSpringFromFit(ObjectReader& r, const std::string& base_dir, AxleParamet
   a->damping = suspension.Number("damping", RangeOf(DesignField::kDamping));
   suspension.Finish();
   a->bouc_wen = ReadBoucWen(root.Object("bouc_wen"));
+}
+
+// `fitted_from`: {"file", "sha256"}, checked for form, not read (the values are inline).
+void ReadFitProvenance(ObjectReader p) {
+  p.String("file");
+  const std::string sha = p.String("sha256");
+  if (sha.size() != 64 || sha.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    Fail(p.PathOf("sha256"), sha, "a SHA-256 checksum: 64 lower-case hexadecimal digits");
+  }
+  p.Finish();
 }
 
 // With "from_fit", stiffness, alpha, damping and bouc_wen come from the fit result; any of
@@ -59,6 +74,14 @@ AxleParameters ReadAxle(ObjectReader r, const std::string& base_dir) {
   a.tyre_stiffness = r.Number("tyre_stiffness", RangeOf(DesignField::kTyreStiffness));
   const bool from_fit = r.Has("from_fit");
   if (from_fit) ReadSpringFromFit(r, base_dir, &a);
+  if (r.Has("fitted_from")) {
+    if (from_fit) {
+      Fail(r.PathOf("fitted_from"), r.Value("fitted_from"),
+           "no fitted_from beside from_fit (fitted_from records the fit a spring's values "
+           "inline came from)");
+    }
+    ReadFitProvenance(r.Object("fitted_from"));
+  }
   if (!from_fit || r.Has("damping")) a.damping = r.Number("damping", RangeOf(DesignField::kDamping));
   if (!from_fit || r.Has("stiffness")) a.stiffness = r.Number("stiffness", RangeOf(DesignField::kStiffness));
   if (!from_fit || r.Has("alpha")) a.alpha = r.Number("alpha", RangeOf(DesignField::kAlpha));
@@ -194,6 +217,32 @@ DesignSpec ParseDesignSpec(const nlohmann::json& spec, const std::string& base_d
   for (const auto& key : also_allowed) root.Find(key);
   root.Finish();
   return d;
+}
+
+nlohmann::json InlineFittedSprings(const nlohmann::json& spec, const std::string& base_dir) {
+  nlohmann::json out = spec;
+  if (!out.is_object() || !out.contains("vehicle") || !out["vehicle"].is_object()) return out;
+  for (const char* axle : {"front", "rear"}) {
+    nlohmann::json* a = out["vehicle"].contains(axle) ? &out["vehicle"][axle] : nullptr;
+    if (!a || !a->is_object() || !a->contains("from_fit")) continue;
+    ObjectReader r(*a, std::string("/vehicle/") + axle);
+    const std::string file = FitResultFile(r, base_dir);
+    const std::string text = ReadSpecFileText(file);
+    const nlohmann::json fit = ParseJsonText(text, file);
+    // The values the reader takes from the fit, as the fit wrote them.
+    ObjectReader root(fit, file + "#");
+    ObjectReader suspension = root.Object("suspension");
+    for (const char* key : {"stiffness", "alpha", "damping"}) {
+      const nlohmann::json& value = suspension.Value(key);
+      if (!a->contains(key)) (*a)[key] = value;
+    }
+    if (!a->contains("bouc_wen")) (*a)["bouc_wen"] = root.Value("bouc_wen");
+    a->erase("from_fit");
+    (*a)["fitted_from"] = {
+        {"file", std::filesystem::absolute(file).lexically_normal().string()},
+        {"sha256", Sha256Hex(text)}};
+  }
+  return out;
 }
 
 }  // namespace halfcar

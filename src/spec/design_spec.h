@@ -28,4 +28,12 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir);
 DesignSpec ParseDesignSpec(const nlohmann::json& spec, const std::string& base_dir,
                        const std::vector<std::string>& also_allowed = {});
 
+// The spec with every axle's `from_fit` replaced by the values read from the fit result (the
+// keys given next to from_fit keep their values, as the reader lets them override the fit's)
+// and by `fitted_from`: {"file": the fit result's absolute path, "sha256": its checksum}, the
+// provenance, which the reader accepts and does not read. The result reads as the same design
+// anywhere, without the fit file. Anything else is kept as written; a spec without from_fit
+// is returned as it is. Throws the reader's InputError for a fit file that cannot be read.
+nlohmann::json InlineFittedSprings(const nlohmann::json& spec, const std::string& base_dir);
+
 }  // namespace halfcar

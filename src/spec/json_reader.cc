@@ -341,6 +341,10 @@ nlohmann::json ParseJsonText(std::string_view text, const std::string& source) {
 }
 
 nlohmann::json ReadJsonFile(const std::string& file) {
+  return ParseJsonText(ReadSpecFileText(file), file);
+}
+
+std::string ReadSpecFileText(const std::string& file) {
   // A directory opens as a stream but fails on the first read.
   std::error_code ignored;
   if (std::filesystem::is_directory(file, ignored)) {
@@ -359,7 +363,7 @@ nlohmann::json ReadJsonFile(const std::string& file) {
     }
   }
   if (in.bad()) throw InputError(file + ": cannot read file");
-  return ParseJsonText(text, file);
+  return text;
 }
 
 std::string ResolveSpecPath(const std::string& name, const std::string& base_dir) {

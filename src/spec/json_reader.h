@@ -87,6 +87,8 @@ nlohmann::json ParseJsonText(std::string_view text, const std::string& source);
 // Reads and parses a file; a missing or unreadable file, or one beyond 256 MiB, is an
 // InputError naming it.
 nlohmann::json ReadJsonFile(const std::string& file);
+// The bytes of such a file, with the same errors.
+std::string ReadSpecFileText(const std::string& file);
 
 // A file named in a spec: absolute as written, else relative to `base_dir` (the spec file's
 // directory; "" for the current directory).

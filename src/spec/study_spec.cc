@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "base/did_you_mean.h"
 #include "spec/json_reader.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
@@ -82,23 +83,64 @@ void CheckMetricSyntax(ObjectReader& r, const std::string& metric) {
 // A variable value must give a design the design reader accepts.
 void CheckDesignAccepts(const StudySpec& spec, const std::string& pointer, double value,
                         const std::string& where) {
-  const nlohmann::json design = ApplyVariables(spec.design, {pointer}, {value});
+  const nlohmann::json design = ApplyDesignValues(spec.design, {pointer}, {value});
   try {
     ParseDesignSpec(design, spec.base_dir);
   } catch (const InputError& e) {
-    Fail(where, value, std::string("a value the design accepts at ") + pointer + " (" +
-                               e.what() + ")");
+    Fail(where, DesignValueJson(pointer, value),
+         std::string("a value the design accepts at ") + pointer + " (" + e.what() + ")");
   }
+}
+
+// What a pointer that names no variable of the design should have been: the closest that
+// does, and those beside it ("; did you mean \"/vehicle/front/damping\"? /vehicle/front has
+// cg_distance, unsprung_mass, ...").
+std::string VariableHint(const nlohmann::json& design, const std::string& path) {
+  const std::vector<std::string> known = DesignVariablePointers(design);
+  std::string hint;
+  if (const std::string guess = DidYouMean(path, known); !guess.empty()) hint += "; " + guess;
+  const std::string parent = path.substr(0, path.rfind('/'));
+  std::string siblings;
+  for (const std::string& k : known) {
+    if (parent.empty() || k.rfind(parent + "/", 0) != 0) continue;
+    siblings += (siblings.empty() ? "" : ", ") + k.substr(parent.size() + 1);
+  }
+  if (!siblings.empty()) hint += (hint.empty() ? "; " : " ") + parent + " has " + siblings;
+  return hint;
+}
+
+// The values of a sweep variable of strings: each one of the field's choices, as its index.
+std::vector<double> ChoiceArray(ObjectReader& r, std::string_view key,
+                                const std::vector<std::string>& choices) {
+  const nlohmann::json& v = ArrayAt(r, key);
+  std::string allowed;
+  for (const std::string& c : choices) allowed += (allowed.empty() ? "\"" : ", \"") + c + "\"";
+  std::vector<double> out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const auto at = v[i].is_string() ? std::find(choices.begin(), choices.end(), v[i].get<std::string>())
+                                     : choices.end();
+    if (at == choices.end()) {
+      Fail(r.PathOf(key) + "/" + std::to_string(i), v[i], "one of " + allowed);
+    }
+    out.push_back(static_cast<double>(at - choices.begin()));
+  }
+  return out;
 }
 
 StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
   StudyVariable v;
   v.path = r.String("path");
-  const std::string problem = CheckVariablePointer(spec.design, v.path);
-  if (!problem.empty()) Fail(r.PathOf("path"), v.path, problem);
+  v.choice = DesignChoiceAt(v.path);
+  if (v.choice && spec.kind != StudyKind::kSweep) {
+    Fail(r.PathOf("path"), v.path,
+         "a numeric field of the design: a field of strings (/road/iso8608_class, "
+         "/control/law) can be a sweep variable, not an optimization's");
+  }
+  const std::string problem = v.choice ? "" : CheckVariablePointer(spec.design, v.path);
+  if (!problem.empty()) Fail(r.PathOf("path"), v.path, problem + VariableHint(spec.design, v.path));
   // An unknown key (a typo in the pointer) is rejected by the design reader.
   const auto current = ReadMetric(spec.design, v.path);
-  {
+  if (!v.choice) {
     const nlohmann::json probe =
         ApplyVariables(spec.design, {v.path}, {current.value_or(0.0)});
     try {
@@ -107,11 +149,16 @@ StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
       const std::string message = e.what();
       if (message.find("unknown key") != std::string::npos) {
         Fail(r.PathOf("path"), v.path,
-                 "a pointer to a numeric field of the design (" + message + ")");
+             "a pointer to a numeric field of the design" + VariableHint(spec.design, v.path));
       }
     }
   }
-  if (spec.kind == StudyKind::kSweep) {
+  if (v.choice) {
+    v.values = ChoiceArray(r, "values", v.choice->choices);
+    for (size_t i = 0; i < v.values.size(); ++i) {
+      CheckDesignAccepts(spec, v.path, v.values[i], r.PathOf("values") + "/" + std::to_string(i));
+    }
+  } else if (spec.kind == StudyKind::kSweep) {
     v.values = NumberArray(r, "values");
     if (v.values.size() > kMaxSweepDesigns) {
       throw AtPath(r.PathOf("values"), std::to_string(v.values.size()) + " values are too many " +
@@ -163,8 +210,10 @@ OptimizerOptions ReadOptimizer(ObjectReader r) {
   return o;
 }
 
-ParetoOptions ReadPareto(ObjectReader r) {
+// `plot_all`: the Pareto figure's axes span every evaluation, not the feasible ones.
+ParetoOptions ReadPareto(ObjectReader r, bool* plot_all) {
   ParetoOptions p;
+  *plot_all = r.ChoiceOr("plot_range", "feasible", {"feasible", "all"}) == "all";
   const std::string method =
       r.ChoiceOr("method", "epsilon_constraint", {"epsilon_constraint", "weighted_sum", "nsga2"});
   p.method = method == "epsilon_constraint" ? ParetoMethod::kEpsilonConstraint
@@ -193,20 +242,26 @@ SweepFigure ReadFigure(ObjectReader r, const StudySpec& spec) {
   f.title = r.StringOr("title", f.name);
   f.x = r.String("x");
   if (!IsVariable(spec.variables, f.x)) Fail(r.PathOf("x"), f.x, "the path of one of the study's variables");
+  if (DesignChoiceAt(f.x)) {
+    Fail(r.PathOf("x"), f.x, "a numeric variable (a variable of strings can be the series)");
+  }
   f.series = r.StringOr("series", "");
   if (!f.series.empty() && (!IsVariable(spec.variables, f.series) || f.series == f.x)) {
     Fail(r.PathOf("series"), f.series, "the path of another of the study's variables");
   }
   if (r.Has("series_values")) {
     if (f.series.empty()) Fail(r.PathOf("series_values"), r.Value("series_values"), "no series_values without a series");
-    f.series_values = NumberArray(r, "series_values");
+    const DesignChoiceField* choice = DesignChoiceAt(f.series);
+    f.series_values = choice ? ChoiceArray(r, "series_values", choice->choices)
+                             : NumberArray(r, "series_values");
     const auto& all = std::find_if(spec.variables.begin(), spec.variables.end(),
                                    [&](const StudyVariable& v) { return v.path == f.series; })
                           ->values;
     for (size_t i = 0; i < f.series_values.size(); ++i) {
       if (std::find(all.begin(), all.end(), f.series_values[i]) == all.end()) {
-        Fail(r.PathOf("series_values") + "/" + std::to_string(i), f.series_values[i],
-                 "one of the values of the study variable " + f.series);
+        Fail(r.PathOf("series_values") + "/" + std::to_string(i),
+             DesignValueJson(f.series, f.series_values[i]),
+             "one of the values of the study variable " + f.series);
       }
     }
   }
@@ -249,6 +304,11 @@ std::vector<StudyVariable> ReadVariables(ObjectReader& s, const StudySpec& spec)
     const std::string where = s.PathOf("variables") + "/" + std::to_string(i);
     StudyVariable v = ReadVariable(ObjectReader(vars[i], where), spec);
     if (IsVariable(variables, v.path)) Fail(where + "/path", v.path, "a path not already varied");
+    const bool road = v.path == "/road/roughness" || v.path == "/road/iso8608_class";
+    if (road && (IsVariable(variables, "/road/roughness") || IsVariable(variables, "/road/iso8608_class"))) {
+      Fail(where + "/path", v.path,
+           "one of /road/roughness and /road/iso8608_class: the road takes one of the two");
+    }
     variables.push_back(std::move(v));
   }
   return variables;
@@ -326,6 +386,7 @@ std::vector<StudyConstraint> ReadConstraints(ObjectReader& s) {
 struct SearchOptions {
   OptimizerOptions optimizer;
   ParetoOptions pareto;
+  bool pareto_plot_all = false;
 };
 
 // optimize and pareto: the optimizer settings; pareto also the front's, which carry a copy
@@ -336,7 +397,7 @@ SearchOptions ReadSearch(ObjectReader& s, StudyKind kind) {
     if (s.Has("optimizer")) out.optimizer = ReadOptimizer(s.Object("optimizer"));
   }
   if (kind == StudyKind::kPareto) {
-    if (s.Has("pareto")) out.pareto = ReadPareto(s.Object("pareto"));
+    if (s.Has("pareto")) out.pareto = ReadPareto(s.Object("pareto"), &out.pareto_plot_all);
     out.pareto.optimizer = out.optimizer;
   }
   return out;
@@ -349,7 +410,7 @@ std::optional<ForEach> ReadForEach(ObjectReader& s, const StudySpec& spec) {
   ForEach each;
   each.path = f.String("path");
   const std::string problem = CheckVariablePointer(spec.design, each.path);
-  if (!problem.empty()) Fail(f.PathOf("path"), each.path, problem);
+  if (!problem.empty()) Fail(f.PathOf("path"), each.path, problem + VariableHint(spec.design, each.path));
   if (IsVariable(spec.variables, each.path)) Fail(f.PathOf("path"), each.path, "a path that is not also a variable");
   each.values = NumberArray(f, "values");
   for (size_t i = 0; i < each.values.size(); ++i) {
@@ -399,19 +460,32 @@ std::optional<MonteCarloFigures> ReadMonteCarloFigures(ObjectReader& s, const St
   if (!s.Has("monte_carlo")) return std::nullopt;
   ObjectReader m = s.Object("monte_carlo");
   MonteCarloFigures mc;
-  for (const char* key : {"x", "series"}) {
-    const std::string path = m.String(key);
-    const std::string problem = CheckVariablePointer(spec.design, path);
-    if (!problem.empty()) Fail(m.PathOf(key), path, problem);
-    (std::string(key) == "x" ? mc.x : mc.series) = path;
+  mc.x = m.String("x");
+  if (DesignChoiceAt(mc.x) || mc.x == kActuatorPointer) {
+    Fail(m.PathOf("x"), mc.x, "a numeric field of the design (a field of strings can be the series)");
+  }
+  if (const std::string problem = CheckVariablePointer(spec.design, mc.x); !problem.empty()) {
+    Fail(m.PathOf("x"), mc.x, problem + VariableHint(spec.design, mc.x));
+  }
+  mc.series = m.String("series");
+  const DesignChoiceField* choice = DesignChoiceAt(mc.series);
+  const bool actuator = mc.series == kActuatorPointer;
+  if (choice) mc.series_choices = choice->choices;
+  if (actuator) mc.series_choices = {"active", "semi_active_clipped"};
+  if (mc.series_choices.empty()) {
+    if (const std::string problem = CheckVariablePointer(spec.design, mc.series); !problem.empty()) {
+      Fail(m.PathOf("series"), mc.series,
+           problem + " (or " + kActuatorPointer + ")" + VariableHint(spec.design, mc.series));
+    }
   }
   if (mc.x == mc.series) Fail(m.PathOf("series"), mc.series, "a path other than x");
   mc.x_values = NumberArray(m, "x_values");
-  mc.series_values = NumberArray(m, "series_values");
+  mc.series_values = mc.series_choices.empty() ? NumberArray(m, "series_values")
+                                               : ChoiceArray(m, "series_values", mc.series_choices);
   for (size_t i = 0; i < mc.x_values.size(); ++i) {
     CheckDesignAccepts(spec, mc.x, mc.x_values[i], m.PathOf("x_values") + "/" + std::to_string(i));
   }
-  for (size_t i = 0; i < mc.series_values.size(); ++i) {
+  for (size_t i = 0; i < mc.series_values.size() && !actuator; ++i) {
     CheckDesignAccepts(spec, mc.series, mc.series_values[i],
                        m.PathOf("series_values") + "/" + std::to_string(i));
   }
@@ -501,6 +575,10 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   spec.monte_carlo_options = ReadMonteCarloBlock(root);
   spec.monte_carlo_block = document.contains("monte_carlo") ? document["monte_carlo"] : nlohmann::json::object();
   ParseDesignSpec(spec.design, base_dir);  // the design itself must be valid
+  // Its fitted springs inline: every design document the study writes (best_design.json, the
+  // summary's designs) is then complete wherever it lands, and the store keys hold the
+  // spring's values, not the name of a file that may change.
+  spec.design = InlineFittedSprings(spec.design, base_dir);
 
   // The readers below see the parts read before them (design, kind, variables) in `spec`.
   ObjectReader s = root.Object("study");
@@ -513,6 +591,7 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   const SearchOptions search = ReadSearch(s, spec.kind);
   spec.optimizer = search.optimizer;
   spec.pareto = search.pareto;
+  spec.pareto_plot_all = search.pareto_plot_all;
   if (spec.kind == StudyKind::kOptimize) spec.for_each = ReadForEach(s, spec);
   if (spec.kind == StudyKind::kSweep) {
     spec.figures = ReadFigures(s, spec);

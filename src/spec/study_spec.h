@@ -10,6 +10,7 @@
 
 #include "optimization/optimizer.h"
 #include "optimization/problem.h"
+#include "spec/design_pointer.h"
 #include "spec/json_reader.h"
 #include "spec/monte_carlo_spec.h"
 
@@ -20,6 +21,9 @@ const char* ToString(StudyKind kind);
 
 struct StudyVariable {
   std::string path;            // JSON Pointer into the design
+  // A field of strings (the ISO 8608 class, the control law; sweeps only): its values are
+  // indices into choice->choices.
+  const DesignChoiceField* choice = nullptr;
   std::vector<double> values;  // sweep
   double lower = 0, upper = 1, initial = 0.5;  // optimize / pareto, physical units
   VariableScale scale = VariableScale::kLinear;
@@ -37,7 +41,8 @@ struct StudyConstraint {
 };
 
 // One plot of a sweep: metric `y` against variable `x`, one curve per value of variable
-// `series` (all of its values unless `series_values` picks some).
+// `series` (all of its values unless `series_values` picks some; a choice variable's values
+// are indices, as the variable's).
 struct SweepFigure {
   std::string name;  // file stem of <name>.csv / .gp / .png (or .svg)
   std::string title;
@@ -53,12 +58,19 @@ struct ForEach {
   std::vector<double> values;
 };
 
+// The pointer of the actuator law in a study's top-level `monte_carlo` block: a Monte Carlo
+// figure's series may vary it (its values "active", "semi_active_clipped").
+inline constexpr const char* kActuatorPointer = "/monte_carlo/actuator";
+
 // sweep: Monte Carlo simulation (the top-level `monte_carlo` block's settings) against the
 // equivalent-linear rms at every (x, series) pair, one figure per metric; optionally the
 // simulated road PSD against its target (paper Fig. 9).
 struct MonteCarloFigures {
   std::string x, series;
   std::vector<double> x_values, series_values;
+  // A series of strings (a DesignChoiceField, or kActuatorPointer): its values are indices
+  // into these.
+  std::vector<std::string> series_choices;
   std::vector<SweepFigure> figures;  // name, title, y, labels, y_scale (x/series unused)
   std::string psd_figure;            // file stem of the road PSD figure (empty: none)
 };
@@ -83,6 +95,7 @@ struct StudySpec {
   std::vector<StudyConstraint> constraints;
   OptimizerOptions optimizer;
   ParetoOptions pareto;
+  bool pareto_plot_all = false;  // the Pareto figure spans every evaluation, infeasible ones too
   std::optional<ForEach> for_each;
   std::vector<SweepFigure> figures;
   std::optional<MonteCarloFigures> monte_carlo;

@@ -166,9 +166,10 @@ const DesignEvaluator::MetricPlaces& DesignEvaluator::PlacesIn(
     const std::optional<int> entry = layout->Find(name);
     const OutputKind kind = entry ? layout->entries()[static_cast<size_t>(*entry)].declaration().kind
                                   : OutputKind::kLabel;
-    const bool number = kind == OutputKind::kNumber || kind == OutputKind::kCount;
-    p.offset.push_back(number ? layout->entries()[static_cast<size_t>(*entry)].offset : -1);
-    p.gradient_row.push_back(number ? differentiable_row[static_cast<size_t>(*entry)] : -1);
+    // A label's value is its index (a column of strings); a matrix is no metric.
+    const bool scalar = entry && kind != OutputKind::kMatrix;
+    p.offset.push_back(scalar ? layout->entries()[static_cast<size_t>(*entry)].offset : -1);
+    p.gradient_row.push_back(scalar ? differentiable_row[static_cast<size_t>(*entry)] : -1);
   }
   for (const std::string& metric : required_) {
     const auto at = std::find(metric_names_.begin(), metric_names_.end(), metric);

@@ -83,7 +83,8 @@ class DesignEvaluator {
   // `threads` it is given and single evaluations in the calling thread.
   void SetExecutor(TaskExecutor* executor) { executor_ = executor; }
   TaskExecutor* executor() const { return executor_; }
-  // The metrics of every evaluation, by JSON Pointer into the evaluate output. `required`
+  // The metrics of every evaluation, by JSON Pointer into the evaluate output (a label's
+  // value is the index of its text among the row's labels). `required`
   // metrics must be finite numbers in every successful output, else the evaluation fails
   // (e.g. /performance_index of a passive design). Not thread-safe.
   void SetMetrics(std::vector<std::string> metric_names, std::vector<std::string> required);

@@ -3,6 +3,7 @@
 #include "base/errors.h"
 #include "simulation/monte_carlo.h"
 #include "spec/design_spec.h"
+#include "spec/design_pointer.h"
 #include "spec/json_pointer.h"
 #include "study/progress.h"
 #include "study/study_tasks.h"
@@ -62,11 +63,23 @@ MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& sto
   Progress report("monte carlo", total, progress);
   std::vector<nlohmann::json> designs;
   std::vector<std::string> keys;
+  // A series over the actuator law changes the simulation, not the design: the task's design
+  // document then carries {"monte_carlo": {"actuator": ...}} (study_tasks.h).
+  const bool actuator = mc.series == kActuatorPointer;
   for (double series : mc.series_values) {
     for (double x : mc.x_values) {
-      designs.push_back(ApplyVariables(spec.design, {mc.x, mc.series}, {x, series}));
+      nlohmann::json block = KeyBlock(spec);
+      if (actuator) {
+        nlohmann::json design = ApplyDesignValues(spec.design, {mc.x}, {x});
+        const std::string& law = mc.series_choices[static_cast<size_t>(series)];
+        design["monte_carlo"] = {{"actuator", law}};
+        block["actuator"] = law;
+        designs.push_back(std::move(design));
+      } else {
+        designs.push_back(ApplyDesignValues(spec.design, {mc.x, mc.series}, {x, series}));
+      }
       keys.push_back("monte_carlo " + CanonicalDesignText({{"design", designs.back()},
-                                                           {"monte_carlo", KeyBlock(spec)}}));
+                                                           {"monte_carlo", block}}));
       out.points.push_back({x, series, {}});
     }
   }
@@ -103,11 +116,12 @@ MonteCarloPoints RunMonteCarloPoints(const StudySpec& spec, EvaluationStore& sto
   if (want_road_psd && !out.points.empty()) {
     // Realization 0 of the first point again, for its histories: the same draws as in its
     // simulation (seed_seq{seed, 0}).
-    const DesignSpec design = ParseDesignSpec(designs.front(), spec.base_dir);
+    const DesignSpec design = ParseDesignSpec(designs.front(), spec.base_dir, {"monte_carlo"});
     const EquivalentLinearSolution linear =
         SolveEquivalentLinearization(design.design, design.linearization);
     out.first.emplace();
-    RunRealization(design.design, linear, spec.monte_carlo_options, 0, &*out.first);
+    RunRealization(design.design, linear, WithPointSettings(spec.monte_carlo_options, designs.front()),
+                   0, &*out.first);
     out.first_design = design.design;
   }
   report.Finish(static_cast<long>(out.points.size()), 0);

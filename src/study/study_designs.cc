@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "model/iso8608_road_class.h"
 #include "spec/design_pointer.h"
 #include "spec/json_pointer.h"
 
@@ -40,22 +41,36 @@ StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
     context_ += "\n";
     for (const std::string& p : *paths) context_ += p + "\n";
   }
-  // Field by field only where every path names a continuous field and the base reads as it
-  // is (a base whose variables fill missing fields is read from each document).
-  const bool has_class = base_.contains("road") && base_["road"].is_object() &&
-                         base_["road"].contains("iso8608_class");
+  // Field by field only where every path names a continuous field or a choice and the base
+  // reads as it is (a base whose variables fill missing fields is read from each document).
+  bool has_class = base_.contains("road") && base_["road"].is_object() &&
+                   base_["road"].contains("iso8608_class");
+  bool varies_roughness = false;
   for (const auto* paths : {&fixed_paths_, &variable_paths_}) {
     for (const std::string& path : *paths) {
       const std::optional<DesignParameter> p = DesignParameterAt(path);
+      const DesignChoiceField* choice = DesignChoiceAt(path);
+      if (choice && choice->choice == DesignChoice::kRoadClass) has_class = true;
+      varies_roughness = varies_roughness || (p && p->field == DesignField::kRoughness);
       // A roughness beside a class is an error the reader states.
-      if (!p || (has_class && p->field == DesignField::kRoughness)) return;
-      fields_.push_back(*p);
+      if ((!p && !choice) || (has_class && varies_roughness)) {
+        fields_.clear();
+        choices_.clear();
+        return;
+      }
+      if (p) fields_.push_back({*p, fields_.size() + choices_.size()});
+      if (choice) choices_.push_back({choice, fields_.size() + choices_.size()});
     }
   }
+  // A controller's weights are read only when the base has them: a preview_lqr design of a
+  // base without them is the reader's error.
+  base_has_weights_ = base_.contains("control") && base_["control"].is_object() &&
+                      base_["control"].contains("weights");
   try {
     read_base_ = ParseDesignSpec(base_, base_dir_);
   } catch (const InputError&) {
     fields_.clear();
+    choices_.clear();
   }
 }
 
@@ -68,21 +83,38 @@ StudyDesigns StudyDesigns::Of(const StudySpec& spec) {
 
 nlohmann::json StudyDesigns::Document(const std::vector<double>& fixed,
                                       const std::vector<double>& values) const {
-  return ApplyVariables(ApplyVariables(base_, fixed_paths_, fixed), variable_paths_, values);
+  return ApplyDesignValues(ApplyDesignValues(base_, fixed_paths_, fixed), variable_paths_, values);
 }
 
 DesignSpec StudyDesigns::Read(const std::vector<double>& fixed,
                               const std::vector<double>& values) const {
-  if (read_base_ && fixed.size() == fixed_paths_.size() && values.size() == variable_paths_.size()) {
+  const size_t paths = fixed_paths_.size() + variable_paths_.size();
+  if (read_base_ && fields_.size() + choices_.size() == paths && fixed.size() == fixed_paths_.size() &&
+      values.size() == variable_paths_.size()) {
+    const auto value = [&](size_t i) { return i < fixed.size() ? fixed[i] : values[i - fixed.size()]; };
     DesignSpec d = *read_base_;
     bool in_range = true, laws = false, points = false;
-    for (size_t i = 0; i < fields_.size() && in_range; ++i) {
-      const double v = i < fixed.size() ? fixed[i] : values[i - fixed.size()];
-      const DesignField field = fields_[i].field;
+    for (size_t k = 0; k < fields_.size() && in_range; ++k) {
+      const double v = value(fields_[k].position);
+      const DesignField field = fields_[k].parameter.field;
       in_range = RangeOf(field).Admits(v);
       laws = laws || IsBoucWenSum(field);
       points = points || field == DesignField::kCgDistance;
-      ValueOf(d.design, fields_[i]) = v;
+      ValueOf(d.design, fields_[k].parameter) = v;
+    }
+    for (size_t k = 0; k < choices_.size() && in_range; ++k) {
+      const double v = value(choices_[k].position);
+      const DesignChoiceField& field = *choices_[k].field;
+      in_range = v >= 0 && v < static_cast<double>(field.choices.size()) && v == std::floor(v);
+      if (!in_range) break;
+      const std::string& text = field.choices[static_cast<size_t>(v)];
+      if (field.choice == DesignChoice::kRoadClass) {
+        d.design.road.iso8608_class = text;
+        d.design.road.roughness = *Iso8608Roughness(text);
+      } else {
+        d.design.control.law = text == "passive" ? ControlLaw::kPassive : ControlLaw::kPreviewLqr;
+        in_range = d.design.control.law == ControlLaw::kPassive || base_has_weights_;
+      }
     }
     if (in_range && KeepsRules(d.design, laws, points)) return d;
   }

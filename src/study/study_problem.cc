@@ -4,8 +4,10 @@
 #include <limits>
 #include <optional>
 
+#include "base/did_you_mean.h"
 #include "base/errors.h"
 #include "report/evaluation_report.h"
+#include "solver/plausibility.h"
 #include "spec/design_pointer.h"
 #include "spec/json_pointer.h"
 #include "spec/json_reader.h"
@@ -15,19 +17,79 @@ namespace halfcar {
 
 namespace {
 
-// The outputs of the first design resolve every metric the study names.
+// The output layouts the study's designs can have: the first design's, and where a sweep
+// varies the control law, the other law's too (a passive design has no performance index).
+std::vector<std::shared_ptr<const OutputLayout>> StudyLayouts(const StudySpec& spec,
+                                                              const std::shared_ptr<const OutputLayout>& first) {
+  std::vector<std::shared_ptr<const OutputLayout>> layouts = {first};
+  for (const StudyVariable& v : spec.variables) {
+    if (!v.choice || v.choice->choice != DesignChoice::kControlLaw) continue;
+    for (double value : v.values) {
+      OutputShape shape = first->shape();
+      shape.controlled = v.choice->choices[static_cast<size_t>(value)] != "passive";
+      std::shared_ptr<const OutputLayout> layout = LayoutOf(shape);
+      if (std::find(layouts.begin(), layouts.end(), layout) == layouts.end()) layouts.push_back(layout);
+    }
+  }
+  return layouts;
+}
+
+// Every output of the layouts as a document (values 0): its structure, for the columns.
+nlohmann::json OutputsDocument(const std::vector<std::shared_ptr<const OutputLayout>>& layouts) {
+  nlohmann::json document = nlohmann::json::object();
+  for (const auto& layout : layouts) {
+    nlohmann::json one = nlohmann::json::object();
+    WriteOutputs(*layout, std::vector<double>(static_cast<size_t>(layout->value_count()), 0.0), one);
+    document.merge_patch(one);
+  }
+  return document;
+}
+
+// The first design evaluates, and every metric the study names is a number among the outputs
+// its designs can have; else an InputError naming the metric, the closest output and the
+// places (or axles) the design has for that output.
 DesignOutcome CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
-                           const std::vector<double>& first) {
+                           const std::vector<double>& first,
+                           std::vector<std::shared_ptr<const OutputLayout>>* layouts) {
   const DesignOutcome probe = evaluator.EvaluateDesign(first);
   if (!probe.ok) {
     throw SolverError("the study's first design cannot be evaluated, so its metrics cannot be "
                       "checked: " + probe.reason);
   }
+  *layouts = StudyLayouts(spec, probe.layout);
+  const std::vector<std::string> numbers = NumericLeaves(OutputsDocument(*layouts));
   const std::string expected =
       "a JSON Pointer to a number in the evaluate output (e.g. /rms/body/heave_acceleration, "
       "/rms/front/tyre_deflection, /performance_index)";
   auto check = [&](const std::string& path, const std::string& metric) {
-    if (!probe.Value(metric)) Fail(path, metric, expected);
+    if (std::find(numbers.begin(), numbers.end(), metric) != numbers.end()) return;
+    std::string hint;
+    if (const std::string guess = DidYouMean(metric, numbers); !guess.empty()) hint += "; " + guess;
+    if (const std::optional<OutputMatch> match = MatchOutput(metric)) {
+      const OutputDeclaration& d = *match->declaration;
+      std::vector<std::string> instances;
+      for (const auto& layout : *layouts) {
+        for (const OutputLayout::Entry& e : layout->entries()) {
+          const std::string name = layout->InstanceName(d.scope, e.instance);
+          if (e.id == d.id && std::find(instances.begin(), instances.end(), name) == instances.end()) {
+            instances.push_back(name);
+          }
+        }
+      }
+      // After "did you mean ...?" a sentence, else a clause.
+      const std::string then = hint.empty() ? "; " : " ";
+      if (d.kind == OutputKind::kLabel) {
+        hint += then + std::string(d.pointer) + " is a label (a column of evaluations.csv), not a number";
+      } else if (instances.empty()) {
+        hint += then + "this design has no " + std::string(d.pointer) +
+                (d.controlled_only ? " (a passive design has none)" : "");
+      } else if (d.scope != OutputScope::kOne) {
+        std::string list;
+        for (const std::string& i : instances) list += (list.empty() ? "" : ", ") + i;
+        hint += then + std::string(d.pointer) + " exists for " + list;
+      }
+    }
+    Fail(path, metric, expected + hint + "; halfcar outputs lists every output");
   };
   for (size_t i = 0; i < spec.objectives.size(); ++i) {
     check("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric);
@@ -43,6 +105,41 @@ DesignOutcome CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
           spec.monte_carlo->figures[i].y);
   }
   return probe;
+}
+
+// The plausibility warnings of the first design (its inputs and outputs), and of the first
+// implausible value (a speed, a roughness) each variable and for_each takes.
+std::vector<std::string> StudyPlausibility(const StudySpec& spec, const DesignEvaluator& evaluator,
+                                           const DesignOutcome& first) {
+  std::vector<std::string> out;
+  DesignEvaluation evaluation;
+  evaluation.layout = first.layout;
+  evaluation.values = first.values;
+  std::vector<double> fixed;
+  if (spec.for_each) fixed.push_back(spec.for_each->values.front());
+  const Design design = evaluator.designs().Read(fixed, FirstDesignValues(spec)).design;
+  for (const std::string& w : PlausibilityWarnings(design, evaluation)) out.push_back("first design: " + w);
+  const auto check = [&](const std::string& path, const std::vector<double>& values, const std::string& at) {
+    const std::optional<DesignParameter> p = DesignParameterAt(path);
+    if (!p) return;
+    for (size_t i = 0; i < values.size(); ++i) {
+      const std::string w = PlausibilityOfValue(p->field, values[i]);
+      if (w.empty()) continue;
+      out.push_back(at + (at.back() == 's' ? "/" + std::to_string(i) : "") + ": " + w);
+      return;
+    }
+  };
+  for (size_t i = 0; i < spec.variables.size(); ++i) {
+    const StudyVariable& v = spec.variables[i];
+    const std::string at = "/study/variables/" + std::to_string(i);
+    if (spec.kind == StudyKind::kSweep) {
+      check(v.path, v.values, at + "/values");
+    } else {
+      check(v.path, {v.upper}, at + "/upper");
+    }
+  }
+  if (spec.for_each) check(spec.for_each->path, spec.for_each->values, "/study/for_each/values");
+  return out;
 }
 
 std::vector<double> ToStd(const Eigen::VectorXd& x) { return {x.data(), x.data() + x.size()}; }
@@ -114,13 +211,24 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
   StudyProblem s;
   const bool exact = UsesExactGradient(spec);
   if (exact) evaluator.SetGradient(GradientParameters(spec));
-  const DesignOutcome first = CheckMetrics(spec, evaluator, FirstDesignValues(spec));
-  // Every number of the evaluate document, in its order. /road echoes the design's own road
-  // (the resolved roughness and the speed): an input the variables and for_each columns
-  // already hold, not a response.
-  nlohmann::json document = nlohmann::json::object();
-  WriteOutputs(*first.layout, first.values, document);
-  s.metrics = NumericLeaves(document, {"/road"});
+  std::vector<std::shared_ptr<const OutputLayout>> layouts;
+  const DesignOutcome first = CheckMetrics(spec, evaluator, FirstDesignValues(spec), &layouts);
+  s.warnings = StudyPlausibility(spec, evaluator, first);
+  // Every number of the evaluate document, in its order, then every label, in the layouts'
+  // order (the resolved road class, the comfort reaction, ...; their indices are the values).
+  // Not the speed, always an input of the design, nor an output a variable's column holds.
+  std::vector<std::string> skip = {"/road/speed"};
+  for (const auto& paths : {evaluator.fixed_paths(), evaluator.variable_paths()}) {
+    skip.insert(skip.end(), paths.begin(), paths.end());
+  }
+  s.metrics = NumericLeaves(OutputsDocument(layouts), skip);
+  for (const auto& layout : layouts) {
+    for (const OutputLayout::Entry& e : layout->entries()) {
+      const bool listed = std::find(s.metrics.begin(), s.metrics.end(), e.pointer) != s.metrics.end();
+      const bool skipped = std::find(skip.begin(), skip.end(), e.pointer) != skip.end();
+      if (e.declaration().kind == OutputKind::kLabel && !listed && !skipped) s.metrics.push_back(e.pointer);
+    }
+  }
   std::vector<std::string> required;
   for (const auto& o : spec.objectives) required.push_back(o.metric);
   for (const auto& k : spec.constraints) required.push_back(k.metric);
@@ -128,6 +236,10 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
     if (std::find(s.metrics.begin(), s.metrics.end(), m) == s.metrics.end()) s.metrics.push_back(m);
   }
   evaluator.SetMetrics(s.metrics, required);
+  for (const std::string& m : s.metrics) {
+    const std::optional<OutputMatch> match = MatchOutput(m);
+    s.declarations.push_back(match ? match->declaration : nullptr);
+  }
 
   Problem& p = s.problem;
   p.variables = ToOptimizationVariables(spec);

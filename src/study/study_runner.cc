@@ -74,16 +74,21 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
       break;
   }
   writer.AddEvaluations(evaluator.TakeRecords());
+  const StudyWriter::Feasibility feasibility = writer.Finish();
+  summary.update(feasibility.summary);
   writer.WriteEvaluations();
   writer.DrawPlots(threads);  // after evaluations.csv, which the Pareto figure plots
 
   RunResult result;
+  result.feasible = feasibility.feasible;
+  result.infeasibility = feasibility.message;
   result.evaluations = evaluator.rows();
   result.computed = evaluator.computed();
   result.from_store = evaluator.from_store();
   result.repeated = evaluator.repeated();
   result.failed = evaluator.failed();
-  result.warnings = writer.warnings();
+  result.warnings = problem.warnings;
+  result.warnings.insert(result.warnings.end(), writer.warnings().begin(), writer.warnings().end());
   if (store.damaged_records() > 0) {
     store_warnings.push_back("evaluations.sqlite: " + std::to_string(store.damaged_records()) +
                              " stored records failed their checksum and were recomputed");

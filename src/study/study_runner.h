@@ -3,7 +3,8 @@
 // value of a for_each path) or Pareto front, with every evaluation kept in the directory's
 // evaluation store so an interrupted run resumes without repeating any.
 //
-// Files written (all atomically): evaluations.csv, summary.json, evaluations.sqlite, and
+// Files written (all atomically): evaluations.csv, evaluations_units.csv, summary.json,
+// evaluations.sqlite, and
 //   sweep:    <figure>.csv/.gp/.png per figure
 //   optimize: convergence.csv/.png, best_design.json (for_each: optimum.csv and plots of the
 //             optimal variables and objective against the for_each value)
@@ -39,6 +40,10 @@ struct RunResult {
   long repeated = 0;               // rows repeating a design an earlier row has
   long failed = 0;
   std::vector<std::string> warnings;  // e.g. plots that could not be drawn
+  // Whether a design met the study's constraints (an optimize study: in every run); else why
+  // not, one line with the least violation (the CLI exits with kExitInfeasible).
+  bool feasible = true;
+  std::string infeasibility;
 };
 
 // The output directory when RunOptions::out_dir is empty: results/<study name>.

@@ -93,8 +93,10 @@ TaskOutcome Simulate(const std::string& base_dir, MonteCarloOptions options, con
     nlohmann::json parsed;
     const auto* local = std::any_cast<nlohmann::json>(&task.local);
     if (!local) parsed = nlohmann::json::parse(task.input);
-    const DesignSpec design = ParseDesignSpec(local ? *local : parsed, base_dir);
-    const DesignSimulation s = SimulateDesign(design.design, design.linearization, options);
+    const nlohmann::json& document = local ? *local : parsed;
+    const DesignSpec design = ParseDesignSpec(document, base_dir, {"monte_carlo"});
+    const DesignSimulation s =
+        SimulateDesign(design.design, design.linearization, WithPointSettings(options, document));
     nlohmann::json result = MonteCarloPointToJson(design.design, s);
     o.output = result.dump();
     o.wall_time = s.monte_carlo.wall_time;
@@ -110,6 +112,14 @@ TaskOutcome Simulate(const std::string& base_dir, MonteCarloOptions options, con
 }
 
 }  // namespace
+
+MonteCarloOptions WithPointSettings(MonteCarloOptions options, const nlohmann::json& design) {
+  if (design.contains("monte_carlo") && design["monte_carlo"].contains("actuator")) {
+    options.actuator = design["monte_carlo"]["actuator"] == "active" ? Actuator::kActive
+                                                                     : Actuator::kSemiActiveClipped;
+  }
+  return options;
+}
 
 std::string EncodeDesignValues(const DesignValues& d) {
   Writer w(16 + 8 * (d.fixed.size() + d.values.size()) + 2 * d.gradient.size());

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "base/task_executor.h"
 #include "model/design_parameter.h"
@@ -27,11 +28,16 @@ namespace study_task {
 // failed outcome with the reason a study records ("invalid design: ...", the solver's
 // message, "evaluation error: ...").
 constexpr int kEvaluate = 1;
-// input: the design document (JSON text); output: the Monte Carlo point document
+// input: the design document (JSON text), with {"monte_carlo": {"actuator": ...}} where the
+// point's actuator law is not the study's; output: the Monte Carlo point document
 // (MonteCarloPointToJson, JSON text). Failure kInput for an invalid design, kSolver for a
 // diverged realization or fixed point.
 constexpr int kSimulate = 2;
 }  // namespace study_task
+
+// The simulation settings of a Monte Carlo point: `options` with the actuator law of the
+// point's design document (its "monte_carlo" block), if it names one.
+MonteCarloOptions WithPointSettings(MonteCarloOptions options, const nlohmann::json& design);
 
 // A design of the study by its values, and the fields to differentiate along (none: no
 // derivatives).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <set>
@@ -10,6 +11,7 @@
 #include "base/atomic_file.h"
 #include "base/parallel_for.h"
 #include "report/simulation_report.h"
+#include "spec/design_pointer.h"
 #include "spec/json_pointer.h"
 
 namespace halfcar {
@@ -32,6 +34,23 @@ std::string Stem(const std::string& pointer) {
 }
 
 std::vector<double> ToStd(const Eigen::VectorXd& x) { return {x.data(), x.data() + x.size()}; }
+
+// A label's quantity: "front damping [N s/m]" without " [N s/m]".
+std::string WithoutUnit(const std::string& label) {
+  const size_t open = label.rfind(" [");
+  return open != std::string::npos && label.back() == ']' ? label.substr(0, open) : label;
+}
+
+// A legend entry for a value under a study's own series label: "V [m/s]" and 5 read
+// "V = 5 m/s", the unit after the value; a label without a unit, "label = value".
+std::string LabelledValue(const std::string& label, const std::string& value) {
+  const size_t open = label.rfind(" [");
+  if (open != std::string::npos && label.back() == ']') {
+    const std::string unit = label.substr(open + 2, label.size() - open - 3);
+    return label.substr(0, open) + " = " + value + (unit == "-" ? "" : " " + unit);
+  }
+  return label + " = " + value;
+}
 
 // The value at `rms_pointer` (/rms/...) of the same path below `tree` of a Monte Carlo result.
 double At(const nlohmann::json& result, const std::string& tree, const std::string& rms_pointer) {
@@ -81,8 +100,55 @@ nlohmann::json StudyWriter::DesignSpecAt(const std::vector<double>& values,
 nlohmann::json StudyWriter::ValuesJson(const std::vector<double>& values) const {
   nlohmann::json out = nlohmann::json::object();
   const auto& paths = evaluator_.variable_paths();
-  for (size_t i = 0; i < paths.size(); ++i) out[paths[i]] = values[i];
+  for (size_t i = 0; i < paths.size(); ++i) out[paths[i]] = DesignValueJson(paths[i], values[i]);
   return out;
+}
+
+nlohmann::json StudyWriter::FeasibilityJson(const ProblemEvaluation& e) const {
+  const double violation = ConstraintViolation(problem_.problem, e);
+  nlohmann::json out = {
+      {"feasible", IsFeasible(problem_.problem, e, spec_.optimizer.constraint_tolerance)},
+      {"constraint_violation", std::isfinite(violation) ? nlohmann::json(violation) : nlohmann::json()}};
+  const std::string text = ViolationText(e);
+  if (!text.empty()) out["violated"] = text;
+  return out;
+}
+
+std::string StudyWriter::ViolationText(const ProblemEvaluation& e) const {
+  if (!e.ok) return "";
+  std::string out;
+  const double tolerance = spec_.optimizer.constraint_tolerance;
+  for (const StudyConstraint& c : spec_.constraints) {
+    const double v = e.metrics[problem_.MetricIndex(c.metric)];
+    const std::string unit = MetricUnit(c.metric);
+    const std::string with_unit = unit.empty() || unit == "-" ? "" : " " + unit;
+    // Four digits: a line to read (summary.json's metrics hold the exact values).
+    const auto digits = [](double x) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.4g", x);
+      return std::string(text);
+    };
+    const auto add = [&](double bound, const char* side, double scaled) {
+      if (!(scaled > tolerance)) return;
+      out += (out.empty() ? "" : "; ") + c.metric + " = " + digits(v) + with_unit + " " + side +
+             " " + digits(bound) + with_unit + " (scaled violation " + digits(scaled) + ")";
+    };
+    const auto scale = [&](double bound) { return c.scale ? *c.scale : bound != 0 ? std::abs(bound) : 1.0; };
+    if (c.max) add(*c.max, "above its max", (v - *c.max) / scale(*c.max));
+    if (c.min) add(*c.min, "below its min", (*c.min - v) / scale(*c.min));
+  }
+  return out;
+}
+
+void StudyWriter::WriteBestDesign(const std::vector<double>& values, const ProblemEvaluation& e,
+                                  const std::vector<double>* fixed) const {
+  nlohmann::json spec = DesignSpecAt(values, fixed);
+  if (!spec_.constraints.empty()) {
+    const nlohmann::json f = FeasibilityJson(e);
+    spec["feasible"] = f["feasible"];
+    spec["constraint_violation"] = f["constraint_violation"];
+  }
+  WriteFileAtomically(File("best_design.json"), spec.dump(2) + "\n");
 }
 
 nlohmann::json StudyWriter::MetricsJson(const ProblemEvaluation& e) const {
@@ -98,23 +164,55 @@ nlohmann::json StudyWriter::MetricsJson(const ProblemEvaluation& e) const {
 
 void StudyWriter::AddEvaluations(const std::vector<EvaluationRecord>& records) {
   if (evaluations_written_) throw std::logic_error("StudyWriter: rows after evaluations.csv was written");
+  const bool constrained = !spec_.constraints.empty();
   if (!evaluations_) {
-    std::vector<std::string> header{"evaluation"};
+    std::vector<std::string>& header = evaluations_header_;
+    header = {"evaluation"};
     for (const auto& p : evaluator_.fixed_paths()) header.push_back(p);
     for (const auto& p : evaluator_.variable_paths()) header.push_back(p);
     for (const auto& m : evaluator_.metric_names()) header.push_back(m);
+    if (constrained) header.push_back("feasible");
     for (const char* h : {"status", "reason", "wall_time", "source"}) header.push_back(h);
     evaluations_.emplace(File("evaluations.csv"), header);
   }
+  const auto& fixed_paths = evaluator_.fixed_paths();
+  const auto& variable_paths = evaluator_.variable_paths();
+  const int o0 = spec_.kind == StudyKind::kPareto ? problem_.MetricIndex(spec_.objectives[0].metric) : -1;
+  const int o1 = spec_.kind == StudyKind::kPareto ? problem_.MetricIndex(spec_.objectives[1].metric) : -1;
   // Row by row: a long study's table as text (or as a table of fields) would be the largest
   // thing in memory, far larger than the records it comes from.
   std::vector<std::string> row;
   for (const auto& r : records) {
     row.assign({std::to_string(r.order)});
-    for (double v : r.fixed) row.push_back(FormatNumber(v));
-    for (double v : r.values) row.push_back(FormatNumber(v));
+    for (size_t k = 0; k < r.fixed.size(); ++k) row.push_back(DesignValueText(fixed_paths[k], r.fixed[k]));
+    for (size_t k = 0; k < r.values.size(); ++k) row.push_back(DesignValueText(variable_paths[k], r.values[k]));
     for (Eigen::Index i = 0; i < r.evaluation.metrics.size(); ++i) {
-      row.push_back(FormatNumber(r.evaluation.metrics[i]));
+      const double v = r.evaluation.metrics[i];
+      const OutputDeclaration* d = problem_.declarations[static_cast<size_t>(i)];
+      if (d && d->kind == OutputKind::kLabel) {
+        row.push_back(std::isfinite(v) ? std::string(d->labels[static_cast<size_t>(v)]) : "");
+      } else {
+        row.push_back(FormatNumber(v));
+      }
+    }
+    const bool feasible = IsFeasible(problem_.problem, r.evaluation, spec_.optimizer.constraint_tolerance);
+    if (constrained) row.push_back(feasible ? "true" : "false");
+    if (feasible) {
+      any_feasible_ = true;
+      if (o0 >= 0 && std::isfinite(r.evaluation.metrics[o0]) && std::isfinite(r.evaluation.metrics[o1])) {
+        const double xy[2] = {r.evaluation.metrics[o0], r.evaluation.metrics[o1]};
+        for (int k = 0; k < 2; ++k) {
+          range_[k][0] = have_range_ ? std::min(range_[k][0], xy[k]) : xy[k];
+          range_[k][1] = have_range_ ? std::max(range_[k][1], xy[k]) : xy[k];
+        }
+        have_range_ = true;
+      }
+    }
+    const double violation = ConstraintViolation(problem_.problem, r.evaluation);
+    if (constrained && std::isfinite(violation) &&
+        (!least_violation_ || violation < least_violation_value_)) {
+      least_violation_ = r;
+      least_violation_value_ = violation;
     }
     row.push_back(r.evaluation.ok ? "ok" : "failed");
     row.push_back(r.evaluation.reason);
@@ -130,6 +228,24 @@ void StudyWriter::WriteEvaluations() {
   evaluations_->Commit();
   evaluations_.reset();
   evaluations_written_ = true;
+  // Each column's unit, in the table's order: the design fields', the outputs' (the output
+  // table's), "s" for the wall time, "" for text and counts of rows.
+  CsvTable units;
+  units.header = {"column", "unit"};
+  const size_t fixed = evaluator_.fixed_paths().size(), variables = evaluator_.variable_paths().size();
+  for (size_t c = 0; c < evaluations_header_.size(); ++c) {
+    const std::string& name = evaluations_header_[c];
+    std::string unit;
+    if (c >= 1 && c < 1 + fixed + variables) {
+      unit = VariableUnit(name);
+    } else if (name == "wall_time") {
+      unit = "s";
+    } else if (c >= 1 + fixed + variables && name.front() == '/') {
+      unit = MetricUnit(name);
+    }
+    units.AddRow({name, unit});
+  }
+  WriteCsv(File("evaluations_units.csv"), units);
 }
 
 // ---- sweep ---------------------------------------------------------------------------------
@@ -184,7 +300,7 @@ void StudyWriter::WriteSweepFigure(const SweepFigure& f, const SweepFigureCells&
   CsvTable t;
   t.header.push_back(f.x);
   for (double s : series) {
-    t.header.push_back(has_series ? f.y + " @ " + f.series + "=" + FormatNumber(s) : f.y);
+    t.header.push_back(has_series ? f.y + " @ " + f.series + "=" + DesignValueText(f.series, s) : f.y);
   }
   // Each x once, in the listed order (a set: a listed sweep may have 10^6 points).
   std::vector<double> xs;
@@ -213,7 +329,10 @@ void StudyWriter::WriteSweepFigure(const SweepFigure& f, const SweepFigureCells&
     curve.data_file = f.name + ".csv";
     curve.x_column = 1;
     curve.y_column = static_cast<int>(k) + 2;
-    curve.title = has_series ? f.series_label + " = " + FormatNumber(series[k]) : f.y_label;
+    // A legend in words ("preview distance = 2 m") unless the study named the series.
+    curve.title = !has_series            ? plot.y_label
+                  : f.series_label == f.series ? VariableValueLabel(f.series, series[k])
+                                         : LabelledValue(f.series_label, DesignValueText(f.series, series[k]));
     curve.style = "linespoints pt 7 ps 0.6 lw 2";
     plot.curves.push_back(curve);
   }
@@ -226,11 +345,14 @@ nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_po
   auto result = [&](size_t s, size_t i) -> const nlohmann::json& {
     return mc_points.points[s * nx + i].result;
   };
+  const auto series_text = [&](double v) {
+    return mc.series_choices.empty() ? FormatNumber(v) : mc.series_choices[static_cast<size_t>(v)];
+  };
   for (const auto& f : mc.figures) {
     CsvTable t;
     t.header.push_back(mc.x);
     for (double sv : mc.series_values) {
-      const std::string tag = " @ " + mc.series + "=" + FormatNumber(sv);
+      const std::string tag = " @ " + mc.series + "=" + series_text(sv);
       for (const char* what : {"equivalent_linear", "band_limited_linear", "monte_carlo", "monte_carlo_stderr"}) {
         t.header.push_back(f.y + " " + what + tag);
       }
@@ -251,21 +373,27 @@ nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_po
       for (size_t k = 4; k < row.size(); k += 4) row[k] = FormatNumber(2 * std::stod(row[k]));
     }
     WriteCsv(File(f.name + "_2se.csv"), two_se);
-    PlotSpec plot{f.title, f.x_label == mc.x ? VariableLabel(mc.x) : f.x_label,
-                  f.y_label == f.y ? MetricLabel(f.y, f.y_scale) : f.y_label,
-                  {}, false, false, "top left", ""};
+    PlotSpec plot;
+    plot.title = f.title;
+    plot.x_label = f.x_label == mc.x ? VariableLabel(mc.x) : f.x_label;
+    plot.y_label = f.y_label == f.y ? MetricLabel(f.y, f.y_scale) : f.y_label;
     const char* dashes[] = {"dt 1", "dt 2", "dt 3", "dt 4"};
     for (size_t s = 0; s < mc.series_values.size(); ++s) {
       const int base = 2 + 4 * static_cast<int>(s);
-      const std::string label = f.series_label + " = " + FormatNumber(mc.series_values[s]);
-      const std::string color = s == 0 ? "'#1f77b4'" : s == 1 ? "'#d62728'" : "'#2ca02c'";
+      const std::string label = f.series_label == mc.series
+                                    ? VariableValueLabel(mc.series, mc.series_values[s])
+                                    : LabelledValue(f.series_label, series_text(mc.series_values[s]));
+      // One colour of the palette per series value, so that the three curves of one value
+      // read as one.
+      const std::string color = "lc rgb " + GnuplotQuote(std::string(PlotColour(static_cast<int>(s))));
+      const std::string band = FormatNumber(spec_.monte_carlo_options.road.cutoff_frequency);
       plot.curves.push_back({f.name + ".csv", 1, base, "equivalent linearization, " + label,
-                             std::string("lines lw 2 ") + dashes[s % 4] + " lc rgb " + color});
-      plot.curves.push_back({f.name + ".csv", 1, base + 1, "band-limited linear (100 Hz), " + label,
-                             std::string("lines lw 1 dt 3 lc rgb ") + color});
+                             std::string("lines lw 2 ") + dashes[s % 4] + " " + color});
+      plot.curves.push_back({f.name + ".csv", 1, base + 1, "band-limited linear (" + band + " Hz), " + label,
+                             "lines lw 1 dt 3 " + color});
       // Simulated rms with +- 2 standard errors.
       PlotCurve sim{f.name + "_2se.csv", 1, base + 2, "Monte Carlo (+-2 s.e.), " + label,
-                    std::string("yerrorbars pt ") + (s == 0 ? "7" : "3") + " ps 1.3 lc rgb " + color,
+                    std::string("yerrorbars pt ") + (s == 0 ? "7" : "3") + " ps 1.3 " + color,
                     base + 3};
       plot.curves.push_back(sim);
     }
@@ -277,16 +405,21 @@ nlohmann::json StudyWriter::WriteMonteCarloFigures(const MonteCarloPoints& mc_po
   }
   if (!mc.psd_figure.empty() && fs::exists(dir_ / (mc.psd_figure + ".csv"))) {
     const std::string csv = mc.psd_figure + ".csv";
-    PlotSpec plot{"Fig. 9: simulated and target PSD of the road profile (front wheel)",
-                  "frequency [Hz]", "road displacement PSD [m^2/(rad/s)], one-sided",
-                  {{csv, 1, 3, "simulated (Welch)", "lines lw 1 lc rgb '#1f77b4'"},
-                   {csv, 1, 4, "target 2 c V / omega^2", "lines lw 2 dt 2 lc rgb '#d62728'"}},
-                  true, true, "top right", "set xrange [0.1:100]"};
+    PlotSpec plot;
+    plot.title = "Fig. 9: simulated and target PSD of the road profile (front wheel)";
+    plot.x_label = "frequency [Hz]";
+    plot.y_label = "road displacement PSD [m²/(rad/s)], one-sided";
+    plot.curves = {{csv, 1, 3, "simulated (Welch)", "lines lw 1 lc rgb " + GnuplotQuote(PlotColour(0))},
+                   {csv, 1, 4, "target 2 c V / ω²", "lines lw 2 dt 2 lc rgb " + GnuplotQuote(PlotColour(1))}};
+    plot.log_x = plot.log_y = true;
+    plot.settings = "set xrange [0.1:100]";
     Plot(plot, mc.psd_figure);
   }
   nlohmann::json points = nlohmann::json::array();
   for (const MonteCarloPoint& p : mc_points.points) {
-    points.push_back({{mc.x, p.x}, {mc.series, p.series}, {"result", p.result}});
+    const nlohmann::json series =
+        mc.series_choices.empty() ? nlohmann::json(p.series) : nlohmann::json(series_text(p.series));
+    points.push_back({{mc.x, p.x}, {mc.series, series}, {"result", p.result}});
   }
   return {{"settings", spec_.monte_carlo_block},
           {"simulations", mc_points.points.size()},
@@ -314,7 +447,9 @@ nlohmann::json StudyWriter::WriteSweep(const SweepStudyResult& r) {
     summary["best"] = {{"values", ValuesJson(best.values)},
                        {"metrics", MetricsJson(best.evaluation)},
                        {"design", DesignSpecAt(best.values)}};
-    WriteFileAtomically(File("best_design.json"), DesignSpecAt(best.values).dump(2) + "\n");
+    if (!spec_.constraints.empty()) summary["best"].update(FeasibilityJson(best.evaluation));
+    WriteBestDesign(best.values, best.evaluation);
+    wrote_best_ = true;
   }
   return summary;
 }
@@ -332,11 +467,9 @@ nlohmann::json StudyWriter::OptimizationJson(const OptimizationResult& r,
       {"wall_time", r.wall_time}};
   if (r.x.size() == static_cast<Eigen::Index>(spec_.variables.size())) {
     const auto x = ToStd(r.x);
-    out["best"] = {
-        {"values", ValuesJson(x)},
-        {"metrics", MetricsJson(r.best)},
-        {"feasible", IsFeasible(problem_.problem, r.best, spec_.optimizer.constraint_tolerance)},
-        {"design", DesignSpecAt(x, fixed)}};
+    out["best"] = {{"values", ValuesJson(x)}, {"metrics", MetricsJson(r.best)}};
+    out["best"].update(FeasibilityJson(r.best));
+    out["best"]["design"] = DesignSpecAt(x, fixed);
   }
   return out;
 }
@@ -362,11 +495,27 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
       t.AddRow({std::to_string(i + 1), FormatNumber(r.best_history[i])});
     }
     WriteCsv(File("convergence.csv"), t);
-    Plot({"Convergence: " + spec_.name, "evaluation", "best feasible " + MetricLabel(objective),
-          {{"convergence.csv", 1, 2, "best so far", "lines lw 2"}}, false, false, "top right", ""},
-         "convergence");
+    if (!IsFeasible(problem_.problem, r.best, spec_.optimizer.constraint_tolerance)) {
+      infeasible_runs_.push_back({"", r.best.ok ? ViolationText(r.best) : r.message});
+    }
+    if (std::none_of(r.best_history.begin(), r.best_history.end(), [](double v) { return std::isfinite(v); })) {
+      // Nothing to draw: no evaluation met the constraints, so there is no best feasible value.
+      if (plots_) {
+        warnings_.push_back("convergence." + std::string(FileExtension(format_)) +
+                            ": not drawn: no evaluation met the constraints, so there is no best "
+                            "feasible objective to plot (convergence.csv holds NaN)");
+      }
+    } else {
+      PlotSpec plot;
+      plot.title = "Convergence: " + spec_.name;
+      plot.x_label = "evaluation";
+      plot.y_label = "best feasible " + MetricLabel(objective);
+      plot.curves = {{"convergence.csv", 1, 2, "best feasible design so far", "lines lw 2"}};
+      Plot(plot, "convergence");
+    }
     if (r.x.size() > 0) {
-      WriteFileAtomically(File("best_design.json"), DesignSpecAt(ToStd(r.x)).dump(2) + "\n");
+      WriteBestDesign(ToStd(r.x), r.best);
+      wrote_best_ = true;
     }
     return summary;
   }
@@ -393,10 +542,14 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
     }
     for (const auto& o : spec_.objectives) row.push_back(FormatNumber(problem_.Metric(r.best, o.metric)));
     for (const auto& k : spec_.constraints) row.push_back(FormatNumber(problem_.Metric(r.best, k.metric)));
-    row.push_back(IsFeasible(problem_.problem, r.best, spec_.optimizer.constraint_tolerance) ? "true"
-                                                                                              : "false");
+    const bool feasible = IsFeasible(problem_.problem, r.best, spec_.optimizer.constraint_tolerance);
+    row.push_back(feasible ? "true" : "false");
     row.push_back(r.termination);
     optimum.AddRow(std::move(row));
+    if (!feasible) {
+      infeasible_runs_.push_back({each.path + " = " + FormatNumber(result.for_each_values[i]),
+                                  r.best.ok ? ViolationText(r.best) : r.message});
+    }
   }
   summary["runs"] = runs;
   WriteCsv(File("optimum.csv"), optimum);
@@ -407,9 +560,14 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
                        spec_.variables[static_cast<size_t>(k)].scale == VariableScale::kLog;
     const std::string label =
         k < static_cast<int>(spec_.variables.size()) ? VariableLabel(name) : MetricLabel(name);
-    Plot({"Optimum " + name + " against " + each.path, VariableLabel(each.path), label,
-          {{"optimum.csv", 1, k + 2, name, "linespoints pt 7 lw 2"}}, false, log_y, "top left", ""},
-         "optimum_" + Stem(name));
+    PlotSpec plot;
+    const std::string against = WithoutUnit(VariableLabel(each.path));
+    plot.title = "Optimum " + WithoutUnit(label) + " against " + against;
+    plot.x_label = VariableLabel(each.path);
+    plot.y_label = label;
+    plot.curves = {{"optimum.csv", 1, k + 2, "optimum for each " + against, "linespoints pt 7 lw 2"}};
+    plot.log_y = log_y;
+    Plot(plot, "optimum_" + Stem(name));
   }
   CsvTable t;
   t.header.push_back("evaluation");
@@ -426,12 +584,24 @@ nlohmann::json StudyWriter::WriteOptimize(const OptimizeStudyResult& result) {
     t.AddRow(std::move(row));
   }
   WriteCsv(File("convergence.csv"), t);
-  PlotSpec plot{"Convergence: " + spec_.name, "evaluation", "best feasible " + MetricLabel(objective),
-                {}, false, false, "top right", ""};
+  PlotSpec plot;
+  plot.title = "Convergence: " + spec_.name;
+  plot.x_label = "evaluation";
+  plot.y_label = "best feasible " + MetricLabel(objective);
   for (size_t i = 0; i < result.runs.size(); ++i) {
-    plot.curves.push_back({"convergence.csv", 1, static_cast<int>(i) + 2, t.header[i + 1], "lines lw 2"});
+    const auto& history = result.runs[i].best_history;
+    // A run that never met the constraints has nothing to draw (its column is NaN).
+    if (std::none_of(history.begin(), history.end(), [](double v) { return std::isfinite(v); })) continue;
+    plot.curves.push_back({"convergence.csv", 1, static_cast<int>(i) + 2,
+                           VariableValueLabel(each.path, result.for_each_values[i]), "lines lw 2"});
   }
-  Plot(plot, "convergence");
+  if (!plot.curves.empty()) {
+    Plot(plot, "convergence");
+  } else if (plots_) {
+    warnings_.push_back("convergence." + std::string(FileExtension(format_)) +
+                        ": not drawn: no run met the constraints, so there is no best feasible "
+                        "objective to plot (convergence.csv holds NaN)");
+  }
   return summary;
 }
 
@@ -485,23 +655,47 @@ nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
   }
   if (r.knee >= 0) {
     const auto x = ToStd(r.x[static_cast<size_t>(r.knee)]);
+    const ProblemEvaluation& knee_evaluation = r.evaluations[static_cast<size_t>(r.knee)];
     pareto["knee"] = {{"values", ValuesJson(x)},
-                      {"metrics", MetricsJson(r.evaluations[static_cast<size_t>(r.knee)])},
+                      {"metrics", MetricsJson(knee_evaluation)},
                       {"design", DesignSpecAt(x)}};
-    WriteFileAtomically(File("best_design.json"), DesignSpecAt(x).dump(2) + "\n");
+    WriteBestDesign(x, knee_evaluation);
+    wrote_best_ = true;
   }
+  // The figure waits for every row (Finish): its axes span the feasible evaluations.
+  pareto_plot_.emplace();
+  return {{"pareto", pareto}};
+}
 
-  // Front in the plane of the first two objectives, over all evaluations; a third objective
-  // colours the points (palette with its own axis), so that every objective is seen.
+void StudyWriter::QueueParetoPlot() {
+  // The front in the plane of the first two objectives; a third objective colours the points
+  // (palette with its own axis), so that every objective is seen. Behind it the evaluations:
+  // the feasible ones grey, the infeasible ones faint, and (unless the study's pareto block
+  // asks for "plot_range": "all") the axes span the feasible ones, so that designs far off
+  // the constraints do not squash the front into a corner.
   const int nv = static_cast<int>(spec_.variables.size());
   const int nf = static_cast<int>(evaluator_.fixed_paths().size());
   const int o0 = problem_.MetricIndex(spec_.objectives[0].metric);
   const int o1 = problem_.MetricIndex(spec_.objectives[1].metric);
-  PlotSpec plot{"Pareto front: " + spec_.name, MetricLabel(spec_.objectives[0].metric),
-                MetricLabel(spec_.objectives[1].metric), {}, false, false, "top right", ""};
+  PlotSpec plot;
+  plot.title = "Pareto front: " + spec_.name;
+  plot.x_label = MetricLabel(spec_.objectives[0].metric);
+  plot.y_label = MetricLabel(spec_.objectives[1].metric);
+  const int x = 2 + nf + nv + o0, y = 2 + nf + nv + o1;
   // The plot reads evaluations.csv, which is whole before DrawPlots (study_runner.cc).
-  plot.curves.push_back({"evaluations.csv", 2 + nf + nv + o0, 2 + nf + nv + o1, "all evaluations",
-                         "points pt 7 ps 0.3 lc rgb '#b0b0b0'"});
+  if (spec_.constraints.empty()) {
+    plot.curves.push_back({"evaluations.csv", x, y, "evaluations", "points pt 7 ps 0.3 lc rgb '#909090'"});
+  } else {
+    const int feasible = 2 + nf + nv + static_cast<int>(problem_.metrics.size());
+    PlotCurve infeasible{"evaluations.csv", x, y, "infeasible evaluations",
+                         "points pt 6 ps 0.4 lc rgb '#c0c0c0'"};
+    infeasible.condition = "strcol(" + std::to_string(feasible) + ") eq 'false'";
+    PlotCurve ok{"evaluations.csv", x, y, "feasible evaluations", "points pt 7 ps 0.3 lc rgb '#909090'"};
+    ok.condition = "strcol(" + std::to_string(feasible) + ") eq 'true'";
+    plot.curves.push_back(infeasible);
+    plot.curves.push_back(ok);
+  }
+  const std::string front_colour = GnuplotQuote(PlotColour(0)), knee_colour = GnuplotQuote(PlotColour(1));
   if (spec_.objectives.size() >= 3) {
     PlotCurve front{"pareto.csv", nv + 1, nv + 2, "non-dominated (colour: third objective)",
                     "points pt 7 ps 1.2 palette"};
@@ -510,11 +704,59 @@ nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
     plot.settings = "set cblabel " + GnuplotQuote(MetricLabel(spec_.objectives[2].metric)) +
                     " noenhanced\nset palette rgbformulae 33,13,10\n";
   } else {
-    plot.curves.push_back({"pareto.csv", nv + 1, nv + 2, "non-dominated", "linespoints pt 7 ps 0.8 lw 2 lc rgb '#1f77b4'"});
+    plot.curves.push_back({"pareto.csv", nv + 1, nv + 2, "non-dominated",
+                           "linespoints pt 7 ps 0.8 lw 2 lc rgb " + front_colour});
   }
-  plot.curves.push_back({"pareto_knee.csv", nv + 1, nv + 2, "knee", "points pt 9 ps 2.5 lc rgb '#d62728'"});
+  plot.curves.push_back({"pareto_knee.csv", nv + 1, nv + 2, "knee", "points pt 9 ps 2.5 lc rgb " + knee_colour});
+  if (!spec_.pareto_plot_all && have_range_) {
+    for (int k = 0; k < 2; ++k) {
+      const double lo = range_[k][0], hi = range_[k][1];
+      const double margin = hi > lo ? 0.05 * (hi - lo) : 0.05 * std::max(std::abs(lo), 1e-300);
+      plot.settings += std::string(k == 0 ? "set xrange [" : "set yrange [") + FormatNumber(lo - margin) +
+                       ":" + FormatNumber(hi + margin) + "]\n";
+    }
+  }
   Plot(plot, "pareto");
-  return {{"pareto", pareto}};
+}
+
+StudyWriter::Feasibility StudyWriter::Finish() {
+  Feasibility f;
+  if (pareto_plot_) {
+    QueueParetoPlot();
+    pareto_plot_.reset();
+  }
+  if (spec_.kind == StudyKind::kOptimize) {
+    f.feasible = infeasible_runs_.empty();
+    if (!f.feasible && !spec_.for_each) {
+      f.message = "no feasible design: no evaluation met the constraints; best_design.json holds "
+                  "the least infeasible the optimizer found, marked \"feasible\": false, with " +
+                  infeasible_runs_.front().second;
+    } else if (!f.feasible) {
+      std::string runs;
+      for (const auto& [run, why] : infeasible_runs_) runs += (runs.empty() ? "" : "; ") + run + ": " + why;
+      f.message = "no feasible design for " + std::to_string(infeasible_runs_.size()) + " of " +
+                  std::to_string(spec_.for_each->values.size()) +
+                  " runs (summary.json's runs mark them \"feasible\": false): " + runs;
+    }
+  } else if (!spec_.constraints.empty()) {
+    f.feasible = any_feasible_;
+    if (!f.feasible) {
+      f.message = "no feasible design: no evaluation met the constraints";
+      if (least_violation_) {
+        const EvaluationRecord& r = *least_violation_;
+        nlohmann::json least = {{"values", ValuesJson(r.values)}, {"metrics", MetricsJson(r.evaluation)}};
+        least.update(FeasibilityJson(r.evaluation));
+        least["design"] = DesignSpecAt(r.values, &r.fixed);
+        f.summary["least_infeasible"] = least;
+        f.message += "; the least infeasible (best_design.json, marked \"feasible\": false) has " +
+                     ViolationText(r.evaluation);
+        if (!wrote_best_) WriteBestDesign(r.values, r.evaluation, &r.fixed);
+      }
+    }
+  }
+  f.summary["feasible"] = f.feasible;
+  if (!f.feasible) f.summary["infeasible"] = f.message;
+  return f;
 }
 
 void StudyWriter::WriteSummary(const nlohmann::json& summary) {

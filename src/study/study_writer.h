@@ -29,12 +29,24 @@ class StudyWriter {
               const DesignEvaluator& evaluator, std::filesystem::path dir, bool plots,
               FigureFormat format = FigureFormat::kPng);
 
-  // evaluations.csv: one row per evaluation, every metric, status, reason, wall time, source.
-  // Rows are added in row order (DesignEvaluator::TakeRecords), written as they come, and the
-  // file appears whole when WriteEvaluations commits it (once, before DrawPlots: the Pareto
-  // figure plots every evaluation from it).
+  // evaluations.csv: one row per evaluation, every metric (labels as their text), `feasible`
+  // (studies with constraints), status, reason, wall time, source. Rows are added in row order
+  // (DesignEvaluator::TakeRecords), written as they come, and the file appears whole when
+  // WriteEvaluations commits it (once, before DrawPlots: the Pareto figure plots every
+  // evaluation from it), with evaluations_units.csv beside it: each column's SI unit.
   void AddEvaluations(const std::vector<EvaluationRecord>& records);
   void WriteEvaluations();
+  // Once every row is added: whether the study found a design meeting its constraints (an
+  // optimize study: every run), with the summary entries saying so ("feasible", and without
+  // one "infeasible": the least violation and where), best_design.json of a sweep or Pareto
+  // study that found none (the least infeasible row, marked), and the Pareto figure, whose
+  // axes span the feasible evaluations.
+  struct Feasibility {
+    bool feasible = true;
+    std::string message;  // without a feasible design: one line saying so, with the violation
+    nlohmann::json summary;
+  };
+  Feasibility Finish();
   // A sweep's rows in sweep order, for its figures (what they plot is kept, not the rows).
   void AddSweepRows(const std::vector<EvaluationRecord>& records);
   // The figures, Monte Carlo figures and best design of a sweep whose rows have been added;
@@ -68,6 +80,16 @@ class StudyWriter {
   // studies) this for_each value.
   nlohmann::json DesignSpecAt(const std::vector<double>& values,
                               const std::vector<double>* fixed = nullptr) const;
+  // best_design.json: the spec, and for a study with constraints whether the design meets
+  // them ("feasible") and its largest scaled violation ("constraint_violation").
+  void WriteBestDesign(const std::vector<double>& values, const ProblemEvaluation& evaluation,
+                       const std::vector<double>* fixed = nullptr) const;
+  // "feasible", "constraint_violation" and the violated constraints of an evaluation.
+  nlohmann::json FeasibilityJson(const ProblemEvaluation& evaluation) const;
+  // The violated constraints in words: "/rms/front/suspension_stroke = 0.0123 m above its
+  // max 0.01 m (scaled violation 0.23)", joined by "; ".
+  std::string ViolationText(const ProblemEvaluation& evaluation) const;
+  void QueueParetoPlot();
   nlohmann::json ValuesJson(const std::vector<double>& values) const;
   nlohmann::json MetricsJson(const ProblemEvaluation& evaluation) const;
   nlohmann::json OptimizationJson(const OptimizationResult& result,
@@ -97,8 +119,21 @@ class StudyWriter {
   };
   std::vector<QueuedPlot> queued_plots_;
   std::optional<CsvWriter> evaluations_;  // evaluations.csv, open from the first row on
+  std::vector<std::string> evaluations_header_;
   bool evaluations_written_ = false;
   std::vector<SweepFigureCells> sweep_cells_;  // one per spec_.figures entry
+  // Of the rows so far: whether one met the constraints, the one of least violation, and the
+  // range of the first two objectives over the feasible ones (the Pareto figure's axes).
+  bool any_feasible_ = false;
+  std::optional<EvaluationRecord> least_violation_;
+  double least_violation_value_ = 0;
+  double range_[2][2] = {{0, 0}, {0, 0}};
+  bool have_range_ = false;
+  // An optimize study's runs that ended without a feasible design ("" for the single run, else
+  // the for_each value's text), and the violations of their designs.
+  std::vector<std::pair<std::string, std::string>> infeasible_runs_;
+  bool wrote_best_ = false;  // best_design.json written
+  std::optional<PlotSpec> pareto_plot_;
 };
 
 }  // namespace halfcar

@@ -112,7 +112,8 @@ TEST_F(FromFitCli, EvaluateLinearizesTheFittedSprings) {
   const auto r = RunHalfcar("evaluate " + WriteSpec("spec.json", spec) + " -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = ReadJsonFile(out);
-  EXPECT_EQ(doc["spec"], spec);  // the spec as written: from_fit, not the resolved numbers
+  // The spec as written, with the fitted values in place of from_fit.
+  EXPECT_EQ(doc["spec"], InlineFittedSprings(spec, dir_.string()));
 
   const EquivalentLinearSolution direct = SolveEquivalentLinearization(FittedDesign());
   ExpectSameRms(doc["rms"], RmsOf(FittedDesign()));
@@ -135,7 +136,7 @@ TEST_F(FromFitCli, DampingNextToFromFitOverridesTheFittedOne) {
   const auto r = RunHalfcar("evaluate " + WriteSpec("override.json", spec));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = json::parse(r.out);
-  EXPECT_EQ(doc["spec"], spec);
+  EXPECT_EQ(doc["spec"], InlineFittedSprings(spec, dir_.string()));
 
   Design design = FittedDesign();
   ASSERT_NE(design.vehicle.front.damping, 1500.0);  // else the override would prove nothing
@@ -156,7 +157,7 @@ TEST_F(FromFitCli, SimulateReportsRmsWithStandardErrorsForTheFittedDesign) {
                             " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = ReadJsonFile(out);
-  EXPECT_EQ(doc["spec"], spec);
+  EXPECT_EQ(doc["spec"], InlineFittedSprings(spec, dir_.string()));
   EXPECT_EQ(doc["realizations"], 2);
 
   // The equivalent-linear reference is the fitted design's, exactly what evaluate gives.

@@ -50,6 +50,8 @@ def assert_frame_is_csv(frame, path, index=None, skip_columns=()):
         for got, want in zip(column, expected):
             if isinstance(want, str) and want == "":
                 assert got == "", name
+            elif want in ("true", "false") and isinstance(got, (bool, np.bool_)):
+                assert got == (want == "true"), (name, got, want)  # `feasible`, read as bool
             elif isinstance(want, (int, float)):
                 assert got == want or (math.isnan(got) and math.isnan(want)), (name, got, want)
             else:
@@ -211,3 +213,50 @@ def test_run_study_draws_svg_figures_like_the_cli(cli, tmp_path):
     pareto = (tmp_path / "py" / "pareto.svg").read_text()
     assert "all evaluations" in pareto
     assert pareto.count("<use xlink:href='#gpPt") >= len(result.evaluations)
+
+
+def _infeasible_study():
+    study = halfcar.load_spec(STUDIES / "seed_vehicle.json")
+    study["name"] = "damper"
+    study["study"] = {
+        "kind": "optimize",
+        "variables": [{"path": "/vehicle/front/damping", "lower": 500, "upper": 3000}],
+        "objectives": [{"metric": "/rms/body/heave_acceleration"}],
+        "constraints": [{"metric": "/rms/front/suspension_stroke", "max": 0.001}],
+        "optimizer": {"library": "nlopt", "algorithm": "LN_COBYLA", "max_evaluations": 10}}
+    return study
+
+
+def test_an_infeasible_study_warns_with_the_cli_line(cli, tmp_path):
+    study = _infeasible_study()
+    file = tmp_path / "damper.json"
+    file.write_text(json.dumps(study))
+    code, _, err = cli.run("run", file, "--out", tmp_path / "cli", "--no-plots", "-q")
+    assert code == 5, err
+    with pytest.warns(halfcar.InfeasibleStudyWarning) as caught:
+        result = halfcar.run_study(study, out=tmp_path / "py", progress=False, plots=False)
+    assert not result.feasible
+    assert "no feasible design" in repr(result)
+    line = [x for x in err.splitlines() if ": infeasible: " in x][0]
+    assert str(caught[0].message) == line
+    assert result.best_design["feasible"] is False
+    assert result.best_design["constraint_violation"] > 0
+    assert (~result.evaluations["feasible"]).all()
+    feasible = dict(study, name="fine")
+    feasible["study"] = dict(study["study"], constraints=[
+        {"metric": "/rms/front/suspension_stroke", "max": 0.02}])
+    assert halfcar.run_study(feasible, progress=False).feasible
+
+
+def test_units_name_every_column_as_the_cli_file(tmp_path):
+    result = halfcar.run_study(STUDIES / "preview_per_speed.json", out=tmp_path, progress=False,
+                               plots=False)
+    assert list(result.units) == ["evaluation"] + list(result.evaluations.columns)
+    header, rows = read_csv_exactly(tmp_path / "evaluations_units.csv")
+    assert header == ["column", "unit"]
+    assert result.units == {r[0]: ("" if r[1] == "" else str(r[1])) for r in rows}
+    assert result.units["/rms/front/tyre_deflection"] == "m"
+    assert result.units["/control/preview_distance"] == "m"
+    assert result.units["wall_time"] == "s"
+    assert halfcar.outputs().set_index("name").loc["/rms/<axle>/stroke_velocity", "unit"] == \
+        result.units["/rms/front/stroke_velocity"]

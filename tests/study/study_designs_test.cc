@@ -102,6 +102,33 @@ TEST(StudyDesigns, RulesBetweenFieldsReadAsTheirDocumentsDo) {
   ExpectSame(FromDocument(tolerance, {}, {1e-8}), Direct(tolerance, {}, {1e-8}), "tolerance");
 }
 
+// The fields of strings (a road class, a law; values are indices) read field by field as
+// their documents do: the class replaces the base's roughness, a law beside a continuous
+// field, preview_lqr on a base without weights is the reader's error, and an index that names
+// no choice is refused.
+TEST(StudyDesigns, ChoiceFieldsReadAsTheirDocumentsDo) {
+  const nlohmann::json base = testing::SeedSpec();  // road by roughness, preview_lqr with weights
+  const StudyDesigns road(base, "", {}, {"/road/iso8608_class", "/road/speed"});
+  for (double k = 0; k < 8; ++k) {
+    ExpectSame(FromDocument(road, {}, {k, 15.0}), Direct(road, {}, {k, 15.0}), "class " + std::to_string(k));
+    EXPECT_EQ(Direct(road, {}, {k, 15.0}).spec->design.road.iso8608_class, std::string(1, char('A' + int(k))));
+  }
+  EXPECT_FALSE(road.Document({}, {2.0, 15.0})["road"].contains("roughness"));
+  EXPECT_EQ(road.Document({}, {2.0, 15.0})["road"]["iso8608_class"], "C");
+  const StudyDesigns law(base, "", {"/control/preview_distance"}, {"/control/law"});
+  for (double k : {0.0, 1.0}) {
+    ExpectSame(FromDocument(law, {1.5}, {k}), Direct(law, {1.5}, {k}), "law " + std::to_string(k));
+  }
+  EXPECT_EQ(Direct(law, {1.5}, {0.0}).spec->design.control.law, ControlLaw::kPassive);
+  nlohmann::json passive = base;
+  passive["control"] = {{"law", "passive"}};
+  const StudyDesigns unweighted(passive, "", {}, {"/control/law"});
+  ExpectSame(FromDocument(unweighted, {}, {1.0}), Direct(unweighted, {}, {1.0}), "preview_lqr without weights");
+  EXPECT_FALSE(Direct(unweighted, {}, {1.0}).spec);
+  EXPECT_THROW(road.Document({}, {8.0, 15.0}), std::invalid_argument);
+  EXPECT_THROW(road.Document({}, {0.5, 15.0}), std::invalid_argument);
+}
+
 TEST(StudyTasks, RecordsReadBackAndBadBytesAreRefused) {
   const DesignValues d{{20.0}, {1.5, -0.0, 3e-300}, {{DesignField::kDamping, 1}, {DesignField::kSpeed, 0}}};
   const std::optional<DesignValues> back = DecodeDesignValues(EncodeDesignValues(d));
