@@ -20,6 +20,7 @@
 
 #include "base/errors.h"
 #include "base/version.h"
+#include "report/comparison.h"
 #include "report/csv_table.h"
 #include "report/documents.h"
 #include "report/output_reference.h"
@@ -367,6 +368,42 @@ py::object RunStudyDocument(const py::object& study, const std::optional<std::st
   return ToPython(result.summary);
 }
 
+// The comparison table of `specs` (documents, or None where `files` names a file or a
+// study's results folder), as columns; the names are the files, or "design <i>" for a document.
+py::object Compare(const py::list& specs, const std::vector<std::optional<std::string>>& files,
+                   const std::optional<std::string>& base_dir) {
+  std::vector<nlohmann::json> documents(files.size());
+  std::vector<std::string> names;
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (!files[i]) documents[i] = ToJson(specs[i]);
+    names.push_back(files[i] ? *files[i] : "design " + std::to_string(i + 1));
+  }
+  CsvTable table;
+  {
+    py::gil_scoped_release release;
+    std::vector<nlohmann::json> comparable;
+    for (size_t i = 0; i < files.size(); ++i) {
+      comparable.push_back(files[i] ? ComparableFile(*files[i])
+                                    : ComparableDocument(documents[i], base_dir.value_or(""), names[i]));
+    }
+    table = ComparisonCsv(names, CompareMeasures(comparable));
+  }
+  py::dict columns;
+  for (size_t c = 0; c < table.header.size(); ++c) {
+    py::list column;
+    for (const auto& row : table.rows) {
+      double x = 0;
+      if (c >= 3 && ParseNumber(row[c], &x)) {
+        column.append(py::float_(x));
+      } else {
+        column.append(py::str(row[c]));
+      }
+    }
+    columns[py::str(table.header[c])] = column;
+  }
+  return py::make_tuple(columns, py::cast(table.header));
+}
+
 py::object LoadSpec(const std::string& file) {
   nlohmann::json document;
   {
@@ -422,6 +459,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("run_study", &RunStudyDocument, py::arg("study"), file, base_dir, py::arg("out_dir"),
         py::arg("threads") = 0, py::arg("progress") = true, py::arg("plots") = false,
         py::arg("plot_format") = "png");
+  m.def("compare", &Compare, py::arg("specs"), py::arg("files"), base_dir);
   m.def("load_spec", &LoadSpec, py::arg("file"));
   m.def("read_json", &ReadJson, py::arg("file"));
   m.def("read_table", &ReadTable, py::arg("file"));

@@ -12,6 +12,7 @@ JSON documents as plain Python objects (dicts, lists, floats), so a result compa
     read_results(directory)   the files a study run left
     load_spec(path)           a spec file, independent of its directory
     outputs()                 halfcar outputs             every output: name, unit, meaning
+    compare(a, b, ...)        halfcar compare A B ...     designs side by side
 
 A spec is a dict (the JSON document), or the path of a JSON file (str or os.PathLike). The
 formats are those of the CLI: docs/spec.md (design specs), docs/simulation.md (the
@@ -34,7 +35,7 @@ from . import _core
 __version__ = _core.__version__
 
 __all__ = ["evaluate", "simulate", "run_study", "fit", "read_results", "load_spec", "outputs",
-           "StudyResult", "SpecError", "SolverError", "InfeasibleStudyWarning",
+           "compare", "StudyResult", "SpecError", "SolverError", "InfeasibleStudyWarning",
            "__version__"]
 
 
@@ -314,6 +315,41 @@ def fit(fit_spec, *, plot_dir=None, plot_format="svg", base_dir=None):
     for message in messages:
         _warnings.warn("halfcar fit: " + message, UserWarning, stacklevel=2)
     return result
+
+
+def compare(*designs, base_dir=None):
+    """Designs side by side: ``halfcar compare SPEC_OR_RESULT... --csv FILE``.
+
+    designs: two or more, each a design spec (a dict or the path of its JSON file; it is
+        evaluated), an evaluate or simulate result (dict or file; simulate gives its Monte
+        Carlo values) or a study's results folder (its best_design.json, evaluated).
+    base_dir: the directory relative ``from_fit`` files of the dicts resolve against.
+
+    Returns a pandas DataFrame indexed by ``output`` (the measure's JSON Pointer): ``label``,
+    ``unit``, then each design's value (columns named by the file, or "design <i>" for a
+    dict) and, after the first, ``<name> change [%]`` against the first; NaN where a design
+    lacks the measure. The measures: ISO 2631-1 total value at every place, rms body heave
+    acceleration, dynamic load coefficients, working space (axles with a rattle space), rms
+    suspension strokes, tyre deflections and control forces.
+    Raises SpecError or SolverError as evaluate does, ValueError for fewer than two designs.
+    """
+    import pandas as pd
+
+    if len(designs) < 2:
+        raise ValueError(f"designs: {len(designs)} is not allowed (expected two or more designs "
+                         "to compare)")
+    specs, files = [], []
+    for d in designs:
+        document, file, _ = _route(d, None)
+        specs.append(document)
+        files.append(file)
+    if base_dir is not None:
+        base_dir = os.fsdecode(os.fspath(base_dir))
+    columns, order = _core.compare(specs, files, base_dir)
+    frame = pd.DataFrame({name: columns[name] for name in order})
+    for name in order[3:]:
+        frame[name] = pd.to_numeric(frame[name].replace("", float("nan")))
+    return frame.set_index("output")
 
 
 def load_spec(path):

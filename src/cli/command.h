@@ -24,6 +24,7 @@ struct Command {
 
 Command RegisterEvaluateCommand(CLI::App& parent);
 Command RegisterOutputsCommand(CLI::App& parent);
+Command RegisterCompareCommand(CLI::App& parent);
 Command RegisterFitCommand(CLI::App& parent);
 Command RegisterSimulateCommand(CLI::App& parent, const Cluster& cluster);
 Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster);

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands = {
       RegisterEvaluateCommand(app),
       RegisterOutputsCommand(app),
+      RegisterCompareCommand(app),
       RegisterFitCommand(app),
       RegisterSimulateCommand(app, cluster),
       RegisterRunCommand(app, cluster),

@@ -8,6 +8,7 @@ halfcar_add_test(enumeration_sweep_cli_test)
 halfcar_add_test(from_fit_provenance_cli_test)
 halfcar_add_test(plausibility_cli_test)
 halfcar_add_test(simulate_deviation_cli_test)
+halfcar_add_test(compare_command_test)
 halfcar_add_test(plots_cli_test)
 
 # Under mpirun: every test starts `mpirun -n 2` or `-n 3` itself (`mpi` label; also `long`:

@@ -378,3 +378,25 @@ def test_every_function_has_a_docstring_that_points_to_the_format():
     assert halfcar.SpecError.__doc__ and halfcar.SolverError.__doc__
     assert halfcar.__version__ == json.loads((RESULTS / "seed_paper" / "summary.json")
                                              .read_text())["version"]
+
+
+def test_compare_is_the_cli_table(cli, tmp_path):
+    seed = STUDIES / "seed_vehicle.json"
+    passive = halfcar.load_spec(seed)
+    passive["control"]["law"] = "passive"
+    file = tmp_path / "passive.json"
+    file.write_text(json.dumps(passive))
+    code, out, err = cli.run("compare", seed, file, "--csv", tmp_path / "t.csv")
+    assert code == 0, err
+    table = halfcar.compare(seed, passive)
+    import csv
+    with open(tmp_path / "t.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    assert list(table.index) == [r[0] for r in rows[1:]]
+    assert list(table.columns) == ["label", "unit", str(seed), "design 2", "design 2 change [%]"]
+    for r in rows[1:]:
+        assert table.loc[r[0], str(seed)] == float(r[3])
+        assert table.loc[r[0], "design 2"] == float(r[4])
+        assert table.loc[r[0], "unit"] == r[2]
+    with pytest.raises(ValueError):
+        halfcar.compare(seed)

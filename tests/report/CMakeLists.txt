@@ -1,3 +1,4 @@
 halfcar_add_test(csv_table_test)
 halfcar_add_test(loop_plot_test)
 halfcar_add_test(plots_test)
+halfcar_add_test(comparison_test)
