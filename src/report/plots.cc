@@ -1,7 +1,5 @@
 #include "report/plots.h"
 
-#include "report/gnuplot.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -9,6 +7,8 @@
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include "report/gnuplot.h"
 
 namespace halfcar {
 

@@ -8,12 +8,12 @@
 #include <sstream>
 
 #include "base/atomic_file.h"
+#include "base/version.h"
+#include "report/evaluation_report.h"
+#include "road/psd_estimate.h"
 #include "simulation/simulated_outputs.h"
 #include "solver/plausibility.h"
 #include "spec/json_pointer.h"
-#include "road/psd_estimate.h"
-#include "report/evaluation_report.h"
-#include "base/version.h"
 
 namespace halfcar {
 

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "base/did_you_mean.h"
-#include "spec/json_reader.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
+#include "spec/json_reader.h"
 
 namespace halfcar {
 
