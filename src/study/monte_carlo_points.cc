@@ -2,8 +2,8 @@
 
 #include "base/errors.h"
 #include "simulation/monte_carlo.h"
-#include "spec/design_spec.h"
 #include "spec/design_pointer.h"
+#include "spec/design_spec.h"
 #include "spec/json_pointer.h"
 #include "study/progress.h"
 #include "study/study_tasks.h"

@@ -2,13 +2,14 @@
 // sha256sum on a file of every length around the block boundaries.
 #include "base/sha256.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 namespace halfcar {
 namespace {
