@@ -1,8 +1,10 @@
 #include "report/fit_report.h"
 
 #include <cmath>
+#include <string>
 
 #include "base/version.h"
+#include "model/design_parameter.h"
 
 namespace halfcar {
 
@@ -12,6 +14,53 @@ nlohmann::json NumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json
 
 nlohmann::json Quality(const FitQuality& q) {
   return {{"rmse", q.rmse}, {"nrmse", q.nrmse}, {"r2", q.r2}, {"samples", q.samples}};
+}
+
+// The unit of fit parameter p: that of the design field it becomes (the sensor's force
+// offset: N).
+std::string ParamUnit(int p) {
+  using F = DesignField;
+  static_assert(fit_parameter::kForceOffset == 7 && fit_parameter::kNumShared == 8);
+  constexpr F kFields[] = {F::kStiffness, F::kAlpha,       F::kDamping,       F::kBoucWenA,
+                           F::kBoucWenBeta, F::kBoucWenGamma, F::kBoucWenN};
+  return p < fit_parameter::kForceOffset ? UnitOf(kFields[p]) : "N";
+}
+
+// {pointer: unit} of every physical number of the fit document (not the counts, costs and
+// correlations).
+nlohmann::json FitUnits(const nlohmann::json& out) {
+  nlohmann::json units = nlohmann::json::object();
+  for (int p = 0; p < fit_parameter::kNumShared; ++p) {
+    for (const char* block : {"parameters", "std_errors", "fixed"}) {
+      if (out[block].contains(ParamName(p))) units["/" + std::string(block) + "/" + ParamName(p)] = ParamUnit(p);
+    }
+  }
+  if (out["fixed"].contains("initial_z")) units["/fixed/initial_z"] = "m";
+  if (const int g = ParamIndex(out["gauge"]["parameter"].get<std::string>()); g >= 0) {
+    units["/gauge/value"] = ParamUnit(g);
+  }
+  units["/conditioning/reciprocal_condition"] = "-";
+  units["/conditioning/residual_sigma"] = "N";
+  const auto quality = [&units](const std::string& at) {
+    units[at + "/rmse"] = "N";
+    units[at + "/nrmse"] = "-";
+    units[at + "/r2"] = "-";
+  };
+  for (size_t l = 0; l < out["loops"].size(); ++l) {
+    const std::string at = "/loops/" + std::to_string(l);
+    quality(at);
+    units[at + "/initial_z"] = "m";
+    units[at + "/initial_z_std_error"] = "m";
+  }
+  quality("/overall");
+  units["/solver/wall_time_s"] = "s";
+  for (const char* name : {"A", "beta", "gamma", "n"}) {
+    units["/bouc_wen/" + std::string(name)] = ParamUnit(ParamIndex(name));
+  }
+  for (const char* name : {"stiffness", "alpha", "damping"}) {
+    units["/suspension/" + std::string(name)] = ParamUnit(ParamIndex(name));
+  }
+  return units;
 }
 
 }  // namespace
@@ -82,6 +131,7 @@ nlohmann::json FitReportJson(const FitSpec& spec, const nlohmann::json& spec_jso
                      {"gamma", r.parameters[fit_parameter::kGamma]}, {"n", r.parameters[fit_parameter::kN]}};
   out["suspension"] = {{"stiffness", r.parameters[fit_parameter::kStiffness]}, {"alpha", r.parameters[fit_parameter::kAlpha]},
                        {"damping", r.parameters[fit_parameter::kDamping]}};
+  out["units"] = FitUnits(out);
   out["spec"] = spec_json;
   out["version"] = kVersion;
   return out;

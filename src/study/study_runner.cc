@@ -107,6 +107,7 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
       {"ranks", options.executor ? options.executor->ranks() : 1},
       {"threads_per_rank", options.executor ? options.executor->threads_per_rank() : threads}};
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary["units"] = writer.Units();
   summary["warnings"] = result.warnings;
   summary["study"] = spec.document;
   summary["version"] = kVersion;

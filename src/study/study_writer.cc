@@ -759,6 +759,19 @@ StudyWriter::Feasibility StudyWriter::Finish() {
   return f;
 }
 
+nlohmann::json StudyWriter::Units() const {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto* paths : {&evaluator_.fixed_paths(), &evaluator_.variable_paths()}) {
+    for (const std::string& p : *paths) {
+      if (const std::string unit = VariableUnit(p); !unit.empty()) out[p] = unit;
+    }
+  }
+  for (const std::string& m : problem_.metrics) {
+    if (const std::string unit = MetricUnit(m); !unit.empty() && !out.contains(m)) out[m] = unit;
+  }
+  return out;
+}
+
 void StudyWriter::WriteSummary(const nlohmann::json& summary) {
   WriteFileAtomically(File("summary.json"), summary.dump(2) + "\n");
 }

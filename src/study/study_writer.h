@@ -60,6 +60,9 @@ class StudyWriter {
   nlohmann::json WritePareto(const ParetoResult& result);
   // summary.json.
   void WriteSummary(const nlohmann::json& summary);
+  // summary.json's "units": {pointer: SI unit} of the study's variables and of every metric
+  // with a unit (those its values, metrics and designs' outputs are named by).
+  nlohmann::json Units() const;
 
   // Draws the figures the Write* calls have queued, up to `threads` gnuplot processes at a
   // time (threads <= 0: one per hardware thread); their warnings follow in queue order. The

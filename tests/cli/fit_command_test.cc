@@ -59,6 +59,24 @@ TEST(FitCommand, WritesResultWithAllBlocksAndPlots) {
   EXPECT_EQ(j["suspension"]["stiffness"], j["parameters"]["stiffness"]);
   EXPECT_EQ(j["bouc_wen"]["gamma"], j["parameters"]["gamma"]);
   EXPECT_EQ(j["correlation"]["matrix"].size(), j["correlation"]["parameters"].size());
+  // Units of the physical numbers, each naming a number (or null) of the document, in the
+  // units docs/spec.md gives the design fields.
+  const nlohmann::json& units = j["units"];
+  for (const auto& [pointer, unit] : units.items()) {
+    const nlohmann::json::json_pointer at(pointer);
+    ASSERT_TRUE(j.contains(at)) << pointer;
+    EXPECT_TRUE(j.at(at).is_number() || j.at(at).is_null()) << pointer;
+  }
+  EXPECT_EQ(units["/suspension/stiffness"], "N/m");
+  EXPECT_EQ(units["/suspension/damping"], "N s/m");
+  EXPECT_EQ(units["/parameters/beta"], "m^-n");
+  EXPECT_EQ(units["/std_errors/force_offset"], "N");
+  EXPECT_EQ(units["/fixed/A"], "-");
+  EXPECT_EQ(units["/loops/1/rmse"], "N");
+  EXPECT_EQ(units["/loops/0/initial_z"], "m");
+  EXPECT_EQ(units["/overall/r2"], "-");
+  EXPECT_EQ(units["/gauge/value"], "-");  // A, held at 1
+  EXPECT_FALSE(units.contains("/solver/iterations"));  // a count
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     for (int l = 0; l < 2; ++l) {
       const std::string svg = "fit_loop" + std::to_string(l + 1) + ".svg";

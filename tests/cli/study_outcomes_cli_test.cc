@@ -180,6 +180,19 @@ TEST(StudyOutcomes, EvaluationsCsvHasAUnitsCompanion) {
   EXPECT_EQ(units[Column(rows, "/vehicle/front/damping") + 1][1], "N s/m");
   EXPECT_EQ(units[Column(rows, "wall_time") + 1][1], "s");
   EXPECT_EQ(units[Column(rows, "/comfort/cg/reaction") + 1].size(), 1u);  // text: no unit
+
+  // summary.json's units: every pointer column with a unit, and nothing else.
+  const json summary_units = ReadJsonFile((dir / "out" / "summary.json").string())["units"];
+  size_t with_unit = 0;
+  for (size_t c = 1; c < units.size(); ++c) {
+    const std::string& name = units[c][0];
+    if (name.front() != '/' || units[c].size() < 2 || units[c][1].empty()) continue;
+    ++with_unit;
+    ASSERT_TRUE(summary_units.contains(name)) << name;
+    EXPECT_EQ(summary_units[name], units[c][1]) << name;
+  }
+  EXPECT_EQ(summary_units.size(), with_unit);
+  EXPECT_EQ(summary_units["/road/speed"], "m/s");
 }
 
 // `threads` defaults to the machine's hardware threads (summary.json records it), and the
