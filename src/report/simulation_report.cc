@@ -53,6 +53,18 @@ nlohmann::json BandLimitedToJson(const Design& design, const DesignSimulation& s
   return band;
 }
 
+namespace {
+
+void NullUndefined(nlohmann::json& j) {
+  if (j.is_structured()) {
+    for (auto& v : j) NullUndefined(v);
+  } else if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    j = nullptr;
+  }
+}
+
+}  // namespace
+
 SimulationDeviation DeviationOf(const Design& design, const DesignSimulation& s) {
   const SimulatedOutputs simulated = SimulatedOutputValues(design, s.monte_carlo);
   const OutputLayout& layout = *simulated.layout;
@@ -146,7 +158,11 @@ nlohmann::json SimulationToJson(const Design& design, const MonteCarloOptions& o
   nlohmann::json band = BandLimitedToJson(design, simulation);
   band["cutoff_frequency"] = options.road.cutoff_frequency;
   out["band_limited_linear"] = band;
-  out["deviation"] = deviation.block;
+  // An undefined entry (NaN) as null, as JSON has no NaN: the same document in a file and in
+  // Python.
+  nlohmann::json block = deviation.block;
+  NullUndefined(block);
+  out["deviation"] = block;
   std::vector<std::string> warnings = PlausibilityWarnings(design, simulation.linear);
   if (deviation.beyond) warnings.push_back(deviation.summary);
   out["warnings"] = warnings;

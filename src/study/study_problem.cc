@@ -70,8 +70,9 @@ DesignOutcome CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
       std::vector<std::string> instances;
       for (const auto& layout : *layouts) {
         for (const OutputLayout::Entry& e : layout->entries()) {
+          if (e.id != d.id) continue;  // another row's instance may name no place of this one
           const std::string name = layout->InstanceName(d.scope, e.instance);
-          if (e.id == d.id && std::find(instances.begin(), instances.end(), name) == instances.end()) {
+          if (std::find(instances.begin(), instances.end(), name) == instances.end()) {
             instances.push_back(name);
           }
         }

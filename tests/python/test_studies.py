@@ -208,11 +208,12 @@ def test_run_study_draws_svg_figures_like_the_cli(cli, tmp_path):
         assert root.tag == "{http://www.w3.org/2000/svg}svg", name
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     assert result.directory == str(tmp_path / "py")
-    # The front is drawn over every evaluation: a point per row of evaluations.csv, which is
-    # whole before the figures are drawn.
+    # The front is drawn over the evaluations of evaluations.csv, which is whole before the
+    # figures are drawn: a point at least per feasible row (the axes span those), the
+    # infeasible ones apart.
     pareto = (tmp_path / "py" / "pareto.svg").read_text()
-    assert "all evaluations" in pareto
-    assert pareto.count("<use xlink:href='#gpPt") >= len(result.evaluations)
+    assert "feasible evaluations" in pareto and "infeasible evaluations" in pareto
+    assert pareto.count("<use xlink:href='#gpPt") >= int(result.evaluations["feasible"].sum())
 
 
 def _infeasible_study():

@@ -29,6 +29,7 @@ from jsonschema import validators
 from jsonschema.exceptions import ValidationError
 
 EXIT_INPUT_ERROR = 2
+EXIT_INFEASIBLE = 5
 DEFS = {"design": "design_document", "study": "study_document", "fit": "fit_document"}
 
 
@@ -683,7 +684,9 @@ class Checker:
         problems = []
         if errors:
             problems.append("the schema rejects it: " + "; ".join(errors[:5]))
-        if code != 0:
+        # 5: a study that ran to its end without a design meeting its constraints (the input
+        # is valid; what it asks for is not reachable).
+        if code not in (0, EXIT_INFEASIBLE):
             problems.append(f"halfcar {command} exited {code}: {message}")
         if problems:
             self.fail(f"good: {case.label}", "; ".join(problems))
