@@ -2,14 +2,22 @@ if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 900,6
 set output 'convergence.png'
 set datafile separator ','
 set datafile missing 'NaN'
+set linetype 1 lc rgb '#0072B2'
+set linetype 2 lc rgb '#D55E00'
+set linetype 3 lc rgb '#009E73'
+set linetype 4 lc rgb '#CC79A7'
+set linetype 5 lc rgb '#E69F00'
+set linetype 6 lc rgb '#56B4E9'
+set linetype 7 lc rgb '#000000'
+set linetype cycle 7
 set title 'Convergence: preview_per_speed' noenhanced
 set xlabel 'evaluation' noenhanced
 set ylabel 'best feasible rms heave acceleration at the centre of gravity [m/s²]' noenhanced
 set grid
-set key top right noenhanced
-plot 'convergence.csv' skip 1 using 1:2 with lines lw 2 title '/road/speed=5', \
-     'convergence.csv' skip 1 using 1:3 with lines lw 2 title '/road/speed=10', \
-     'convergence.csv' skip 1 using 1:4 with lines lw 2 title '/road/speed=15', \
-     'convergence.csv' skip 1 using 1:5 with lines lw 2 title '/road/speed=20', \
-     'convergence.csv' skip 1 using 1:6 with lines lw 2 title '/road/speed=25', \
-     'convergence.csv' skip 1 using 1:7 with lines lw 2 title '/road/speed=30'
+set key outside below center horizontal height 1 noenhanced
+plot 'convergence.csv' skip 1 using 1:2 with lines lw 2 title 'road speed = 5 m/s', \
+     'convergence.csv' skip 1 using 1:3 with lines lw 2 title 'road speed = 10 m/s', \
+     'convergence.csv' skip 1 using 1:4 with lines lw 2 title 'road speed = 15 m/s', \
+     'convergence.csv' skip 1 using 1:5 with lines lw 2 title 'road speed = 20 m/s', \
+     'convergence.csv' skip 1 using 1:6 with lines lw 2 title 'road speed = 25 m/s', \
+     'convergence.csv' skip 1 using 1:7 with lines lw 2 title 'road speed = 30 m/s'

@@ -2,9 +2,17 @@ if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 900,6
 set output 'optimum_rms_body_heave_acceleration.png'
 set datafile separator ','
 set datafile missing 'NaN'
-set title 'Optimum /rms/body/heave_acceleration against /road/speed' noenhanced
+set linetype 1 lc rgb '#0072B2'
+set linetype 2 lc rgb '#D55E00'
+set linetype 3 lc rgb '#009E73'
+set linetype 4 lc rgb '#CC79A7'
+set linetype 5 lc rgb '#E69F00'
+set linetype 6 lc rgb '#56B4E9'
+set linetype 7 lc rgb '#000000'
+set linetype cycle 7
+set title 'Optimum rms heave acceleration at the centre of gravity against road speed' noenhanced
 set xlabel 'road speed [m/s]' noenhanced
 set ylabel 'rms heave acceleration at the centre of gravity [m/s²]' noenhanced
 set grid
-set key top left noenhanced
-plot 'optimum.csv' skip 1 using 1:5 with linespoints pt 7 lw 2 title '/rms/body/heave_acceleration'
+set key outside below center horizontal height 1 noenhanced
+plot 'optimum.csv' skip 1 using 1:5 with linespoints pt 7 lw 2 title 'optimum for each road speed'

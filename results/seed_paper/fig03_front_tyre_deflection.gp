@@ -2,14 +2,22 @@ if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 900,6
 set output 'fig03_front_tyre_deflection.png'
 set datafile separator ','
 set datafile missing 'NaN'
+set linetype 1 lc rgb '#0072B2'
+set linetype 2 lc rgb '#D55E00'
+set linetype 3 lc rgb '#009E73'
+set linetype 4 lc rgb '#CC79A7'
+set linetype 5 lc rgb '#E69F00'
+set linetype 6 lc rgb '#56B4E9'
+set linetype 7 lc rgb '#000000'
+set linetype cycle 7
 set title 'Fig. 3: rms front tyre deflection against preview distance' noenhanced
 set xlabel 'preview distance P_d [m]' noenhanced
 set ylabel 'rms front tyre deflection [mm]' noenhanced
 set grid
-set key top right noenhanced
-plot 'fig03_front_tyre_deflection.csv' skip 1 using 1:2 with linespoints pt 7 ps 0.6 lw 2 title 'V [m/s] = 5', \
-     'fig03_front_tyre_deflection.csv' skip 1 using 1:3 with linespoints pt 7 ps 0.6 lw 2 title 'V [m/s] = 10', \
-     'fig03_front_tyre_deflection.csv' skip 1 using 1:4 with linespoints pt 7 ps 0.6 lw 2 title 'V [m/s] = 15', \
-     'fig03_front_tyre_deflection.csv' skip 1 using 1:5 with linespoints pt 7 ps 0.6 lw 2 title 'V [m/s] = 20', \
-     'fig03_front_tyre_deflection.csv' skip 1 using 1:6 with linespoints pt 7 ps 0.6 lw 2 title 'V [m/s] = 25', \
-     'fig03_front_tyre_deflection.csv' skip 1 using 1:7 with linespoints pt 7 ps 0.6 lw 2 title 'V [m/s] = 30'
+set key outside below center horizontal height 1 noenhanced
+plot 'fig03_front_tyre_deflection.csv' skip 1 using 1:2 with linespoints pt 7 ps 0.6 lw 2 title 'V = 5 m/s', \
+     'fig03_front_tyre_deflection.csv' skip 1 using 1:3 with linespoints pt 7 ps 0.6 lw 2 title 'V = 10 m/s', \
+     'fig03_front_tyre_deflection.csv' skip 1 using 1:4 with linespoints pt 7 ps 0.6 lw 2 title 'V = 15 m/s', \
+     'fig03_front_tyre_deflection.csv' skip 1 using 1:5 with linespoints pt 7 ps 0.6 lw 2 title 'V = 20 m/s', \
+     'fig03_front_tyre_deflection.csv' skip 1 using 1:6 with linespoints pt 7 ps 0.6 lw 2 title 'V = 25 m/s', \
+     'fig03_front_tyre_deflection.csv' skip 1 using 1:7 with linespoints pt 7 ps 0.6 lw 2 title 'V = 30 m/s'

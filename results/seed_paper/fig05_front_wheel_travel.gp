@@ -2,14 +2,22 @@ if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 900,6
 set output 'fig05_front_wheel_travel.png'
 set datafile separator ','
 set datafile missing 'NaN'
+set linetype 1 lc rgb '#0072B2'
+set linetype 2 lc rgb '#D55E00'
+set linetype 3 lc rgb '#009E73'
+set linetype 4 lc rgb '#CC79A7'
+set linetype 5 lc rgb '#E69F00'
+set linetype 6 lc rgb '#56B4E9'
+set linetype 7 lc rgb '#000000'
+set linetype cycle 7
 set title 'Fig. 5: rms front wheel travel (suspension stroke) against speed' noenhanced
 set xlabel 'speed V [m/s]' noenhanced
 set ylabel 'rms front suspension stroke [mm]' noenhanced
 set grid
-set key top right noenhanced
-plot 'fig05_front_wheel_travel.csv' skip 1 using 1:2 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 0', \
-     'fig05_front_wheel_travel.csv' skip 1 using 1:3 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 0.5', \
-     'fig05_front_wheel_travel.csv' skip 1 using 1:4 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 1', \
-     'fig05_front_wheel_travel.csv' skip 1 using 1:5 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 2', \
-     'fig05_front_wheel_travel.csv' skip 1 using 1:6 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 3', \
-     'fig05_front_wheel_travel.csv' skip 1 using 1:7 with linespoints pt 7 ps 0.6 lw 2 title 'P_d [m] = 5'
+set key outside below center horizontal height 1 noenhanced
+plot 'fig05_front_wheel_travel.csv' skip 1 using 1:2 with linespoints pt 7 ps 0.6 lw 2 title 'P_d = 0 m', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:3 with linespoints pt 7 ps 0.6 lw 2 title 'P_d = 0.5 m', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:4 with linespoints pt 7 ps 0.6 lw 2 title 'P_d = 1 m', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:5 with linespoints pt 7 ps 0.6 lw 2 title 'P_d = 2 m', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:6 with linespoints pt 7 ps 0.6 lw 2 title 'P_d = 3 m', \
+     'fig05_front_wheel_travel.csv' skip 1 using 1:7 with linespoints pt 7 ps 0.6 lw 2 title 'P_d = 5 m'
