@@ -12,6 +12,7 @@ JSON documents as plain Python objects (dicts, lists, floats), so a result compa
     read_results(directory)   the files a study run left
     load_spec(path)           a spec file, independent of its directory
     outputs()                 halfcar outputs             every output: name, unit, meaning
+    compare(a, b, ...)        halfcar compare A B ...     designs side by side
 
 A spec is a dict (the JSON document), or the path of a JSON file (str or os.PathLike). The
 formats are those of the CLI: docs/spec.md (design specs), docs/simulation.md (the
@@ -28,13 +29,14 @@ import os
 import tempfile
 import warnings as _warnings
 
-from ._errors import SolverError, SpecError
+from ._errors import InfeasibleStudyWarning, SolverError, SpecError
 from . import _core
 
 __version__ = _core.__version__
 
 __all__ = ["evaluate", "simulate", "run_study", "fit", "read_results", "load_spec", "outputs",
-           "StudyResult", "SpecError", "SolverError", "__version__"]
+           "compare", "StudyResult", "SpecError", "SolverError", "InfeasibleStudyWarning",
+           "__version__"]
 
 
 def _route(spec, base_dir):
@@ -147,7 +149,13 @@ class StudyResult:
         evaluate output (columns named by their JSON Pointers, e.g.
         ``/rms/body/heave_acceleration``; NaN where the evaluation failed), then ``status``
         ("ok" or "failed"), ``reason``, ``wall_time`` [s] and ``source`` ("computed",
-        "store" or "repeat").
+        "store" or "repeat"). The labels of the output (``/road/iso8608_class``,
+        ``/comfort/cg/reaction``, ...) and a variable of strings (``/control/law``) are columns
+        of str; a study with constraints has ``feasible`` (bool).
+    units: dict of evaluations_units.csv, ``{column: SI unit}`` for every column of
+        ``evaluations`` ("" for text; None for a folder written before it existed).
+    feasible: whether a design met the study's constraints (an optimize study: in every run);
+        False is the CLI's exit code 5, and run_study then warns (InfeasibleStudyWarning).
     pareto: DataFrame of pareto.csv (the non-dominated designs: variables, objectives,
         constraint metrics) for a Pareto study, else None.
     summary: dict of summary.json: counts, wall time, the best design or the optimizer's
@@ -160,18 +168,22 @@ class StudyResult:
     directory: the results folder, or None when run_study wrote into a temporary one.
     """
 
-    def __init__(self, summary, evaluations, pareto, best_design, tables, directory):
+    def __init__(self, summary, evaluations, pareto, best_design, tables, directory,
+                 units=None):
         self.summary = summary
         self.evaluations = evaluations
         self.pareto = pareto
         self.best_design = best_design
         self.tables = tables
         self.directory = directory
+        self.units = units
+        self.feasible = bool(summary.get("feasible", True))
 
     def __repr__(self):
         counts = self.summary.get("evaluations", {})
         return (f"<StudyResult {self.summary.get('name')!r} ({self.summary.get('kind')}): "
                 f"{len(self.evaluations)} evaluations, {counts.get('failed', 0)} failed"
+                + ("" if self.feasible else ", no feasible design")
                 + (f", in {self.directory}>" if self.directory else ">"))
 
 
@@ -192,10 +204,26 @@ def _read_results(directory, shown_directory):
     evaluations = tables.pop("evaluations")
     if "evaluation" in evaluations.columns:
         evaluations = evaluations.set_index("evaluation")
+    if "feasible" in evaluations.columns:
+        evaluations["feasible"] = (evaluations["feasible"]
+                                   .map({"true": True, "false": False}).astype(bool))
+    units_table = tables.pop("evaluations_units", None)
+    units = None
+    if units_table is not None:
+        units = {str(c): ("" if u is None else str(u))
+                 for c, u in zip(units_table["column"], units_table["unit"])}
     pareto = tables.pop("pareto", None)
     best_file = os.path.join(directory, "best_design.json")
     best_design = _core.read_json(best_file) if os.path.isfile(best_file) else None
-    return StudyResult(summary, evaluations, pareto, best_design, tables, shown_directory)
+    return StudyResult(summary, evaluations, pareto, best_design, tables, shown_directory, units)
+
+
+def _warn_if_infeasible(result):
+    if not result.feasible:
+        _warnings.warn(f"halfcar run: {result.summary.get('name')}: infeasible: "
+                       f"{result.summary.get('infeasible', 'no design met the constraints')}",
+                       InfeasibleStudyWarning, stacklevel=3)
+    return result
 
 
 def read_results(directory):
@@ -224,7 +252,7 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_for
         again into it resumes without recomputing any design. None: a temporary directory,
         read and deleted before returning (nothing is kept, nothing resumes).
     threads: parallel evaluations in sweeps and gradient batches; 0 takes the study's
-        ``threads`` (default 2). The results do not depend on it.
+        ``threads`` (default 0: all hardware threads). The results do not depend on it.
     progress: one-line progress reports on the process's standard error (the terminal that
         runs the interpreter or notebook server), as the CLI prints them.
     plots: draw the figures with gnuplot (default: True when ``out`` is given).
@@ -235,7 +263,9 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_for
     Returns a StudyResult. Raises SpecError for a bad study (also for metric pointers the
     first design's output lacks), SolverError when the first design cannot be evaluated at
     all, ValueError for threads or plot_format out of range; later failures are rows with
-    status "failed" and their reason. Releases the GIL
+    status "failed" and their reason. A study that ends without a design meeting its
+    constraints (the CLI's exit code 5) returns its result with ``feasible`` False and warns
+    (InfeasibleStudyWarning, the CLI's line). Releases the GIL
     while it runs (a KeyboardInterrupt takes effect when the run returns).
     """
     if not isinstance(threads, int) or isinstance(threads, bool) or not 0 <= threads <= 256:
@@ -249,11 +279,11 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_for
         with tempfile.TemporaryDirectory(prefix="halfcar_study_") as tmp:
             _core.run_study(document, file, base, tmp, threads, bool(progress), bool(plots),
                             plot_format)
-            return _read_results(tmp, None)
+            return _warn_if_infeasible(_read_results(tmp, None))
     out = os.fsdecode(os.fspath(out))
     _core.run_study(document, file, base, out, threads, bool(progress),
                     True if plots is None else bool(plots), plot_format)
-    return _read_results(out, out)
+    return _warn_if_infeasible(_read_results(out, out))
 
 
 def fit(fit_spec, *, plot_dir=None, plot_format="svg", base_dir=None):
@@ -285,6 +315,41 @@ def fit(fit_spec, *, plot_dir=None, plot_format="svg", base_dir=None):
     for message in messages:
         _warnings.warn("halfcar fit: " + message, UserWarning, stacklevel=2)
     return result
+
+
+def compare(*designs, base_dir=None):
+    """Designs side by side: ``halfcar compare SPEC_OR_RESULT... --csv FILE``.
+
+    designs: two or more, each a design spec (a dict or the path of its JSON file; it is
+        evaluated), an evaluate or simulate result (dict or file; simulate gives its Monte
+        Carlo values) or a study's results folder (its best_design.json, evaluated).
+    base_dir: the directory relative ``from_fit`` files of the dicts resolve against.
+
+    Returns a pandas DataFrame indexed by ``output`` (the measure's JSON Pointer): ``label``,
+    ``unit``, then each design's value (columns named by the file, or "design <i>" for a
+    dict) and, after the first, ``<name> change [%]`` against the first; NaN where a design
+    lacks the measure. The measures: ISO 2631-1 total value at every place, rms body heave
+    acceleration, dynamic load coefficients, working space (axles with a rattle space), rms
+    suspension strokes, tyre deflections and control forces.
+    Raises SpecError or SolverError as evaluate does, ValueError for fewer than two designs.
+    """
+    import pandas as pd
+
+    if len(designs) < 2:
+        raise ValueError(f"designs: {len(designs)} is not allowed (expected two or more designs "
+                         "to compare)")
+    specs, files = [], []
+    for d in designs:
+        document, file, _ = _route(d, None)
+        specs.append(document)
+        files.append(file)
+    if base_dir is not None:
+        base_dir = os.fsdecode(os.fspath(base_dir))
+    columns, order = _core.compare(specs, files, base_dir)
+    frame = pd.DataFrame({name: columns[name] for name in order})
+    for name in order[3:]:
+        frame[name] = pd.to_numeric(frame[name].replace("", float("nan")))
+    return frame.set_index("output")
 
 
 def load_spec(path):

@@ -27,6 +27,11 @@ int Report(const StudySpec& spec, const RunCommandOptions& options, const RunRes
             << r.computed << " computed, " << r.from_store << " from the store, " << r.repeated
             << " repeated, " << r.failed << " failed) in " << r.summary.value("wall_time", 0.0)
             << " s; results in " << dir << "\n";
+  if (!r.feasible) {
+    // The study ran to its end, but what it found does not meet its constraints.
+    std::cerr << "halfcar run: " << spec.name << ": infeasible: " << OneLine(r.infeasibility) << "\n";
+    return kExitInfeasible;
+  }
   return 0;
 }
 
@@ -57,7 +62,10 @@ int RunOnCluster(const RunCommandOptions& options, const Cluster& cluster) {
   }
   if (!agreed.all_ok) throw InputError("the study cannot be read on every rank (see above)");
 
-  const int threads = options.threads > 0 ? options.threads : spec->threads;
+  // The study's `threads` 0: the node's hardware threads shared among its ranks.
+  const int threads = options.threads > 0 ? options.threads
+                      : spec->threads > 0  ? spec->threads
+                                           : cluster.DefaultThreadsPerRank();
   MonteCarloOptions monte_carlo = spec->monte_carlo_options;
   if (monte_carlo.threads <= 0) monte_carlo.threads = threads;
   TaskFunction function =
@@ -86,14 +94,17 @@ Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster) {
       "Run a design study: a sweep, an optimization (Ipopt or NLopt) or a Pareto front over "
       "design fields named by JSON Pointer. Writes evaluations.csv, summary.json, CSV and PNG "
       "(or SVG) plots into the output directory, and resumes from its evaluation store. Under mpirun "
-      "the evaluations are spread over the ranks (docs/parallel.md).");
+      "the evaluations are spread over the ranks (docs/parallel.md). Exit codes: 0 done; 2 bad "
+      "input; 3 numerical failure; 4 installation error; 5 done, but no design met the "
+      "constraints (best_design.json is the least infeasible, marked \"feasible\": false).");
   app->add_option("study", options->study_file, "study spec (JSON; see docs/studies.md)")
       ->required();
   app->add_option("-o,--out", options->out_dir,
                   "output directory (default results/<study name>/); holds the evaluation "
                   "store, so rerunning into the same directory resumes");
   app->add_option("--threads,--threads-per-rank", options->threads,
-                  "parallel evaluations per rank (default: the study's `threads`, 2)")
+                  "parallel evaluations per rank (default: the study's `threads`; 0 there, the "
+                  "default: all hardware threads, shared among the node's ranks)")
       ->check(CLI::Range(1, 256));
   app->add_flag("--no-plots", options->no_plots, "write CSV only, do not run gnuplot");
   app->add_option("--plot-format", options->plot_format,

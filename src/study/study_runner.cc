@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "base/errors.h"
+#include "base/parallel_for.h"
 #include "base/version.h"
 #include "control/slicot.h"
 #include "optimization/optimizer.h"
@@ -45,7 +46,9 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
     store_warnings.push_back("evaluations.sqlite: " + store.recovery());
   }
   const long stored_before = store.Count();
-  const int threads = options.threads > 0 ? options.threads : spec.threads;
+  const int threads = options.threads > 0 ? options.threads
+                      : spec.threads > 0  ? spec.threads
+                                          : HardwareThreads();
 
   DesignEvaluator evaluator(std::make_shared<const StudyDesigns>(StudyDesigns::Of(spec)), &store);
   evaluator.SetExecutor(options.executor);
@@ -71,16 +74,21 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
       break;
   }
   writer.AddEvaluations(evaluator.TakeRecords());
+  const StudyWriter::Feasibility feasibility = writer.Finish();
+  summary.update(feasibility.summary);
   writer.WriteEvaluations();
   writer.DrawPlots(threads);  // after evaluations.csv, which the Pareto figure plots
 
   RunResult result;
+  result.feasible = feasibility.feasible;
+  result.infeasibility = feasibility.message;
   result.evaluations = evaluator.rows();
   result.computed = evaluator.computed();
   result.from_store = evaluator.from_store();
   result.repeated = evaluator.repeated();
   result.failed = evaluator.failed();
-  result.warnings = writer.warnings();
+  result.warnings = problem.warnings;
+  result.warnings.insert(result.warnings.end(), writer.warnings().begin(), writer.warnings().end());
   if (store.damaged_records() > 0) {
     store_warnings.push_back("evaluations.sqlite: " + std::to_string(store.damaged_records()) +
                              " stored records failed their checksum and were recomputed");
@@ -99,6 +107,7 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
       {"ranks", options.executor ? options.executor->ranks() : 1},
       {"threads_per_rank", options.executor ? options.executor->threads_per_rank() : threads}};
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary["units"] = writer.Units();
   summary["warnings"] = result.warnings;
   summary["study"] = spec.document;
   summary["version"] = kVersion;

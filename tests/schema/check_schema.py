@@ -29,6 +29,7 @@ from jsonschema import validators
 from jsonschema.exceptions import ValidationError
 
 EXIT_INPUT_ERROR = 2
+EXIT_INFEASIBLE = 5
 DEFS = {"design": "design_document", "study": "study_document", "fit": "fit_document"}
 
 
@@ -277,11 +278,19 @@ def bad_cases():
         Case("study: missing study block", W, D("/study"), expect="/study"),
         Case("study: unknown kind", W, S("/study/kind", "grid")),
         Case("study: unknown key in the study block", W, S("/study/variabels", [])),
-        Case("study: threads 0", W, S("/study/threads", 0)),
+        Case("study: threads -1", W, S("/study/threads", -1)),
         Case("study: threads 257", W, S("/study/threads", 257)),
         Case("study: no variables", W, S("/study/variables", [])),
         Case("study: unknown variable path", W, S("/study/variables/0/path", "/road/sped")),
-        Case("study: variable path is not numeric", W, S("/study/variables/0/path", "/control/law")),
+        Case("study: a field of strings with numbers for values", W,
+             S("/study/variables/0/path", "/control/law"), expect="/study/variables/0/values/0"),
+        Case("study: a road class that is none", W, S("/study/variables/0/path", "/road/iso8608_class"),
+             S("/study/variables/0/values", ["C", "I"]), expect="/study/variables/0/values/1"),
+        Case("study: an unknown Pareto plot range", P, S("/study/pareto/plot_range", "some")),
+        Case("fitted_from with a checksum that is none", V,
+             S("/vehicle/front/fitted_from", {"file": "fit.json", "sha256": "abc"})),
+        Case("fitted_from without its file", V,
+             S("/vehicle/front/fitted_from", {"sha256": "a" * 64}), expect="/vehicle/front/fitted_from"),
         Case("study: sweep value the design rejects", W, S("/study/variables/0/values/1", -20)),
         Case("study: sweep values empty", W, S("/study/variables/1/values", [])),
         Case("study: sweep variable with bounds", W, S("/study/variables/0/lower", 1)),
@@ -456,6 +465,23 @@ def good_cases(fit_result_file):
         Case("simulate with a short monte_carlo block", V, S("/monte_carlo", short_mc),
              command="simulate"),
         Case("small sweep", small),
+        Case("sweep over the road class and the control law", small,
+             S("/study/variables", [{"path": "/road/iso8608_class", "values": ["B", "C"]},
+                                    {"path": "/control/law", "values": ["passive", "preview_lqr"]},
+                                    {"path": "/road/speed", "values": [20]}]),
+             S("/study/figures", [{"name": "f", "x": "/road/speed", "series": "/control/law",
+                                   "series_values": ["preview_lqr"],
+                                   "y": "/rms/front/suspension_stroke"}]),
+             S("/study/threads", 0)),
+        Case("Monte Carlo figures over the actuator law", small,
+             S("/study/monte_carlo", {"x": "/road/speed", "x_values": [20],
+                                      "series": "/monte_carlo/actuator",
+                                      "series_values": ["active", "semi_active_clipped"],
+                                      "figures": [{"name": "mc", "y": "/rms/front/control_force"}]}),
+             S("/monte_carlo", short_mc)),
+        Case("a spring inline with its fit's provenance, a study's marks", V,
+             S("/vehicle/front/fitted_from", {"file": "/x/fit.json", "sha256": "0" * 64}),
+             S("/feasible", False), S("/constraint_violation", 0.25)),
         Case("sweep with every optional key", small,
              S("/study/mode", "points"), S("/study/threads", 1),
              S("/study/variables/-", {"path": "/control/preview_distance", "values": [2]}),
@@ -496,7 +522,8 @@ def good_cases(fit_result_file):
         Case("pareto by nsga2", P,
              S("/study/variables", [{"path": "/vehicle/front/damping", "lower": 500,
                                      "upper": 3000}]),
-             S("/study/pareto", {"method": "nsga2", "points": 4, "seed": 2, "generations": 1}),
+             S("/study/pareto", {"method": "nsga2", "points": 4, "seed": 2, "generations": 1,
+                                 "plot_range": "all"}),
              S("/study/objectives/0/sense", "min")),
         Case("fit with loss, guess and small budget", F,
              S("/loss", {"type": "huber", "scale": 20}),
@@ -657,7 +684,9 @@ class Checker:
         problems = []
         if errors:
             problems.append("the schema rejects it: " + "; ".join(errors[:5]))
-        if code != 0:
+        # 5: a study that ran to its end without a design meeting its constraints (the input
+        # is valid; what it asks for is not reachable).
+        if code not in (0, EXIT_INFEASIBLE):
             problems.append(f"halfcar {command} exited {code}: {message}")
         if problems:
             self.fail(f"good: {case.label}", "; ".join(problems))
