@@ -46,3 +46,6 @@ install(FILES ${sources} DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}/halfcar COMPO
 # looks for them first.
 install(TARGETS halfcar_slicot halfcar_nsga2 halfcar_ipopt halfcar_ceres_fit LIBRARY DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}/halfcar
         COMPONENT python)
+# The report pages' charting library, where the installed package looks for it first (report/).
+install(DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/halfcar/report/
+        DESTINATION ${HALFCAR_PYTHON_INSTALL_DIR}/halfcar/report COMPONENT python OPTIONAL)

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs every build, test and plotting dependency of halfcar from Debian packages (the
-# Python module's too: pybind11 and the packages its tests and examples import).
-# Safe to run any number of times: it does nothing when all packages are present.
+# Python module's too: pybind11 and the packages its tests and examples import), Node.js and
+# Chromium for the study reports' browser test, and the npm packages of package-lock.json (the
+# charting library the reports inline, puppeteer-core). Safe to run any number of times: it
+# does nothing when all packages are present.
 set -euo pipefail
 
 packages=(
@@ -16,7 +18,11 @@ packages=(
   python3-dev pybind11-dev
   python3-numpy python3-pandas python3-pytest python3-scipy python3-matplotlib python3-distributed
   jupyter-nbconvert python3-ipykernel
+  chromium
 )
+# Node.js and npm: Debian's, unless a Node.js that carries its own npm is installed already.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,13 +31,19 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-echo "setup: installing ${missing[*]}" >&2
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# The npm packages, exactly as package-lock.json pins them, once per change of the lock file.
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if ! cmp -s "$root/package-lock.json" "$root/node_modules/.halfcar-package-lock.json"; then
+  echo "setup: npm ci (package-lock.json)" >&2
+  (cd "$root" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  cp "$root/package-lock.json" "$root/node_modules/.halfcar-package-lock.json"
+fi

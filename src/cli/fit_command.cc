@@ -4,7 +4,9 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "report/chart_library.h"
 #include "report/documents.h"
+#include "report/fit_html_report.h"
 #include "report/result_writer.h"
 #include "spec/json_reader.h"
 
@@ -18,6 +20,7 @@ struct FitArguments {
   std::string plot_dir;
   std::string plot_format = "svg";
   bool no_plots = false;
+  bool no_report = false;
 };
 
 int RunFit(const FitArguments& args) {
@@ -30,10 +33,18 @@ int RunFit(const FitArguments& args) {
   plots.stem = args.output.empty() ? "fit" : fs::path(args.output).stem().string();
   plots.format = *FigureFormatFromName(args.plot_format);  // checked by the option
   if (!args.output.empty()) plots.relative_to = fs::path(args.output).parent_path().string();
+  // report.html where the plots go (beside the result file, or in --plot-dir); none when the
+  // result goes to stdout alone.
+  const bool report = !args.no_report && !(args.output.empty() && args.plot_dir.empty());
+  if (report) RequireChartLibrary();  // before the fit writes anything
   const std::string base_dir = fs::path(args.spec_file).parent_path().string();
   const FitRun run = FitDocument(ReadJsonFile(args.spec_file), base_dir, plots);
   for (const auto& w : run.warnings) std::cerr << "halfcar fit: warning: " << w << "\n";
   WriteJsonResult(run.document, args.output);
+  if (report) {
+    WriteFitReport((fs::path(plots.dir.empty() ? "." : plots.dir) / "report.html").string(), run.document,
+                   run.loops, run.model_force);
+  }
   return 0;
 }
 
@@ -52,6 +63,8 @@ Command RegisterFitCommand(CLI::App& parent) {
                   "loop plot file format: svg (vector, the default) or png")
       ->check(CLI::IsMember({"svg", "png"}));
   app->add_flag("--no-plots", args->no_plots, "do not draw the loop plots");
+  app->add_flag("--no-report", args->no_report,
+                "do not write report.html (the fit in one page, beside the plots)");
   return {app, [args] { return RunFit(*args); }};
 }
 

@@ -96,6 +96,8 @@ FitRun FitDocument(const nlohmann::json& spec_json, const std::string& base_dir,
   run.document = FitReportJson(spec, spec_json, result, plot_files, plot_warnings);
   run.warnings = result.warnings;
   run.warnings.insert(run.warnings.end(), plot_warnings.begin(), plot_warnings.end());
+  run.loops = loops;
+  run.model_force = result.model_force;
   return run;
 }
 

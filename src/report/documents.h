@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fitting/loop_data.h"
 #include "report/gnuplot.h"
 #include "simulation/design_simulation.h"
 #include "spec/design_spec.h"
@@ -58,6 +59,8 @@ struct FitPlotOptions {
 struct FitRun {
   nlohmann::json document;             // the fit result document (report/fit_report.h)
   std::vector<std::string> warnings;   // the fit's warnings, then the plots' (also in document)
+  std::vector<LoopData> loops;         // the loops fitted, and the fitted force at their
+  std::vector<std::vector<double>> model_force;  // samples (for the fit's report page)
 };
 
 FitRun FitDocument(const nlohmann::json& spec, const std::string& base_dir,

@@ -79,6 +79,9 @@ expect_plugin_under "$scratch/carex.txt" "$scratch/prefix"
 mv "$scratch/prefix" "$scratch/moved"
 "$scratch/moved/bin/halfcar" fit "$source/studies/fit_example.json" --no-plots \
   -o "$scratch/fit" >/dev/null
+# Its report inlines the charting library the tree carries (share/halfcar/report).
+grep -q "vega-lite 5" "$scratch/report.html" ||
+  fail "the moved executable's fit report lacks the charting library"
 configure "$here/consumer" "$scratch/moved" "$scratch/carex-moved" -DHALFCAR_SOURCE_DIR="$source"
 cmake --build "$scratch/carex-moved" --parallel 2 >/dev/null
 "$scratch/carex-moved/carex_schur" >"$scratch/carex-moved.txt"

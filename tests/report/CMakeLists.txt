@@ -1,3 +1,7 @@
 halfcar_add_test(csv_table_test)
 halfcar_add_test(loop_plot_test)
 halfcar_add_test(plots_test)
+halfcar_add_test(html_page_test)
+halfcar_add_test(chart_library_test)
+halfcar_add_test(fit_html_report_test)
+
