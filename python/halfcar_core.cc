@@ -27,6 +27,8 @@
 #include "spec/design_pointer.h"
 #include "spec/json_reader.h"
 #include "spec/spec_document.h"
+#include "study/study_charts.h"
+#include "study/study_folder.h"
 #include "study/study_runner.h"
 
 namespace py = pybind11;
@@ -344,7 +346,7 @@ py::object Fit(const py::object& spec, const std::optional<std::string>& file,
 py::object RunStudyDocument(const py::object& study, const std::optional<std::string>& file,
                             const std::optional<std::string>& base_dir, const std::string& out_dir,
                             int threads, bool progress, bool plots,
-                            const std::string& plot_format) {
+                            const std::string& plot_format, bool report) {
   SpecInput in = TakeSpec(study, file, base_dir);
   const std::optional<FigureFormat> format = FigureFormatFromName(plot_format);
   if (!format) {
@@ -362,9 +364,20 @@ py::object RunStudyDocument(const py::object& study, const std::optional<std::st
     options.plot_format = *format;
     options.progress = progress;
     options.threads = threads;
+    options.report = report;
     result = RunStudy(spec, options);
   }
   return ToPython(result.summary);
+}
+
+// The Vega-Lite specs of a study folder's report (study/study_charts.h).
+py::object StudyChartSpecs(const std::string& directory) {
+  nlohmann::json charts = nlohmann::json::array();
+  {
+    py::gil_scoped_release release;
+    for (auto& spec : StudyCharts(ReadStudyFolder(directory))) charts.push_back(std::move(spec));
+  }
+  return ToPython(charts);
 }
 
 py::object LoadSpec(const std::string& file) {
@@ -421,7 +434,8 @@ PYBIND11_MODULE(_core, m) {
         py::arg("plot_format") = "svg");
   m.def("run_study", &RunStudyDocument, py::arg("study"), file, base_dir, py::arg("out_dir"),
         py::arg("threads") = 0, py::arg("progress") = true, py::arg("plots") = false,
-        py::arg("plot_format") = "png");
+        py::arg("plot_format") = "png", py::arg("report") = false);
+  m.def("study_charts", &StudyChartSpecs, py::arg("directory"));
   m.def("load_spec", &LoadSpec, py::arg("file"));
   m.def("read_json", &ReadJson, py::arg("file"));
   m.def("read_table", &ReadTable, py::arg("file"));

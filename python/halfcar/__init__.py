@@ -158,15 +158,33 @@ class StudyResult:
     tables: the other CSV files (figures, convergence, optimum, pareto_knee, Monte Carlo
         figures) as DataFrames, by file stem.
     directory: the results folder, or None when run_study wrote into a temporary one.
+
+    charts() returns the report's charts (report.html) as Vega-Lite specs.
     """
 
-    def __init__(self, summary, evaluations, pareto, best_design, tables, directory):
+    def __init__(self, summary, evaluations, pareto, best_design, tables, directory, charts=None):
         self.summary = summary
         self.evaluations = evaluations
         self.pareto = pareto
         self.best_design = best_design
         self.tables = tables
         self.directory = directory
+        self._charts = charts
+
+    def charts(self):
+        """The charts of the study's report as Vega-Lite (v5) specs, each a dict with its data
+        inline, exactly as report.html draws them: the Pareto front (with the cloud of all
+        evaluations, the knee and any Monte Carlo verification), each sweep and Monte Carlo
+        figure, the convergence and the for_each optima. Every axis names its quantity and unit.
+        Each spec has ``name`` and ``title``; ``usermeta["halfcar"]["source"]`` names the CSV
+        file it draws.
+
+        In JupyterLab, ``IPython.display.display({"application/vnd.vegalite.v5+json": spec},
+        raw=True)`` draws one; Altair reads one with ``altair.Chart.from_dict(spec)``.
+        """
+        if self._charts is None:
+            self._charts = _core.study_charts(self.directory)
+        return [dict(spec) for spec in self._charts]
 
     def __repr__(self):
         counts = self.summary.get("evaluations", {})
@@ -195,7 +213,9 @@ def _read_results(directory, shown_directory):
     pareto = tables.pop("pareto", None)
     best_file = os.path.join(directory, "best_design.json")
     best_design = _core.read_json(best_file) if os.path.isfile(best_file) else None
-    return StudyResult(summary, evaluations, pareto, best_design, tables, shown_directory)
+    # A temporary folder is gone once this returns: its charts are made now.
+    charts = _core.study_charts(directory) if shown_directory is None else None
+    return StudyResult(summary, evaluations, pareto, best_design, tables, shown_directory, charts)
 
 
 def read_results(directory):
@@ -211,7 +231,7 @@ def read_results(directory):
 
 
 def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_format="png",
-              base_dir=None):
+              report=None, base_dir=None):
     """Run a design study: ``halfcar run STUDY --out OUT``.
 
     study: a study as a dict or the path of its JSON file: a ``name``, the design blocks
@@ -229,6 +249,8 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_for
         runs the interpreter or notebook server), as the CLI prints them.
     plots: draw the figures with gnuplot (default: True when ``out`` is given).
     plot_format: "png" (the default) or "svg" (vector), like ``halfcar run --plot-format``.
+    report: write report.html, the study in one self-contained page (default: True when
+        ``out`` is given, as ``halfcar run`` does; ``StudyResult.charts()`` has its charts).
     base_dir: the directory ``base`` and ``from_fit`` files resolve against; default: the
         study file's directory, or the current directory for a dict.
 
@@ -248,11 +270,12 @@ def run_study(study, out=None, threads=0, progress=True, *, plots=None, plot_for
     if out is None:
         with tempfile.TemporaryDirectory(prefix="halfcar_study_") as tmp:
             _core.run_study(document, file, base, tmp, threads, bool(progress), bool(plots),
-                            plot_format)
+                            plot_format, bool(report))
             return _read_results(tmp, None)
     out = os.fsdecode(os.fspath(out))
     _core.run_study(document, file, base, out, threads, bool(progress),
-                    True if plots is None else bool(plots), plot_format)
+                    True if plots is None else bool(plots), plot_format,
+                    True if report is None else bool(report))
     return _read_results(out, out)
 
 

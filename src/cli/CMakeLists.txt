@@ -1,6 +1,7 @@
 # The `halfcar` executable: a dispatcher from subcommand to its Run function.
 add_executable(halfcar main.cc evaluate_command.cc outputs_command.cc fit_command.cc simulate_command.cc
-                       run_command.cc ranks.cc)
+                       run_command.cc ranks.cc
+                       report_command.cc)
 target_link_libraries(halfcar PRIVATE halfcar_distributed halfcar_study CLI11::CLI11)
 if(HALFCAR_WITH_MPI)
   add_dependencies(halfcar halfcar_mpi)  # the MPI plugin, for runs under mpirun

@@ -27,6 +27,7 @@ Command RegisterOutputsCommand(CLI::App& parent);
 Command RegisterFitCommand(CLI::App& parent);
 Command RegisterSimulateCommand(CLI::App& parent, const Cluster& cluster);
 Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster);
+Command RegisterReportCommand(CLI::App& parent);
 
 // For a failure of this rank alone (rank 0 cannot print it): one line on stderr,
 // "halfcar COMMAND: rank R: error: ...".

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
       RegisterFitCommand(app),
       RegisterSimulateCommand(app, cluster),
       RegisterRunCommand(app, cluster),
+      RegisterReportCommand(app),
   };
 
   try {

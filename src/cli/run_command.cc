@@ -15,6 +15,7 @@ struct RunCommandOptions {
   std::string study_file;
   std::string out_dir;
   bool no_plots = false;
+  bool no_report = false;
   std::string plot_format = "png";
   bool quiet = false;
   int threads = 0;
@@ -34,6 +35,7 @@ RunOptions MakeRunOptions(const RunCommandOptions& options) {
   RunOptions run;
   run.out_dir = options.out_dir;
   run.plots = !options.no_plots;
+  run.report = !options.no_report;
   run.plot_format = *FigureFormatFromName(options.plot_format);  // checked by the option
   run.progress = !options.quiet;
   run.threads = options.threads;
@@ -96,6 +98,9 @@ Command RegisterRunCommand(CLI::App& parent, const Cluster& cluster) {
                   "parallel evaluations per rank (default: the study's `threads`, 2)")
       ->check(CLI::Range(1, 256));
   app->add_flag("--no-plots", options->no_plots, "write CSV only, do not run gnuplot");
+  app->add_flag("--no-report", options->no_report,
+                "do not write report.html (the study in one self-contained page; `halfcar report "
+                "DIR` writes it later)");
   app->add_option("--plot-format", options->plot_format,
                   "file format of the figures: png (the default) or svg (vector)")
       ->check(CLI::IsMember({"png", "svg"}));

@@ -7,12 +7,15 @@
 #include "base/version.h"
 #include "control/slicot.h"
 #include "optimization/optimizer.h"
+#include "report/chart_library.h"
+#include "study/base_design.h"
 #include "study/design_evaluator.h"
 #include "study/evaluation_store.h"
 #include "study/optimize_study.h"
 #include "study/output_lock.h"
 #include "study/pareto_study.h"
 #include "study/study_problem.h"
+#include "study/study_report.h"
 #include "study/study_writer.h"
 #include "study/sweep_study.h"
 
@@ -30,6 +33,7 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   slicot::RequirePlugin();
   if (spec.kind == StudyKind::kPareto) RequireParetoMethod(spec.pareto);
   if (spec.kind == StudyKind::kOptimize) RequireOptimizer(spec.optimizer);
+  if (options.report) RequireChartLibrary();
   const fs::path dir = options.out_dir.empty() ? fs::path(DefaultOutputDirectory(spec))
                                                : fs::path(options.out_dir);
   std::error_code ec;
@@ -102,7 +106,9 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   summary["warnings"] = result.warnings;
   summary["study"] = spec.document;
   summary["version"] = kVersion;
+  summary["base"] = BaseDesignSummary(spec, problem, evaluator);
   writer.WriteSummary(summary);
+  if (options.report) WriteStudyReport(dir);
   result.summary = summary;
   return result;
 }

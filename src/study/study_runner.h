@@ -8,6 +8,7 @@
 //   optimize: convergence.csv/.png, best_design.json (for_each: optimum.csv and plots of the
 //             optimal variables and objective against the for_each value)
 //   pareto:   pareto.csv, pareto_knee.csv, pareto.png, best_design.json (the knee)
+// and report.html (study_report.h), last, from the files before it.
 // (.svg instead of .png with RunOptions::plot_format kSvg).
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ struct RunOptions {
   bool plots = true;     // run gnuplot
   FigureFormat plot_format = FigureFormat::kPng;
   bool progress = true;  // progress lines on stderr
+  bool report = true;    // report.html (needs the charting library: report/chart_library.h)
   int threads = 0;       // parallel sweep evaluations; 0 = the study's `threads`
   // Where evaluations and simulations run (running MakeStudyTaskFunction, study_tasks.h),
   // e.g. over the ranks of an MPI job; null: on this process's `threads`.

@@ -3,6 +3,7 @@ halfcar_add_test(fit_command_test)
 halfcar_add_test(from_fit_cli_test)
 halfcar_add_test(run_command_test)
 halfcar_add_test(simulate_command_test)
+halfcar_add_test(report_command_test)
 
 # Under mpirun: every test starts `mpirun -n 2` or `-n 3` itself (`mpi` label; also `long`:
 # the sanitizer pass skips them, Open MPI's own allocations would read as leaks).

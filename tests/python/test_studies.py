@@ -211,3 +211,38 @@ def test_run_study_draws_svg_figures_like_the_cli(cli, tmp_path):
     pareto = (tmp_path / "py" / "pareto.svg").read_text()
     assert "all evaluations" in pareto
     assert pareto.count("<use xlink:href='#gpPt") >= len(result.evaluations)
+
+
+def _report_charts(folder):
+    # The chart specs report.html draws, read from the page itself.
+    import json
+    import re
+    html = (folder / "report.html").read_text(encoding="utf-8")
+    data = re.search(r'<script type="application/json" id="halfcar-data">(.*?)</script>', html, re.S).group(1)
+    return [chart["spec"] for chart in json.loads(data)["charts"]]
+
+
+@pytest.mark.parametrize("study", ["comfort_vs_road_holding", "seed_paper", "preview_per_speed"])
+def test_charts_are_the_specs_the_report_draws(study):
+    result = halfcar.read_results(RESULTS / study)
+    charts = result.charts()
+    assert charts == _report_charts(RESULTS / study)
+    for spec in charts:
+        assert spec["$schema"] == "https://vega.github.io/schema/vega-lite/v5.json"
+        assert (RESULTS / study / (spec["usermeta"]["halfcar"]["source"] + ".csv")).is_file()
+        for layer in spec["layer"]:
+            for channel in ("x", "y"):
+                title = layer["encoding"][channel]["title"]  # the quantity and its unit
+                assert "[" in title or title == "evaluation", title
+
+
+def test_charts_of_a_run_into_a_temporary_folder_are_kept(tmp_path):
+    result = halfcar.run_study(STUDIES / "comfort_vs_road_holding.json", progress=False)
+    assert result.directory is None
+    charts = result.charts()
+    assert [c["name"] for c in charts] == ["pareto"]
+    front = [layer for layer in charts[0]["layer"] if layer["name"] == "front"][0]
+    assert len(front["data"]["values"]) == len(result.pareto)
+    out = halfcar.run_study(STUDIES / "comfort_vs_road_holding.json", out=tmp_path, progress=False, plots=False)
+    assert (tmp_path / "report.html").is_file()
+    assert out.charts() == _report_charts(tmp_path)
