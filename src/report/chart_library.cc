@@ -65,8 +65,14 @@ std::string ReadText(const fs::path& file) {
 // with its developer tools open would ask for that file beside the report), and with no
 // "</script" that would end its element ("<\/" means the same inside a JavaScript string).
 std::string Inlinable(std::string text) {
+  // The comment is the file's last line (npm's builds end it with a newline).
   const size_t at = text.rfind("//# sourceMappingURL=");
-  if (at != std::string::npos && text.find('\n', at) == std::string::npos) text.erase(at);
+  if (at != std::string::npos) {
+    const size_t end = text.find('\n', at);
+    if (end == std::string::npos || text.find_first_not_of(" \t\r\n", end) == std::string::npos) {
+      text.erase(at);
+    }
+  }
   for (size_t i = 0; (i = text.find("</", i)) != std::string::npos; i += 2) {
     static const char kTag[] = "script";
     bool match = i + 8 <= text.size();

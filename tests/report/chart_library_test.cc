@@ -24,7 +24,7 @@ void WriteLibrary(const fs::path& dir) {
   for (const char* name : {"vega", "vega-lite", "vega-embed"}) {
     std::ofstream(dir / (std::string(name) + ".min.js"))
         << "var " << (name[4] == '\0' ? "vega" : "x") << " = '</script>';\n//# sourceMappingURL=" << name
-        << ".min.js.map";
+        << ".min.js.map" << (name[4] == '\0' ? "" : "\n");  // npm's builds end with a newline
     std::ofstream(dir / (std::string(name) + ".LICENSE")) << "BSD-3-Clause " << name;
   }
   std::ofstream(dir / "versions.json") << R"({"vega": "5.33.0", "vega-lite": "5.23.0", "vega-embed": "6.29.0"})";
@@ -78,6 +78,7 @@ TEST(ChartLibrary, ScriptsAreInlinedWithoutTheirSourceMapAndCannotCloseTheirElem
   EXPECT_EQ(library.directory, dir);
   ASSERT_EQ(library.scripts.size(), 3u);
   EXPECT_EQ(library.scripts[0].text, "var vega = '<\\/script>';\n");
+  EXPECT_EQ(library.scripts[1].text, "var x = '<\\/script>';\n");
   EXPECT_EQ(library.scripts[2].license, "BSD-3-Clause vega-embed");
   std::ofstream(dir / "versions.json") << "{\"vega\": 5}";
   EXPECT_THROW(LoadChartLibrary(), InstallationError);

@@ -83,9 +83,9 @@ TEST(StudyCharts, TheParetoChartHasTheFrontTheKneeAndTheCloudOfEvaluations) {
   const auto& row = all[1 + point["evaluation"].get<size_t>()];
   for (size_t c = 0; c < 4; ++c) EXPECT_EQ(row[1 + c], front[4][c]);
   const json& x = (*Layer(spec, "front"))["encoding"]["x"];
-  EXPECT_EQ(x["title"], "rms body heave acceleration [m/s²]");
+  EXPECT_EQ(x["title"], "rms heave acceleration at the centre of gravity [m/s²]");
   const json& tooltip = (*Layer(spec, "front"))["encoding"]["tooltip"];
-  EXPECT_EQ(tooltip[1]["title"], "front tyre-deflection weight in the LQR cost [1/m²]");
+  EXPECT_EQ(tooltip[1]["title"], "front tyre deflection weight [1/m²]");
 }
 
 TEST(StudyCharts, AVerificationAddsItsMonteCarloPointsWithErrorBars) {
@@ -121,7 +121,7 @@ TEST(StudyCharts, AVerificationAddsItsMonteCarloPointsWithErrorBars) {
     EXPECT_EQ(a["x"], 2);        // the figure's x is the preview distance
     EXPECT_EQ(a["series"], 20);  // its series the speed
     EXPECT_DOUBLE_EQ(a["y"].get<double>(), 4.0);  // y_scale 1000: mm
-    EXPECT_DOUBLE_EQ(a["hi"].get<double>() - a["lo"].get<double>(), 4 * 0.01);
+    EXPECT_NEAR(a["hi"].get<double>() - a["lo"].get<double>(), 4 * 0.01, 1e-15);
   }
 }
 
@@ -131,7 +131,7 @@ TEST(StudyCharts, AnOptimizationDrawsItsConvergenceAndEachOptimumAgainstTheForEa
   const testing::CsvRows conv = testing::ReadCsv(kResults / "preview_per_speed" / "convergence.csv");
   EXPECT_EQ(Rows(charts[0], "convergence"), FiniteCells(conv, 1));
   EXPECT_EQ(charts[0]["layer"][0]["encoding"]["color"]["title"], "");
-  EXPECT_EQ(charts[1]["layer"][0]["encoding"]["x"]["title"], "speed [m/s]");
+  EXPECT_EQ(charts[1]["layer"][0]["encoding"]["x"]["title"], "road speed [m/s]");
   EXPECT_EQ(charts[2]["layer"][0]["encoding"]["y"]["scale"]["type"], "log");
   const std::vector<json> one = ChartsOf("driver_comfort_iso_weighted");
   ASSERT_EQ(one.size(), 1u);

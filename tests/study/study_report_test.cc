@@ -88,7 +88,7 @@ TEST(StudyReport, TheKneeIsComparedWithTheBaseDesignInPercent) {
     EXPECT_NE(html.find(percent), std::string::npos) << m << " " << percent;
   }
   EXPECT_NE(html.find("Knee of the Pareto front"), std::string::npos);
-  EXPECT_NE(html.find("rms body heave acceleration [m/s²]"), std::string::npos);
+  EXPECT_NE(html.find("rms heave acceleration at the centre of gravity [m/s²]"), std::string::npos);
 }
 
 TEST(StudyReport, TenThousandEvaluationsStayWithinFiveMegabytesAndSaySo) {
