@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(halfcar VERSION 0.2.0 LANGUAGES C CXX)
+project(halfcar VERSION 0.3.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,6 +13,8 @@ option(HALFCAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HALFCAR_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(HALFCAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HALFCAR_FUZZ "Build the fuzz/ targets as libFuzzer executables (clang only)" OFF)
+option(HALFCAR_REQUIRE_ALL
+       "Fail configuring when an optional component (MPI, pybind11, gnuplot, ...) is missing (CI)" OFF)
 
 # Every shared library halfcar links is on the system's search path. CMake's build-tree
 # RUNPATH (Open MPI's directory and an empty entry, which means the working directory) only
@@ -22,6 +24,7 @@ set(CMAKE_SKIP_BUILD_RPATH ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(HalfcarDependencies)
+include(HalfcarSanitize)
 include(HalfcarPython)
 include(HalfcarModule)
 
