@@ -23,6 +23,10 @@ add_custom_target(halfcar_chart_library ALL
           -P ${PROJECT_SOURCE_DIR}/cmake/CopyChartLibrary.cmake
   COMMENT "Copying the report's charting library")
 add_dependencies(halfcar_report halfcar_chart_library)
+if(HALFCAR_REQUIRE_ALL AND NOT EXISTS ${PROJECT_SOURCE_DIR}/node_modules/vega-lite/package.json)
+  message(FATAL_ERROR "HALFCAR_REQUIRE_ALL: component missing: the report's charting library "
+                      "(${PROJECT_SOURCE_DIR}/node_modules; scripts/setup.sh runs npm ci)")
+endif()
 install(DIRECTORY ${PROJECT_BINARY_DIR}/${HALFCAR_REPORT_LIBRARY_DIR}/
         DESTINATION ${HALFCAR_REPORT_LIBRARY_DIR} OPTIONAL)
 file(RELATIVE_PATH _halfcar_bin_to_report ${CMAKE_INSTALL_FULL_BINDIR}

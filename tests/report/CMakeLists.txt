@@ -9,12 +9,26 @@ halfcar_add_test(fit_html_report_test)
 # (scripts/setup.sh installs chromium and nodejs and runs npm ci). It fails, not skips, when
 # either is missing. Screenshots: <build>/tests/report/screenshots/.
 find_program(HALFCAR_NODE NAMES node nodejs)
+find_program(HALFCAR_CHROMIUM NAMES chromium)
+if(NOT HALFCAR_NODE OR NOT HALFCAR_CHROMIUM OR
+   NOT EXISTS ${PROJECT_SOURCE_DIR}/node_modules/puppeteer-core/package.json)
+  set(_halfcar_browser_missing "node (${HALFCAR_NODE}), chromium (${HALFCAR_CHROMIUM}) or "
+      "node_modules/puppeteer-core: scripts/setup.sh installs them")
+  if(HALFCAR_REQUIRE_ALL)
+    message(FATAL_ERROR "HALFCAR_REQUIRE_ALL: Report.Browser cannot run: ${_halfcar_browser_missing}")
+  endif()
+  message(STATUS "Report.Browser will fail: missing ${_halfcar_browser_missing}")
+endif()
 if(NOT HALFCAR_NODE)
   set(HALFCAR_NODE node)
+endif()
+if(NOT HALFCAR_CHROMIUM)
+  set(HALFCAR_CHROMIUM /usr/bin/chromium)
 endif()
 add_test(NAME Report.Browser
          COMMAND ${HALFCAR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.mjs
                  --halfcar $<TARGET_FILE:halfcar> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/browser_work
                  --screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
-set_tests_properties(Report.Browser PROPERTIES TIMEOUT 900 LABELS "browser")
+set_tests_properties(Report.Browser PROPERTIES TIMEOUT 900 LABELS "browser"
+                     ENVIRONMENT "HALFCAR_CHROMIUM=${HALFCAR_CHROMIUM}")
