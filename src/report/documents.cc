@@ -114,6 +114,8 @@ FitRun FitDocument(const nlohmann::json& spec_json, const std::string& base_dir,
   run.document = FitReportJson(spec, spec_json, result, plot_files, warnings);
   run.warnings = result.warnings;
   run.warnings.insert(run.warnings.end(), warnings.begin(), warnings.end());
+  run.loops = loops;
+  run.model_force = result.model_force;
   return run;
 }
 

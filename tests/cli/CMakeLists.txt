@@ -10,6 +10,7 @@ halfcar_add_test(plausibility_cli_test)
 halfcar_add_test(simulate_deviation_cli_test)
 halfcar_add_test(compare_command_test)
 halfcar_add_test(plots_cli_test)
+halfcar_add_test(report_command_test)
 
 # Under mpirun: every test starts `mpirun -n 2` or `-n 3` itself (`mpi` label; also `long`:
 # the sanitizer pass skips them, Open MPI's own allocations would read as leaks).
