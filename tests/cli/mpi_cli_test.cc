@@ -341,7 +341,7 @@ TEST(MpiRun, AKilledJobResumesOnAnyRankCountWithoutRepeatingStoredEvaluations) {
   // A slow fixed-point scheme (several ms a design): the job is still far from done when
   // mpirun has passed the kill on, however loaded the machine.
   nlohmann::json doc = testing::StudyWith(study, "long");
-  doc["linearization"] = {{"method", "damped"}, {"damping", 0.2}, {"tolerance", 1e-13},
+  doc["linearization"] = {{"method", "damped"}, {"damping", 0.1}, {"tolerance", 1e-13},
                           {"max_iterations", 100000}};
   const fs::path file = Write(dir, "long.json", doc);
   const fs::path out = dir / "killed";
