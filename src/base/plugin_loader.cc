@@ -8,20 +8,24 @@
 
 namespace halfcar {
 
+std::filesystem::path LinkedObjectPath() {
+  namespace fs = std::filesystem;
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&LinkedObjectPath), &info) == 0 || info.dli_fname == nullptr ||
+      *info.dli_fname == '\0') {
+    return {};
+  }
+  std::error_code ec;
+  fs::path self = fs::canonical(fs::path(info.dli_fname), ec);
+  return ec ? fs::path(info.dli_fname) : self;
+}
+
 std::vector<std::filesystem::path> PluginCandidates(const std::string& file_name) {
   namespace fs = std::filesystem;
   if (const char* dir = std::getenv("HALFCAR_PLUGIN_DIR"); dir != nullptr && *dir != '\0') {
     return {fs::path(dir) / file_name};
   }
-  // The object holding this code: the executable, or the Python extension.
-  fs::path self;
-  Dl_info info;
-  if (dladdr(reinterpret_cast<void*>(&PluginCandidates), &info) != 0 &&
-      info.dli_fname != nullptr && *info.dli_fname != '\0') {
-    std::error_code ec;
-    self = fs::canonical(fs::path(info.dli_fname), ec);
-    if (ec) self = fs::path(info.dli_fname);
-  }
+  const fs::path self = LinkedObjectPath();
   std::vector<fs::path> candidates;
   const std::string build = HALFCAR_BUILD_DIR "/";
   if (!self.empty() && self.string().compare(0, build.size(), build) == 0) {

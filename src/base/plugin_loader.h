@@ -25,6 +25,10 @@ namespace halfcar {
 // directory relative to it, and the configured install prefix's.
 std::vector<std::filesystem::path> PluginCandidates(const std::string& file_name);
 
+// The file of the object this code is linked into (the executable, or the Python extension),
+// canonical where it can be; empty if the system does not say.
+std::filesystem::path LinkedObjectPath();
+
 // A plugin opened once and kept for the life of the process (its libraries' thread pools and
 // registries may outlive any one call).
 struct OpenedPlugin {

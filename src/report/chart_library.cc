@@ -1,7 +1,5 @@
 #include "report/chart_library.h"
 
-#include <dlfcn.h>
-
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
@@ -107,14 +105,7 @@ std::vector<fs::path> ChartLibraryCandidates() {
   if (const char* dir = std::getenv("HALFCAR_REPORT_LIBRARY_DIR"); dir != nullptr && *dir != '\0') {
     return {fs::path(dir)};
   }
-  fs::path self;
-  Dl_info info;
-  if (dladdr(reinterpret_cast<void*>(&ChartLibraryCandidates), &info) != 0 &&
-      info.dli_fname != nullptr && *info.dli_fname != '\0') {
-    std::error_code ec;
-    self = fs::canonical(fs::path(info.dli_fname), ec);
-    if (ec) self = fs::path(info.dli_fname);
-  }
+  const fs::path self = LinkedObjectPath();
   std::vector<fs::path> candidates;
   const std::string build = HALFCAR_BUILD_DIR "/";
   if (!self.empty() && self.string().compare(0, build.size(), build) == 0) {
