@@ -1,4 +1,4 @@
-// Study runs end to end (fresh store each time, no plots): the default study's sweep
+// Study runs end to end (fresh store each time, no plots, no report): the default study's sweep
 // (Figs. 2-8, 231 designs, 2 threads, and on one thread) and the shipped 30-point Pareto
 // study.
 #include <unistd.h>
@@ -27,6 +27,7 @@ void RunFresh(benchmark::State& state, const std::string& study_file, bool witho
   RunOptions options;
   options.out_dir = ScratchDir(spec.name).string();
   options.plots = false;
+  options.report = false;  // bench/report_bench measures the report
   options.progress = false;
   long evaluations = 0;
   for (auto _ : state) {
@@ -65,6 +66,7 @@ void BM_SeedPaperSweepFromStore(benchmark::State& state) {
   RunOptions options;
   options.out_dir = ScratchDir("stored").string();
   options.plots = false;
+  options.report = false;  // bench/report_bench measures the report
   options.progress = false;
   fs::remove_all(options.out_dir);
   RunStudy(spec, options);
