@@ -96,7 +96,7 @@ fs::path FindLibrary() {
       "the report's charting library (Vega-Lite) is not installed: " + first_missing.string() +
       " is missing (looked in " + tried.str() +
       "); run scripts/setup.sh and rebuild, set HALFCAR_REPORT_LIBRARY_DIR to its directory, "
-      "or pass --no-report");
+      "or leave the report out (halfcar run --no-report, run_study(report=False) in Python)");
 }
 
 }  // namespace

@@ -54,7 +54,7 @@ OutputDirectoryLock::OutputDirectoryLock(const std::string& dir) {
     if (error == EWOULDBLOCK) {
       throw InputError(dir + ": in use by another halfcar run (" +
                        (holder.empty() ? std::string("holder unknown") : holder) +
-                       "); wait for it to finish or choose another --out");
+                       "); wait for it to finish or choose another output folder");
     }
     throw InputError(dir + ": cannot lock " + kFileName + " (" + std::strerror(error) + ")");
   }

@@ -37,7 +37,7 @@ TEST(OutputDirectoryLock, ASecondHolderIsRefusedWithTheFirstOnesPid) {
                             0),
               0u)
         << message;
-    EXPECT_NE(message.find("); wait for it to finish or choose another --out"), std::string::npos);
+    EXPECT_NE(message.find("); wait for it to finish or choose another output folder"), std::string::npos);
   }
   first.reset();  // released: the directory is free again
   EXPECT_NO_THROW(OutputDirectoryLock again(dir.string()));
