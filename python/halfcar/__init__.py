@@ -164,7 +164,8 @@ class StudyResult:
         feasible design, the optimum, or the Pareto knee), None when the study has none (a
         ``for_each`` optimization has one per run: ``summary["runs"][i]["best"]["design"]``).
     tables: the other CSV files (figures, convergence, optimum, pareto_knee, Monte Carlo
-        figures) as DataFrames, by file stem.
+        figures; with ``study.verify`` verification and verification_units, with its
+        ``correct`` correction) as DataFrames, by file stem.
     directory: the results folder, or None when run_study wrote into a temporary one.
 
     charts() returns the report's charts (report.html) as Vega-Lite specs.

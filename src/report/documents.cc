@@ -24,7 +24,7 @@ nlohmann::json EvaluateDocument(const nlohmann::json& spec, const std::string& b
                                 const std::string& gradient_option) {
   // Blocks used by other commands may sit in the same file.
   const DesignSpec design =
-      ParseDesignSpec(spec, base_dir, {"monte_carlo", "name", "feasible", "constraint_violation"});
+      ParseDesignSpec(spec, base_dir, {"monte_carlo", "name", "feasible", "constraint_violation", "corrected"});
   const std::vector<DesignParameter> parameters =
       ResolveGradientPointers(gradient, design.design, gradient_option);
   const DesignEvaluation evaluation = EvaluateDesign(design.design, design.linearization, parameters);
@@ -39,8 +39,9 @@ SimulationSpec ReadSimulationSpec(const nlohmann::json& spec, const std::string&
   ObjectReader root(spec, "");
   parsed.design = ReadDesignSpec(root, base_dir);
   parsed.monte_carlo = ReadMonteCarloBlock(root);
-  // A study's best design may be simulated as it is: its name and feasibility annotations.
-  for (const char* key : {"name", "feasible", "constraint_violation"}) root.Find(key);
+  // A study's best design may be simulated as it is: its name, feasibility and correction
+  // annotations.
+  for (const char* key : {"name", "feasible", "constraint_violation", "corrected"}) root.Find(key);
   root.Finish();
   parsed.base_dir = base_dir;
   return parsed;

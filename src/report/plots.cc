@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -77,13 +78,23 @@ std::string GnuplotScript(const PlotSpec& plot, const std::string& file, FigureF
     // Data files are referenced by name relative to the script's directory.
     // Appended piece by piece: GCC 12 reports a false -Wrestrict for ":" + std::string.
     s.append(GnuplotQuote(fs::path(c.data_file).filename().string())).append(" skip 1 using ");
+    // A column, or the column times a factor.
+    const auto scaled = [](int column, double factor) {
+      if (factor == 1) return std::to_string(column);
+      char text[64];
+      std::snprintf(text, sizeof text, "(%.17g*column(%d))", factor, column);
+      return std::string(text);
+    };
     if (c.condition.empty()) {
-      s.append(std::to_string(c.x_column)).append(":").append(std::to_string(c.y_column));
+      s.append(std::to_string(c.x_column)).append(":").append(scaled(c.y_column, c.y_scale));
     } else {
       s.append("((").append(c.condition).append(") ? column(").append(std::to_string(c.x_column));
-      s.append(") : NaN):").append(std::to_string(c.y_column));
+      s.append(") : NaN):").append(scaled(c.y_column, c.y_scale));
     }
-    if (c.error_column > 0) s.append(":").append(std::to_string(c.error_column));
+    if (c.error_column > 0 && c.x_error_column > 0) {
+      s.append(":").append(scaled(c.x_error_column, c.error_scale));
+    }
+    if (c.error_column > 0) s.append(":").append(scaled(c.error_column, c.error_scale * c.y_scale));
     if (c.color_column > 0) s.append(":").append(std::to_string(c.color_column));
     s.append(" with ").append(c.style).append(" title ").append(GnuplotQuote(c.title));
   }

@@ -15,7 +15,11 @@ struct PlotCurve {
   int y_column = 2;
   std::string title;
   std::string style = "linespoints";  // gnuplot `with` clause, e.g. "points pt 7"
-  int error_column = 0;   // > 0: x:y:error (for `yerrorbars`)
+  int error_column = 0;   // > 0: x:y:error (for `yerrorbars`), or x:y:x_error:error
+  int x_error_column = 0; // > 0 with error_column: x:y:x_error:error (for `xyerrorbars`)
+  double y_scale = 1;     // the plotted y (and its error) is the column's value times this
+  double error_scale = 1; // the plotted errors are the columns' values times this (e.g. 2 for
+                          // bars of two standard errors from a column of standard errors)
   int color_column = 0;   // > 0: x:y:colour (for a `palette` style)
   std::string condition = "";  // a gnuplot expression: only the rows where it holds are drawn
 };

@@ -207,6 +207,32 @@ nlohmann::json MonteCarloPointToJson(const Design& design, const DesignSimulatio
           {"wall_time", s.monte_carlo.wall_time}};
 }
 
+nlohmann::json VerificationPointToJson(const Design& design, const DesignSimulation& s) {
+  const SimulatedOutputs simulated = SimulatedOutputValues(design, s.monte_carlo);
+  const OutputLayout& layout = *simulated.layout;
+  const auto compared = [](const OutputLayout::Entry& e) {
+    return SimulatedOutputs::Simulated(e) && IsResponse(e);
+  };
+  nlohmann::json out = nlohmann::json::object();
+  const std::pair<const char*, const std::vector<double>*> trees[] = {
+      {"monte_carlo", &simulated.value},
+      {"monte_carlo_stderr", &simulated.standard_error},
+      {"equivalent_linear", &s.linear.values}};
+  for (const auto& [name, values] : trees) {
+    nlohmann::json tree = nlohmann::json::object();
+    WriteOutputs(layout, *values, tree, compared);
+    NullUndefined(tree);
+    out[name] = tree;
+  }
+  nlohmann::json band = nlohmann::json::object();
+  WriteOutputs(layout, BandLimitedValues(design, s), band, compared);
+  NullUndefined(band);
+  out["band_limited_linear"] = band;
+  out["realizations"] = s.monte_carlo.statistics.realizations;
+  out["wall_time"] = s.monte_carlo.wall_time;
+  return out;
+}
+
 NumberTable FirstRealizationTable(const FirstRealization& first) {
   namespace o = output;
   const TimeHistory& h = first.history;

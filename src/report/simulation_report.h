@@ -41,6 +41,12 @@ SimulationDeviation DeviationOf(const Design& design, const DesignSimulation& si
 // as `equivalent_linear` and `band_limited_linear`, with realizations and wall_time.
 nlohmann::json MonteCarloPointToJson(const Design& design, const DesignSimulation& simulation);
 
+// A verified design of a study (study.verify): every output simulate gives, as the evaluate
+// document's trees under `monte_carlo`, their standard errors under `monte_carlo_stderr`, and
+// the same outputs of the equivalent-linear and band-limited linear responses under
+// `equivalent_linear` and `band_limited_linear`, with realizations and wall_time.
+nlohmann::json VerificationPointToJson(const Design& design, const DesignSimulation& simulation);
+
 // The response outputs of the linear closed loop for the band-limited road, evaluate-shaped.
 nlohmann::json BandLimitedToJson(const Design& design, const DesignSimulation& simulation);
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "base/did_you_mean.h"
+#include "solver/output_table.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
 #include "spec/json_reader.h"
@@ -420,6 +421,60 @@ std::optional<ForEach> ReadForEach(ObjectReader& s, const StudySpec& spec) {
   return each;
 }
 
+// The optional verify block (StudyVerify), read against the study's kind and metrics.
+std::optional<StudyVerify> ReadVerify(ObjectReader& s, const StudySpec& spec) {
+  if (!s.Has("verify")) return std::nullopt;
+  ObjectReader v = s.Object("verify");
+  StudyVerify out;
+  if (const nlohmann::json* block = v.Find("monte_carlo")) {
+    ObjectReader reader(*block, v.PathOf("monte_carlo"));
+    out.monte_carlo = ReadMonteCarloOptions(reader);
+    out.monte_carlo_block = *block;
+  } else {
+    out.monte_carlo = spec.monte_carlo_options;
+    out.monte_carlo_block = spec.monte_carlo_block;
+  }
+  if (v.Has("tolerance")) {
+    ObjectReader t = v.Object("tolerance");
+    out.standard_errors = t.NumberOr("standard_errors", out.standard_errors, NumberRule::Positive());
+    out.relative = t.NumberOr("relative", out.relative, NumberRule::Closed(0, 1));
+    t.Finish();
+  }
+  out.correct = v.BooleanOr("correct", false);
+  if (out.correct && spec.kind != StudyKind::kOptimize) {
+    Fail(v.PathOf("correct"), true,
+         std::string("false for kind \"") + ToString(spec.kind) +
+             "\" (the correction re-optimizes on the Monte Carlo bias: kind \"optimize\" only)");
+  }
+  out.max_iterations = v.IntegerOr("max_iterations", out.max_iterations, NumberRule::Count(1, 50));
+  v.Finish();
+  // The metrics simulate gives: the response outputs it marks.
+  std::vector<std::string> all;
+  for (const auto& o : spec.objectives) all.push_back(o.metric);
+  for (const auto& c : spec.constraints) all.push_back(c.metric);
+  for (const std::string& m : all) {
+    const std::optional<OutputMatch> match = MatchOutput(m);
+    const bool simulated = match && match->declaration->group == OutputGroup::kResponse &&
+                           (match->declaration->commands & kSimulate) != 0 &&
+                           match->declaration->kind == OutputKind::kNumber;
+    if (simulated && std::find(out.metrics.begin(), out.metrics.end(), m) == out.metrics.end()) {
+      out.metrics.push_back(m);
+    }
+  }
+  if (spec.kind == StudyKind::kSweep && spec.objectives.empty()) {
+    throw AtPath(s.PathOf("verify"),
+                 "a sweep without objectives reports no design to verify (a sweep's reported "
+                 "design is its best point, which needs an objective)");
+  }
+  if (out.metrics.empty()) {
+    throw AtPath(s.PathOf("verify"),
+                 "no objective or constraint metric of the study is one `simulate` gives (the "
+                 "response outputs: rms, comfort, road_holding, working_space, health; "
+                 "`halfcar outputs` marks them), so there is nothing to verify");
+  }
+  return out;
+}
+
 // sweep: the optional figures, with distinct names.
 std::vector<SweepFigure> ReadFigures(ObjectReader& s, const StudySpec& spec) {
   std::vector<SweepFigure> out;
@@ -593,6 +648,7 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   spec.pareto = search.pareto;
   spec.pareto_plot_all = search.pareto_plot_all;
   if (spec.kind == StudyKind::kOptimize) spec.for_each = ReadForEach(s, spec);
+  spec.verify = ReadVerify(s, spec);
   if (spec.kind == StudyKind::kSweep) {
     spec.figures = ReadFigures(s, spec);
     spec.monte_carlo = ReadMonteCarloFigures(s, spec);

@@ -75,6 +75,26 @@ struct MonteCarloFigures {
   std::string psd_figure;            // file stem of the road PSD figure (empty: none)
 };
 
+// The Monte Carlo verification of the designs a study reports (`study.verify`, docs/studies.md):
+// each is simulated with the nonlinear model and the same controller, and every objective and
+// constraint metric `simulate` gives is compared with its equivalent-linear value.
+struct StudyVerify {
+  // study.verify.monte_carlo, else the study's top-level monte_carlo block (or the defaults).
+  MonteCarloOptions monte_carlo;
+  nlohmann::json monte_carlo_block;  // those settings as given ({} for the defaults)
+  // A metric agrees when the simulated value lies within `standard_errors` of its standard
+  // errors, or within `relative` (a fraction) of the equivalent-linear value.
+  double standard_errors = 2;
+  double relative = 0.02;
+  // optimize: re-optimize on the equivalent linearization plus the Monte Carlo bias until the
+  // simulated objective settles (output space mapping), at most max_iterations times.
+  bool correct = false;
+  int max_iterations = 5;
+  // The objective and constraint metrics simulate gives, in the study's order (objectives
+  // first, each once): those compared.
+  std::vector<std::string> metrics;
+};
+
 // Most evaluations an optimize or Pareto study may ask for (the optimizers' budgets): its rows
 // stay in memory until it ends (about 1 kB each, besides the optimizers' own histories).
 inline constexpr size_t kMaxStudyEvaluations = 100000;
@@ -101,6 +121,7 @@ struct StudySpec {
   std::optional<MonteCarloFigures> monte_carlo;
   MonteCarloOptions monte_carlo_options;  // the top-level `monte_carlo` block
   nlohmann::json monte_carlo_block;       // as given (part of the store key), {} if absent
+  std::optional<StudyVerify> verify;
   int threads = 0;           // parallel design evaluations; 0 = all hardware threads
 };
 

@@ -5,8 +5,8 @@
 
 namespace halfcar {
 
-Progress::Progress(std::string label, long total, bool enabled)
-    : label_(std::move(label)), total_(total), enabled_(enabled),
+Progress::Progress(std::string label, long total, bool enabled, std::string unit)
+    : label_(std::move(label)), unit_(std::move(unit)), total_(total), enabled_(enabled),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 double Progress::Elapsed() const {
@@ -25,7 +25,7 @@ void Progress::Update(long done, long failed, std::optional<double> best, bool f
   std::string line = "halfcar run: ";
   line.append(label_).append(": ").append(std::to_string(done));
   if (total_ > 0) line.append("/").append(std::to_string(total_));
-  line.append(" evaluations, ").append(std::to_string(failed)).append(" failed");
+  line.append(" ").append(unit_).append(", ").append(std::to_string(failed)).append(" failed");
   if (best) {
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, ", best %.6g%s", *best, feasible ? "" : " (infeasible)");
@@ -51,8 +51,8 @@ void Progress::Finish(long done, long failed) {
   if (!enabled_) return;
   std::lock_guard lock(mutex_);
   if (!printed_) return;
-  std::fprintf(stderr, "halfcar run: %s: done, %ld evaluations, %ld failed, %.1f s\n",
-               label_.c_str(), done, failed,
+  std::fprintf(stderr, "halfcar run: %s: done, %ld %s, %ld failed, %.1f s\n",
+               label_.c_str(), done, unit_.c_str(), failed,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
 }
 

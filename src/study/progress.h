@@ -11,8 +11,8 @@ namespace halfcar {
 
 class Progress {
  public:
-  // `total` <= 0: unknown (no ETA). `enabled` false: never prints.
-  Progress(std::string label, long total, bool enabled);
+  // `total` <= 0: unknown (no ETA). `enabled` false: never prints. `unit`: what is counted.
+  Progress(std::string label, long total, bool enabled, std::string unit = "evaluations");
   // Thread-safe. `best` is the best objective so far (nothing if none yet).
   void Update(long done, long failed, std::optional<double> best = std::nullopt,
               bool feasible = true);
@@ -24,7 +24,7 @@ class Progress {
   double Elapsed() const;  // [s]
 
  private:
-  std::string label_;
+  std::string label_, unit_;
   long total_;
   bool enabled_;
   bool printed_ = false;

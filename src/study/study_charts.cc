@@ -97,7 +97,7 @@ std::string SeriesLabel(const json& figure, const std::string& series) {
   return label == series ? VariableLabel(series) : label;
 }
 
-// Verification rows with the Monte Carlo value of `metric` and its standard error, and the
+// Verification rows with the nonlinear value of `metric` and its standard error, and the
 // values of `columns` (NaN-free): {column values..., mc, stderr}.
 struct VerifiedPoint {
   std::vector<double> at;
@@ -109,7 +109,10 @@ std::vector<VerifiedPoint> Verified(const StudyFolder& f, const std::vector<std:
   std::vector<VerifiedPoint> out;
   const CsvTable* v = f.Table("verification");
   if (!v) return out;
-  const size_t mc = Index(v->header, metric + " monte_carlo");
+  // The nonlinear car's value on the study's road where the file has it (halfcar writes it),
+  // else the Monte Carlo value as simulated.
+  size_t mc = Index(v->header, metric + " nonlinear_estimate");
+  if (mc == v->header.size()) mc = Index(v->header, metric + " monte_carlo");
   const size_t se = Index(v->header, metric + " monte_carlo_stderr");
   if (mc == v->header.size() || se == v->header.size()) return out;
   std::vector<size_t> at;

@@ -371,11 +371,29 @@ std::string Verification(const StudyFolder& f) {
   const json block = f.summary.value("verification", json());
   if (!t && block.is_null()) return "";
   std::string h = Section("verification", "Verification by Monte Carlo");
+  if (block.is_object() && block.contains("designs_verified")) {
+    // The counts in one sentence, then what was not judged and why.
+    const auto count = [&](const char* key) { return block.value(key, json()).is_number() ? block[key].dump() : "?"; };
+    h += "<p class=\"verification-counts\">" + count("designs_verified") + " designs simulated: " +
+         count("agreed") + " agree, " + count("disagreed") + " disagree, " + count("failed") + " failed (" +
+         Esc(block.value("rule", std::string())) + ").</p>\n";
+    const json unjudged = block.value("not_judged", json::object());
+    if (unjudged.is_object() && !unjudged.empty()) {
+      h += "<p>Not judged: ";
+      bool first = true;
+      for (const auto& [metric, why] : unjudged.items()) {
+        h += std::string(first ? "" : "; ") + "<code>" + Esc(metric) + "</code>";
+        if (first && why.is_string()) h += " (" + Esc(why.get<std::string>()) + ")";
+        first = false;
+      }
+      h += ".</p>\n";
+    }
+  }
   if (t) {
     h += "<div class=\"table-wrap\"><table class=\"data\" id=\"verification-table\"><thead><tr>";
     for (const auto& c : t->header) {
       std::string metric = c, what;
-      for (const char* suffix : {" equivalent_linear", " band_limited_linear", " monte_carlo_stderr", " monte_carlo", " deviation", " agrees"}) {
+      for (const char* suffix : {" equivalent_linear", " band_limited_linear", " monte_carlo_stderr", " monte_carlo", " nonlinear_estimate", " deviation", " agrees"}) {
         const std::string s = suffix;
         if (c.size() > s.size() && c.compare(c.size() - s.size(), s.size(), s) == 0) {
           metric = c.substr(0, c.size() - s.size());

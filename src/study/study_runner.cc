@@ -10,6 +10,7 @@
 #include "optimization/optimizer.h"
 #include "report/chart_library.h"
 #include "study/base_design.h"
+#include "study/correction.h"
 #include "study/design_evaluator.h"
 #include "study/evaluation_store.h"
 #include "study/optimize_study.h"
@@ -19,6 +20,7 @@
 #include "study/study_report.h"
 #include "study/study_writer.h"
 #include "study/sweep_study.h"
+#include "study/verification.h"
 
 namespace halfcar {
 
@@ -61,21 +63,46 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
 
   StudyWriter writer(spec, problem, evaluator, dir, options.plots, options.plot_format);
   nlohmann::json summary = {{"name", spec.name}, {"kind", ToString(spec.kind)}};
+  // The designs the study reports, for the verification.
+  std::vector<ReportedDesign> reported;
   switch (spec.kind) {
-    case StudyKind::kSweep:
-      summary.update(writer.WriteSweep(RunSweepStudy(
+    case StudyKind::kSweep: {
+      const SweepStudyResult sweep = RunSweepStudy(
           spec, problem, evaluator, store, threads, writer.RoadPsdWanted(), options.progress,
           [&writer](const std::vector<EvaluationRecord>& rows) {
             writer.AddSweepRows(rows);
             writer.AddEvaluations(rows);
-          })));
+          });
+      summary.update(writer.WriteSweep(sweep));
+      reported = ReportedDesigns(spec, problem, &sweep, nullptr, nullptr);
       break;
-    case StudyKind::kOptimize:
-      summary.update(writer.WriteOptimize(RunOptimizeStudy(spec, problem, evaluator, options.progress)));
+    }
+    case StudyKind::kOptimize: {
+      const OptimizeStudyResult optimum = RunOptimizeStudy(spec, problem, evaluator, options.progress);
+      summary.update(writer.WriteOptimize(optimum));
+      if (spec.verify && spec.verify->correct) {
+        const std::vector<CorrectedRun> corrected = CorrectOptimizeStudy(
+            spec, problem, evaluator, store, optimum, options.progress, options.executor, threads);
+        summary["correction"] = writer.WriteCorrection(corrected);
+        reported = CorrectedDesigns(spec, problem, corrected);
+      } else {
+        reported = ReportedDesigns(spec, problem, nullptr, &optimum, nullptr);
+      }
       break;
-    case StudyKind::kPareto:
-      summary.update(writer.WritePareto(RunParetoStudy(spec, problem, options.progress)));
+    }
+    case StudyKind::kPareto: {
+      const ParetoResult front = RunParetoStudy(spec, problem, options.progress);
+      summary.update(writer.WritePareto(front));
+      reported = ReportedDesigns(spec, problem, nullptr, nullptr, &front);
       break;
+    }
+  }
+  std::vector<std::string> verification_warnings;
+  if (spec.verify) {
+    const VerificationResult verification = VerifyDesigns(
+        spec, *spec.verify, evaluator, problem, reported, store, options.progress, options.executor, threads);
+    summary["verification"] = writer.WriteVerification(verification);
+    verification_warnings = VerificationWarnings(*spec.verify, verification);
   }
   writer.AddEvaluations(evaluator.TakeRecords());
   const StudyWriter::Feasibility feasibility = writer.Finish();
@@ -93,6 +120,7 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
   result.failed = evaluator.failed();
   result.warnings = problem.warnings;
   result.warnings.insert(result.warnings.end(), writer.warnings().begin(), writer.warnings().end());
+  result.warnings.insert(result.warnings.end(), verification_warnings.begin(), verification_warnings.end());
   if (store.damaged_records() > 0) {
     store_warnings.push_back("evaluations.sqlite: " + std::to_string(store.damaged_records()) +
                              " stored records failed their checksum and were recomputed");

@@ -12,6 +12,7 @@
 #include "simulation/design_simulation.h"
 #include "solver/design_evaluation.h"
 #include "spec/design_spec.h"
+#include "spec/monte_carlo_spec.h"
 
 namespace halfcar {
 
@@ -95,9 +96,19 @@ TaskOutcome Simulate(const std::string& base_dir, MonteCarloOptions options, con
     if (!local) parsed = nlohmann::json::parse(task.input);
     const nlohmann::json& document = local ? *local : parsed;
     const DesignSpec design = ParseDesignSpec(document, base_dir, {"monte_carlo"});
-    const DesignSimulation s =
-        SimulateDesign(design.design, design.linearization, WithPointSettings(options, document));
-    nlohmann::json result = MonteCarloPointToJson(design.design, s);
+    const bool verify = task.kind == study_task::kVerify;
+    if (verify) {
+      // The task's own settings, its thread count bounded by what the executor gives.
+      ObjectReader block(document.at("monte_carlo"), "/monte_carlo");
+      MonteCarloOptions own = ReadMonteCarloOptions(block);
+      if (threads > 0 && (own.threads <= 0 || own.threads > threads)) own.threads = threads;
+      options = own;
+    } else {
+      options = WithPointSettings(options, document);
+    }
+    const DesignSimulation s = SimulateDesign(design.design, design.linearization, options);
+    nlohmann::json result = verify ? VerificationPointToJson(design.design, s)
+                                   : MonteCarloPointToJson(design.design, s);
     o.output = result.dump();
     o.wall_time = s.monte_carlo.wall_time;
     o.local = std::move(result);
@@ -193,7 +204,7 @@ std::optional<EvaluationValues> DecodeEvaluationValues(std::string_view bytes) {
 TaskFunction MakeStudyTaskFunction(std::shared_ptr<const StudyDesigns> designs,
                                    MonteCarloOptions monte_carlo) {
   return [designs = std::move(designs), monte_carlo](const Task& task, int threads) {
-    if (task.kind == study_task::kSimulate) {
+    if (task.kind == study_task::kSimulate || task.kind == study_task::kVerify) {
       return Simulate(designs->base_dir(), monte_carlo, task, threads);
     }
     return Evaluate(*designs, task);

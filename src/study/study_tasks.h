@@ -33,6 +33,10 @@ constexpr int kEvaluate = 1;
 // (MonteCarloPointToJson, JSON text). Failure kInput for an invalid design, kSolver for a
 // diverged realization or fixed point.
 constexpr int kSimulate = 2;
+// input: the design document (JSON text) with the simulation's settings as its "monte_carlo"
+// block (every key the block of a spec takes); output: the verification point document
+// (VerificationPointToJson, JSON text). Failures as kSimulate's.
+constexpr int kVerify = 3;
 }  // namespace study_task
 
 // The simulation settings of a Monte Carlo point: `options` with the actuator law of the

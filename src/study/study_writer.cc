@@ -708,6 +708,20 @@ void StudyWriter::QueueParetoPlot() {
                            "linespoints pt 7 ps 0.8 lw 2 lc rgb " + front_colour});
   }
   plot.curves.push_back({"pareto_knee.csv", nv + 1, nv + 2, "knee", "points pt 9 ps 2.5 lc rgb " + knee_colour});
+  if (verified_pareto_) {
+    const int vx = VerificationColumn(spec_.objectives[0].metric + " nonlinear_estimate");
+    const int vy = VerificationColumn(spec_.objectives[1].metric + " nonlinear_estimate");
+    const int ex = VerificationColumn(spec_.objectives[0].metric + " monte_carlo_stderr");
+    const int ey = VerificationColumn(spec_.objectives[1].metric + " monte_carlo_stderr");
+    if (vx && vy && ex && ey) {
+      PlotCurve c{"verification.csv", vx, vy, "nonlinear car (Monte Carlo), ±2 standard errors",
+                  "xyerrorbars pt 4 ps 1.3 lw 1.5 lc rgb " + GnuplotQuote(PlotColour(2))};
+      c.x_error_column = ex;
+      c.error_column = ey;
+      c.error_scale = 2;
+      plot.curves.push_back(c);
+    }
+  }
   if (!spec_.pareto_plot_all && have_range_) {
     for (int k = 0; k < 2; ++k) {
       const double lo = range_[k][0], hi = range_[k][1];
@@ -757,6 +771,244 @@ StudyWriter::Feasibility StudyWriter::Finish() {
   f.summary["feasible"] = f.feasible;
   if (!f.feasible) f.summary["infeasible"] = f.message;
   return f;
+}
+
+// ---- verification --------------------------------------------------------------------------
+
+namespace {
+// The per-metric columns of verification.csv, in order, and their units ("" : the metric's).
+constexpr const char* kVerificationColumns[] = {"equivalent_linear", "band_limited_linear", "monte_carlo",
+                                                "monte_carlo_stderr", "nonlinear_estimate", "deviation",
+                                                "agrees"};
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+}  // namespace
+
+int StudyWriter::VerificationColumn(const std::string& name) const {
+  const auto it = std::find(verification_header_.begin(), verification_header_.end(), name);
+  return it == verification_header_.end() ? 0 : static_cast<int>(it - verification_header_.begin()) + 1;
+}
+
+nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) {
+  const StudyVerify& verify = *spec_.verify;
+  const auto& fixed_paths = evaluator_.fixed_paths();
+  const auto& variable_paths = evaluator_.variable_paths();
+  CsvTable t;
+  t.header = {"design"};
+  for (const auto& p : fixed_paths) t.header.push_back(p);
+  for (const auto& p : variable_paths) t.header.push_back(p);
+  for (const std::string& m : verify.metrics) {
+    for (const char* c : kVerificationColumns) t.header.push_back(m + " " + c);
+  }
+  for (const char* h : {"agrees", "realizations", "status", "reason", "wall_time", "source"}) t.header.push_back(h);
+  nlohmann::json rows = nlohmann::json::array();
+  long agreed = 0, failed = 0;
+  nlohmann::json disagreeing = nlohmann::json::array();
+  for (const DesignVerification& v : result.designs) {
+    std::vector<std::string> row{v.design.label};
+    for (size_t k = 0; k < v.design.fixed.size(); ++k) row.push_back(DesignValueText(fixed_paths[k], v.design.fixed[k]));
+    for (size_t k = 0; k < v.design.values.size(); ++k) row.push_back(DesignValueText(variable_paths[k], v.design.values[k]));
+    nlohmann::json metrics = nlohmann::json::object();
+    for (size_t k = 0; k < verify.metrics.size(); ++k) {
+      const MetricCheck& c = v.metrics[k];
+      for (double x : {c.equivalent_linear, c.band_limited_linear, c.monte_carlo, c.standard_error,
+                       c.nonlinear_estimate, c.deviation}) {
+        row.push_back(FormatNumber(x));
+      }
+      row.push_back(!c.agrees ? "" : *c.agrees ? "true" : "false");
+      metrics[verify.metrics[k]] = {{"equivalent_linear", NumberOrNull(c.equivalent_linear)},
+                                    {"band_limited_linear", NumberOrNull(c.band_limited_linear)},
+                                    {"monte_carlo", NumberOrNull(c.monte_carlo)},
+                                    {"monte_carlo_stderr", NumberOrNull(c.standard_error)},
+                                    {"nonlinear_estimate", NumberOrNull(c.nonlinear_estimate)},
+                                    {"deviation", NumberOrNull(c.deviation)},
+                                    {"agrees", c.agrees ? nlohmann::json(*c.agrees) : nlohmann::json()}};
+    }
+    row.push_back(v.ok ? (v.agrees ? "true" : "false") : "");
+    row.push_back(std::to_string(v.realizations));
+    row.push_back(v.ok ? "ok" : "failed");
+    row.push_back(v.reason);
+    row.push_back(FormatNumber(v.wall_time));
+    row.push_back(v.from_store ? "store" : "computed");
+    t.AddRow(std::move(row));
+    if (v.ok && v.agrees) ++agreed;
+    if (!v.ok) ++failed;
+    if (v.ok && !v.agrees) disagreeing.push_back(v.design.label);
+    nlohmann::json entry = {{"design", v.design.label}, {"values", ValuesJson(v.design.values)},
+                            {"status", v.ok ? "ok" : "failed"},
+                            {"agrees", v.ok ? nlohmann::json(v.agrees) : nlohmann::json()},
+                            {"metrics", metrics}};
+    if (!fixed_paths.empty()) {
+      nlohmann::json fixed = nlohmann::json::object();
+      for (size_t k = 0; k < fixed_paths.size(); ++k) fixed[fixed_paths[k]] = DesignValueJson(fixed_paths[k], v.design.fixed[k]);
+      entry["fixed"] = fixed;
+    }
+    if (!v.ok) entry["reason"] = v.reason;
+    rows.push_back(entry);
+  }
+  WriteCsv(File("verification.csv"), t);
+  verification_header_ = t.header;
+  CsvTable units;
+  units.header = {"column", "unit"};
+  for (size_t col = 0; col < t.header.size(); ++col) {
+    const std::string& name = t.header[col];
+    std::string unit;
+    if (col >= 1 && col < 1 + fixed_paths.size() + variable_paths.size()) {
+      unit = VariableUnit(name);
+    } else if (name == "wall_time") {
+      unit = "s";
+    } else if (name.front() == '/') {
+      const size_t space = name.rfind(' ');
+      const std::string what = name.substr(space + 1);
+      unit = what == "deviation" ? "-" : what == "agrees" ? "" : MetricUnit(name.substr(0, space));
+    }
+    units.AddRow({name, unit});
+  }
+  WriteCsv(File("verification_units.csv"), units);
+
+  // The verified designs on the figures: simulated values with bars of two standard errors.
+  if (spec_.kind == StudyKind::kPareto && spec_.objectives.size() >= 2) {
+    verified_pareto_ = true;
+  }
+  for (const SweepFigure& f : spec_.figures) {
+    const int y = VerificationColumn(f.y + " nonlinear_estimate"), x = VerificationColumn(f.x);
+    if (!y || !x) continue;
+    for (QueuedPlot& q : queued_plots_) {
+      if (q.file != File(FigureFile(f.name))) continue;
+      PlotCurve c{"verification.csv", x, y, "nonlinear car (Monte Carlo) at the best point, ±2 standard errors",
+                  "yerrorbars pt 4 ps 1.6 lw 2 lc rgb " + GnuplotQuote(PlotColour(6))};
+      c.error_column = VerificationColumn(f.y + " monte_carlo_stderr");
+      c.y_scale = f.y_scale;
+      c.error_scale = 2;
+      q.plot.curves.push_back(c);
+    }
+  }
+
+  nlohmann::json tolerance = {{"standard_errors", verify.standard_errors}, {"relative", verify.relative}};
+  nlohmann::json unjudged = nlohmann::json::object();
+  for (const std::string& m : verify.metrics) {
+    if (const std::string why = UnjudgedReason(verify, m); !why.empty()) unjudged[m] = why;
+  }
+  return {{"monte_carlo", verify.monte_carlo_block},
+          {"tolerance", tolerance},
+          {"rule", "a metric agrees when its Monte Carlo value lies within " + FormatNumber(verify.standard_errors) +
+                       " standard errors or within " + FormatNumber(100 * verify.relative) +
+                       " % of the band-limited linear value (the same closed loop on the simulation's road)"},
+          {"metrics", verify.metrics},
+          {"not_judged", unjudged},
+          {"file", "verification.csv"},
+          {"designs_verified", result.designs.size()},
+          {"agreed", agreed},
+          {"disagreed", disagreeing.size()},
+          {"failed", failed},
+          {"disagreeing", disagreeing},
+          {"computed", result.computed},
+          {"from_store", result.from_store},
+          {"wall_time", result.wall_time},
+          {"designs", rows}};
+}
+
+nlohmann::json StudyWriter::WriteCorrection(const std::vector<CorrectedRun>& runs) {
+  const StudyVerify& verify = *spec_.verify;
+  const auto& fixed_paths = evaluator_.fixed_paths();
+  CsvTable t;
+  t.header = {"run"};
+  for (const auto& p : fixed_paths) t.header.push_back(p);
+  t.header.push_back("iteration");
+  for (const auto& v : spec_.variables) t.header.push_back(v.path);
+  for (const std::string& m : verify.metrics) {
+    for (const char* c : {"equivalent_linear", "band_limited_linear", "monte_carlo", "monte_carlo_stderr",
+                          "nonlinear_estimate", "bias"}) {
+      t.header.push_back(m + " " + c);
+    }
+  }
+  t.header.push_back("feasible_simulated");
+  t.header.push_back("chosen");
+  nlohmann::json entries = nlohmann::json::array();
+  const double tolerance = spec_.optimizer.constraint_tolerance;
+  for (const CorrectedRun& run : runs) {
+    const MappingResult& m = run.mapping;
+    nlohmann::json iterations = nlohmann::json::array();
+    for (size_t k = 0; k < m.iterates.size(); ++k) {
+      const MappingIterate& it = m.iterates[k];
+      std::vector<std::string> row{run.label};
+      for (size_t j = 0; j < run.fixed.size(); ++j) row.push_back(DesignValueText(fixed_paths[j], run.fixed[j]));
+      row.push_back(std::to_string(k));
+      const std::vector<double> x(it.x.data(), it.x.data() + it.x.size());
+      for (size_t j = 0; j < x.size(); ++j) row.push_back(DesignValueText(spec_.variables[j].path, x[j]));
+      nlohmann::json linear = nlohmann::json::object(), band = nlohmann::json::object(),
+                     simulated = nlohmann::json::object(), errors = nlohmann::json::object(),
+                     estimate = nlohmann::json::object(), bias = nlohmann::json::object();
+      const DesignVerification* sim = k < run.simulations.size() ? &run.simulations[k] : nullptr;
+      for (size_t j = 0; j < verify.metrics.size(); ++j) {
+        const std::string& metric = verify.metrics[j];
+        const int i = problem_.MetricIndex(metric);
+        const double el = it.model.ok ? it.model.metrics[i] : kNaN;
+        const bool have = sim && sim->ok && j < sim->metrics.size();
+        const double bl = have ? sim->metrics[j].band_limited_linear : kNaN;
+        const double mc = have ? sim->metrics[j].monte_carlo : kNaN;
+        const double se = have ? sim->metrics[j].standard_error : kNaN;
+        const double ne = it.truth.ok ? it.truth.metrics[i] : kNaN;
+        const double b = it.bias.size() ? it.bias[i] : 0.0;
+        for (double v : {el, bl, mc, se, ne, b}) row.push_back(FormatNumber(v));
+        linear[metric] = NumberOrNull(el);
+        band[metric] = NumberOrNull(bl);
+        simulated[metric] = NumberOrNull(mc);
+        errors[metric] = NumberOrNull(se);
+        estimate[metric] = NumberOrNull(ne);
+        bias[metric] = b;
+      }
+      const bool feasible = IsFeasible(problem_.problem, it.Combined(), tolerance);
+      row.push_back(feasible ? "true" : "false");
+      row.push_back(static_cast<int>(k) == m.chosen ? "true" : "false");
+      t.AddRow(std::move(row));
+      iterations.push_back({{"iteration", k}, {"values", ValuesJson(x)}, {"equivalent_linear", linear},
+                            {"band_limited_linear", band}, {"monte_carlo", simulated},
+                            {"monte_carlo_stderr", errors}, {"nonlinear_estimate", estimate},
+                            {"bias", bias}, {"feasible_simulated", feasible}});
+    }
+    const MappingIterate& chosen = m.iterates[static_cast<size_t>(m.chosen)];
+    const std::vector<double> x(chosen.x.data(), chosen.x.data() + chosen.x.size());
+    const std::vector<double> x0(m.iterates.front().x.data(), m.iterates.front().x.data() + m.iterates.front().x.size());
+    const std::vector<double>* fixed = run.fixed.empty() ? nullptr : &run.fixed;
+    nlohmann::json entry = {{"run", run.label},
+                            {"settled", m.settled},
+                            {"message", m.message},
+                            {"chosen_iteration", m.chosen},
+                            {"corrected_optimizations", m.iterates.size() - 1},
+                            {"optimum", {{"values", ValuesJson(x)}, {"design", DesignSpecAt(x, fixed)}}},
+                            {"linear_optimum", {{"values", ValuesJson(x0)}, {"design", DesignSpecAt(x0, fixed)}}},
+                            {"iterations", iterations}};
+    entry["optimum"].update(FeasibilityJson(chosen.Combined()));
+    entries.push_back(entry);
+    if (!m.settled) warnings_.push_back("correction: " + run.label + ": " + m.message);
+    if (run.fixed.empty()) {
+      nlohmann::json best = DesignSpecAt(x);
+      const nlohmann::json f = FeasibilityJson(chosen.Combined());
+      if (!spec_.constraints.empty()) {
+        best["feasible"] = f["feasible"];
+        best["constraint_violation"] = f["constraint_violation"];
+      }
+      best["corrected"] = {{"method", "output space mapping on the Monte Carlo bias"},
+                           {"settled", m.settled},
+                           {"nonlinear_estimate", iterations[static_cast<size_t>(m.chosen)]["nonlinear_estimate"]},
+                           {"monte_carlo_stderr", iterations[static_cast<size_t>(m.chosen)]["monte_carlo_stderr"]},
+                           {"linear_optimum", "linear_optimum.json"}};
+      WriteFileAtomically(File("best_design.json"), best.dump(2) + "\n");
+      nlohmann::json linear = DesignSpecAt(x0);
+      if (!spec_.constraints.empty()) {
+        const nlohmann::json g = FeasibilityJson(m.iterates.front().model);
+        linear["feasible"] = g["feasible"];
+        linear["constraint_violation"] = g["constraint_violation"];
+      }
+      WriteFileAtomically(File("linear_optimum.json"), linear.dump(2) + "\n");
+    }
+  }
+  WriteCsv(File("correction.csv"), t);
+  return {{"method", "output space mapping: re-optimize the equivalent linearization plus the bias of the "
+                     "last iterate (Monte Carlo minus band-limited linear), with the same seeds at every iterate"},
+          {"max_iterations", verify.max_iterations},
+          {"file", "correction.csv"},
+          {"runs", entries}};
 }
 
 nlohmann::json StudyWriter::Units() const {

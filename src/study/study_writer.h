@@ -15,10 +15,12 @@
 #include "report/csv_table.h"
 #include "report/plots.h"
 #include "spec/study_spec.h"
+#include "study/correction.h"
 #include "study/design_evaluator.h"
 #include "study/optimize_study.h"
 #include "study/study_problem.h"
 #include "study/sweep_study.h"
+#include "study/verification.h"
 
 namespace halfcar {
 
@@ -58,6 +60,20 @@ class StudyWriter {
   // pareto.csv, pareto_knee.csv, the pareto figure (the first two objectives),
   // best_design.json (the knee); returns the summary entry (pareto).
   nlohmann::json WritePareto(const ParetoResult& result);
+  // verification.csv (one row per verified design: its label, values and, for each compared
+  // metric, "<metric> equivalent_linear", "band_limited_linear", "monte_carlo",
+  // "monte_carlo_stderr", "deviation", "agrees"; then agrees, realizations, status, reason,
+  // wall_time, source) with verification_units.csv; the verified points on the Pareto figure
+  // and on the sweep figures; returns summary.json's "verification" entry. Before Finish (which
+  // queues the Pareto figure).
+  nlohmann::json WriteVerification(const VerificationResult& result);
+  // The correction of an optimize study's optimum (study.verify.correct): correction.csv (one
+  // row per run and iterate: the values, and for each compared metric the equivalent-linear
+  // value, the Monte Carlo value and standard error, the bias the iterate was optimized
+  // with), best_design.json (without for_each: the corrected optimum, its feasibility judged
+  // on the simulated values) beside linear_optimum.json (the linear optimum); returns
+  // summary.json's "correction" entry. After WriteOptimize.
+  nlohmann::json WriteCorrection(const std::vector<CorrectedRun>& runs);
   // summary.json.
   void WriteSummary(const nlohmann::json& summary);
   // summary.json's "units": {pointer: SI unit} of the study's variables and of every metric
@@ -137,6 +153,10 @@ class StudyWriter {
   std::vector<std::pair<std::string, std::string>> infeasible_runs_;
   bool wrote_best_ = false;  // best_design.json written
   std::optional<PlotSpec> pareto_plot_;
+  bool verified_pareto_ = false;  // the Pareto figure draws verification.csv's points
+  std::vector<std::string> verification_header_;  // verification.csv's columns (none: not written)
+  // Column (1-based) of a verification.csv column; 0 if none.
+  int VerificationColumn(const std::string& name) const;
 };
 
 }  // namespace halfcar

@@ -197,6 +197,40 @@ TEST(MpiRun, MonteCarloFiguresAreTheSameOnEveryRankCount) {
   }
 }
 
+// study.verify: the simulations of the reported designs are tasks over the ranks, and the
+// correction's loop runs its optimizations and simulations there too.
+TEST(MpiRun, VerificationAndCorrectionAreTheSameOnEveryRankCount) {
+  const fs::path dir = testing::FreshDir("mpi_verify");
+  const nlohmann::json mc = {{"realizations", 3}, {"duration", 6}, {"transient", 1}, {"seed", 9}};
+  nlohmann::json front = testing::StudyWith(nlohmann::json::parse(R"({
+    "kind": "pareto",
+    "variables": [{"path": "/control/weights/front/tyre_deflection", "lower": 1, "upper": 1e4, "initial": 10, "scale": "log"}],
+    "objectives": [{"metric": "/rms/body/heave_acceleration"}, {"metric": "/rms/front/tyre_deflection"}],
+    "optimizer": {"library": "ipopt", "relative_tolerance": 1e-5, "max_evaluations": 200},
+    "pareto": {"method": "epsilon_constraint", "points": 4}})"), "front");
+  front["study"]["verify"] = {{"monte_carlo", mc}};
+  nlohmann::json corrected = testing::StudyWith(nlohmann::json::parse(R"({
+    "kind": "optimize",
+    "variables": [{"path": "/control/weights/front/tyre_deflection", "lower": 1, "upper": 1e4, "initial": 10, "scale": "log"}],
+    "objectives": [{"metric": "/rms/body/heave_acceleration"}],
+    "constraints": [{"metric": "/rms/front/tyre_deflection", "max": 0.003}],
+    "optimizer": {"library": "ipopt", "max_evaluations": 200}})"), "corrected");
+  corrected["study"]["verify"] = {{"monte_carlo", mc}, {"correct", true}};
+  for (const auto& [name, doc] : {std::pair{"front", front}, std::pair{"corrected", corrected}}) {
+    SCOPED_TRACE(name);
+    const fs::path file = Write(dir, std::string(name) + ".json", doc);
+    const fs::path one = dir / (std::string(name) + "_one");
+    ASSERT_EQ(RunStudy(file, one, 0).exit_code, 0);
+    EXPECT_TRUE(fs::exists(one / "verification.csv"));
+    for (int ranks : {2, 3}) {
+      const fs::path out = dir / (std::string(name) + std::to_string(ranks));
+      const CliResult r = RunStudy(file, out, ranks);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      ExpectSameResults(one, out);
+    }
+  }
+}
+
 TEST(MpiSimulate, RealizationsOverRanksGiveTheSameNumbers) {
   const fs::path dir = testing::FreshDir("mpi_simulate");
   nlohmann::json spec = testing::SeedSpec();
@@ -397,7 +431,7 @@ TEST(MpiRun, ShippedStudiesGiveTheCommittedResults) {
   const fs::path dir = testing::FreshDir("mpi_shipped");
   const std::vector<std::pair<std::string, int>> studies = {
       {"comfort_vs_road_holding", 3}, {"preview_per_speed", 2}, {"seed_paper", 2},
-      {"iso_comfort_vs_road_holding", 2}};
+      {"iso_comfort_vs_road_holding", 2}, {"strong_hysteresis_verified", 2}};
   for (const auto& [name, ranks] : studies) {
     SCOPED_TRACE(name);
     const fs::path out = dir / name;
