@@ -20,3 +20,10 @@ target_link_libraries(design_campaign PRIVATE halfcar_study)
 halfcar_set_warnings(design_campaign)
 target_include_directories(design_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(design_campaign PRIVATE HALFCAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Not a benchmark: the validity campaign of the equivalent linearization against Monte Carlo
+# (docs/method.md §12; bench/validity_campaign_analysis.py reads its CSV).
+add_executable(validity_campaign validity_campaign.cc)
+target_link_libraries(validity_campaign PRIVATE halfcar_study)
+halfcar_set_warnings(validity_campaign)
+target_include_directories(validity_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests)
