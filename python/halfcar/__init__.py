@@ -165,7 +165,9 @@ class StudyResult:
         ``for_each`` optimization has one per run: ``summary["runs"][i]["best"]["design"]``).
     tables: the other CSV files (figures, convergence, optimum, pareto_knee, Monte Carlo
         figures; with ``study.verify`` verification and verification_units, with its
-        ``correct`` correction) as DataFrames, by file stem.
+        ``correct`` correction) as DataFrames, by file stem; the verification's ``agrees``
+        columns and the correction's ``feasible_simulated`` and ``chosen`` are bool (None
+        where a metric was not judged).
     directory: the results folder, or None when run_study wrote into a temporary one.
 
     charts() returns the report's charts (report.html) as Vega-Lite specs.
@@ -226,6 +228,15 @@ def _read_results(directory, shown_directory):
     if "feasible" in evaluations.columns:
         evaluations["feasible"] = (evaluations["feasible"]
                                    .map({"true": True, "false": False}).astype(bool))
+    # The verification's and correction's true/false columns as bool (an unjudged metric's
+    # empty "agrees" as None).
+    for name, is_flag in (("verification", lambda c: c == "agrees" or c.endswith(" agrees")),
+                          ("correction", lambda c: c in ("feasible_simulated", "chosen"))):
+        if name in tables:
+            frame = tables[name]
+            for column in [c for c in frame.columns if is_flag(str(c))]:
+                values = frame[column].map({"true": True, "false": False})
+                frame[column] = values.astype(bool) if values.notna().all() else values.astype(object).where(values.notna(), None)
     units_table = tables.pop("evaluations_units", None)
     units = None
     if units_table is not None:

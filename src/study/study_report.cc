@@ -193,15 +193,39 @@ std::vector<Chosen> ChosenDesigns(const StudyFolder& f) {
     out.push_back({title, best["values"], best.value("metrics", json::object()), std::move(fixed), std::move(termination)});
   };
   if (s.contains("best")) take(s["best"], "Best design of the sweep", nullptr, "");
+  // A corrected study (study.verify.correct) chooses the corrected optima; the linear ones
+  // stay beside them.
+  const json correction = s.value("correction", json::object());
+  const json corrected = correction.is_object() ? correction.value("runs", json::array()) : json::array();
+  // The correction's run of this label ("optimum", "<path> = <value>").
+  const auto take_corrected = [&](const std::string& label, const std::string& at, json fixed) {
+    if (!corrected.is_array()) return;
+    const auto it = std::find_if(corrected.begin(), corrected.end(),
+                                 [&](const json& r) { return r.is_object() && r.value("run", std::string()) == label; });
+    if (it == corrected.end()) return;
+    const json& run = *it;
+    const json iterations = run.value("iterations", json::array());
+    const int chosen = run.value("chosen_iteration", 0);
+    if (!iterations.is_array() || chosen < 0 || static_cast<size_t>(chosen) >= iterations.size()) return;
+    json best = run.value("optimum", json::object());
+    best["metrics"] = iterations[static_cast<size_t>(chosen)].value("equivalent_linear", json::object());
+    take(best, "Corrected optimum" + at + " (equivalent-linear values here, the simulated ones under Verification)",
+         std::move(fixed), Text(run, "message"));
+  };
+  const bool is_corrected = corrected.is_array() && !corrected.empty();
   if (s.contains("result") && s["result"].contains("best")) {
-    take(s["result"]["best"], "Optimum", nullptr, Text(s["result"], "termination"));
+    take_corrected("optimum", "", nullptr);
+    take(s["result"]["best"], is_corrected ? "Linear optimum" : "Optimum", nullptr, Text(s["result"], "termination"));
   }
   if (s.contains("runs") && s["runs"].is_array()) {
     for (const auto& run : s["runs"]) {
       if (!run.contains("best") || !run.contains("for_each")) continue;
       const json value = run["for_each"].value("value", json());
-      take(run["best"], "Optimum at " + VariableLabel(Text(run["for_each"], "path")) + " = " + FormatNumber(value.is_number() ? value.get<double>() : NAN),
-           value, Text(run, "termination"));
+      const std::string at = " at " + VariableLabel(Text(run["for_each"], "path")) + " = " +
+                             FormatNumber(value.is_number() ? value.get<double>() : NAN);
+      take_corrected(Text(run["for_each"], "path") + " = " + FormatNumber(value.is_number() ? value.get<double>() : NAN),
+                     at, value);
+      take(run["best"], (is_corrected ? "Linear optimum" : "Optimum") + at, value, Text(run, "termination"));
     }
   }
   if (s.contains("pareto") && s["pareto"].contains("knee")) take(s["pareto"]["knee"], "Knee of the Pareto front", nullptr, "");

@@ -49,7 +49,7 @@ def assert_frame_is_csv(frame, path, index=None, skip_columns=()):
             assert frame[name].dtype == np.int64, name
         for got, want in zip(column, expected):
             if isinstance(want, str) and want == "":
-                assert got == "", name
+                assert got == "" or got is None, name  # None: an unjudged verification flag
             elif want in ("true", "false") and isinstance(got, (bool, np.bool_)):
                 assert got == (want == "true"), (name, got, want)  # `feasible`, read as bool
             elif isinstance(want, (int, float)):
@@ -75,7 +75,8 @@ def assert_result_is_folder(result, folder):
         assert result.best_design is None
 
 
-@pytest.mark.parametrize("name", ["seed_paper", "comfort_vs_road_holding", "preview_per_speed"])
+@pytest.mark.parametrize("name", ["seed_paper", "comfort_vs_road_holding", "preview_per_speed",
+                                  "strong_hysteresis_verified"])
 def test_read_results_of_the_shipped_results(name):
     result = halfcar.read_results(RESULTS / name)
     assert_result_is_folder(result, RESULTS / name)
@@ -111,6 +112,30 @@ def test_run_study_reproduces_the_shipped_results(tmp_path, name):
                                   shipped.evaluations.drop(columns="wall_time"))
     if shipped.pareto is not None:
         pd.testing.assert_frame_equal(result.pareto, shipped.pareto)
+
+
+def test_a_verified_and_corrected_study_gives_its_tables(tmp_path):
+    # study.verify with correct: verification.csv and correction.csv as DataFrames, the same
+    # numbers as the shipped folder (simulations are deterministic: the seeds are the spec's).
+    name = "strong_hysteresis_verified"
+    result = halfcar.run_study(STUDIES / (name + ".json"), out=tmp_path, progress=False, plots=False)
+    shipped = halfcar.read_results(RESULTS / name)
+    for table in ("verification", "correction"):
+        assert table in result.tables
+        drop = [c for c in ("wall_time", "source") if c in result.tables[table].columns]
+        pd.testing.assert_frame_equal(result.tables[table].drop(columns=drop),
+                                      shipped.tables[table].drop(columns=drop))
+    verification = result.tables["verification"]
+    assert list(verification["design"]) == ["optimum", "linear optimum"]
+    assert list(verification["agrees"]) == [True, False]
+    stroke = "/rms/front/suspension_stroke"
+    # The linear optimum sits on the 11 mm limit in the linearization and beyond it on the car.
+    linear = verification.set_index("design").loc["linear optimum"]
+    assert linear[stroke + " equivalent_linear"] == pytest.approx(0.011, rel=1e-8)
+    assert linear[stroke + " nonlinear_estimate"] > 0.011 + 3 * linear[stroke + " monte_carlo_stderr"]
+    assert result.best_design["corrected"]["settled"] is True
+    assert result.summary["correction"]["runs"][0]["settled"] is True
+    assert any(w.startswith("verification: linear optimum: ") for w in result.summary["warnings"])
 
 
 def test_sweep_of_the_paper_study_is_the_cli_run(cli, tmp_path):
