@@ -441,10 +441,10 @@ std::optional<StudyVerify> ReadVerify(ObjectReader& s, const StudySpec& spec) {
     t.Finish();
   }
   out.correct = v.BooleanOr("correct", false);
-  if (out.correct && spec.kind != StudyKind::kOptimize) {
+  if (out.correct && spec.kind == StudyKind::kSweep) {
     Fail(v.PathOf("correct"), true,
-         std::string("false for kind \"") + ToString(spec.kind) +
-             "\" (the correction re-optimizes on the Monte Carlo bias: kind \"optimize\" only)");
+         "false for kind \"sweep\" (the correction re-optimizes on the Monte Carlo bias: kinds "
+         "\"optimize\" and \"pareto\")");
   }
   out.max_iterations = v.IntegerOr("max_iterations", out.max_iterations, NumberRule::Count(1, 50));
   v.Finish();

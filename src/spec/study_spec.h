@@ -86,8 +86,9 @@ struct StudyVerify {
   // errors, or within `relative` (a fraction) of the equivalent-linear value.
   double standard_errors = 2;
   double relative = 0.02;
-  // optimize: re-optimize on the equivalent linearization plus the Monte Carlo bias until the
-  // simulated objective settles (output space mapping), at most max_iterations times.
+  // optimize and pareto: re-optimize on the equivalent linearization plus the Monte Carlo bias
+  // until the simulated objective settles (output space mapping), at most max_iterations
+  // times; a Pareto study point by point.
   bool correct = false;
   int max_iterations = 5;
   // The objective and constraint metrics simulate gives, in the study's order (objectives

@@ -10,13 +10,16 @@
 #include <vector>
 
 #include "optimization/output_space_mapping.h"
+#include "optimization/problem.h"
 #include "study/verification.h"
 
 namespace halfcar {
 
 struct CorrectedRun {
-  std::string label;           // "optimum", or "<for_each path> = <value>"
+  std::string label;           // "optimum", "<for_each path> = <value>", "front 3", "knee"
   std::vector<double> fixed;   // the for_each value, if any
+  bool best = false;           // its corrected design is best_design.json (the optimum, the knee)
+  Problem model;               // what was corrected: the study's problem, or a Pareto point's
   MappingResult mapping;       // iterate 0: the linear optimum
   // The simulation of each iterate, in order. The truth the mapping sees is their
   // nonlinear_estimate: the equivalent-linear value plus the Monte Carlo's difference from the
@@ -31,9 +34,18 @@ std::vector<CorrectedRun> CorrectOptimizeStudy(const StudySpec& spec, const Stud
                                                const OptimizeStudyResult& optimum, bool progress,
                                                TaskExecutor* executor, int threads);
 
+// A Pareto study's front, point by point in pareto.csv's order: the first objective minimized
+// with the others held at the point's own (linear) levels, from the point, on the
+// linearization plus the Monte Carlo bias. One CorrectedRun per point that was evaluated,
+// labelled as the verification labels it ("front 3", "knee").
+std::vector<CorrectedRun> CorrectParetoStudy(const StudySpec& spec, const StudyProblem& problem,
+                                             DesignEvaluator& evaluator, EvaluationStore& store,
+                                             const ParetoResult& front, bool progress,
+                                             TaskExecutor* executor, int threads);
+
 // The designs the corrected study reports: each run's corrected optimum (labelled as the run,
 // with the bias it was optimized with) and its linear optimum ("linear optimum", or
-// "<path> = <value> linear").
+// "<label> linear").
 std::vector<ReportedDesign> CorrectedDesigns(const StudySpec& spec, const StudyProblem& problem,
                                              const std::vector<CorrectedRun>& runs);
 

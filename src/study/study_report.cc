@@ -228,7 +228,10 @@ std::vector<Chosen> ChosenDesigns(const StudyFolder& f) {
       take(run["best"], (is_corrected ? "Linear optimum" : "Optimum") + at, value, Text(run, "termination"));
     }
   }
-  if (s.contains("pareto") && s["pareto"].contains("knee")) take(s["pareto"]["knee"], "Knee of the Pareto front", nullptr, "");
+  if (s.contains("pareto") && s["pareto"].contains("knee")) {
+    take_corrected("knee", " of the knee", nullptr);
+    take(s["pareto"]["knee"], is_corrected ? "Linear knee of the Pareto front" : "Knee of the Pareto front", nullptr, "");
+  }
   return out;
 }
 

@@ -93,7 +93,14 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
     case StudyKind::kPareto: {
       const ParetoResult front = RunParetoStudy(spec, problem, options.progress);
       summary.update(writer.WritePareto(front));
-      reported = ReportedDesigns(spec, problem, nullptr, nullptr, &front);
+      if (spec.verify && spec.verify->correct) {
+        const std::vector<CorrectedRun> corrected = CorrectParetoStudy(
+            spec, problem, evaluator, store, front, options.progress, options.executor, threads);
+        summary["correction"] = writer.WriteCorrection(corrected);
+        reported = CorrectedDesigns(spec, problem, corrected);
+      } else {
+        reported = ReportedDesigns(spec, problem, nullptr, nullptr, &front);
+      }
       break;
     }
   }

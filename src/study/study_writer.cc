@@ -957,7 +957,8 @@ nlohmann::json StudyWriter::WriteCorrection(const std::vector<CorrectedRun>& run
         estimate[metric] = NumberOrNull(ne);
         bias[metric] = b;
       }
-      const bool feasible = IsFeasible(problem_.problem, it.Combined(), tolerance);
+      // Judged on what was corrected: a Pareto point's levels of the other objectives too.
+      const bool feasible = IsFeasible(run.model, it.Combined(), tolerance);
       row.push_back(feasible ? "true" : "false");
       row.push_back(static_cast<int>(k) == m.chosen ? "true" : "false");
       t.AddRow(std::move(row));
@@ -980,8 +981,10 @@ nlohmann::json StudyWriter::WriteCorrection(const std::vector<CorrectedRun>& run
                             {"iterations", iterations}};
     entry["optimum"].update(FeasibilityJson(chosen.Combined()));
     entries.push_back(entry);
-    if (!m.settled) warnings_.push_back("correction: " + run.label + ": " + m.message);
-    if (run.fixed.empty()) {
+    if (!m.settled || !IsFeasible(run.model, chosen.Combined(), tolerance)) {
+      warnings_.push_back("correction: " + run.label + ": " + m.message);
+    }
+    if (run.best) {
       nlohmann::json best = DesignSpecAt(x);
       const nlohmann::json f = FeasibilityJson(chosen.Combined());
       if (!spec_.constraints.empty()) {

@@ -340,7 +340,7 @@ def bad_cases():
         Case("study: for_each in a pareto study", P,
              S("/study/for_each", {"path": "/road/speed", "values": [5]})),
         Case("study: figures in a pareto study", P, S("/study/figures", [])),
-        Case("study: verify correct in a pareto study", P, S("/study/verify", {"correct": True}),
+        Case("study: verify correct in a sweep", W, S("/study/verify", {"correct": True}),
              expect="/study/verify/correct"),
         Case("study: verify relative tolerance above 1", P,
              S("/study/verify", {"tolerance": {"relative": 2}}), expect="/study/verify/tolerance/relative"),

@@ -311,6 +311,61 @@ TEST(Verify, EachForEachRunIsCorrectedAndVerified) {
   EXPECT_EQ(table[0][1], "/road/speed");
 }
 
+// A Pareto study's points corrected one by one: each point's first objective minimized at its
+// own linear level of the second, on the linearization plus the bias. The springs of
+// studies/strong_hysteresis_verified.json: the linearization underestimates the strokes, so
+// every corrected point holds its level of front stroke on the nonlinear estimate, with a
+// smaller linear stroke than the point it started from.
+TEST(Verify, EachParetoPointIsCorrectedAtItsOwnLevel) {
+  nlohmann::json doc = testing::StudyWith(nlohmann::json::parse(R"({
+    "kind": "pareto",
+    "variables": [{"path": "/vehicle/front/damping", "lower": 300, "upper": 8000, "initial": 1290, "scale": "log"},
+                  {"path": "/vehicle/rear/damping", "lower": 300, "upper": 8000, "initial": 1620, "scale": "log"}],
+    "objectives": [{"metric": "/rms/body/heave_acceleration"}, {"metric": "/rms/front/suspension_stroke"}],
+    "optimizer": {"library": "ipopt", "relative_tolerance": 1e-8, "max_evaluations": 300},
+    "pareto": {"method": "epsilon_constraint", "points": 3}})"), "front");
+  for (const char* axle : {"front", "rear"}) {
+    doc["vehicle"][axle]["alpha"] = 0.1;
+    doc["vehicle"][axle]["bouc_wen"] = {{"A", 1.5}, {"beta", 1875}, {"gamma", 1875}, {"n", 2}};
+  }
+  doc["control"] = {{"law", "passive"}};
+  doc["study"]["verify"] = {{"monte_carlo", {{"realizations", 8}, {"duration", 40}, {"seed", 5}}},
+                            {"correct", true}, {"max_iterations", 8}};
+  const RunOptions options = Quiet("verify_pareto_correct", 2);
+  const RunResult r = RunStudy(ParseStudySpec(doc, ""), options);
+  const nlohmann::json& runs = r.summary["correction"]["runs"];
+  ASSERT_EQ(runs.size(), r.summary["pareto"]["front_size"].get<size_t>());
+  const std::string stroke = "/rms/front/suspension_stroke";
+  int knees = 0;
+  for (const nlohmann::json& run : runs) {
+    SCOPED_TRACE(run["run"].get<std::string>());
+    knees += run["run"] == "knee";
+    const nlohmann::json& first = run["iterations"][0];
+    const nlohmann::json& chosen = run["iterations"][run["chosen_iteration"].get<size_t>()];
+    const double level = first["equivalent_linear"][stroke];
+    if (!run["settled"].get<bool>()) continue;  // said in a warning; the rest holds for the settled
+    if (!chosen["feasible_simulated"].get<bool>()) {
+      // A point on the variables' bounds cannot move to hold its level: it says so.
+      EXPECT_NE(run["message"].get<std::string>().find("does not meet the constraints"), std::string::npos);
+      const nlohmann::json& v = chosen["values"];
+      const double front = v["/vehicle/front/damping"];
+      EXPECT_TRUE(std::abs(front - 8000) < 1e-6 * 8000 || std::abs(front - 300) < 1e-6 * 300) << v;
+      continue;
+    }
+    EXPECT_NEAR(chosen["nonlinear_estimate"][stroke].get<double>(), level,
+                3 * chosen["monte_carlo_stderr"][stroke].get<double>() + 1e-6 * level);
+    EXPECT_LT(chosen["equivalent_linear"][stroke].get<double>(), level);
+  }
+  EXPECT_EQ(knees, 1);
+  // The corrected knee is best_design.json, the linear knee linear_optimum.json.
+  const nlohmann::json best = ReadJsonFile((fs::path(options.out_dir) / "best_design.json").string());
+  EXPECT_TRUE(best.contains("corrected"));
+  EXPECT_EQ(ReadJsonFile((fs::path(options.out_dir) / "linear_optimum.json").string())["vehicle"]["front"]["damping"],
+            r.summary["pareto"]["knee"]["values"]["/vehicle/front/damping"]);
+  const auto rows = ReadCsv(fs::path(options.out_dir) / "verification.csv");
+  EXPECT_EQ(rows.size(), 2 * runs.size() + 1);
+}
+
 TEST(Verify, SettingsAreValidatedWithTheirPaths) {
   const auto error = [](nlohmann::json doc) {
     try {
@@ -339,13 +394,13 @@ TEST(Verify, SettingsAreValidatedWithTheirPaths) {
   iterations["study"].erase("constraints");
   iterations["study"]["verify"] = nlohmann::json::object();
   EXPECT_EQ(error(iterations).rfind("/study/verify: no objective or constraint metric", 0), 0u) << error(iterations);
-  // The correction re-optimizes: optimize studies only.
-  nlohmann::json pareto = testing::StudyWith(nlohmann::json::parse(R"({
-    "kind": "pareto",
-    "variables": [{"path": "/control/preview_distance", "lower": 0, "upper": 3}],
-    "objectives": [{"metric": "/rms/body/heave_acceleration"}, {"metric": "/rms/front/tyre_deflection"}],
+  // The correction re-optimizes: optimize and Pareto studies only.
+  nlohmann::json swept = testing::StudyWith(nlohmann::json::parse(R"({
+    "kind": "sweep",
+    "variables": [{"path": "/control/preview_distance", "values": [0, 1]}],
+    "objectives": [{"metric": "/rms/body/heave_acceleration"}],
     "verify": {"correct": true}})"));
-  EXPECT_EQ(error(pareto).rfind("/study/verify/correct: true is not allowed", 0), 0u) << error(pareto);
+  EXPECT_EQ(error(swept).rfind("/study/verify/correct: true is not allowed", 0), 0u) << error(swept);
   // A sweep reports a design only with an objective.
   nlohmann::json sweep = testing::StudyWith(nlohmann::json::parse(R"({
     "kind": "sweep",
