@@ -719,12 +719,24 @@ void StudyWriter::QueueParetoPlot() {
       c.x_error_column = ex;
       c.error_column = ey;
       c.error_scale = 2;
+      if (spec_.verify->correct) {
+        // The linear front's points as the nonlinear car has them, and the corrected front.
+        PlotCurve linear = c;
+        linear.title = "linear front on the nonlinear car (Monte Carlo), ±2 standard errors";
+        linear.condition = "strstrt(strcol(1), ' linear') > 0";
+        c.title = "corrected front on the nonlinear car (Monte Carlo), ±2 standard errors";
+        c.style = "xyerrorbars pt 5 ps 1.1 lw 1.5 lc rgb " + GnuplotQuote(PlotColour(3));
+        c.condition = "strstrt(strcol(1), ' linear') == 0";
+        plot.curves.push_back(linear);
+      }
       plot.curves.push_back(c);
     }
   }
   if (!spec_.pareto_plot_all && have_range_) {
     for (int k = 0; k < 2; ++k) {
-      const double lo = range_[k][0], hi = range_[k][1];
+      // The verified points with their bars inside it too.
+      const double lo = have_verified_range_ ? std::min(range_[k][0], verified_range_[k][0]) : range_[k][0];
+      const double hi = have_verified_range_ ? std::max(range_[k][1], verified_range_[k][1]) : range_[k][1];
       const double margin = hi > lo ? 0.05 * (hi - lo) : 0.05 * std::max(std::abs(lo), 1e-300);
       plot.settings += std::string(k == 0 ? "set xrange [" : "set yrange [") + FormatNumber(lo - margin) +
                        ":" + FormatNumber(hi + margin) + "]\n";
@@ -868,6 +880,26 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
   // The verified designs on the figures: simulated values with bars of two standard errors.
   if (spec_.kind == StudyKind::kPareto && spec_.objectives.size() >= 2) {
     verified_pareto_ = true;
+    // The figure's axes span the verified points with their bars too.
+    const auto at = [&](const std::string& metric) {
+      return static_cast<size_t>(std::find(verify.metrics.begin(), verify.metrics.end(), metric) - verify.metrics.begin());
+    };
+    const size_t k[2] = {at(spec_.objectives[0].metric), at(spec_.objectives[1].metric)};
+    for (const DesignVerification& v : result.designs) {
+      if (!v.ok || k[0] >= v.metrics.size() || k[1] >= v.metrics.size()) continue;
+      const MetricCheck* c[2] = {&v.metrics[k[0]], &v.metrics[k[1]]};
+      if (!std::isfinite(c[0]->nonlinear_estimate + c[0]->standard_error + c[1]->nonlinear_estimate +
+                         c[1]->standard_error)) {
+        continue;
+      }
+      for (int a = 0; a < 2; ++a) {
+        const double lo = c[a]->nonlinear_estimate - 2 * c[a]->standard_error;
+        const double hi = c[a]->nonlinear_estimate + 2 * c[a]->standard_error;
+        verified_range_[a][0] = have_verified_range_ ? std::min(verified_range_[a][0], lo) : lo;
+        verified_range_[a][1] = have_verified_range_ ? std::max(verified_range_[a][1], hi) : hi;
+      }
+      have_verified_range_ = true;
+    }
   }
   for (const SweepFigure& f : spec_.figures) {
     const int y = VerificationColumn(f.y + " nonlinear_estimate"), x = VerificationColumn(f.x);

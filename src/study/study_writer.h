@@ -154,6 +154,9 @@ class StudyWriter {
   bool wrote_best_ = false;  // best_design.json written
   std::optional<PlotSpec> pareto_plot_;
   bool verified_pareto_ = false;  // the Pareto figure draws verification.csv's points
+  // The span of the verified points with their bars (the Pareto figure's axes include it).
+  double verified_range_[2][2] = {{0, 0}, {0, 0}};
+  bool have_verified_range_ = false;
   std::vector<std::string> verification_header_;  // verification.csv's columns (none: not written)
   // Column (1-based) of a verification.csv column; 0 if none.
   int VerificationColumn(const std::string& name) const;
