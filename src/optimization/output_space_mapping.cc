@@ -57,10 +57,17 @@ MappingResult CorrectByOutputSpaceMapping(const Problem& problem, const Optimize
   first.model = start.best;
   first.bias = Eigen::VectorXd::Zero(metrics);
   first.optimization = start;
+  if (start.x.size() != static_cast<Eigen::Index>(problem.variables.size()) || !start.best.ok) {
+    // Nothing to correct from: no truth is asked for.
+    first.truth.reason = "the optimization found no design to start from";
+    out.iterates.push_back(std::move(first));
+    out.message = "not corrected: the optimization found no design to start from (" + start.message + ")";
+    return out;
+  }
   first.truth = truth(start.x);
   if (progress) progress(0);
   out.iterates.push_back(std::move(first));
-  if (!out.iterates.front().truth.ok || !out.iterates.front().model.ok) {
+  if (!out.iterates.front().truth.ok) {
     out.message = "not corrected: the Monte Carlo check of the linear optimum failed: " +
                   out.iterates.front().truth.reason;
     return out;
@@ -103,7 +110,9 @@ MappingResult CorrectByOutputSpaceMapping(const Problem& problem, const Optimize
     next.truth = truth(next.x);
     if (progress) progress(k);
     if (!next.truth.ok) {
+      // Kept as a row (its design and why), never chosen.
       ended = "the Monte Carlo check of corrected optimum " + std::to_string(k) + " failed: " + next.truth.reason;
+      out.iterates.push_back(std::move(next));
       break;
     }
     const bool done = settled(out.iterates.back(), next);
@@ -116,8 +125,10 @@ MappingResult CorrectByOutputSpaceMapping(const Problem& problem, const Optimize
   // The iterate the truth confirms best.
   const double tolerance = options.constraint_tolerance;
   const int last = static_cast<int>(out.iterates.size()) - 1;
+  // Only iterates the truth has seen can be chosen.
+  const auto seen = [&](int i) { return out.iterates[static_cast<size_t>(i)].truth.ok; };
   const auto feasible = [&](int i) {
-    return IsFeasible(problem, out.iterates[static_cast<size_t>(i)].Combined(), tolerance);
+    return seen(i) && IsFeasible(problem, out.iterates[static_cast<size_t>(i)].Combined(), tolerance);
   };
   const auto value = [&](int i) {
     return Sense(problem) * out.iterates[static_cast<size_t>(i)].Combined().metrics[objective];
@@ -132,7 +143,7 @@ MappingResult CorrectByOutputSpaceMapping(const Problem& problem, const Optimize
     if (best < 0) {
       best = 0;
       for (int i = 1; i <= last; ++i) {
-        if (ConstraintViolation(problem, out.iterates[static_cast<size_t>(i)].Combined()) <
+        if (seen(i) && ConstraintViolation(problem, out.iterates[static_cast<size_t>(i)].Combined()) <
             ConstraintViolation(problem, out.iterates[static_cast<size_t>(best)].Combined())) {
           best = i;
         }

@@ -67,7 +67,9 @@ std::vector<CorrectedRun> CorrectOptimizeStudy(const StudySpec& spec, const Stud
   std::vector<CorrectedRun> out;
   for (size_t i = 0; i < optimum.runs.size(); ++i) {
     const OptimizationResult& run = optimum.runs[i];
-    if (run.x.size() != static_cast<Eigen::Index>(spec.variables.size()) || !run.best.ok) continue;
+    // A run without a design has nothing to correct (nor to verify); one whose best evaluation
+    // failed is a run the mapping declines, in words.
+    if (run.x.size() != static_cast<Eigen::Index>(spec.variables.size())) continue;
     if (optimum.for_each_values.empty()) {
       out.push_back(CorrectRun(spec, problem, problem.problem, spec.optimizer, run, "optimum", {}, true,
                                evaluator, store, progress, executor, threads));

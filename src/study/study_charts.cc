@@ -139,6 +139,36 @@ std::vector<VerifiedPoint> Verified(const StudyFolder& f, const std::vector<std:
   return out;
 }
 
+// The verified designs with both objectives' values: one pass over the rows, so that a row
+// missing either is left out whole.
+struct VerifiedPair {
+  double x = 0, y = 0, x_se = 0, y_se = 0;
+  std::string design;
+};
+std::vector<VerifiedPair> VerifiedPairs(const StudyFolder& f, const std::string& x_metric,
+                                        const std::string& y_metric) {
+  std::vector<VerifiedPair> out;
+  const CsvTable* v = f.Table("verification");
+  if (!v) return out;
+  const auto value_column = [&](const std::string& metric) {
+    const size_t estimate = Index(v->header, metric + " nonlinear_estimate");
+    return estimate < v->header.size() ? estimate : Index(v->header, metric + " monte_carlo");
+  };
+  const size_t cx = value_column(x_metric), cy = value_column(y_metric);
+  const size_t sx = Index(v->header, x_metric + " monte_carlo_stderr");
+  const size_t sy = Index(v->header, y_metric + " monte_carlo_stderr");
+  const size_t design = Index(v->header, "design");
+  const size_t end = v->header.size();
+  if (cx == end || cy == end || sx == end || sy == end) return out;
+  for (const auto& row : v->rows) {
+    const json a = Number(row[cx]), b = Number(row[cy]), c = Number(row[sx]), d = Number(row[sy]);
+    if (!a.is_number() || !b.is_number() || !c.is_number() || !d.is_number()) continue;
+    out.push_back({a.get<double>(), b.get<double>(), c.get<double>(), d.get<double>(),
+                   design < end ? row[design] : ""});
+  }
+  return out;
+}
+
 json ParetoChart(const StudyFolder& f) {
   const CsvTable* front = f.Table("pareto");
   if (!front || f.objectives.size() < 2) return nullptr;
@@ -217,18 +247,18 @@ json ParetoChart(const StudyFolder& f) {
                                 {"color", "#d62728"}, {"cursor", "pointer"}}},
                       {"encoding", {{"x", Axis("x", x_title)}, {"y", Axis("y", y_title)}, {"tooltip", tooltip}}}});
   }
-  // The verified designs: their simulated objectives with 2 standard errors each way.
-  const auto vx = Verified(f, {}, f.objectives[0]);
-  const auto vy = Verified(f, {}, f.objectives[1]);
-  if (!vx.empty() && vx.size() == vy.size()) {
+  // The verified designs: their nonlinear estimates with 2 standard errors each way.
+  const auto verified = VerifiedPairs(f, f.objectives[0], f.objectives[1]);
+  if (!verified.empty()) {
     json values = json::array();
-    for (size_t i = 0; i < vx.size(); ++i) {
-      values.push_back({{"design", vx[i].design}, {"x", vx[i].mc}, {"y", vy[i].mc},
-                        {"x_lo", vx[i].mc - 2 * vx[i].se}, {"x_hi", vx[i].mc + 2 * vx[i].se},
-                        {"y_lo", vy[i].mc - 2 * vy[i].se}, {"y_hi", vy[i].mc + 2 * vy[i].se}});
+    for (const VerifiedPair& p : verified) {
+      values.push_back({{"design", p.design}, {"x", p.x}, {"y", p.y},
+                        {"x_lo", p.x - 2 * p.x_se}, {"x_hi", p.x + 2 * p.x_se},
+                        {"y_lo", p.y - 2 * p.y_se}, {"y_hi", p.y + 2 * p.y_se}});
     }
     const json tip = {{{"field", "design"}, {"title", "verified design"}},
-                      Quantity("x", "Monte Carlo " + x_title), Quantity("y", "Monte Carlo " + y_title)};
+                      Quantity("x", "nonlinear car (Monte Carlo) " + x_title),
+                      Quantity("y", "nonlinear car (Monte Carlo) " + y_title)};
     layers.push_back({{"name", "verification_x_error"}, {"data", {{"values", values}}},
                       {"mark", {{"type", "rule"}, {"color", "#ff7f0e"}}},
                       {"encoding", {{"x", Axis("x_lo", x_title)}, {"x2", {{"field", "x_hi"}}},
@@ -246,7 +276,7 @@ json ParetoChart(const StudyFolder& f) {
   std::string subtitle = "grey: every evaluation";
   if (f.cloud_sampled) subtitle += " (an even sample of " + std::to_string(f.cloud.size()) + ")";
   subtitle += "; blue: non-dominated; red diamond: knee";
-  if (!vx.empty()) subtitle += "; orange: Monte Carlo verification, ±2 standard errors";
+  if (!verified.empty()) subtitle += "; orange: the verified designs on the nonlinear car (Monte Carlo), ±2 standard errors";
   spec["title"] = {{"text", "Pareto front: " + f.summary.value("name", std::string())}, {"subtitle", subtitle}};
   return spec;
 }

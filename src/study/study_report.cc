@@ -420,7 +420,7 @@ std::string Verification(const StudyFolder& f) {
     h += "<div class=\"table-wrap\"><table class=\"data\" id=\"verification-table\"><thead><tr>";
     for (const auto& c : t->header) {
       std::string metric = c, what;
-      for (const char* suffix : {" equivalent_linear", " band_limited_linear", " monte_carlo_stderr", " monte_carlo", " nonlinear_estimate", " deviation", " agrees"}) {
+      for (const char* suffix : {" equivalent_linear", " band_limited_linear", " monte_carlo_stderr", " monte_carlo", " nonlinear_estimate", " deviation", " bias", " agrees"}) {
         const std::string s = suffix;
         if (c.size() > s.size() && c.compare(c.size() - s.size(), s.size(), s) == 0) {
           metric = c.substr(0, c.size() - s.size());

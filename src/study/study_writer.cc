@@ -808,12 +808,18 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
   t.header = {"design"};
   for (const auto& p : fixed_paths) t.header.push_back(p);
   for (const auto& p : variable_paths) t.header.push_back(p);
+  // With a correction, each metric's bias too: what a corrected design's Monte Carlo is judged
+  // against is the band-limited linear value plus it.
+  const bool corrected = verify.correct;
   for (const std::string& m : verify.metrics) {
-    for (const char* c : kVerificationColumns) t.header.push_back(m + " " + c);
+    for (const char* c : kVerificationColumns) {
+      if (corrected && std::string(c) == "agrees") t.header.push_back(m + " bias");
+      t.header.push_back(m + " " + c);
+    }
   }
   for (const char* h : {"agrees", "realizations", "status", "reason", "wall_time", "source"}) t.header.push_back(h);
   nlohmann::json rows = nlohmann::json::array();
-  long agreed = 0, failed = 0;
+  long agreed = 0, failed = 0, unjudged_designs = 0;
   nlohmann::json disagreeing = nlohmann::json::array();
   for (const DesignVerification& v : result.designs) {
     std::vector<std::string> row{v.design.label};
@@ -826,6 +832,8 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
                        c.nonlinear_estimate, c.deviation}) {
         row.push_back(FormatNumber(x));
       }
+      const double bias = k < v.design.bias.size() ? v.design.bias[k] : 0.0;
+      if (corrected) row.push_back(FormatNumber(bias));
       row.push_back(!c.agrees ? "" : *c.agrees ? "true" : "false");
       metrics[verify.metrics[k]] = {{"equivalent_linear", NumberOrNull(c.equivalent_linear)},
                                     {"band_limited_linear", NumberOrNull(c.band_limited_linear)},
@@ -833,21 +841,23 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
                                     {"monte_carlo_stderr", NumberOrNull(c.standard_error)},
                                     {"nonlinear_estimate", NumberOrNull(c.nonlinear_estimate)},
                                     {"deviation", NumberOrNull(c.deviation)},
+                                    {"bias", bias},
                                     {"agrees", c.agrees ? nlohmann::json(*c.agrees) : nlohmann::json()}};
     }
-    row.push_back(v.ok ? (v.agrees ? "true" : "false") : "");
+    row.push_back(v.ok && v.judged ? (v.agrees ? "true" : "false") : "");
     row.push_back(std::to_string(v.realizations));
     row.push_back(v.ok ? "ok" : "failed");
     row.push_back(v.reason);
     row.push_back(FormatNumber(v.wall_time));
     row.push_back(v.from_store ? "store" : "computed");
     t.AddRow(std::move(row));
-    if (v.ok && v.agrees) ++agreed;
+    if (v.ok && v.judged && v.agrees) ++agreed;
+    if (v.ok && !v.judged) ++unjudged_designs;
     if (!v.ok) ++failed;
-    if (v.ok && !v.agrees) disagreeing.push_back(v.design.label);
+    if (v.ok && v.judged && !v.agrees) disagreeing.push_back(v.design.label);
     nlohmann::json entry = {{"design", v.design.label}, {"values", ValuesJson(v.design.values)},
                             {"status", v.ok ? "ok" : "failed"},
-                            {"agrees", v.ok ? nlohmann::json(v.agrees) : nlohmann::json()},
+                            {"agrees", v.ok && v.judged ? nlohmann::json(v.agrees) : nlohmann::json()},
                             {"metrics", metrics}};
     if (!fixed_paths.empty()) {
       nlohmann::json fixed = nlohmann::json::object();
@@ -931,6 +941,7 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
           {"designs_verified", result.designs.size()},
           {"agreed", agreed},
           {"disagreed", disagreeing.size()},
+          {"not_judged_designs", unjudged_designs},
           {"failed", failed},
           {"disagreeing", disagreeing},
           {"computed", result.computed},

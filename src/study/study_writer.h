@@ -62,7 +62,8 @@ class StudyWriter {
   nlohmann::json WritePareto(const ParetoResult& result);
   // verification.csv (one row per verified design: its label, values and, for each compared
   // metric, "<metric> equivalent_linear", "band_limited_linear", "monte_carlo",
-  // "monte_carlo_stderr", "deviation", "agrees"; then agrees, realizations, status, reason,
+  // "monte_carlo_stderr", "nonlinear_estimate", "deviation", with a correction "bias", and
+  // "agrees"; then agrees, realizations, status, reason,
   // wall_time, source) with verification_units.csv; the verified points on the Pareto figure
   // and on the sweep figures; returns summary.json's "verification" entry. Before Finish (which
   // queues the Pareto figure).

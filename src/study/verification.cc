@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <memory>
 #include <stdexcept>
 
@@ -50,12 +51,21 @@ class VerifySink final : public TaskSink {
     const size_t d = task_design_[index];
     if (outcome.ok()) {
       auto* document = std::any_cast<nlohmann::json>(&outcome.local);
-      points_[d] = document ? std::move(*document) : nlohmann::json::parse(outcome.output);
-      store_.Buffer(keys_[d], {true, "", outcome.output, outcome.wall_time});
-      ++computed_;
+      try {
+        points_[d] = document ? std::move(*document) : nlohmann::json::parse(outcome.output);
+        store_.Buffer(keys_[d], {true, "", outcome.output, outcome.wall_time});
+      } catch (const std::exception& e) {
+        failures_[d].failure = TaskFailure::kOther;
+        failures_[d].reason = std::string("a simulation that does not read back: ") + e.what();
+      }
     } else {
+      // A failure of the design itself (invalid, diverged) is kept; one of the machinery not.
+      if (outcome.failure == TaskFailure::kInput || outcome.failure == TaskFailure::kSolver) {
+        store_.Buffer(keys_[d], {false, outcome.reason, "", outcome.wall_time});
+      }
       failures_[d] = std::move(outcome);
     }
+    ++computed_;  // simulated in this run, whatever came of it
     progress_.Update(++settled_, 0);
   }
   void Flush() override { store_.Commit(); }
@@ -154,27 +164,58 @@ VerificationResult VerifyDesigns(const StudySpec& spec, const StudyVerify& verif
   const nlohmann::json key_block = KeyBlock(verify);
   nlohmann::json task_block = verify.monte_carlo_block.is_object() ? verify.monte_carlo_block
                                                                    : nlohmann::json::object();
-  std::vector<nlohmann::json> documents;
-  std::vector<std::string> keys;
-  for (const ReportedDesign& d : designs) {
-    nlohmann::json document = evaluator.DesignAt(d.values, d.fixed);
-    keys.push_back("verify " + CanonicalDesignText({{"design", document}, {"monte_carlo", key_block}}));
-    document["monte_carlo"] = task_block;
-    documents.push_back(std::move(document));
+  const size_t n = designs.size();
+  std::vector<nlohmann::json> documents(n), points(n);
+  std::vector<std::string> keys(n);
+  std::vector<bool> stored(n, false);
+  std::vector<TaskOutcome> failures(n);
+  // A design that cannot be put together or read back is a failed row, not the study's end.
+  const auto fail = [&](size_t d, std::string reason) {
+    failures[d].failure = TaskFailure::kOther;
+    failures[d].reason = std::move(reason);
+  };
+  for (size_t d = 0; d < n; ++d) {
+    try {
+      nlohmann::json document = evaluator.DesignAt(designs[d].values, designs[d].fixed);
+      keys[d] = "verify " + CanonicalDesignText({{"design", document}, {"monte_carlo", key_block}});
+      document["monte_carlo"] = task_block;
+      documents[d] = std::move(document);
+    } catch (const std::exception& e) {
+      fail(d, std::string("the design cannot be made: ") + e.what());
+    }
   }
-  std::vector<nlohmann::json> points(designs.size());
-  std::vector<bool> stored(designs.size(), false);
-  std::vector<TaskOutcome> failures(designs.size());
   long settled = 0;
   std::vector<Task> tasks;
   std::vector<size_t> task_design;
+  // The first design of each key is simulated; the others take its outcome.
+  std::map<std::string, size_t> first_of;
+  std::vector<size_t> same_as(n);
   const int usable = MonteCarloThreadsUsable(verify.monte_carlo);
-  for (size_t d = 0; d < designs.size(); ++d) {
-    if (auto record = store.Find(keys[d]); record && record->ok) {
-      points[d] = nlohmann::json::parse(record->output);
+  for (size_t d = 0; d < n; ++d) {
+    same_as[d] = d;
+    if (keys[d].empty()) {
+      report.Update(++settled, 0);
+      continue;
+    }
+    if (const auto [it, fresh] = first_of.emplace(keys[d], d); !fresh) {
+      same_as[d] = it->second;
+      continue;
+    }
+    if (auto record = store.Find(keys[d])) {
+      // Failures that depend only on the design (an invalid design, a diverged realization) are
+      // kept too: a rerun does not simulate them again.
       stored[d] = true;
       ++out.from_store;
       report.Update(++settled, 0);
+      if (!record->ok) {
+        fail(d, record->reason);
+        continue;
+      }
+      try {
+        points[d] = nlohmann::json::parse(record->output);
+      } catch (const std::exception& e) {
+        fail(d, std::string("a stored simulation that does not read back: ") + e.what());
+      }
       continue;
     }
     tasks.push_back({study_task::kVerify, usable, documents[d].dump(), documents[d]});
@@ -191,9 +232,16 @@ VerificationResult VerifyDesigns(const StudySpec& spec, const StudyVerify& verif
       here.Run(tasks, sink);
     }
   }
-  report.Finish(static_cast<long>(designs.size()), 0);
+  for (size_t d = 0; d < n; ++d) {
+    if (same_as[d] == d) continue;
+    points[d] = points[same_as[d]];
+    failures[d] = failures[same_as[d]];
+    stored[d] = stored[same_as[d]];
+    report.Update(++settled, 0);
+  }
+  report.Finish(static_cast<long>(n), 0);
 
-  for (size_t d = 0; d < designs.size(); ++d) {
+  for (size_t d = 0; d < n; ++d) {
     DesignVerification v;
     v.design = designs[d];
     v.from_store = stored[d];
@@ -220,15 +268,23 @@ VerificationResult VerifyDesigns(const StudySpec& spec, const StudyVerify& verif
         if (c.band_limited_linear != 0 && std::isfinite(c.band_limited_linear) && std::isfinite(c.monte_carlo)) {
           c.deviation = c.monte_carlo / c.band_limited_linear - 1;
         }
-        if (std::isfinite(c.monte_carlo) && std::isfinite(c.band_limited_linear) &&
-            UnjudgedReason(verify, metric).empty()) {
-          c.agrees = MetricAgrees(verify, c.band_limited_linear + bias, c.monte_carlo,
-                                  std::isfinite(c.standard_error) ? c.standard_error : 0.0);
-          v.agrees = v.agrees && *c.agrees;
+        if (UnjudgedReason(verify, metric).empty()) {
+          const bool mc = std::isfinite(c.monte_carlo), band = std::isfinite(c.band_limited_linear);
+          if (mc && band) {
+            c.agrees = MetricAgrees(verify, c.band_limited_linear + bias, c.monte_carlo,
+                                    std::isfinite(c.standard_error) ? c.standard_error : 0.0);
+          } else if (mc != band) {
+            c.agrees = false;  // one of the two has a value the other lacks
+          }
+          if (c.agrees) {
+            v.judged = true;
+            v.agrees = v.agrees && *c.agrees;
+          }
         }
       }
       v.metrics.push_back(c);
     }
+    v.agrees = v.agrees && v.judged;
     out.designs.push_back(std::move(v));
   }
   out.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -253,7 +309,7 @@ std::vector<std::string> VerificationWarnings(const StudyVerify& verify,
       out.push_back("verification: " + v.design.label + ": the Monte Carlo simulation failed: " + v.reason);
       continue;
     }
-    if (v.agrees) continue;
+    if (v.agrees || !v.judged) continue;  // the unjudged: the line above
     std::string text;
     int off = 0;
     for (size_t k = 0; k < verify.metrics.size(); ++k) {
@@ -262,13 +318,19 @@ std::vector<std::string> VerificationWarnings(const StudyVerify& verify,
       ++off;
       const std::string unit = MetricUnit(verify.metrics[k]);
       const std::string u = unit.empty() || unit == "-" ? "" : " " + unit;
+      // What it was judged against: the band-limited linear value, plus a corrected design's bias.
+      const double bias = k < v.design.bias.size() ? v.design.bias[k] : 0.0;
+      const double reference = c.band_limited_linear + bias;
       char deviation[64];
-      std::snprintf(deviation, sizeof deviation, "%+.3g %%, %.3g s.e.", 100 * c.deviation,
-                    c.standard_error > 0 ? (c.monte_carlo - c.band_limited_linear) / c.standard_error : kNaN);
+      std::snprintf(deviation, sizeof deviation, "%+.3g %%, %.3g s.e.",
+                    reference != 0 ? 100 * (c.monte_carlo / reference - 1) : kNaN,
+                    c.standard_error > 0 ? (c.monte_carlo - reference) / c.standard_error : kNaN);
       text += (text.empty() ? "" : "; ") + verify.metrics[k] + " simulated " + Digits(c.monte_carlo) +
-              " ± " + Digits(c.standard_error) + u + " against " + Digits(c.band_limited_linear) + u +
-              " linear on the same road (" + deviation + "; equivalent-linear " +
-              Digits(c.equivalent_linear) + u + ", nonlinear estimate " + Digits(c.nonlinear_estimate) + u + ")";
+              " ± " + Digits(c.standard_error) + u + " against " + Digits(reference) + u +
+              (bias != 0 ? " predicted (linear on the same road plus the correction's bias " + Digits(bias) + u + ")"
+                         : " linear on the same road") +
+              " (" + deviation + "; equivalent-linear " + Digits(c.equivalent_linear) + u +
+              ", nonlinear estimate " + Digits(c.nonlinear_estimate) + u + ")";
     }
     char rule[96];
     std::snprintf(rule, sizeof rule, "beyond both %g standard errors and %g %%", verify.standard_errors,

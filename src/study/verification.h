@@ -75,7 +75,8 @@ struct DesignVerification {
   bool ok = false;      // the simulation ran
   std::string reason;   // why not (a diverged realization, an invalid design)
   std::vector<MetricCheck> metrics;  // StudyVerify::metrics' order
-  bool agrees = false;  // ok and every metric agrees
+  bool judged = false;  // some metric was judged (not every one a rare event the road cannot judge)
+  bool agrees = false;  // ok, judged and every judged metric agrees
   long realizations = 0;
   double wall_time = 0;  // [s] of the simulation (the original one if from the store)
   bool from_store = false;

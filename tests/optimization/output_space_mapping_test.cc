@@ -117,10 +117,27 @@ TEST(OutputSpaceMapping, AFailedTruthEndsTheLoopAndSaysWhy) {
       },
       5);
   EXPECT_FALSE(r.settled);
-  EXPECT_EQ(r.iterates.size(), 1u);
+  // The failed iterate is kept, with its design and why, and never chosen.
+  ASSERT_EQ(r.iterates.size(), 2u);
+  EXPECT_FALSE(r.iterates[1].truth.ok);
+  EXPECT_EQ(r.iterates[1].truth.reason, "a realization diverged");
   EXPECT_EQ(r.chosen, 0);
+  EXPECT_EQ(calls, 2);
   EXPECT_NE(r.message.find("a realization diverged"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("does not meet the constraints"), std::string::npos) << r.message;
+}
+
+TEST(OutputSpaceMapping, WithoutADesignToStartFromNoTruthIsAskedFor) {
+  const Problem problem = ConstrainedQuadratic();
+  OptimizationResult none;
+  none.message = "no feasible start";
+  int calls = 0;
+  const MappingResult r = CorrectByOutputSpaceMapping(
+      problem, Slsqp(), none, [&](const Eigen::VectorXd& x) { ++calls; return BiasedTruth(x, 0.0); }, 5);
+  EXPECT_EQ(calls, 0);
+  EXPECT_FALSE(r.settled);
+  ASSERT_EQ(r.iterates.size(), 1u);
+  EXPECT_NE(r.message.find("no design to start from"), std::string::npos) << r.message;
 }
 
 }  // namespace

@@ -366,6 +366,35 @@ TEST(Verify, EachParetoPointIsCorrectedAtItsOwnLevel) {
   EXPECT_EQ(rows.size(), 2 * runs.size() + 1);
 }
 
+// A simulation that diverges (springs whose yield displacement is 10 µm: the Bouc–Wen law is
+// then stiffer than RK4 at 1 ms) is a failed row with its reason and a warning, not the
+// study's end; it is stored, so a rerun does not simulate it again.
+TEST(Verify, ADivergedSimulationIsAFailedRowKeptInTheStore) {
+  nlohmann::json doc = OptimizeStudy();
+  for (const char* axle : {"front", "rear"}) {
+    doc["vehicle"][axle]["bouc_wen"] = {{"A", 1.5}, {"beta", 150000}, {"gamma", 150000}, {"n", 1}};
+  }
+  doc["study"]["verify"] = {{"monte_carlo", {{"realizations", 2}, {"duration", 5}, {"transient", 1}}}};
+  const RunOptions options = Quiet("verify_diverged");
+  for (int run = 0; run < 2; ++run) {
+    SCOPED_TRACE(run);
+    const RunResult r = RunStudy(ParseStudySpec(doc, ""), options);
+    const nlohmann::json& v = r.summary["verification"];
+    EXPECT_EQ(v["failed"], 1);
+    EXPECT_EQ(v["agreed"], 0);
+    EXPECT_EQ(v["computed"], run == 0 ? 1 : 0);
+    EXPECT_EQ(v["from_store"], run == 0 ? 0 : 1);
+    const auto rows = ReadCsv(fs::path(options.out_dir) / "verification.csv");
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[1][Column(rows, "status")], "failed");
+    EXPECT_NE(rows[1][Column(rows, "reason")].find("diverged"), std::string::npos) << rows[1][Column(rows, "reason")];
+    EXPECT_EQ(rows[1][Column(rows, "agrees")], "");
+    int lines = 0;
+    for (const auto& w : r.warnings) lines += w.rfind("verification: optimum: the Monte Carlo simulation failed: ", 0) == 0;
+    EXPECT_EQ(lines, 1);
+  }
+}
+
 TEST(Verify, SettingsAreValidatedWithTheirPaths) {
   const auto error = [](nlohmann::json doc) {
     try {
