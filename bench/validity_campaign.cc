@@ -164,16 +164,7 @@ Draw DrawDesign(std::uint64_t seed, int index) {
   }
   d.road.roughness = r.LogUniform(1e-7, 1e-4);
   d.road.speed = r.Uniform(5, 40);
-  if (r.Coin()) {
-    d.control.law = ControlLaw::kPreviewLqr;
-    d.control.preview_distance = r.Uniform(0, 20);
-    d.control.wheelbase_preview = r.Coin();
-    for (AxleWeights* w : {&d.control.front, &d.control.rear}) {
-      w->tyre_deflection = r.LogUniform(1e-1, 1e4);
-      w->suspension_stroke = r.LogUniform(1e-1, 1e4);
-      w->control_force = r.LogUniform(1e-11, 1e-6);
-    }
-  }
+  DrawCampaignControl(r, d);
   return out;
 }
 

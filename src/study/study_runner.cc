@@ -63,8 +63,14 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
 
   StudyWriter writer(spec, problem, evaluator, dir, options.plots, options.plot_format);
   nlohmann::json summary = {{"name", spec.name}, {"kind", ToString(spec.kind)}};
-  // The designs the study reports, for the verification.
+  // The designs the study reports, for the verification; with verify.correct, the corrected
+  // runs' designs.
   std::vector<ReportedDesign> reported;
+  const bool correct = spec.verify && spec.verify->correct;
+  const auto report_corrected = [&](const std::vector<CorrectedRun>& corrected) {
+    summary["correction"] = writer.WriteCorrection(corrected);
+    reported = CorrectedDesigns(spec, problem, corrected);
+  };
   switch (spec.kind) {
     case StudyKind::kSweep: {
       const SweepStudyResult sweep = RunSweepStudy(
@@ -80,11 +86,9 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
     case StudyKind::kOptimize: {
       const OptimizeStudyResult optimum = RunOptimizeStudy(spec, problem, evaluator, options.progress);
       summary.update(writer.WriteOptimize(optimum));
-      if (spec.verify && spec.verify->correct) {
-        const std::vector<CorrectedRun> corrected = CorrectOptimizeStudy(
-            spec, problem, evaluator, store, optimum, options.progress, options.executor, threads);
-        summary["correction"] = writer.WriteCorrection(corrected);
-        reported = CorrectedDesigns(spec, problem, corrected);
+      if (correct) {
+        report_corrected(CorrectOptimizeStudy(spec, problem, evaluator, store, optimum, options.progress,
+                                              options.executor, threads));
       } else {
         reported = ReportedDesigns(spec, problem, nullptr, &optimum, nullptr);
       }
@@ -93,11 +97,9 @@ RunResult RunStudy(const StudySpec& spec, const RunOptions& options) {
     case StudyKind::kPareto: {
       const ParetoResult front = RunParetoStudy(spec, problem, options.progress);
       summary.update(writer.WritePareto(front));
-      if (spec.verify && spec.verify->correct) {
-        const std::vector<CorrectedRun> corrected = CorrectParetoStudy(
-            spec, problem, evaluator, store, front, options.progress, options.executor, threads);
-        summary["correction"] = writer.WriteCorrection(corrected);
-        reported = CorrectedDesigns(spec, problem, corrected);
+      if (correct) {
+        report_corrected(CorrectParetoStudy(spec, problem, evaluator, store, front, options.progress,
+                                            options.executor, threads));
       } else {
         reported = ReportedDesigns(spec, problem, nullptr, nullptr, &front);
       }

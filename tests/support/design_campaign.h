@@ -47,6 +47,20 @@ class CampaignRandom {
 
 inline constexpr std::uint64_t kCampaignSeed = 20261216;
 
+// Half the designs preview LQR (the other half keep their law): preview distance, whether the
+// rear uses the wheelbase preview, and the axles' weights.
+inline void DrawCampaignControl(CampaignRandom& r, Design& d) {
+  if (!r.Coin()) return;
+  d.control.law = ControlLaw::kPreviewLqr;
+  d.control.preview_distance = r.Uniform(0, 20);
+  d.control.wheelbase_preview = r.Coin();
+  for (AxleWeights* w : {&d.control.front, &d.control.rear}) {
+    w->tyre_deflection = r.LogUniform(1e-1, 1e4);
+    w->suspension_stroke = r.LogUniform(1e-1, 1e4);
+    w->control_force = r.LogUniform(1e-11, 1e-6);
+  }
+}
+
 inline Design CampaignDesign(std::uint64_t seed, int index) {
   CampaignRandom r(seed * 0x100000001b3ULL + static_cast<std::uint64_t>(index));
   Design d;
@@ -74,16 +88,7 @@ inline Design CampaignDesign(std::uint64_t seed, int index) {
     d.road.roughness = *Iso8608Roughness(d.road.iso8608_class);
   }
   d.road.speed = r.Uniform(1, 60);
-  if (r.Coin()) {
-    d.control.law = ControlLaw::kPreviewLqr;
-    d.control.preview_distance = r.Uniform(0, 20);
-    d.control.wheelbase_preview = r.Coin();
-    for (AxleWeights* w : {&d.control.front, &d.control.rear}) {
-      w->tyre_deflection = r.LogUniform(1e-1, 1e4);
-      w->suspension_stroke = r.LogUniform(1e-1, 1e4);
-      w->control_force = r.LogUniform(1e-11, 1e-6);
-    }
-  }
+  DrawCampaignControl(r, d);
   return d;
 }
 
