@@ -150,11 +150,7 @@ Draw DrawDesign(std::uint64_t seed, int index) {
   v.pitch_inertia = v.sprung_mass * radius * radius;
   int axle = 0;
   for (AxleParameters* a : {&v.front, &v.rear}) {
-    a->cg_distance = r.Uniform(0.8, 2.0);
-    a->unsprung_mass = r.Uniform(20, 150);
-    a->tyre_stiffness = r.LogUniform(100e3, 500e3);
-    a->stiffness = r.Uniform(10e3, 80e3);
-    a->damping = r.Uniform(300, 5000);
+    DrawCampaignAxle(r, *a);
     a->alpha = r.LogUniform(0.05, 1.0);
     a->bouc_wen.A = r.Uniform(0.5, 2.0);
     a->bouc_wen.n = r.Uniform(1, 3);

@@ -23,11 +23,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::RunHalfcar;
 
-fs::path Write(const fs::path& dir, const std::string& name, const json& doc) {
-  const fs::path file = dir / name;
-  std::ofstream(file) << doc.dump(2);
-  return file;
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> out;
@@ -43,7 +38,7 @@ TEST(CompareCommand, PassiveAgainstActiveSideBySide) {
   active["vehicle"]["front"]["rattle_space"] = 0.03;
   json passive = active;
   passive["control"]["law"] = "passive";
-  const fs::path a = Write(dir, "active.json", active), p = Write(dir, "passive.json", passive);
+  const fs::path a = testing::WriteJsonFile(dir, "active.json", active), p = testing::WriteJsonFile(dir, "passive.json", passive);
   // The second as an evaluate result, taken as it is.
   const auto e = RunHalfcar("evaluate " + p.string() + " -o " + (dir / "passive_result.json").string());
   ASSERT_EQ(e.exit_code, 0) << e.err;
@@ -102,12 +97,12 @@ TEST(CompareCommand, AStudyFolderAndASimulateResultAreDesignsToo) {
   const json study = testing::StudyWith(json::parse(R"({"kind": "sweep",
       "variables": [{"path": "/control/preview_distance", "values": [0, 1]}],
       "objectives": [{"metric": "/rms/body/heave_acceleration"}]})"), "best");
-  ASSERT_EQ(RunHalfcar("run " + Write(dir, "study.json", study).string() + " -o " + (dir / "study").string() +
+  ASSERT_EQ(RunHalfcar("run " + testing::WriteJsonFile(dir, "study.json", study).string() + " -o " + (dir / "study").string() +
                        " -q --no-plots").exit_code, 0);
   json spec = testing::SeedSpec();
   spec["monte_carlo"] = {{"realizations", 2}, {"duration", 2}, {"transient", 0.5}};
   const fs::path mc = dir / "mc.json";
-  ASSERT_EQ(RunHalfcar("simulate " + Write(dir, "spec.json", spec).string() + " --quiet -o " + mc.string()).exit_code, 0);
+  ASSERT_EQ(RunHalfcar("simulate " + testing::WriteJsonFile(dir, "spec.json", spec).string() + " --quiet -o " + mc.string()).exit_code, 0);
   const fs::path csv = dir / "t.csv";
   const auto r = RunHalfcar("compare " + (dir / "study").string() + " " + mc.string() + " --csv " + csv.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -145,7 +140,7 @@ TEST(CompareCommand, BadInputsAreOneLineNamingThem) {
   }
   json bad = testing::SeedSpec();
   bad["vehicle"]["front"]["damping"] = -5;
-  const auto r = RunHalfcar("compare " + seed + " " + Write(dir, "bad.json", bad).string());
+  const auto r = RunHalfcar("compare " + seed + " " + testing::WriteJsonFile(dir, "bad.json", bad).string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err.rfind("halfcar compare: error: /vehicle/front/damping: -5 is not allowed", 0), 0u) << r.err;
 }

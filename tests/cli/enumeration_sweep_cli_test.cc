@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::RunHalfcar;
 
-fs::path Write(const fs::path& dir, const std::string& name, const json& doc) {
-  const fs::path file = dir / name;
-  std::ofstream(file) << doc.dump(2);
-  return file;
-}
 
 size_t Column(const testing::CsvRows& rows, const std::string& name) {
   const auto at = std::find(rows[0].begin(), rows[0].end(), name);
@@ -35,7 +30,7 @@ size_t Column(const testing::CsvRows& rows, const std::string& name) {
 }
 
 json EvaluateSpec(const fs::path& dir, const std::string& name, const json& spec) {
-  const auto r = RunHalfcar("evaluate " + Write(dir, name, spec).string());
+  const auto r = RunHalfcar("evaluate " + testing::WriteJsonFile(dir, name, spec).string());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return json::parse(r.out);
 }
@@ -46,7 +41,7 @@ TEST(EnumerationSweep, TheRoadClassIsASweepVariableAndAColumn) {
     "kind": "sweep",
     "variables": [{"path": "/road/iso8608_class", "values": ["B", "C", "D"]},
                   {"path": "/road/speed", "values": [10, 20]}]})");
-  const fs::path file = Write(dir, "study.json", testing::StudyWith(study, "classes"));
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", testing::StudyWith(study, "classes"));
   const auto r = RunHalfcar("run " + file.string() + " -o " + (dir / "out").string() + " -q --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const testing::CsvRows rows = testing::ReadCsv(dir / "out" / "evaluations.csv");
@@ -82,7 +77,7 @@ TEST(EnumerationSweep, TheResolvedClassOfARoughnessIsAColumn) {
   const fs::path dir = testing::FreshDir("enum_resolved");
   const json study = json::parse(R"({
     "kind": "sweep", "variables": [{"path": "/road/roughness", "values": [2e-6, 1e-5, 1e-4]}]})");
-  const fs::path file = Write(dir, "study.json", testing::StudyWith(study, "roughness"));
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", testing::StudyWith(study, "roughness"));
   ASSERT_EQ(RunHalfcar("run " + file.string() + " -o " + (dir / "out").string() + " -q --no-plots").exit_code, 0);
   const testing::CsvRows rows = testing::ReadCsv(dir / "out" / "evaluations.csv");
   const size_t cls = Column(rows, "/road/iso8608_class");
@@ -106,7 +101,7 @@ TEST(EnumerationSweep, TheControlLawIsASweepVariableWithTheOutputsOfEachLaw) {
                   {"path": "/control/law", "values": ["passive", "preview_lqr"]}],
     "figures": [{"name": "stroke", "x": "/road/speed", "series": "/control/law",
                  "y": "/performance_index"}]})");
-  const fs::path file = Write(dir, "study.json", testing::StudyWith(study, "laws"));
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", testing::StudyWith(study, "laws"));
   const auto r = RunHalfcar("run " + file.string() + " -o " + (dir / "out").string() + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const testing::CsvRows rows = testing::ReadCsv(dir / "out" / "evaluations.csv");
@@ -154,7 +149,7 @@ TEST(EnumerationSweep, TheActuatorLawIsTheSeriesOfMonteCarloFigures) {
                     "figures": [{"name": "mc_force", "y": "/rms/front/control_force"}]}})"),
                                    "actuators");
   study["monte_carlo"] = mc;
-  const fs::path file = Write(dir, "study.json", study);
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", study);
   const auto r = RunHalfcar("run " + file.string() + " -o " + (dir / "out").string() + " -q --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json summary = ReadJsonFile((dir / "out" / "summary.json").string());
@@ -167,7 +162,7 @@ TEST(EnumerationSweep, TheActuatorLawIsTheSeriesOfMonteCarloFigures) {
     spec["road"]["speed"] = 20;
     spec["monte_carlo"] = mc;
     spec["monte_carlo"]["actuator"] = laws[p];
-    const auto s = RunHalfcar("simulate " + Write(dir, std::string(laws[p]) + ".json", spec).string() + " --quiet");
+    const auto s = RunHalfcar("simulate " + testing::WriteJsonFile(dir, std::string(laws[p]) + ".json", spec).string() + " --quiet");
     ASSERT_EQ(s.exit_code, 0) << s.err;
     EXPECT_EQ(points[p]["result"]["rms"], json::parse(s.out)["rms"]) << laws[p];
   }
@@ -207,7 +202,7 @@ TEST(EnumerationSweep, BadValuesOfAFieldOfStringsAreOneLineNamingThePath) {
        "numeric variable (a variable of strings can be the series))\n"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
-    const fs::path file = Write(dir, "bad" + std::to_string(i) + ".json", testing::StudyWith(cases[i].study));
+    const fs::path file = testing::WriteJsonFile(dir, "bad" + std::to_string(i) + ".json", testing::StudyWith(cases[i].study));
     const auto r = RunHalfcar("run " + file.string() + " -o " + (dir / ("out" + std::to_string(i))).string());
     EXPECT_EQ(r.exit_code, 2) << i;
     EXPECT_EQ(r.err, cases[i].expected) << i;
@@ -216,7 +211,7 @@ TEST(EnumerationSweep, BadValuesOfAFieldOfStringsAreOneLineNamingThePath) {
   json passive = testing::StudyWith(json::parse(R"({"kind": "sweep",
       "variables": [{"path": "/control/law", "values": ["passive", "preview_lqr"]}]})"));
   passive["control"] = {{"law", "passive"}};
-  const auto r = RunHalfcar("run " + Write(dir, "weights.json", passive).string() + " -o " + (dir / "w").string());
+  const auto r = RunHalfcar("run " + testing::WriteJsonFile(dir, "weights.json", passive).string() + " -o " + (dir / "w").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err.rfind("halfcar run: error: /study/variables/0/values/1: \"preview_lqr\" is not "
                         "allowed (expected a value the design accepts at /control/law (/control/weights: ",

@@ -74,11 +74,6 @@ void ExpectSameResults(const fs::path& expected, const fs::path& actual) {
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 
-fs::path Write(const fs::path& dir, const std::string& name, const nlohmann::json& doc) {
-  const fs::path file = dir / name;
-  std::ofstream(file) << doc.dump(2);
-  return file;
-}
 
 nlohmann::json Summary(const fs::path& out) { return ReadJsonFile((out / "summary.json").string()); }
 
@@ -96,7 +91,7 @@ TEST(MpiRun, SweepWithFailuresAndRepeatsIsTheSameOnEveryRankCount) {
                     {"y", "/rms/body/heave_acceleration"}}}}};
   nlohmann::json doc = testing::StudyWith(study, "sweep");
   doc["linearization"] = {{"max_iterations", 50}};
-  const fs::path file = Write(dir, "sweep.json", doc);
+  const fs::path file = testing::WriteJsonFile(dir, "sweep.json", doc);
   ASSERT_EQ(RunStudy(file, dir / "one", 0).exit_code, 0);
   for (int ranks : {2, 3}) {
     SCOPED_TRACE(ranks);
@@ -131,9 +126,9 @@ TEST(MpiRun, ParetoFrontsAreTheSameOnEveryRankCount) {
     "objectives": [{"metric": "/rms/body/heave_acceleration"}, {"metric": "/rms/front/tyre_deflection"}],
     "optimizer": {"library": "ipopt", "relative_tolerance": 1e-5, "max_evaluations": 300},
     "pareto": {"method": "epsilon_constraint", "points": 7}})");
-  const fs::path epsilon = Write(dir, "epsilon.json", testing::StudyWith(study, "epsilon"));
+  const fs::path epsilon = testing::WriteJsonFile(dir, "epsilon.json", testing::StudyWith(study, "epsilon"));
   study["pareto"] = {{"method", "nsga2"}, {"points", 8}, {"generations", 4}, {"seed", 3}};
-  const fs::path nsga2 = Write(dir, "nsga2.json", testing::StudyWith(study, "nsga2"));
+  const fs::path nsga2 = testing::WriteJsonFile(dir, "nsga2.json", testing::StudyWith(study, "nsga2"));
   for (const fs::path& file : {epsilon, nsga2}) {
     SCOPED_TRACE(file.string());
     const fs::path one = dir / (file.stem().string() + "_one");
@@ -165,7 +160,7 @@ TEST(MpiRun, OptimizationPerValueIsTheSameOnTwoRanks) {
   for (const std::string gradient : {"exact", "finite_difference"}) {
     SCOPED_TRACE(gradient);
     study["optimizer"]["gradient"] = gradient;
-    const fs::path file = Write(dir, gradient + ".json", testing::StudyWith(study, "optimize"));
+    const fs::path file = testing::WriteJsonFile(dir, gradient + ".json", testing::StudyWith(study, "optimize"));
     const fs::path one = dir / (gradient + "_one"), two = dir / (gradient + "_two");
     ASSERT_EQ(RunStudy(file, one, 0).exit_code, 0);
     const CliResult r = RunStudy(file, two, 2);
@@ -186,7 +181,7 @@ TEST(MpiRun, MonteCarloFiguresAreTheSameOnEveryRankCount) {
                     "figures": [{"name": "stroke_mc", "y": "/rms/front/suspension_stroke"}]}})"),
                                           "mc");
   doc["monte_carlo"] = {{"realizations", 3}, {"duration", 4}, {"transient", 1}, {"seed", 5}};
-  const fs::path file = Write(dir, "mc.json", doc);
+  const fs::path file = testing::WriteJsonFile(dir, "mc.json", doc);
   ASSERT_EQ(RunStudy(file, dir / "one", 0).exit_code, 0);
   for (int ranks : {2, 3}) {
     const fs::path out = dir / ("ranks" + std::to_string(ranks));
@@ -218,7 +213,7 @@ TEST(MpiRun, VerificationAndCorrectionAreTheSameOnEveryRankCount) {
   corrected["study"]["verify"] = {{"monte_carlo", mc}, {"correct", true}};
   for (const auto& [name, doc] : {std::pair{"front", front}, std::pair{"corrected", corrected}}) {
     SCOPED_TRACE(name);
-    const fs::path file = Write(dir, std::string(name) + ".json", doc);
+    const fs::path file = testing::WriteJsonFile(dir, std::string(name) + ".json", doc);
     const fs::path one = dir / (std::string(name) + "_one");
     ASSERT_EQ(RunStudy(file, one, 0).exit_code, 0);
     EXPECT_TRUE(fs::exists(one / "verification.csv"));
@@ -235,7 +230,7 @@ TEST(MpiSimulate, RealizationsOverRanksGiveTheSameNumbers) {
   const fs::path dir = testing::FreshDir("mpi_simulate");
   nlohmann::json spec = testing::SeedSpec();
   spec["monte_carlo"] = {{"realizations", 7}, {"duration", 4}, {"transient", 1}, {"seed", 11}};
-  const fs::path file = Write(dir, "spec.json", spec);
+  const fs::path file = testing::WriteJsonFile(dir, "spec.json", spec);
   auto simulate = [&](const std::string& launcher, const std::string& name) {
     fs::create_directories(dir / name);
     return Shell(launcher + " simulate " + file.string() + " --quiet --threads-per-rank 1 -o " +
@@ -267,7 +262,7 @@ TEST(MpiRun, BadInputIsReportedOnceWithExitTwo) {
   const nlohmann::json study = {
       {"kind", "sweep"},
       {"variables", {{{"path", "/control/nothing/here"}, {"values", {1, 2}}}}}};
-  const fs::path file = Write(dir, "bad.json", testing::StudyWith(study, "bad"));
+  const fs::path file = testing::WriteJsonFile(dir, "bad.json", testing::StudyWith(study, "bad"));
   const CliResult r = RunStudy(file, dir / "out", 3);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   // mpirun adds lines of its own; halfcar says it once.
@@ -288,7 +283,7 @@ TEST(MpiRun, WithoutTheMpiPluginIsAnInstallationErrorSaidOnce) {
   const nlohmann::json study = {
       {"kind", "sweep"},
       {"variables", {{{"path", "/road/speed"}, {"values", {10, 20}}}}}};
-  const fs::path file = Write(dir, "sweep.json", testing::StudyWith(study, "sweep"));
+  const fs::path file = testing::WriteJsonFile(dir, "sweep.json", testing::StudyWith(study, "sweep"));
   // Each rank runs `env` with the variable, then halfcar: no launcher-specific option.
   const std::string env = "env HALFCAR_PLUGIN_DIR=" + empty.string() + " ";
   const CliResult r = Shell(std::string(HALFCAR_MPIEXEC) + " -n 2 " + HALFCAR_MPIEXEC_FLAGS + " " +
@@ -377,7 +372,7 @@ TEST(MpiRun, AKilledJobResumesOnAnyRankCountWithoutRepeatingStoredEvaluations) {
   nlohmann::json doc = testing::StudyWith(study, "long");
   doc["linearization"] = {{"method", "damped"}, {"damping", 0.1}, {"tolerance", 1e-13},
                           {"max_iterations", 100000}};
-  const fs::path file = Write(dir, "long.json", doc);
+  const fs::path file = testing::WriteJsonFile(dir, "long.json", doc);
   const fs::path out = dir / "killed";
 
   // A rank dies (kill -9 on a worker): the job ends, what was stored stays.

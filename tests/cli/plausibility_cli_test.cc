@@ -23,11 +23,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::RunHalfcar;
 
-fs::path Write(const fs::path& dir, const std::string& name, const json& doc) {
-  const fs::path file = dir / name;
-  std::ofstream(file) << doc.dump(2);
-  return file;
-}
 
 struct Evaluated {
   int exit_code;
@@ -36,7 +31,7 @@ struct Evaluated {
 };
 
 Evaluated Evaluate(const fs::path& dir, const std::string& name, const json& spec) {
-  const auto r = RunHalfcar("evaluate " + Write(dir, name, spec).string());
+  const auto r = RunHalfcar("evaluate " + testing::WriteJsonFile(dir, name, spec).string());
   Evaluated e{r.exit_code, r.exit_code == 0 ? json::parse(r.out) : json(), {}};
   std::stringstream lines(r.err);
   for (std::string line; std::getline(lines, line);) e.stderr_lines.push_back(line);
@@ -142,7 +137,7 @@ TEST(Plausibility, AStudySaysWhereItsImplausibleValuesAre) {
   const fs::path dir = testing::FreshDir("plausible_study");
   const json study = testing::StudyWith(json::parse(R"({"kind": "sweep",
       "variables": [{"path": "/road/speed", "values": [20, 30, 108, 120]}]})"), "speeds");
-  const auto r = RunHalfcar("run " + Write(dir, "study.json", study).string() + " -o " +
+  const auto r = RunHalfcar("run " + testing::WriteJsonFile(dir, "study.json", study).string() + " -o " +
                             (dir / "out").string() + " -q --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "halfcar run: warning: /study/variables/0/values/2: speed 108 m/s (389 km/h) is "
@@ -169,7 +164,7 @@ TEST(Plausibility, AFitOfLoopsInMillimetresIsWarnedOf) {
   for (const bool millimetres : {true, false}) {
     const json fit = {{"loops", {{{"file", millimetres ? (dir / "loop_mm.csv").string() : loop}}}},
                       {"fixed", {{"A", 1.0}}}, {"bounds", {{"n", {1, 4}}}}};
-    const fs::path file = Write(dir, millimetres ? "mm.json" : "m.json", fit);
+    const fs::path file = testing::WriteJsonFile(dir, millimetres ? "mm.json" : "m.json", fit);
     const auto r = RunHalfcar("fit " + file.string() + " --no-plots");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json result = json::parse(r.out);

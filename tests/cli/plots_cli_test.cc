@@ -24,11 +24,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::RunHalfcar;
 
-fs::path Write(const fs::path& dir, const std::string& name, const json& doc) {
-  const fs::path file = dir / name;
-  std::ofstream(file) << doc.dump(2);
-  return file;
-}
 
 size_t Column(const testing::CsvRows& rows, const std::string& name) {
   const auto at = std::find(rows[0].begin(), rows[0].end(), name);
@@ -53,7 +48,7 @@ TEST(Plots, SweepLegendsAreWordsWithUnitsBelowTheAxes) {
                     {"path": "/vehicle/rear/damping", "values": [1000, 2000]}],
       "figures": [{"name": "stroke", "x": "/road/speed", "series": "/vehicle/rear/damping",
                    "y": "/rms/rear/suspension_stroke", "y_scale": 1000}]})"), "legends");
-  const auto r = RunHalfcar("run " + Write(dir, "study.json", study).string() + " -o " + (dir / "out").string() + " -q");
+  const auto r = RunHalfcar("run " + testing::WriteJsonFile(dir, "study.json", study).string() + " -o " + (dir / "out").string() + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string script = testing::ReadWholeFile((dir / "out" / "stroke.gp").string());
   ExpectPaletteAndKey(script);
@@ -80,7 +75,7 @@ TEST(Plots, TheParetoFigureSpansTheFeasibleEvaluations) {
   for (const bool all : {false, true}) {
     if (all) block["pareto"]["plot_range"] = "all";
     const std::string name = all ? "all" : "feasible";
-    const auto r = RunHalfcar("run " + Write(dir, name + ".json", testing::StudyWith(block, name)).string() +
+    const auto r = RunHalfcar("run " + testing::WriteJsonFile(dir, name + ".json", testing::StudyWith(block, name)).string() +
                               " -o " + (dir / name).string() + " -q");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string script = testing::ReadWholeFile((dir / name / "pareto.gp").string());

@@ -39,11 +39,6 @@ Outcome RunCli(const std::string& args, const fs::path& dir) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
 }
 
-fs::path Write(const fs::path& dir, const std::string& name, const nlohmann::json& doc) {
-  const fs::path file = dir / name;
-  std::ofstream(file) << doc.dump(2);
-  return file;
-}
 
 const nlohmann::json kOptimize = nlohmann::json::parse(R"({
   "kind": "optimize",
@@ -82,7 +77,7 @@ TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
   for (size_t i = 0; i < cases.size(); ++i) {
     nlohmann::json study = kOptimize;
     cases[i].edit(study);
-    const fs::path file = Write(dir, "bad" + std::to_string(i) + ".json", testing::StudyWith(study));
+    const fs::path file = testing::WriteJsonFile(dir, "bad" + std::to_string(i) + ".json", testing::StudyWith(study));
     const fs::path out = dir / ("out" + std::to_string(i));
     const Outcome o = RunCli(file.string() + " --quiet -o " + out.string(), dir);
     EXPECT_EQ(o.exit_code, 2) << i << ": " << o.err;
@@ -93,7 +88,7 @@ TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
   const Outcome missing = RunCli((dir / "nope.json").string(), dir);
   EXPECT_EQ(missing.exit_code, 2);
   // A figure format that is neither: bad usage, one line naming the option, before any file.
-  const fs::path file = Write(dir, "good.json", testing::StudyWith(kOptimize));
+  const fs::path file = testing::WriteJsonFile(dir, "good.json", testing::StudyWith(kOptimize));
   const Outcome format = RunCli(file.string() + " --plot-format gif -o " + (dir / "gif").string(), dir);
   EXPECT_EQ(format.exit_code, 2) << format.err;
   EXPECT_EQ(format.err, "halfcar: error: --plot-format: gif not in {png,svg}\n");
@@ -111,7 +106,7 @@ TEST(RunCommand, Nsga2WithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
     "variables": [{"path": "/control/preview_distance", "lower": 0, "upper": 3, "initial": 1}],
     "objectives": [{"metric": "/rms/body/heave_acceleration"}, {"metric": "/rms/front/tyre_deflection"}],
     "pareto": {"method": "nsga2", "points": 8, "generations": 2, "seed": 3}})");
-  const fs::path file = Write(dir, "nsga2.json", testing::StudyWith(study, "nsga2"));
+  const fs::path file = testing::WriteJsonFile(dir, "nsga2.json", testing::StudyWith(study, "nsga2"));
   const fs::path empty = testing::PluginDirWithout(dir / "no_plugins", "halfcar_nsga2.so", HALFCAR_BINARY);
   ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
   const Outcome missing = RunCli(file.string() + " --quiet -o " + (dir / "without").string(), dir);
@@ -164,7 +159,7 @@ TEST(RunCommand, IpoptWithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
   int index = 0;
   for (const nlohmann::json& study : {optimize, pareto}) {
     const std::string name = "study" + std::to_string(index++);
-    const fs::path file = Write(dir, name + ".json", testing::StudyWith(study, name));
+    const fs::path file = testing::WriteJsonFile(dir, name + ".json", testing::StudyWith(study, name));
     ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
     const Outcome missing = RunCli(file.string() + " --quiet -o " + (dir / name).string(), dir);
     ::unsetenv("HALFCAR_PLUGIN_DIR");
@@ -172,13 +167,13 @@ TEST(RunCommand, IpoptWithoutItsPluginIsAnInstallationErrorBeforeAnyFile) {
     EXPECT_EQ(missing.err, expected);
     EXPECT_FALSE(fs::exists(dir / name)) << name;
   }
-  const fs::path file = Write(dir, "found.json", testing::StudyWith(optimize, "found"));
+  const fs::path file = testing::WriteJsonFile(dir, "found.json", testing::StudyWith(optimize, "found"));
   const Outcome found = RunCli(file.string() + " --quiet --no-plots -o " + (dir / "found").string(), dir);
   EXPECT_EQ(found.exit_code, 0) << found.err;
   EXPECT_TRUE(fs::exists(dir / "found" / "summary.json"));
   nlohmann::json nlopt = optimize;
   nlopt["optimizer"] = {{"library", "nlopt"}, {"algorithm", "LN_COBYLA"}, {"max_evaluations", 5}};
-  const fs::path nlopt_file = Write(dir, "nlopt.json", testing::StudyWith(nlopt, "nlopt"));
+  const fs::path nlopt_file = testing::WriteJsonFile(dir, "nlopt.json", testing::StudyWith(nlopt, "nlopt"));
   ::setenv("HALFCAR_PLUGIN_DIR", empty.c_str(), 1);
   const Outcome other = RunCli(nlopt_file.string() + " --quiet --no-plots -o " + (dir / "nlopt").string(), dir);
   ::unsetenv("HALFCAR_PLUGIN_DIR");
@@ -192,7 +187,7 @@ TEST(RunCommand, AStudyWithoutTheSlicotPluginIsAnInstallationErrorBeforeAnyFile)
   const fs::path plugins = testing::PluginDirWithout(dir / "plugins", "halfcar_slicot.so", HALFCAR_BINARY);
   const nlohmann::json sweep = nlohmann::json::parse(R"({
     "kind": "sweep", "variables": [{"path": "/road/speed", "values": [10, 20]}]})");
-  const fs::path file = Write(dir, "sweep.json", testing::StudyWith(sweep, "sweep"));
+  const fs::path file = testing::WriteJsonFile(dir, "sweep.json", testing::StudyWith(sweep, "sweep"));
   ::setenv("HALFCAR_PLUGIN_DIR", plugins.c_str(), 1);
   const Outcome missing = RunCli(file.string() + " --quiet -o " + (dir / "out").string(), dir);
   ::unsetenv("HALFCAR_PLUGIN_DIR");
@@ -234,7 +229,7 @@ TEST(RunCommand, AKilledRunResumesWithoutRepeatingStoredEvaluations) {
       {"threads", 1},
       {"variables", {{{"path", "/road/speed"}, {"values", speeds}},
                      {{"path", "/control/preview_distance"}, {"values", distances}}}}};
-  const fs::path file = Write(dir, "long.json", testing::StudyWith(study, "long"));
+  const fs::path file = testing::WriteJsonFile(dir, "long.json", testing::StudyWith(study, "long"));
   const fs::path out = dir / "killed";
   const fs::path store_file = out / "evaluations.sqlite";
 
@@ -297,7 +292,7 @@ fs::path SmallSweep(const fs::path& dir) {
       {"threads", 1},
       {"variables", {{{"path", "/road/speed"}, {"values", {10, 15, 20, 25}}},
                      {{"path", "/control/preview_distance"}, {"values", {0.0, 1.0, 2.0}}}}}};
-  return Write(dir, "small.json", testing::StudyWith(study, "small"));
+  return testing::WriteJsonFile(dir, "small.json", testing::StudyWith(study, "small"));
 }
 
 TEST(RunCommand, ASecondRunOnTheSameDirectoryIsRefusedNamingTheHolder) {
@@ -412,7 +407,7 @@ TEST(RunCommand, ResultsDoNotDependOnProcessOrderOrThreads) {
         {"threads", threads},
         {"variables", {{{"path", "/road/speed"}, {"values", speeds}},
                        {{"path", "/control/preview_distance"}, {"values", distances}}}}};
-    const fs::path file = Write(dir, name + ".json", testing::StudyWith(study, name));
+    const fs::path file = testing::WriteJsonFile(dir, name + ".json", testing::StudyWith(study, name));
     EXPECT_EQ(RunCli(file.string() + " --quiet --no-plots -o " + (dir / name).string(), dir).exit_code, 0);
     Table rows = ReadCsv(dir / name / "evaluations.csv");
     // Rows keyed by the variables (columns 1 and 2), without the evaluation number (column 0).

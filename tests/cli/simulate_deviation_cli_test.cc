@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::RunHalfcar;
 
-fs::path Write(const fs::path& dir, const std::string& name, const json& doc) {
-  const fs::path file = dir / name;
-  std::ofstream(file) << doc.dump(2);
-  return file;
-}
 
 // Checks each deviation entry against the trees it is made of; returns the pointers beyond.
 std::vector<std::string> CheckDeviation(const json& doc) {
@@ -67,7 +62,7 @@ TEST(SimulateDeviation, TheSeedDesignAgreesAndOneLineSaysSo) {
   const fs::path dir = testing::FreshDir("deviation_seed");
   json spec = testing::SeedSpec();
   spec["monte_carlo"] = {{"realizations", 4}, {"duration", 20}, {"transient", 2}, {"seed", 3}};
-  const auto r = RunHalfcar("simulate " + Write(dir, "seed.json", spec).string());
+  const auto r = RunHalfcar("simulate " + testing::WriteJsonFile(dir, "seed.json", spec).string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = json::parse(r.out);
   EXPECT_TRUE(CheckDeviation(doc).empty());
@@ -92,7 +87,7 @@ TEST(SimulateDeviation, ASpringTheLinearizationMissesIsNamed) {
     spec["vehicle"][axle]["bouc_wen"] = {{"A", 1.0}, {"beta", 200.0}, {"gamma", 200.0}, {"n", 1.0}};
   }
   spec["monte_carlo"] = {{"realizations", 4}, {"duration", 20}, {"transient", 2}, {"seed", 3}};
-  const auto r = RunHalfcar("simulate " + Write(dir, "hysteretic.json", spec).string());
+  const auto r = RunHalfcar("simulate " + testing::WriteJsonFile(dir, "hysteretic.json", spec).string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = json::parse(r.out);
   const std::vector<std::string> beyond = CheckDeviation(doc);

@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::RunHalfcar;
 
-fs::path Write(const fs::path& dir, const std::string& name, const json& doc) {
-  const fs::path file = dir / name;
-  std::ofstream(file) << doc.dump(2);
-  return file;
-}
 
 size_t Lines(const std::string& text) { return static_cast<size_t>(std::count(text.begin(), text.end(), '\n')); }
 
@@ -50,7 +45,7 @@ json InfeasibleOptimize() {
 
 TEST(StudyOutcomes, AnInfeasibleOptimizationExitsFiveAndMarksItsBestDesign) {
   const fs::path dir = testing::FreshDir("outcome_infeasible");
-  const fs::path file = Write(dir, "study.json", testing::StudyWith(InfeasibleOptimize(), "damper"));
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", testing::StudyWith(InfeasibleOptimize(), "damper"));
   const fs::path out = dir / "out";
   const auto r = RunHalfcar("run " + file.string() + " -o " + out.string() + " --quiet");
   EXPECT_EQ(r.exit_code, 5) << r.err;
@@ -104,7 +99,7 @@ TEST(StudyOutcomes, AFeasibleOptimizationExitsZeroAndSaysItIsFeasible) {
   const fs::path dir = testing::FreshDir("outcome_feasible");
   json study = InfeasibleOptimize();
   study["constraints"][0]["max"] = 0.02;
-  const fs::path file = Write(dir, "study.json", testing::StudyWith(study, "damper"));
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", testing::StudyWith(study, "damper"));
   const auto r = RunHalfcar("run " + file.string() + " -o " + (dir / "out").string() + " --quiet");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
@@ -124,7 +119,7 @@ TEST(StudyOutcomes, AnInfeasibleSweepWritesItsLeastInfeasiblePoint) {
     "variables": [{"path": "/vehicle/front/damping", "values": [500, 1500, 3000]}],
     "objectives": [{"metric": "/rms/body/heave_acceleration"}],
     "constraints": [{"metric": "/rms/front/suspension_stroke", "max": 0.001}]})");
-  const fs::path file = Write(dir, "study.json", testing::StudyWith(study, "sweep"));
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", testing::StudyWith(study, "sweep"));
   const auto r = RunHalfcar("run " + file.string() + " -o " + (dir / "out").string() + " --quiet");
   EXPECT_EQ(r.exit_code, 5) << r.err;
   EXPECT_NE(r.err.find("halfcar run: sweep: infeasible: no feasible design"), std::string::npos) << r.err;
@@ -152,7 +147,7 @@ TEST(StudyOutcomes, EvaluationsCsvHasAUnitsCompanion) {
     "kind": "sweep",
     "variables": [{"path": "/road/speed", "values": [10, 20]},
                   {"path": "/vehicle/front/damping", "values": [1000]}]})");
-  const fs::path file = Write(dir, "study.json", testing::StudyWith(study, "units"));
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", testing::StudyWith(study, "units"));
   const auto r = RunHalfcar("run " + file.string() + " -o " + (dir / "out").string() + " --quiet --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const testing::CsvRows rows = testing::ReadCsv(dir / "out" / "evaluations.csv");
@@ -162,7 +157,7 @@ TEST(StudyOutcomes, EvaluationsCsvHasAUnitsCompanion) {
   json spec = testing::SeedSpec();
   spec["road"]["speed"] = 10;
   spec["vehicle"]["front"]["damping"] = 1000;
-  const auto e = RunHalfcar("evaluate " + Write(dir, "first.json", spec).string());
+  const auto e = RunHalfcar("evaluate " + testing::WriteJsonFile(dir, "first.json", spec).string());
   ASSERT_EQ(e.exit_code, 0) << e.err;
   const json document_units = json::parse(e.out)["units"];
   size_t checked = 0;
@@ -203,7 +198,7 @@ TEST(StudyOutcomes, StudiesDefaultToAllHardwareThreads) {
     "kind": "sweep",
     "variables": [{"path": "/road/speed", "values": [10, 15, 20, 25, 30]},
                   {"path": "/control/preview_distance", "values": [0, 1, 2]}]})");
-  const fs::path file = Write(dir, "study.json", testing::StudyWith(study, "threads"));
+  const fs::path file = testing::WriteJsonFile(dir, "study.json", testing::StudyWith(study, "threads"));
   ASSERT_EQ(RunHalfcar("run " + file.string() + " -o " + (dir / "default").string() + " -q --no-plots").exit_code, 0);
   ASSERT_EQ(RunHalfcar("run " + file.string() + " -o " + (dir / "one").string() + " -q --no-plots --threads 1").exit_code, 0);
   const json summary = ReadJsonFile((dir / "default" / "summary.json").string());
@@ -220,7 +215,7 @@ TEST(StudyOutcomes, StudiesDefaultToAllHardwareThreads) {
   // The study's own `threads` still decides when given, 0 included.
   json two = testing::StudyWith(study, "threads");
   two["study"]["threads"] = 2;
-  ASSERT_EQ(RunHalfcar("run " + Write(dir, "two.json", two).string() + " -o " + (dir / "two").string() + " -q --no-plots").exit_code, 0);
+  ASSERT_EQ(RunHalfcar("run " + testing::WriteJsonFile(dir, "two.json", two).string() + " -o " + (dir / "two").string() + " -q --no-plots").exit_code, 0);
   EXPECT_EQ(ReadJsonFile((dir / "two" / "summary.json").string())["parallel"]["threads_per_rank"], 2);
 }
 
@@ -228,7 +223,7 @@ TEST(StudyOutcomes, MistypedPathsAndMetricsGetTheClosestThatExists) {
   const fs::path dir = testing::FreshDir("outcome_did_you_mean");
   json variable = testing::StudyWith(json::parse(R"({"kind": "sweep",
       "variables": [{"path": "/vehicle/front/damper", "values": [1000]}]})"));
-  auto r = RunHalfcar("run " + Write(dir, "variable.json", variable).string() + " -o " + (dir / "a").string());
+  auto r = RunHalfcar("run " + testing::WriteJsonFile(dir, "variable.json", variable).string() + " -o " + (dir / "a").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err.rfind("halfcar run: error: /study/variables/0/path: \"/vehicle/front/damper\" is "
                         "not allowed (expected a pointer to a numeric field of the design; did you "
@@ -240,7 +235,7 @@ TEST(StudyOutcomes, MistypedPathsAndMetricsGetTheClosestThatExists) {
   EXPECT_EQ(Lines(r.err), 1u);
   // A parent that does not exist: the closest pointer still.
   variable["study"]["variables"][0]["path"] = "/vehicle/frnt/damping";
-  r = RunHalfcar("run " + Write(dir, "parent.json", variable).string() + " -o " + (dir / "b").string());
+  r = RunHalfcar("run " + testing::WriteJsonFile(dir, "parent.json", variable).string() + " -o " + (dir / "b").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("did you mean \"/vehicle/front/damping\"?"), std::string::npos) << r.err;
 
@@ -249,7 +244,7 @@ TEST(StudyOutcomes, MistypedPathsAndMetricsGetTheClosestThatExists) {
       "variables": [{"path": "/road/speed", "values": [20]}],
       "objectives": [{"metric": "/comfort/drivers/total_value"}]})"));
   metric["vehicle"]["points"] = json::parse(R"([{"name": "driver", "x": -0.3}, {"name": "rear_seat", "x": -1.2}])");
-  r = RunHalfcar("run " + Write(dir, "metric.json", metric).string() + " -o " + (dir / "c").string());
+  r = RunHalfcar("run " + testing::WriteJsonFile(dir, "metric.json", metric).string() + " -o " + (dir / "c").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "halfcar run: error: /study/objectives/0/metric: \"/comfort/drivers/total_value\" "
                    "is not allowed (expected a JSON Pointer to a number in the evaluate output "
@@ -259,7 +254,7 @@ TEST(StudyOutcomes, MistypedPathsAndMetricsGetTheClosestThatExists) {
                    "outputs lists every output)\n");
   // A label is no metric, and says so.
   metric["study"]["objectives"][0]["metric"] = "/comfort/driver/reaction";
-  r = RunHalfcar("run " + Write(dir, "label.json", metric).string() + " -o " + (dir / "d").string());
+  r = RunHalfcar("run " + testing::WriteJsonFile(dir, "label.json", metric).string() + " -o " + (dir / "d").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/comfort/<place>/reaction is a label (a column of evaluations.csv), not a number"),
             std::string::npos)

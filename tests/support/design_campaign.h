@@ -47,6 +47,15 @@ class CampaignRandom {
 
 inline constexpr std::uint64_t kCampaignSeed = 20261216;
 
+// An axle's geometry, masses, stiffnesses and damper (its spring's hysteresis is drawn apart).
+inline void DrawCampaignAxle(CampaignRandom& r, AxleParameters& a) {
+  a.cg_distance = r.Uniform(0.8, 2.0);
+  a.unsprung_mass = r.Uniform(20, 150);
+  a.tyre_stiffness = r.LogUniform(100e3, 500e3);
+  a.stiffness = r.Uniform(10e3, 80e3);
+  a.damping = r.Uniform(300, 5000);
+}
+
 // Half the designs preview LQR (the other half keep their law): preview distance, whether the
 // rear uses the wheelbase preview, and the axles' weights.
 inline void DrawCampaignControl(CampaignRandom& r, Design& d) {
@@ -69,11 +78,7 @@ inline Design CampaignDesign(std::uint64_t seed, int index) {
   const double radius = r.Uniform(0.8, 1.6);
   v.pitch_inertia = v.sprung_mass * radius * radius;
   for (AxleParameters* a : {&v.front, &v.rear}) {
-    a->cg_distance = r.Uniform(0.8, 2.0);
-    a->unsprung_mass = r.Uniform(20, 150);
-    a->tyre_stiffness = r.LogUniform(100e3, 500e3);
-    a->stiffness = r.Uniform(10e3, 80e3);
-    a->damping = r.Uniform(300, 5000);
+    DrawCampaignAxle(r, *a);
     a->alpha = r.Uniform(0, 1);
     a->bouc_wen.A = r.Uniform(0.5, 2.0);
     a->bouc_wen.beta = r.LogUniform(0.1, 1000);

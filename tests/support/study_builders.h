@@ -29,6 +29,14 @@ inline std::filesystem::path FreshDir(const std::string& name) {
   return dir;
 }
 
+// Writes `doc` as DIR/NAME (pretty-printed) and returns the path.
+inline std::filesystem::path WriteJsonFile(const std::filesystem::path& dir, const std::string& name,
+                                           const nlohmann::json& doc) {
+  const std::filesystem::path file = dir / name;
+  std::ofstream(file) << doc.dump(2);
+  return file;
+}
+
 // A CSV file as rows of fields (no quoting: the study writes none).
 using CsvRows = std::vector<std::vector<std::string>>;
 inline CsvRows ReadCsv(const std::filesystem::path& file) {
