@@ -48,6 +48,11 @@ function(halfcar_add_module name)
     target_link_libraries(${target} PUBLIC halfcar_${dep})
   endforeach()
   target_link_libraries(${target} PUBLIC ${M_LIBRARIES})
+  # A sanitizer build's libraries call the sanitizer runtimes: whatever links them, in this
+  # tree or from an installation (tests/install), links the runtimes too.
+  if(HALFCAR_SANITIZE)
+    target_link_options(${target} INTERFACE -fsanitize=address,undefined)
+  endif()
   halfcar_set_warnings(${target})
   set_property(GLOBAL APPEND PROPERTY HALFCAR_MODULES ${name})
   set_property(GLOBAL PROPERTY HALFCAR_MODULE_DEPENDS_${name} "${M_DEPENDS}")

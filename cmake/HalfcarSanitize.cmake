@@ -36,3 +36,19 @@ if(NOT EXISTS "${HALFCAR_ASAN_RUNTIME}" OR IS_DIRECTORY "${HALFCAR_ASAN_RUNTIME}
   message(FATAL_ERROR "HALFCAR_SANITIZE: ${CMAKE_CXX_COMPILER} does not know its AddressSanitizer "
                       "runtime ${_halfcar_asan_runtime}")
 endif()
+
+# The C++ runtime, which such an interpreter must preload after the sanitizer's: the runtime's
+# interceptor of __cxa_throw looks the real one up when it starts, in the libraries loaded
+# then, and an interpreter without libstdc++ would leave it none (every C++ exception would
+# then abort the process).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE HALFCAR_CXX_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  get_filename_component(HALFCAR_CXX_RUNTIME "${HALFCAR_CXX_RUNTIME}" REALPATH)
+  if(NOT EXISTS "${HALFCAR_CXX_RUNTIME}" OR IS_DIRECTORY "${HALFCAR_CXX_RUNTIME}")
+    message(FATAL_ERROR "HALFCAR_SANITIZE: ${CMAKE_CXX_COMPILER} does not know its libstdc++.so")
+  endif()
+  set(HALFCAR_PRELOAD "${HALFCAR_ASAN_RUNTIME}:${HALFCAR_CXX_RUNTIME}")
+else()
+  set(HALFCAR_PRELOAD "${HALFCAR_ASAN_RUNTIME}")
+endif()

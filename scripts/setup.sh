@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every build, test and plotting dependency of halfcar from Debian packages (the
-# Python module's too: pybind11 and the packages its tests and examples import), Node.js and
+# Python module's too: pybind11 and the packages its tests and examples import), clang with
+# its libFuzzer and sanitizer runtimes for the fuzz pass of scripts/test.sh, Node.js and
 # Chromium for the study reports' browser test, and the npm packages of package-lock.json (the
 # charting library the reports inline, puppeteer-core). Safe to run any number of times: it
 # does nothing when all packages are present.
@@ -14,6 +15,7 @@ packages=(
   libsqlite3-dev libxxhash-dev gnuplot-nox
   libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev valgrind clang-format
+  clang libclang-rt-14-dev
   python3-jsonschema
   python3-dev pybind11-dev
   python3-numpy python3-pandas python3-pytest python3-scipy python3-matplotlib python3-distributed

@@ -41,6 +41,14 @@ if(HALFCAR_WITH_MPI)
   if(mpiexec_version MATCHES "Open MPI|OpenRTE")
     set(HALFCAR_MPIEXEC_FLAGS --oversubscribe)
   endif()
+  # Under the sanitizers Open MPI's ranks end with its own allocations still held, many by
+  # components it has unloaded by then, whose frames no suppression can name: the leak check
+  # is off in those processes (the same code is leak-checked in the tests without MPI), every
+  # other AddressSanitizer and UBSan check stays on.
+  set(HALFCAR_MPI_SANITIZE_PROPERTIES "")
+  if(HALFCAR_SANITIZE)
+    set(HALFCAR_MPI_SANITIZE_PROPERTIES ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
+  endif()
 endif()
 
 foreach(module base numerics model linearization control response solver road simulation

@@ -12,8 +12,9 @@ halfcar_add_test(compare_command_test)
 halfcar_add_test(plots_cli_test)
 halfcar_add_test(report_command_test)
 
-# Under mpirun: every test starts `mpirun -n 2` or `-n 3` itself (`mpi` label; also `long`:
-# the sanitizer pass skips them, Open MPI's own allocations would read as leaks).
+# Under mpirun: every test starts `mpirun -n 2` or `-n 3` itself (`mpi` label; tests/CMakeLists.txt
+# says what the sanitizer build changes for them). One label: gtest_discover_tests passes each
+# property value on as a list, so a value with a `;` would split into other properties.
 if(HALFCAR_WITH_MPI)
   add_executable(mpi_cli_test mpi_cli_test.cc)
   target_link_libraries(mpi_cli_test PRIVATE halfcar_study GTest::gtest halfcar_test_main)
@@ -28,5 +29,5 @@ if(HALFCAR_WITH_MPI)
   halfcar_test_requires_all(mpi_cli_test)
   add_dependencies(mpi_cli_test halfcar)
   gtest_discover_tests(mpi_cli_test DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "mpi;long" TIMEOUT 600)
+                       PROPERTIES LABELS mpi TIMEOUT 600 ${HALFCAR_MPI_SANITIZE_PROPERTIES})
 endif()

@@ -100,7 +100,10 @@ TEST(EvaluateCli, PassiveLawNeedsNoWeightsAndOmitsPerformanceIndex) {
 // Start-up is dominated by what the dynamic linker loads and initialises: pagmo2 alone (with
 // boost serialization and TBB) was about 26 ms of a 45 ms `halfcar evaluate`, and Ipopt,
 // Ceres's sparse back ends, SLICOT with LAPACK and Open MPI most of the rest. The executable
-// loads none of them; each comes as a plugin when a command needs it.
+// loads none of them; each comes as a plugin when a command needs it. A property of how the
+// release executable is linked (--as-needed, src/cli/CMakeLists.txt), which the sanitizer
+// build, linked without it, does not share: tested in the release build only.
+#ifndef __SANITIZE_ADDRESS__
 TEST(EvaluateCli, TheExecutableLoadsNoLibraryOnlyAPluginNeeds) {
   // With LD_TRACE_LOADED_OBJECTS the dynamic linker lists what it would load (as ldd does)
   // instead of running the program.
@@ -122,6 +125,7 @@ TEST(EvaluateCli, TheExecutableLoadsNoLibraryOnlyAPluginNeeds) {
     EXPECT_EQ(loaded.find(library), std::string::npos) << library << " in\n" << loaded;
   }
 }
+#endif
 
 // The loader never looks in the working directory (an empty RUNPATH entry, as CMake's build
 // tree once had, means just that): a file there named like a library the executable needs is

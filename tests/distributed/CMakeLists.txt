@@ -1,6 +1,5 @@
-# The cluster executor: as one process, and under mpirun with 2 and 3 ranks (`mpi` label;
-# also `long`, so the sanitizer pass, where Open MPI's own allocations read as leaks, skips
-# them).
+# The cluster executor: as one process, and under mpirun with 2 and 3 ranks (`mpi` label,
+# also `long`; tests/CMakeLists.txt says what the sanitizer build changes for them).
 add_executable(cluster_executor_test cluster_executor_test.cc)
 target_link_libraries(cluster_executor_test PRIVATE halfcar_distributed GTest::gtest)
 halfcar_set_warnings(cluster_executor_test)
@@ -14,6 +13,7 @@ if(HALFCAR_WITH_MPI)
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${HALFCAR_MPIEXEC_FLAGS}
                      $<TARGET_FILE:cluster_executor_test>)
     set_tests_properties(ClusterExecutor.MpirunWith${ranks}Ranks PROPERTIES
-                         LABELS "mpi;long" TIMEOUT 300 ENVIRONMENT "${HALFCAR_MPI_TEST_ENVIRONMENT}")
+                         LABELS "mpi;long" TIMEOUT 300 ENVIRONMENT "${HALFCAR_MPI_TEST_ENVIRONMENT}"
+                         ${HALFCAR_MPI_SANITIZE_PROPERTIES})
   endforeach()
 endif()

@@ -33,11 +33,12 @@ set(python_environment
 set(python_environment_modification "")
 if(HALFCAR_SANITIZE)
   # The interpreter is not built with the sanitizer: it preloads the runtime, which must come
-  # before every other library, to load the sanitized extension (and so does every process it
-  # starts: a notebook's kernel, dask's workers). Its leaks are the interpreter's own (CPython
+  # before every other library, and the C++ runtime (cmake/HalfcarSanitize.cmake), to load
+  # the sanitized extension (and so does every process it starts: a notebook's kernel,
+  # dask's workers). Its leaks are the interpreter's own (CPython
   # does not free its objects at exit), so the leak check is off here; the C++ tests check the
   # library's.
-  list(APPEND python_environment "LD_PRELOAD=${HALFCAR_ASAN_RUNTIME}")
+  list(APPEND python_environment "LD_PRELOAD=${HALFCAR_PRELOAD}")
   list(APPEND python_environment_modification "ASAN_OPTIONS=string_append::detect_leaks=0")
 endif()
 
