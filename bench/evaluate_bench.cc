@@ -43,6 +43,22 @@ void BM_EvaluateSeedVehicle(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateSeedVehicle)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
+// The controller that weighs the body's accelerations (heave 0.03 s^4/m^2, pitch 0.01
+// s^4/rad^2): the cross-term CARE folded into the standard one, a non-diagonal R. Against
+// BM_EvaluateSeedVehicle/0 in the same run.
+void BM_EvaluateAccelerationWeighted(benchmark::State& state) {
+  Design d = SeedDesign();
+  d.control.body = {3e-2, 1e-2};
+  int iterations = 0;
+  for (auto _ : state) {
+    const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+    iterations = s.iterations;
+    benchmark::DoNotOptimize(s.response.heave_acceleration);
+  }
+  state.counters["fixed_point_iterations"] = iterations;
+}
+BENCHMARK(BM_EvaluateAccelerationWeighted)->Unit(benchmark::kMicrosecond);
+
 // Evaluate with the ride measures (two seats, bump stops; ISO 2631-1 weighted accelerations
 // by the augmented spectral route), against BM_EvaluateSeedVehicle/0 in the same run.
 void BM_EvaluateWithRideMetrics(benchmark::State& state) {

@@ -118,6 +118,10 @@ def read_spec(spec):
         w = c["weights"][side]
         _require_keys(w, _WEIGHT_KEYS, f"/control/weights/{side}")
         weights[side] = {k: float(w[k]) for k in _WEIGHT_KEYS}
+    body = c["weights"].get("body", {})
+    _require_keys(body, set(), "/control/weights/body",
+                  optional={"heave_acceleration", "pitch_acceleration"})
+    weights["body"] = {k: float(body.get(k, 0.0)) for k in ("heave_acceleration", "pitch_acceleration")}
     return {
         "sprung_mass": float(v["sprung_mass"]), "pitch_inertia": float(v["pitch_inertia"]),
         "front": axles["front"], "rear": axles["rear"],
@@ -172,7 +176,8 @@ def heave_pitch(d, front, rear):
 # --- Preview LQR (§3) ----------------------------------------------------------------------
 
 def preview_lqr(d, A, G):
-    """Stabilizing CARE solution, gains and preview horizons of the preview LQR."""
+    """Stabilizing CARE solution, gains and preview horizons of the preview LQR, with the body
+    accelerations a = Ca x + Da u weighted through the cross term (docs/method.md §3)."""
     w = d["weights"]
     Q = np.zeros((N_STATES, N_STATES))
     Q[FRONT_TYRE, FRONT_TYRE] = w["front"]["tyre_deflection"]
@@ -180,10 +185,16 @@ def preview_lqr(d, A, G):
     Q[REAR_TYRE, REAR_TYRE] = w["rear"]["tyre_deflection"]
     Q[REAR_STROKE, REAR_STROKE] = w["rear"]["suspension_stroke"]
     R = np.diag([w["front"]["control_force"], w["rear"]["control_force"]])
-    S = scipy.linalg.solve_continuous_are(A, G, Q, R)
+    Ca = np.array(heave_pitch(d, A[FRONT_BODY_VEL], A[REAR_BODY_VEL]))
+    Da = np.array(heave_pitch(d, G[FRONT_BODY_VEL], G[REAR_BODY_VEL]))
+    W = np.diag([w["body"]["heave_acceleration"], w["body"]["pitch_acceleration"]])
+    Q = Q + Ca.T @ W @ Ca
+    R = R + Da.T @ W @ Da
+    M = Ca.T @ W @ Da
+    S = scipy.linalg.solve_continuous_are(A, G, Q, R, s=M)
     S = 0.5 * (S + S.T)
     preview_input = np.linalg.solve(R, G.T)  # R^-1 G'
-    feedback = preview_input @ S             # K
+    feedback = np.linalg.solve(R, G.T @ S + M.T)  # K
     T1 = d["preview_distance"] / d["speed"]
     T2 = T1 + (d["front"]["cg_distance"] + d["rear"]["cg_distance"]) / d["speed"]
     return {"S": S, "Q": Q, "R": R, "feedback": feedback, "preview_input": preview_input,
@@ -359,7 +370,9 @@ def evaluate(spec):
                    + w["rear"]["tyre_deflection"] * P[O_REAR_TYRE, O_REAR_TYRE]
                    + w["rear"]["suspension_stroke"] * P[O_REAR_STROKE, O_REAR_STROKE]
                    + w["front"]["control_force"] * P[O_FRONT_FORCE, O_FRONT_FORCE]
-                   + w["rear"]["control_force"] * P[O_REAR_FORCE, O_REAR_FORCE])
+                   + w["rear"]["control_force"] * P[O_REAR_FORCE, O_REAR_FORCE]
+                   + w["body"]["heave_acceleration"] * P[O_HEAVE, O_HEAVE]
+                   + w["body"]["pitch_acceleration"] * P[O_PITCH, O_PITCH])
     return {"rms": tree, "performance_index": float(performance),
             "linearization": {"iterations": iteration, "residual": change,
                               "front": {"C_eq": float(x[0]), "K_eq": float(x[1])},

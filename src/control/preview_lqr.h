@@ -1,8 +1,11 @@
 #pragma once
-// Optimal LQR with road preview for the (equivalent linear) half car (paper §3.1, physics
-// notes §3): minimize J = integral of x'Qx + u'Ru with
-//   Q = diag(q_tyre_f, q_stroke_f, 0, 0, q_tyre_r, q_stroke_r, 0, 0, 0, 0), R = diag(rho_f, rho_r),
-// u = -R^-1 G' (S x + r),  r' = -Ac' r - S D w',  Ac = A - G R^-1 G' S.
+// Optimal LQR with road preview for the (equivalent linear) half car (docs/method.md §3):
+// minimize J = integral of x'Qx + 2 x'Mu + u'Ru with the paper's weights
+//   Q0 = diag(q_tyre_f, q_stroke_f, 0, 0, q_tyre_r, q_stroke_r, 0, 0, 0, 0), R0 = diag(rho_f, rho_r)
+// and, with body-acceleration weights W = diag(q_heave, q_pitch) on a = Ca x + Da u,
+//   Q = Q0 + Ca'W Ca,  R = R0 + Da'W Da,  M = Ca'W Da   (M = 0 without them: the paper's cost).
+// u = -R^-1 ((G'S + M') x + G' r),  r' = -Ac' r - S D w',  Ac = A - G R^-1 (G'S + M'),
+// S the stabilizing solution of the CARE of (A - G R^-1 M', G, Q - M R^-1 M', R).
 // The controller knows the front road input over the horizon P_d / V and, with wheelbase
 // preview, the rear one over P_d / V + (a + b) / V.
 #include <optional>
@@ -18,8 +21,9 @@ namespace halfcar {
 struct PreviewLqrGains {
   bool active = false;               // false: passive suspension, u = 0
   Eigen::MatrixXd S;                 // 10 x 10 Riccati solution (zero if passive)
-  Eigen::MatrixXd feedback;          // 2 x 10, K = R^-1 G' S   (u = -K x - R^-1 G' r)
+  Eigen::MatrixXd feedback;          // 2 x 10, K = R^-1 (G' S + M')   (u = -K x - R^-1 G' r)
   Eigen::MatrixXd preview_input;     // 2 x 10, R^-1 G'
+  Eigen::MatrixXd cross_feedback;    // 2 x 10, R^-1 M' (zero without body-acceleration weights)
   Eigen::MatrixXd Ac;                // closed loop A - G K
   Eigen::MatrixXd N;                 // G R^-1 G'
   double front_horizon = 0;          // [s] T1 = P_d / V
@@ -28,8 +32,26 @@ struct PreviewLqrGains {
   CareSolution care;                 // Riccati diagnostics (empty if passive)
 };
 
+// The paper's weights Q0 and R0 (diagonal).
 Eigen::MatrixXd LqrStateWeight(const ControlParameters& control);
 Eigen::MatrixXd LqrControlWeight(const ControlParameters& control);
+
+// The body accelerations a = [heave at the centre of gravity, pitch] = Ca x + Da u of `model`
+// (the body-velocity rows of A and G, combined as HeaveFromAxles and PitchFromAxles do).
+struct BodyAccelerationMap {
+  Eigen::Matrix<double, 2, 10> C;
+  Eigen::Matrix2d D;
+};
+BodyAccelerationMap BodyAccelerationRows(const LinearHalfCar& model, const VehicleParameters& vehicle);
+
+// The whole cost J = x'Qx + 2 x'Mu + u'Ru of `control` on `model` (see the top of this file).
+struct LqrCost {
+  Eigen::MatrixXd Q;  // 10 x 10
+  Eigen::MatrixXd R;  // 2 x 2
+  Eigen::MatrixXd M;  // 10 x 2 cross weight
+};
+LqrCost LqrCostWeights(const LinearHalfCar& model, const VehicleParameters& vehicle,
+                       const ControlParameters& control);
 
 // Designs the controller on `model`. A cold Riccati solve tries CareByEigenvectors, then the
 // Schur method. `warm_S` (if given) starts it from a nearby solution instead; with

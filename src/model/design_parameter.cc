@@ -23,6 +23,7 @@ Design ZeroDesignTangent() {
   d.road.roughness = d.road.speed = 0;
   d.control.preview_distance = 0;
   d.control.front = d.control.rear = {0, 0, 0};
+  d.control.body = {0, 0};
   d.health.exposure_hours = 0;
   return d;
 }
@@ -34,6 +35,8 @@ bool DesignParameter::per_axle() const {
     case DesignField::kRoughness:
     case DesignField::kSpeed:
     case DesignField::kPreviewDistance:
+    case DesignField::kWeightHeaveAcceleration:
+    case DesignField::kWeightPitchAcceleration:
       return false;
     default:
       return true;
@@ -60,6 +63,8 @@ double& ValueOf(Design& d, DesignParameter p) {
     case DesignField::kWeightTyreDeflection: return WeightsOf(d, p.axle).tyre_deflection;
     case DesignField::kWeightSuspensionStroke: return WeightsOf(d, p.axle).suspension_stroke;
     case DesignField::kWeightControlForce: return WeightsOf(d, p.axle).control_force;
+    case DesignField::kWeightHeaveAcceleration: return d.control.body.heave_acceleration;
+    case DesignField::kWeightPitchAcceleration: return d.control.body.pitch_acceleration;
   }
   return d.vehicle.sprung_mass;
 }
@@ -89,6 +94,8 @@ std::vector<DesignParameter> AllDesignParameters() {
       all.push_back({f, axle});
     }
   }
+  all.push_back({F::kWeightHeaveAcceleration, 0});
+  all.push_back({F::kWeightPitchAcceleration, 0});
   return all;
 }
 
@@ -113,6 +120,8 @@ std::string Describe(DesignParameter p) {
     case DesignField::kWeightTyreDeflection: return axle + "tyre deflection weight";
     case DesignField::kWeightSuspensionStroke: return axle + "suspension stroke weight";
     case DesignField::kWeightControlForce: return axle + "control force weight";
+    case DesignField::kWeightHeaveAcceleration: return "heave acceleration weight";
+    case DesignField::kWeightPitchAcceleration: return "pitch acceleration weight";
   }
   return "?";
 }
@@ -138,6 +147,9 @@ const char* UnitOf(DesignField field) {
     case DesignField::kWeightTyreDeflection: return "1/m²";
     case DesignField::kWeightSuspensionStroke: return "1/m²";
     case DesignField::kWeightControlForce: return "1/N²";
+    // and squared body accelerations ((m/s²)², (rad/s²)²).
+    case DesignField::kWeightHeaveAcceleration: return "s⁴/m²";
+    case DesignField::kWeightPitchAcceleration: return "s⁴/rad²";
   }
   return "?";
 }
@@ -165,6 +177,8 @@ NumberRule RangeOf(DesignField field) {
     case DesignField::kWeightTyreDeflection: return NumberRule::Closed(0.0, 1e10);
     case DesignField::kWeightSuspensionStroke: return NumberRule::Closed(0.0, 1e10);
     case DesignField::kWeightControlForce: return NumberRule::Closed(1e-16, 1e6);
+    case DesignField::kWeightHeaveAcceleration: return NumberRule::Closed(0.0, 1e10);
+    case DesignField::kWeightPitchAcceleration: return NumberRule::Closed(0.0, 1e10);
   }
   return NumberRule::Any();
 }

@@ -16,7 +16,9 @@ enum class DesignField {
   kRoughness, kSpeed,                                            // road
   kPreviewDistance,                                              // control
   kWeightTyreDeflection, kWeightSuspensionStroke, kWeightControlForce,  // axle's LQR weights
+  kWeightHeaveAcceleration, kWeightPitchAcceleration,            // body's LQR weights
 };
+inline constexpr DesignField kLastDesignField = DesignField::kWeightPitchAcceleration;
 
 struct DesignParameter {
   DesignField field = DesignField::kSprungMass;

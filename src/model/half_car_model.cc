@@ -192,4 +192,28 @@ Eigen::Vector2d BodyAccelerations(const VehicleParameters& vehicle, double front
           PitchFromAxles(vehicle, front_body_acc, rear_body_acc)};
 }
 
+Eigen::RowVectorXd HeaveFromAxlesTangent(const VehicleParameters& vehicle,
+                                         const VehicleParameters& dvehicle,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& f,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& r,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& df,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& dr) {
+  // heave = (b f + a r) / L, L = a + b.
+  const double a = vehicle.front.cg_distance, b = vehicle.rear.cg_distance, L = a + b;
+  const double da = dvehicle.front.cg_distance, db = dvehicle.rear.cg_distance, dL = da + db;
+  return (db * f + b * df + da * r + a * dr) / L - (b * f + a * r) * (dL / (L * L));
+}
+
+Eigen::RowVectorXd PitchFromAxlesTangent(const VehicleParameters& vehicle,
+                                         const VehicleParameters& dvehicle,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& f,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& r,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& df,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& dr) {
+  // pitch = (f - r) / L.
+  const double L = vehicle.wheelbase();
+  const double dL = dvehicle.front.cg_distance + dvehicle.rear.cg_distance;
+  return (df - dr) / L - (f - r) * (dL / (L * L));
+}
+
 }  // namespace halfcar

@@ -153,6 +153,21 @@ HALFCAR_LANES_INLINE auto PitchFromAxles(const VehicleParameters& vehicle, const
   return (front - rear) / vehicle.wheelbase();
 }
 
+// The change of a heave or pitch row (HeaveFromAxles, PitchFromAxles of the rows f and r)
+// along a change (df, dr) of the rows and `dvehicle` of the cg distances.
+Eigen::RowVectorXd HeaveFromAxlesTangent(const VehicleParameters& vehicle,
+                                         const VehicleParameters& dvehicle,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& f,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& r,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& df,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& dr);
+Eigen::RowVectorXd PitchFromAxlesTangent(const VehicleParameters& vehicle,
+                                         const VehicleParameters& dvehicle,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& f,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& r,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& df,
+                                         const Eigen::Ref<const Eigen::RowVectorXd>& dr);
+
 // Body accelerations from the state derivative: heave at the centre of gravity [m/s^2]
 // and pitch [rad/s^2].
 Eigen::Vector2d BodyAccelerations(const VehicleParameters& vehicle, double front_body_acc,

@@ -37,15 +37,11 @@ void HalfCarOutputMatricesTangent(const VehicleParameters& vehicle,
   dOr = Eigen::MatrixXd::Zero(o::kCount, kSize);
   dOx.middleRows(o::kFrontControlForce, 2) = -dgains.dfeedback;
   dOr.middleRows(o::kFrontControlForce, 2) = -dgains.dpreview_input;
-  // heave = (b f + a r) / L, pitch = (f - r) / L with f, r the body-acceleration rows above
-  // the axles and L = a + b.
-  const double a = vehicle.front.cg_distance, b = vehicle.rear.cg_distance, L = a + b;
-  const double da = dvehicle.front.cg_distance, db = dvehicle.rear.cg_distance, dL = da + db;
+  // f, r: the body-acceleration rows above the axles.
   auto rows = [&](const Eigen::RowVectorXd& f, const Eigen::RowVectorXd& r,
                   const Eigen::RowVectorXd& df, const Eigen::RowVectorXd& dr, Eigen::MatrixXd& out) {
-    out.row(o::kHeaveAcceleration) =
-        (db * f + b * df + da * r + a * dr) / L - (b * f + a * r) * (dL / (L * L));
-    out.row(o::kPitchAcceleration) = (df - dr) / L - (f - r) * (dL / (L * L));
+    out.row(o::kHeaveAcceleration) = HeaveFromAxlesTangent(vehicle, dvehicle, f, r, df, dr);
+    out.row(o::kPitchAcceleration) = PitchFromAxlesTangent(vehicle, dvehicle, f, r, df, dr);
   };
   rows(gains.Ac.row(kFrontBodyVelocity), gains.Ac.row(kRearBodyVelocity),
        dgains.dAc.row(kFrontBodyVelocity), dgains.dAc.row(kRearBodyVelocity), dOx);
@@ -130,7 +126,9 @@ HalfCarResponse HalfCarResponseFromCovariance(Eigen::MatrixXd covariance,
         control.rear.tyre_deflection * P(o::kRearTyreDeflection, o::kRearTyreDeflection) +
         control.rear.suspension_stroke * P(o::kRearStroke, o::kRearStroke) +
         control.front.control_force * P(o::kFrontControlForce, o::kFrontControlForce) +
-        control.rear.control_force * P(o::kRearControlForce, o::kRearControlForce);
+        control.rear.control_force * P(o::kRearControlForce, o::kRearControlForce) +
+        control.body.heave_acceleration * P(o::kHeaveAcceleration, o::kHeaveAcceleration) +
+        control.body.pitch_acceleration * P(o::kPitchAcceleration, o::kPitchAcceleration);
   }
   return r;
 }

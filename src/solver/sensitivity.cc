@@ -326,6 +326,8 @@ Eigen::MatrixXd PerformanceSeed(const ControlParameters& c) {
   s(o::kRearStroke, o::kRearStroke) = c.rear.suspension_stroke;
   s(o::kFrontControlForce, o::kFrontControlForce) = c.front.control_force;
   s(o::kRearControlForce, o::kRearControlForce) = c.rear.control_force;
+  s(o::kHeaveAcceleration, o::kHeaveAcceleration) = c.body.heave_acceleration;
+  s(o::kPitchAcceleration, o::kPitchAcceleration) = c.body.pitch_acceleration;
   return s;
 }
 
@@ -404,7 +406,9 @@ DesignSensitivity ComputeDesignSensitivity(const Design& d, const EquivalentLine
           {o::kRearTyreDeflection, {c.rear.tyre_deflection, dc.rear.tyre_deflection}},
           {o::kRearStroke, {c.rear.suspension_stroke, dc.rear.suspension_stroke}},
           {o::kFrontControlForce, {c.front.control_force, dc.front.control_force}},
-          {o::kRearControlForce, {c.rear.control_force, dc.rear.control_force}}};
+          {o::kRearControlForce, {c.rear.control_force, dc.rear.control_force}},
+          {o::kHeaveAcceleration, {c.body.heave_acceleration, dc.body.heave_acceleration}},
+          {o::kPitchAcceleration, {c.body.pitch_acceleration, dc.body.pitch_acceleration}}};
       double dJ = 0;
       for (const auto& [row, weight] : terms) {
         dJ += weight.second * cov(row, row) + weight.first * total(row, row);

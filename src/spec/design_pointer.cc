@@ -24,6 +24,8 @@ constexpr Entry kGlobal[] = {
     {DesignField::kRoughness, "/road/roughness"},
     {DesignField::kSpeed, "/road/speed"},
     {DesignField::kPreviewDistance, "/control/preview_distance"},
+    {DesignField::kWeightHeaveAcceleration, "/control/weights/body/heave_acceleration"},
+    {DesignField::kWeightPitchAcceleration, "/control/weights/body/pitch_acceleration"},
 };
 
 // Per axle: /vehicle/<axle><suffix> or, for the weights, /control/weights/<axle><suffix>.
@@ -49,7 +51,8 @@ const char* AxleName(int axle) { return axle == 0 ? "front" : "rear"; }
 
 bool IsWeight(DesignField f) {
   return f == DesignField::kWeightTyreDeflection || f == DesignField::kWeightSuspensionStroke ||
-         f == DesignField::kWeightControlForce;
+         f == DesignField::kWeightControlForce || f == DesignField::kWeightHeaveAcceleration ||
+         f == DesignField::kWeightPitchAcceleration;
 }
 
 }  // namespace
@@ -190,6 +193,11 @@ std::vector<std::string> DesignVariablePointers(const nlohmann::json& design) {
   add("/health/exposure_hours");
   for (const std::string& p : NumericLeaves(design)) add(p);
   return out;
+}
+
+const std::vector<std::string>& OptionalDesignObjects() {
+  static const std::vector<std::string> objects = {"/control/weights/body", "/health"};
+  return objects;
 }
 
 }  // namespace halfcar

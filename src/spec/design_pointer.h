@@ -79,4 +79,8 @@ std::string DesignValueText(const std::string& pointer, double value);
 // exists.
 std::vector<std::string> DesignVariablePointers(const nlohmann::json& design);
 
+// The design's optional objects whose every field has a default (/control/weights/body,
+// /health): a study variable may name a field of one the design leaves out.
+const std::vector<std::string>& OptionalDesignObjects();
+
 }  // namespace halfcar

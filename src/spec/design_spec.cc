@@ -182,6 +182,14 @@ DesignSpec ReadDesignSpec(ObjectReader& root, const std::string& base_dir) {
       ObjectReader w = c.Object("weights");
       d.control.front = ReadWeights(w.Object("front"));
       d.control.rear = ReadWeights(w.Object("rear"));
+      if (w.Has("body")) {
+        ObjectReader b = w.Object("body");
+        d.control.body.heave_acceleration = b.NumberOr(
+            "heave_acceleration", 0.0, RangeOf(DesignField::kWeightHeaveAcceleration));
+        d.control.body.pitch_acceleration = b.NumberOr(
+            "pitch_acceleration", 0.0, RangeOf(DesignField::kWeightPitchAcceleration));
+        b.Finish();
+      }
       w.Finish();
     }
     c.Finish();

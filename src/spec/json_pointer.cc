@@ -47,10 +47,17 @@ nlohmann::json AllNumbersAsDouble(const nlohmann::json& node) {
 
 }  // namespace
 
-std::string CheckVariablePointer(const nlohmann::json& design, const std::string& pointer) {
+std::string CheckVariablePointer(const nlohmann::json& design, const std::string& pointer,
+                                 const std::vector<std::string>& optional_objects) {
   const auto parsed = ParsePointer(pointer);
   if (!parsed) return "a JSON Pointer starting with '/' (e.g. /control/preview_distance)";
   const auto parent = parsed->parent_pointer();
+  const bool creatable = !parent.empty() && !design.contains(parent) &&
+                         std::find(optional_objects.begin(), optional_objects.end(),
+                                   parent.to_string()) != optional_objects.end() &&
+                         design.contains(parent.parent_pointer()) &&
+                         design.at(parent.parent_pointer()).is_object();
+  if (creatable) return {};
   if (!design.contains(parent) || !design.at(parent).is_object()) {
     return "a pointer to a numeric field of the design; " +
            (parent.empty() ? std::string("the root") : parent.to_string()) +

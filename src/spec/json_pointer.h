@@ -13,8 +13,10 @@ namespace halfcar {
 // Why `pointer` cannot name a design variable in `design`, or empty if it can: it must be a
 // syntactically valid pointer whose parent is an object and whose target, if present, is a
 // number (an absent key is allowed, e.g. an optional field left at its default; the design
-// reader then decides whether the key is known).
-std::string CheckVariablePointer(const nlohmann::json& design, const std::string& pointer);
+// reader then decides whether the key is known). The parent may also be absent when it is one
+// of `optional_objects` and its own parent is an object: ApplyVariables then creates it.
+std::string CheckVariablePointer(const nlohmann::json& design, const std::string& pointer,
+                                 const std::vector<std::string>& optional_objects = {});
 
 // Sets the numbers at `pointers` to `values` (same length) in a copy of `design`.
 nlohmann::json ApplyVariables(const nlohmann::json& design,

@@ -137,7 +137,7 @@ StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
          "a numeric field of the design: a field of strings (/road/iso8608_class, "
          "/control/law) can be a sweep variable, not an optimization's");
   }
-  const std::string problem = v.choice ? "" : CheckVariablePointer(spec.design, v.path);
+  const std::string problem = v.choice ? "" : CheckVariablePointer(spec.design, v.path, OptionalDesignObjects());
   if (!problem.empty()) Fail(r.PathOf("path"), v.path, problem + VariableHint(spec.design, v.path));
   // An unknown key (a typo in the pointer) is rejected by the design reader.
   const auto current = ReadMetric(spec.design, v.path);
@@ -410,7 +410,7 @@ std::optional<ForEach> ReadForEach(ObjectReader& s, const StudySpec& spec) {
   ObjectReader f = s.Object("for_each");
   ForEach each;
   each.path = f.String("path");
-  const std::string problem = CheckVariablePointer(spec.design, each.path);
+  const std::string problem = CheckVariablePointer(spec.design, each.path, OptionalDesignObjects());
   if (!problem.empty()) Fail(f.PathOf("path"), each.path, problem + VariableHint(spec.design, each.path));
   if (IsVariable(spec.variables, each.path)) Fail(f.PathOf("path"), each.path, "a path that is not also a variable");
   each.values = NumberArray(f, "values");
@@ -519,7 +519,7 @@ std::optional<MonteCarloFigures> ReadMonteCarloFigures(ObjectReader& s, const St
   if (DesignChoiceAt(mc.x) || mc.x == kActuatorPointer) {
     Fail(m.PathOf("x"), mc.x, "a numeric field of the design (a field of strings can be the series)");
   }
-  if (const std::string problem = CheckVariablePointer(spec.design, mc.x); !problem.empty()) {
+  if (const std::string problem = CheckVariablePointer(spec.design, mc.x, OptionalDesignObjects()); !problem.empty()) {
     Fail(m.PathOf("x"), mc.x, problem + VariableHint(spec.design, mc.x));
   }
   mc.series = m.String("series");
@@ -528,7 +528,7 @@ std::optional<MonteCarloFigures> ReadMonteCarloFigures(ObjectReader& s, const St
   if (choice) mc.series_choices = choice->choices;
   if (actuator) mc.series_choices = {"active", "semi_active_clipped"};
   if (mc.series_choices.empty()) {
-    if (const std::string problem = CheckVariablePointer(spec.design, mc.series); !problem.empty()) {
+    if (const std::string problem = CheckVariablePointer(spec.design, mc.series, OptionalDesignObjects()); !problem.empty()) {
       Fail(m.PathOf("series"), mc.series,
            problem + " (or " + kActuatorPointer + ")" + VariableHint(spec.design, mc.series));
     }

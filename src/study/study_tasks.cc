@@ -160,7 +160,7 @@ std::optional<DesignValues> DecodeDesignValues(std::string_view bytes) {
   if (!r.Get(d.fixed.data(), fixed) || !r.Get(d.values.data(), values)) return std::nullopt;
   for (std::uint32_t k = 0; k < parameters; ++k) {
     std::uint8_t field = 0, axle = 0;
-    if (!r.Get(field) || !r.Get(axle) || field > static_cast<std::uint8_t>(DesignField::kWeightControlForce) ||
+    if (!r.Get(field) || !r.Get(axle) || field > static_cast<std::uint8_t>(kLastDesignField) ||
         axle > 1) {
       return std::nullopt;
     }

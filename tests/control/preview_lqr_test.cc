@@ -4,9 +4,11 @@
 #include <memory>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "control/lyapunov.h"
 #include "support/design_campaign.h"
 #include "support/heap_leftovers.h"
 #include "support/seed_vehicle.h"
@@ -72,6 +74,101 @@ TEST(PreviewLqr, NewtonKleinmanGivesTheSameBitsWhereverItsDataSit) {
     if (k % 3 == 0) testing::LeaveHeapHolding(2.0);
     const PreviewLqrGains again = DesignPreviewLqr(m, d.vehicle, d.control, d.road.speed, &warm.S);
     ASSERT_EQ(again.S, first.S) << "solve " << k;
+  }
+}
+
+// A seed design whose controller weighs the body's accelerations (docs/method.md §3).
+ControlParameters ComfortControl(double heave, double pitch) {
+  ControlParameters c = testing::SeedDesign().control;
+  c.body = {heave, pitch};
+  return c;
+}
+
+// The cost of a gain by an independent route: for u = -K x the closed loop's cost matrix
+// P_K solves Ac' P + P Ac + [I; -K]' [Q M; M' R] [I; -K] = 0, and the optimal gain's P_K is the
+// CARE's S (x0' S x0 is the optimal cost from x0).
+Eigen::MatrixXd CostOfGain(const LinearHalfCar& m, const LqrCost& c, const Eigen::MatrixXd& K) {
+  const Eigen::MatrixXd Ac = m.A - m.G * K;
+  const Eigen::MatrixXd weight =
+      c.Q - c.M * K - K.transpose() * c.M.transpose() + K.transpose() * c.R * K;
+  return Lyap(Ac.transpose(), 0.5 * (weight + weight.transpose()));
+}
+
+TEST(PreviewLqr, BodyAccelerationRowsAreTheStateDerivativesHeaveAndPitch) {
+  // a = Ca x + Da u against the model's own x' = A x + G u at random x, u, combined as
+  // BodyAccelerations does for the simulation.
+  const Design d = testing::SeedDesign();
+  const LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {1.5, -0.1}, {1.5, -0.1});
+  const BodyAccelerationMap a = BodyAccelerationRows(m, d.vehicle);
+  std::srand(7);
+  for (int k = 0; k < 5; ++k) {
+    const StateVector x = StateVector::Random();
+    const Eigen::Vector2d u = 1e3 * Eigen::Vector2d::Random();
+    const StateVector dx = m.A * x + m.G * u;
+    const Eigen::Vector2d expected = BodyAccelerations(
+        d.vehicle, dx[state::kFrontBodyVelocity], dx[state::kRearBodyVelocity]);
+    EXPECT_LT((a.C * x + a.D * u - expected).norm(), 1e-12 * expected.norm());
+  }
+}
+
+TEST(PreviewLqr, AccelerationWeightsSolveTheCrossTermRiccatiEquation) {
+  const Design d = testing::SeedDesign();
+  const LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {1.5, -0.1}, {1.5, -0.1});
+  for (const auto& [heave, pitch] : {std::pair{3e-2, 0.0}, {0.0, 1e-2}, {3e-2, 1e-2}, {3.0, 1.0}}) {
+    const ControlParameters c = ComfortControl(heave, pitch);
+    const LqrCost cost = LqrCostWeights(m, d.vehicle, c);
+    const PreviewLqrGains g = DesignPreviewLqr(m, d.vehicle, c, 20.0);
+    const Eigen::MatrixXd& S = g.S;
+    // A'S + SA - (SG + M) R^-1 (G'S + M') + Q = 0, the equation with the cross term itself.
+    const Eigen::MatrixXd SGM = S * m.G + cost.M;
+    const Eigen::MatrixXd residual = m.A.transpose() * S + S * m.A -
+                                     SGM * cost.R.llt().solve(SGM.transpose()) + cost.Q;
+    const double scale = (m.A.transpose() * S).norm() + cost.Q.norm();
+    EXPECT_LT(residual.norm(), 1e-11 * scale) << heave << " " << pitch;
+    EXPECT_LT((S - S.transpose()).norm(), 1e-14 * S.norm());
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S).eigenvalues().minCoeff(),
+              -1e-12 * S.norm());
+    EXPECT_LT((g.feedback - cost.R.llt().solve(SGM.transpose())).norm(), 1e-10 * g.feedback.norm());
+    EXPECT_LT((g.preview_input - cost.R.llt().solve(m.G.transpose())).norm(),
+              1e-12 * g.preview_input.norm());
+    EXPECT_LT(Eigen::EigenSolver<Eigen::MatrixXd>(g.Ac).eigenvalues().real().maxCoeff(), 0.0);
+    // The gain's cost is S, and no nearby gain costs less (u = -K x is optimal).
+    const Eigen::MatrixXd PK = CostOfGain(m, cost, g.feedback);
+    EXPECT_LT((PK - S).norm(), 1e-8 * S.norm()) << heave << " " << pitch;
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < state::kSize; ++j) {
+        Eigen::MatrixXd K = g.feedback;
+        K(i, j) += 1e-3 * (std::abs(K(i, j)) + 1e-3 * g.feedback.norm());
+        EXPECT_GT(CostOfGain(m, cost, K).trace(), PK.trace()) << i << " " << j;
+      }
+    }
+  }
+}
+
+// Every Riccati route solves the cross-weighted problem: cold (eigenvectors, falling back to
+// Schur), warm by the chord in a nearby closed loop's modes, warm by Newton–Kleinman.
+TEST(PreviewLqr, EveryRiccatiRouteGivesTheAccelerationWeightedSolution) {
+  const Design d = testing::SeedDesign();
+  const LinearHalfCar m = BuildLinearHalfCar(d.vehicle, {1.5, -0.1}, {1.5, -0.1});
+  const ControlParameters c = ComfortControl(3e-2, 1e-2);
+  const PreviewLqrGains cold = DesignPreviewLqr(m, d.vehicle, c, 20.0);
+  EXPECT_EQ(cold.care.method, CareMethod::kEigenvectors) << ToString(cold.care.method);
+  // Schur on the folded data (A - G R^-1 M', Q - M R^-1 M').
+  const LqrCost cost = LqrCostWeights(m, d.vehicle, c);
+  const Eigen::MatrixXd X = cost.R.llt().solve(cost.M.transpose());
+  const Eigen::MatrixXd Qs = cost.Q - cost.M * X;
+  const CareSolution schur = CareBySchur(m.A - m.G * X, m.G, 0.5 * (Qs + Qs.transpose()), cost.R);
+  EXPECT_LT((cold.S - schur.S).norm(), 1e-10 * schur.S.norm());
+  // Warm from a nearby design (10 % more heave weight).
+  const PreviewLqrGains near = DesignPreviewLqr(m, d.vehicle, ComfortControl(3.3e-2, 1e-2), 20.0);
+  const ModalDecomposition near_modes = Diagonalize(near.Ac);
+  const PreviewLqrGains chord = DesignPreviewLqr(m, d.vehicle, c, 20.0, &near.S, {}, &near_modes);
+  EXPECT_EQ(chord.care.method, CareMethod::kChord) << ToString(chord.care.method);
+  const PreviewLqrGains newton = DesignPreviewLqr(m, d.vehicle, c, 20.0, &near.S);
+  EXPECT_EQ(newton.care.method, CareMethod::kNewtonKleinman) << ToString(newton.care.method);
+  for (const PreviewLqrGains* g : {&chord, &newton}) {
+    EXPECT_LT((g->S - schur.S).norm(), 1e-10 * schur.S.norm()) << ToString(g->care.method);
+    EXPECT_LT((g->feedback - cold.feedback).norm(), 1e-10 * cold.feedback.norm());
   }
 }
 

@@ -49,3 +49,29 @@ def test_numpy_reference_agrees_with_simulate_within_sampling_error(cli, tmp_pat
         se = math.hypot(cxx["rms_stderr"][group][name], ref["stderr"][k])
         # 24 outputs at 4.5 standard errors: a false alarm about once in 10^4 runs.
         assert abs(value - ref["rms"][k]) < 4.5 * se, (group, name, value, ref["rms"][k], se)
+
+
+def test_scipy_reference_reproduces_the_acceleration_weighted_controller(cli, tmp_path):
+    # The cross-term CARE by SciPy's solve_continuous_are(A, B, Q, R, s=M) against the C++
+    # routes, which fold the cross term into a standard CARE (docs/method.md §3): the gain K and
+    # every output of the converged design, on weights that move the controller well away from
+    # the paper's (the heave weight alone lowers the rms heave acceleration from 0.93 to
+    # 0.26 m/s^2).
+    spec = json.loads((STUDIES / "seed_vehicle.json").read_text())
+    spec["control"]["weights"]["body"] = {"heave_acceleration": 3e-2, "pitch_acceleration": 1e-2}
+    spec_file = tmp_path / "spec.json"
+    spec_file.write_text(json.dumps(spec))
+    cxx = cli.json("evaluate", str(spec_file))
+    result = scipy_evaluate.evaluate(spec)
+    ours = scipy_evaluate.public_result(result)
+    ours = dict(ours, linearization={s: ours["linearization"][s] for s in ("front", "rear")})
+    rows = scipy_evaluate.compare(ours, cxx)
+    assert len(rows) >= 16
+    for pointer, value, other, rel in rows:
+        assert rel < 1e-9, (pointer, value, other)
+    K = np.array(cxx["controller"]["feedback_gain"])
+    K_ref = result["_gains"]["feedback"]
+    assert np.max(np.abs(K - K_ref)) < 1e-8 * np.max(np.abs(K_ref))
+    # Not the paper's controller: the same design without the body weights has another gain.
+    plain = scipy_evaluate.evaluate(json.loads((STUDIES / "seed_vehicle.json").read_text()))
+    assert np.max(np.abs(plain["_gains"]["feedback"] - K_ref)) > 1e-2 * np.max(np.abs(K_ref))

@@ -69,6 +69,15 @@ TEST(MonteCarlo, LinearVehicleAgreesWithTheLinearTheory) {
   ExpectAgreement(testing::SeedDesign(2.0, 1.0), AllOutputs(false), 8, 50);
 }
 
+// The controller that weighs the body's accelerations (docs/method.md §3) runs in the time
+// loop as its gains say: linear springs, heave and pitch weighted, every mechanical output
+// and the control forces at the same 99 % family-wise level.
+TEST(MonteCarlo, LinearVehicleWithAccelerationWeightsAgreesWithTheLinearTheory) {
+  Design d = testing::SeedDesign(2.0, 1.0);
+  d.control.body = {0.1, 0.03};
+  ExpectAgreement(d, AllOutputs(false), 8, 50);
+}
+
 // Strong hysteresis (beta = gamma = 100 1/m, z saturates near A / 200 = 7.5 mm): the
 // Gaussian closure underestimates the rms of z, while stroke and tyre deflection, which z
 // influences only through (1 - alpha) k, stay close. A simulation agreeing on z here would not

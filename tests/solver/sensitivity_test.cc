@@ -9,6 +9,7 @@
 // differences the optimizers used before, at the accuracy the fixed point itself has.
 #include "solver/sensitivity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -50,7 +51,20 @@ Eigen::VectorXd Solve(const Design& d) {
   return Outputs(SolveEquivalentLinearization(d, tight));
 }
 
-// Richardson extrapolation of central differences (one-sided at a lower bound of 0).
+// The scale on which an output changes with a parameter that sits at 0: 1 for the preview
+// distance [m]; for an acceleration weight q the value at which q a^2 matches the control
+// force's cost rho u^2 (R = rho + q D^2, with D = 1/M for heave and L/I for pitch, both per
+// N): there the controller changes its nature. 5e-9 kg^2 ... ~2e-3 s^4/m^2 on the seed.
+double ScaleAtZero(const Design& d, DesignParameter p) {
+  const double rho = std::min(d.control.front.control_force, d.control.rear.control_force);
+  const double M = d.vehicle.sprung_mass, I = d.vehicle.pitch_inertia, L = d.vehicle.wheelbase();
+  if (p.field == DesignField::kWeightHeaveAcceleration) return rho * M * M;
+  if (p.field == DesignField::kWeightPitchAcceleration) return rho * I * I / (L * L);
+  return 1.0;
+}
+
+// Richardson extrapolation of central differences (one-sided at a lower bound of 0, with a
+// step of 1e-4 of the parameter's scale there).
 Eigen::VectorXd Reference(const Design& d, DesignParameter p) {
   const double x = ValueOf(d, p);
   auto at = [&](double value) {
@@ -59,7 +73,7 @@ Eigen::VectorXd Reference(const Design& d, DesignParameter p) {
     return Solve(e);
   };
   if (x == 0.0) {
-    const double h = 1e-4;
+    const double h = 1e-4 * ScaleAtZero(d, p);
     const Eigen::VectorXd f0 = at(0), f1 = at(h / 2), f2 = at(h), f4 = at(2 * h);
     // Second-order one-sided differences at h and h/2, extrapolated (error O(h^3)).
     const Eigen::VectorXd Dh = (-3 * f0 + 4 * f2 - f4) / (2 * h);
@@ -86,8 +100,10 @@ void ExpectSensitivitiesMatch(const Design& d, const std::string& label) {
     const Eigen::VectorXd exact = Exact(s, static_cast<int>(j));
     const Eigen::VectorXd fd = Reference(d, p);
     for (Eigen::Index i = 0; i < y.size(); ++i) {
-      // Elasticity (dy/dp) (p / y); parameters at 0 and outputs at 0 scale by 1.
-      const double scale = (x != 0 ? std::abs(x) : 1.0) / (y[i] != 0 ? std::abs(y[i]) : 1.0);
+      // Elasticity (dy/dp) (p / y); parameters at 0 scale by their ScaleAtZero, outputs at 0
+      // by 1.
+      const double scale =
+          (x != 0 ? std::abs(x) : ScaleAtZero(d, p)) / (y[i] != 0 ? std::abs(y[i]) : 1.0);
       EXPECT_NEAR(exact[i] * scale, fd[i] * scale, 1e-6)
           << label << ": d(output " << i << ")/d(" << Describe(p) << ") exact " << exact[i]
           << " finite differences " << fd[i];
@@ -143,6 +159,25 @@ TEST(DesignSensitivity, HighGain) {
   ExpectSensitivitiesMatch(d, "high gain");
 }
 
+// A controller that weighs the body's accelerations (the cross-term CARE, docs/method.md §3):
+// every derivative, those along both acceleration weights included, on the general route.
+TEST(DesignSensitivity, AccelerationWeightedController) {
+  Design d = testing::SeedDesign();
+  d.control.body = {3e-2, 1e-2};
+  ExpectSensitivitiesMatch(d, "heave and pitch weighted");
+}
+
+TEST(DesignSensitivity, HeaveWeightedStrongHysteresisWithoutPreview) {
+  Design d = testing::SeedDesign(0.0);
+  d.control.body = {0.1, 0.0};
+  for (AxleParameters* a : {&d.vehicle.front, &d.vehicle.rear}) {
+    a->bouc_wen.beta = 30;
+    a->bouc_wen.gamma = 60;
+    a->alpha = 0.05;
+  }
+  ExpectSensitivitiesMatch(d, "heave weighted, strong hysteresis, P_d = 0");
+}
+
 // ---------------------------------------------------------------------------------------
 // The weighted body covariance W (Wk heave, Wk pitch, We pitch) against Richardson
 // differences of the full solver's W, entry by entry. Each entry is compared as an elasticity
@@ -167,7 +202,7 @@ Eigen::Matrix3d WeightedReference(const Design& d, DesignParameter p) {
     return SolveWeighted(e);
   };
   if (x == 0.0) {
-    const double h = 1e-4;
+    const double h = 1e-4 * ScaleAtZero(d, p);
     const Eigen::Matrix3d f0 = at(0), f1 = at(h / 2), f2 = at(h), f4 = at(2 * h);
     const Eigen::Matrix3d Dh = (-3 * f0 + 4 * f2 - f4) / (2 * h);
     const Eigen::Matrix3d Dh2 = (-3 * f0 + 4 * f1 - f2) / h;
@@ -202,7 +237,8 @@ void ExpectWeightedSensitivitiesMatch(const Design& d, const std::string& label)
     EXPECT_LT((exact - exact.transpose()).norm(), 1e-14 * exact.norm() + 1e-300) << label;
     for (int a = 0; a < 3; ++a) {
       for (int b = a; b < 3; ++b) {
-        const double scale = (x != 0 ? std::abs(x) : 1.0) / std::sqrt(W(a, a) * W(b, b));
+        const double scale =
+            (x != 0 ? std::abs(x) : ScaleAtZero(d, p)) / std::sqrt(W(a, a) * W(b, b));
         const double e_exact = exact(a, b) * scale, e_fd = fd(a, b) * scale;
         const double error = std::abs(e_exact - e_fd);
         if (std::abs(e_fd) >= 1e-4) {
@@ -231,6 +267,13 @@ Design WithPointsAndRattleSpaces(Design d) {
   d.vehicle.front.rattle_space = 0.03;
   d.vehicle.rear.rattle_space = 0.022;
   return d;
+}
+
+TEST(WeightedCovarianceSensitivity, AccelerationWeightedControllerOnAClassERoad) {
+  Design d = WithPointsAndRattleSpaces(testing::SeedDesign());
+  d.control.body = {3e-2, 1e-2};
+  d.road.roughness = *Iso8608Roughness("E");
+  ExpectWeightedSensitivitiesMatch(d, "heave and pitch weighted, class E");
 }
 
 TEST(WeightedCovarianceSensitivity, SeedVehicleActiveAndPassive) {

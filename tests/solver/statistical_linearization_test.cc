@@ -182,6 +182,42 @@ TEST(StatisticalLinearization, NonConvergenceIsReportedWithIterationAndResidual)
   }
 }
 
+// The body-acceleration weights (docs/method.md §3): a weight of 1e-12 [s^4/m^2] adds about
+// 1e-12 to a cost of order 1 (the seed's tyre and stroke terms), so it moves no output by more
+// than about 1e-12 relative; the bound, 1e-9, is the fixed point's own tolerance (1e-10)
+// with a margin. A growing heave weight lowers the rms heave acceleration: each weight's
+// optimum has the lowest cost among all gains, the heave term weighted more each time.
+TEST(StatisticalLinearization, ATinyAccelerationWeightChangesNoOutput) {
+  const Design d = testing::SeedDesign();
+  Design tiny = d;
+  tiny.control.body = {1e-12, 1e-12};
+  const EquivalentLinearSolution a = SolveEquivalentLinearization(d);
+  const EquivalentLinearSolution b = SolveEquivalentLinearization(tiny);
+  const Eigen::MatrixXd& P = a.response.covariance;
+  for (int i = 0; i < output::kCount; ++i) {
+    EXPECT_NEAR(std::sqrt(b.response.covariance(i, i)), std::sqrt(P(i, i)), 1e-9 * std::sqrt(P(i, i)))
+        << "output " << i;
+  }
+  EXPECT_NEAR(b.response.performance_index, a.response.performance_index,
+              1e-9 * a.response.performance_index);
+  // Not the same computation: the cross-weighted route ran.
+  EXPECT_NE(b.gains.cross_feedback.norm(), 0.0);
+}
+
+TEST(StatisticalLinearization, AGrowingHeaveWeightLowersTheHeaveAcceleration) {
+  Design d = testing::SeedDesign();
+  double previous = SolveEquivalentLinearization(d).response.heave_acceleration;
+  const double paper = previous;
+  for (double q : {1e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 10.0}) {
+    d.control.body.heave_acceleration = q;
+    const double heave = SolveEquivalentLinearization(d).response.heave_acceleration;
+    EXPECT_LT(heave, previous) << "heave weight " << q;
+    previous = heave;
+  }
+  // And by much: the paper's weights leave the comfort to the stroke and tyre terms.
+  EXPECT_LT(previous, 0.5 * paper);
+}
+
 TEST(StatisticalLinearization, PassiveAndPlainLqrAreSpecialCases) {
   Design d = testing::SeedDesign();
   d.control.law = ControlLaw::kPassive;

@@ -26,6 +26,20 @@ TEST(CheckVariablePointer, RejectsWhatIsNotANumericField) {
   EXPECT_NE(CheckVariablePointer(kDesign, "/control/law").find("string"), std::string::npos);
 }
 
+TEST(CheckVariablePointer, AnAbsentOptionalObjectIsCreatedWhereItsParentExists) {
+  const std::vector<std::string> optional = {"/control/weights/body", "/health"};
+  EXPECT_EQ(CheckVariablePointer(kDesign, "/control/weights/body/heave_acceleration", optional), "");
+  EXPECT_EQ(CheckVariablePointer(kDesign, "/health/exposure_hours", optional), "");
+  // Not without the list, not for another absent object, not two levels down.
+  EXPECT_NE(CheckVariablePointer(kDesign, "/control/weights/body/heave_acceleration"), "");
+  EXPECT_NE(CheckVariablePointer(kDesign, "/control/weights/bodyy/heave_acceleration", optional), "");
+  nlohmann::json passive = kDesign;
+  passive["control"].erase("weights");
+  EXPECT_NE(CheckVariablePointer(passive, "/control/weights/body/heave_acceleration", optional), "");
+  const nlohmann::json d = ApplyVariables(kDesign, {"/control/weights/body/heave_acceleration"}, {0.5});
+  EXPECT_EQ(d["control"]["weights"]["body"], nlohmann::json::parse(R"({"heave_acceleration": 0.5})"));
+}
+
 TEST(ApplyVariables, SetsExactlyTheNamedFields) {
   const nlohmann::json d = ApplyVariables(kDesign, {"/vehicle/front/damping", "/control/preview_distance"},
                                           {1500.5, 2.0});
