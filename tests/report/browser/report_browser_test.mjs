@@ -295,7 +295,10 @@ try {
     const dir = path.join(work, name);
     copyFolder(from, dir);
     halfcarRun("report", dir);
-    await checkReport(name, dir);
+    // The report samples a table whose evaluations.csv exceeds kReportTableBytes
+    // (src/study/study_folder.h, 3 MB) and says so.
+    const sampled = fs.statSync(path.join(from, "evaluations.csv")).size > 3e6;
+    await checkReport(name, dir, { sampled });
   }
 
   // A study whose designs partly fail (a linearization limited to 2 iterations).
