@@ -31,5 +31,7 @@ add_test(NAME Report.Browser
                  --halfcar $<TARGET_FILE:halfcar> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/browser_work
                  --screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
-set_tests_properties(Report.Browser PROPERTIES TIMEOUT 900 LABELS "browser"
+# Alone: Chromium renders and screenshots 12 pages, which a concurrent test under the
+# sanitizers (MPI jobs of several processes) can starve for minutes.
+set_tests_properties(Report.Browser PROPERTIES TIMEOUT 900 LABELS "browser" RUN_SERIAL TRUE
                      ENVIRONMENT "HALFCAR_CHROMIUM=${HALFCAR_CHROMIUM}")

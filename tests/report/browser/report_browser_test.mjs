@@ -130,8 +130,11 @@ async function markCounts(page, id) {
 const flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                "--disable-background-networking", "--disable-component-update", "--disable-sync"];
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), "halfcar-chromium-"));
+// protocolTimeout: a screenshot of the 10,000-row page on a loaded 2-core machine (the sanitizer
+// pass) once took longer than puppeteer's default 180 s; the test's own limit is ctest's.
 const browser = await puppeteer.launch({ executablePath: chromium, headless: true, args: flags, userDataDir: profile,
-                                         defaultViewport: { width: 1280, height: 900 } });
+                                         defaultViewport: { width: 1280, height: 900 },
+                                         protocolTimeout: 600000 });
 
 async function openReport(name, dir) {
   const file = path.join(dir, "report.html");
