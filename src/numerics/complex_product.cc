@@ -13,12 +13,15 @@ using cd = std::complex<double>;
 constexpr int kN = 10;
 constexpr int kPackets = kN / 2;  // four doubles, two complex numbers, per packet of a column
 
-// Four doubles in memory of any alignment.
-using Unaligned = double __attribute__((vector_size(4 * sizeof(double)), aligned(8), may_alias));
-using Index4 = long long __attribute__((vector_size(4 * sizeof(long long))));
-
-HALFCAR_LANES_INLINE Lanes Load(const double* p) { return *reinterpret_cast<const Unaligned*>(p); }
-HALFCAR_LANES_INLINE void Store(double* p, const Lanes& v) { *reinterpret_cast<Unaligned*>(p) = v; }
+// Four doubles in memory of any alignment: memcpy, which compilers turn into one unaligned
+// vector load or store (an access through an under-aligned vector type is what clang's UBSan
+// reports as misaligned).
+HALFCAR_LANES_INLINE Lanes Load(const double* p) {
+  Lanes v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+HALFCAR_LANES_INLINE void Store(double* p, const Lanes& v) { __builtin_memcpy(p, &v, sizeof v); }
 
 // The products below form each entry as the Eigen expressions of complex_product.h do
 // (checked bit for bit in complex_product_test), each product and sum rounded (no fused
@@ -59,9 +62,10 @@ HALFCAR_LANES_INLINE void ComplexComplex(Operands& o) {
     }
     for (int r = 0; r < kPackets; ++r) {
       // by_re = [ReA ReB, ImA ReB, ...], by_im swapped = [ImA ImB, ReA ImB, ...].
-      const Lanes swapped = __builtin_shuffle(by_im[r], Index4{1, 0, 3, 2});
+      // __builtin_shufflevector: GCC (12 on) and clang, whose fuzz build compiles this too.
+      const Lanes swapped = __builtin_shufflevector(by_im[r], by_im[r], 1, 0, 3, 2);
       const Lanes difference = by_re[r] - swapped, sum = by_re[r] + swapped;
-      Store(o.c + 2 * kN * j + 4 * r, __builtin_shuffle(difference, sum, Index4{0, 5, 2, 7}));
+      Store(o.c + 2 * kN * j + 4 * r, __builtin_shufflevector(difference, sum, 0, 5, 2, 7));
     }
   }
 }
