@@ -10,6 +10,14 @@ add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                     -fno-sanitize-recover=undefined)
 add_link_options(-fsanitize=address,undefined)
 
+# Disk: each test executable takes in most of the instrumented libraries, whose UBSan check
+# data and line tables a position-independent executable doubles with relocations. Linked
+# without PIE and with compressed debug sections (which the sanitizers' symbolizer reads), a
+# test is half the size (70 MB rather than 140 MB), and the whole sanitizer build fits in less
+# than half the disk.
+add_compile_options(-gz)
+add_link_options(-gz $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
+
 # Eigen takes a dynamic matrix's memory from plain malloc where malloc already aligns to its 16
 # bytes (glibc, 64 bits), except when compiled with AddressSanitizer: there it allocates 16
 # bytes more and returns an offset pointer (Eigen/src/Core/util/Memory.h tests

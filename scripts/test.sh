@@ -48,6 +48,25 @@ breakdown() {
 }
 trap 'breakdown; rm -f "$times_file"' EXIT
 
+# Disk each pass's build directory takes (measured, with a margin): a pass that cannot fit
+# stops before its build rather than in the linker half an hour later.
+declare -A disk_gb=([release]=2 [sanitize]=12 [fuzz]=2)
+need=0
+for p in "${passes[@]}"; do
+  dir="$root/build-$p"
+  [ "$p" = release ] && dir="$root/build"
+  [ -d "$dir" ] || need=$((need + disk_gb[$p]))
+done
+free_gb=$(( $(df -Pk "$root" | awk 'NR == 2 { print $4 }') / 1048576 ))
+if [ "$free_gb" -lt "$need" ]; then
+  echo "test.sh: $free_gb GB free on $(df -P "$root" | awk 'NR == 2 { print $6 }'), the passes" \
+       "${passes[*]} need about $need GB for their build directories" >&2
+  exit 1
+fi
+disk_used() {  # disk_used DIR: records how much the build directory takes
+  timings+=("$(printf '%-28s %5s' "$(basename "$1"): disk" "$(du -sh "$1" | cut -f1)")")
+}
+
 step setup "$root/scripts/setup.sh"
 
 release() {
@@ -55,6 +74,7 @@ release() {
   step "release: configure" cmake -S "$root" -B "$b" -DCMAKE_BUILD_TYPE=Release -DHALFCAR_WERROR=ON \
        -DHALFCAR_REQUIRE_ALL=ON >/dev/null
   step "release: build" cmake --build "$b" --parallel "$jobs"
+  disk_used "$b"
   step "release: tests" ctest --test-dir "$b" --output-on-failure --parallel "$jobs" --timeout 1200
 }
 
@@ -67,6 +87,7 @@ sanitize() {
        "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1" -DHALFCAR_SANITIZE=ON -DHALFCAR_WERROR=OFF \
        -DHALFCAR_BUILD_BENCHMARKS=OFF -DHALFCAR_REQUIRE_ALL=ON >/dev/null
   step "sanitize: build" cmake --build "$b" --parallel "$jobs"
+  disk_used "$b"
   local reports="$b/sanitizer-reports"
   rm -rf "$reports"
   mkdir -p "$reports"
@@ -94,6 +115,7 @@ fuzz() {
        -DHALFCAR_WITH_MPI=OFF -DHALFCAR_MEMCHECK=OFF >/dev/null
   step "fuzz: build" cmake --build "$b" --parallel "$jobs" \
        --target "${readers[@]/#/fuzz_}" halfcar_slicot halfcar_ceres_fit
+  disk_used "$b"
   local work="$b/fuzz-work"
   rm -rf "$work"
   run_reader() {  # new inputs go to a scratch corpus; a crash input next to it
