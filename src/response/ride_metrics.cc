@@ -51,17 +51,6 @@ std::optional<AxleWorkingSpace> WorkingSpace(const AxleParameters& axle, double 
 
 }  // namespace
 
-double GaussianLowerTail(double level, double sigma) {
-  if (!(sigma > 0.0)) return level > 0.0 ? 0.0 : (level < 0.0 ? 1.0 : 0.5);
-  return 0.5 * std::erfc(level / (sigma * M_SQRT2));
-}
-
-double RiceCrossingRate(double level, double sigma, double sigma_rate) {
-  if (!(sigma > 0.0)) return 0.0;
-  const double u = level / sigma;
-  return sigma_rate / (2.0 * M_PI * sigma) * std::exp(-0.5 * u * u);
-}
-
 const std::vector<LinearFilter>& WeightedBodyFilters() {
   static const std::vector<LinearFilter> filters = {Iso2631Filter(Iso2631Weighting::kWk),
                                                     Iso2631Filter(Iso2631Weighting::kWk),

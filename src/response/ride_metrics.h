@@ -6,6 +6,7 @@
 //   working space: bump-stop exceedance probability and hits per km (Rice's formula).
 // Points are rigid-body points of the pitching body: vertical acceleration heave + x pitch
 // (small angles, x forward, pitch positive nose up).
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "model/half_car_model.h"
 #include "model/road_parameters.h"
 #include "model/vehicle.h"
+#include "numerics/dual.h"
 #include "numerics/linear_filter.h"
 #include "numerics/modal_decomposition.h"
 #include "response/half_car_response.h"
@@ -94,9 +96,24 @@ RideMetrics ComputeRideMetrics(const VehicleParameters& vehicle, const RoadParam
 // Rice's formula: mean rate [1/s] at which a zero-mean stationary Gaussian process with rms
 // `sigma` and rms derivative `sigma_rate` crosses +level upwards; crossings of +level up and
 // of -level down together are twice this.
-double RiceCrossingRate(double level, double sigma, double sigma_rate);
+// T is double or Dual (numerics/dual.h), whose derivative is the formula's.
+template <typename T>
+T RiceCrossingRate(const T& level, const T& sigma, const T& sigma_rate) {
+  using std::exp;
+  if (!(ValueOf(sigma) > 0.0)) return T(0.0);
+  const T u = level / sigma;
+  return sigma_rate / (2.0 * M_PI * sigma) * exp(-0.5 * u * u);
+}
 
-// P(X < -level) for X ~ N(0, sigma^2); 0 for sigma = 0.
-double GaussianLowerTail(double level, double sigma);
+// P(X < -level) for X ~ N(0, sigma^2); 0 for sigma = 0 (a step there: 0 for level > 0, 1 for
+// level < 0, 1/2 at 0, with derivative 0).
+template <typename T>
+T GaussianLowerTail(const T& level, const T& sigma) {
+  using std::erfc;
+  if (!(ValueOf(sigma) > 0.0)) {
+    return T(ValueOf(level) > 0.0 ? 0.0 : (ValueOf(level) < 0.0 ? 1.0 : 0.5));
+  }
+  return 0.5 * erfc(level / (sigma * M_SQRT2));
+}
 
 }  // namespace halfcar

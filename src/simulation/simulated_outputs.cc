@@ -11,9 +11,9 @@ namespace halfcar {
 namespace {
 
 // The pooled statistics in the shape the output table reads, each value taken by `pick`
-// from (value, standard error, lower, upper).
+// from (value, standard error, lower, upper); the design's own numbers exact.
 template <typename T, typename Pick>
-ResponseStatistics<T> Statistics(const MonteCarloResult& r, Pick pick) {
+ResponseStatistics<T> Statistics(const Design& design, const MonteCarloResult& r, Pick pick) {
   const RmsStatistics& rms = r.statistics;
   const RideStatistics& ride = r.ride;
   const RideColumns& c = ride.columns;
@@ -38,6 +38,8 @@ ResponseStatistics<T> Statistics(const MonteCarloResult& r, Pick pick) {
     s.lift_off_probability[k] = at_ride(c.LiftOff(a));
     s.exceedance_probability[k] = at_ride(c.BeyondRattleSpace(a));
     s.bump_stop_hits_per_km[k] = at_ride(c.BumpStopHitsPerKm(a));
+    s.static_load[k] = T(a == 0 ? FrontStaticLoad(design.vehicle) : RearStaticLoad(design.vehicle));
+    s.tyre_stiffness[k] = T((a == 0 ? design.vehicle.front : design.vehicle.rear).tyre_stiffness);
   }
   return s;
 }
@@ -55,19 +57,19 @@ SimulatedOutputs SimulatedOutputValues(const Design& design, const MonteCarloRes
   out.upper.assign(n, kNaN);
   const OutputLayout& layout = *out.layout;
   FillResponseOutputs(layout, design,
-                      Statistics<double>(result, [](double v, double, double, double) { return v; }),
+                      Statistics<double>(design, result, [](double v, double, double, double) { return v; }),
                       kSimulate, out.value);
   // The delta method: the formula on a Dual carrying the statistic's standard error.
   std::vector<Dual> tangent(n);
   FillResponseOutputs(layout, design,
-                      Statistics<Dual>(result, [](double v, double se, double, double) { return Dual(v, se); }),
+                      Statistics<Dual>(design, result, [](double v, double se, double, double) { return Dual(v, se); }),
                       kSimulate, tangent);
   std::vector<double> lower(n, kNaN), upper(n, kNaN);
   FillResponseOutputs(layout, design,
-                      Statistics<double>(result, [](double, double, double lo, double) { return lo; }),
+                      Statistics<double>(design, result, [](double, double, double lo, double) { return lo; }),
                       kSimulate, lower);
   FillResponseOutputs(layout, design,
-                      Statistics<double>(result, [](double, double, double, double hi) { return hi; }),
+                      Statistics<double>(design, result, [](double, double, double, double hi) { return hi; }),
                       kSimulate, upper);
   for (const OutputLayout::Entry& e : layout.entries()) {
     if (!SimulatedOutputs::Simulated(e)) continue;

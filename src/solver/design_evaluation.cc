@@ -6,6 +6,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "numerics/dual.h"
+#include "response/iso2631_weighting.h"
 #include "response/ride_metrics.h"
 
 namespace halfcar {
@@ -34,23 +36,139 @@ double SpectralAbscissa(const Eigen::MatrixXd& Ac) {
   return slowest;
 }
 
-// The derivatives of the differentiable outputs from the design sensitivity.
-Eigen::MatrixXd GradientRows(const OutputLayout& layout, const DesignSensitivity& s) {
+// sqrt(max(x, 0)); for a Dual its derivative, 0 where the value is 0 (an rms that stays 0,
+// the control force of a passive design, has none to give).
+double RootOfVariance(double x) { return std::sqrt(std::max(x, 0.0)); }
+Dual RootOfVariance(const Dual& x) { return x.v > 0.0 ? sqrt(x) : Dual(0.0); }
+
+// The static tyre load of an axle [N] and, on a Dual, its derivative along `change` (the
+// lever rule of FrontStaticLoad and RearStaticLoad, in their order of operations).
+template <typename T>
+T StaticLoadOf(const VehicleParameters& v, const VehicleParameters* change, int axle) {
+  if constexpr (std::is_same_v<T, double>) {
+    return axle == 0 ? FrontStaticLoad(v) : RearStaticLoad(v);
+  } else {
+    const auto at = [&](double VehicleParameters::*f) { return T(v.*f, change ? change->*f : 0.0); };
+    const auto axle_at = [&](int k, double AxleParameters::*f) {
+      const AxleParameters& own = k == 0 ? v.front : v.rear;
+      return T(own.*f, change ? (k == 0 ? change->front : change->rear).*f : 0.0);
+    };
+    const T wheelbase = axle_at(0, &AxleParameters::cg_distance) + axle_at(1, &AxleParameters::cg_distance);
+    return (at(&VehicleParameters::sprung_mass) * axle_at(1 - axle, &AxleParameters::cg_distance) /
+                wheelbase +
+            axle_at(axle, &AxleParameters::unsprung_mass)) *
+           kStandardGravity;
+  }
+}
+
+// `value` and, on a Dual, its derivative `change`.
+template <typename T>
+T WithChange(double value, double change) {
+  if constexpr (std::is_same_v<T, double>) {
+    return value;
+  } else {
+    return T(value, change);
+  }
+}
+
+// The statistics of the Gaussian response with output covariance P(i, j), weighted body
+// covariance W(i, j) and performance index: on doubles, those of the evaluate document; on
+// Duals of the covariances' derivatives along a direction (`change` that direction's change
+// of the design, for the numbers the rows take from it), their derivatives.
+template <typename T, typename CovarianceAt, typename WeightedAt>
+ResponseStatistics<T> GaussianStatistics(const Design& design, const Design* change,
+                                         CovarianceAt P, WeightedAt W, T performance_index) {
+  namespace o = output;
+  namespace w = weighted;
+  using std::hypot;
+  const VehicleParameters& v = design.vehicle;
+  const VehicleParameters* dv = change ? &change->vehicle : nullptr;
+  ResponseStatistics<T> s;
+  for (int i = 0; i < o::kCount; ++i) s.rms[static_cast<size_t>(i)] = RootOfVariance(P(i, i));
+  s.heave_weighted_rms = RootOfVariance(W(w::kHeaveWk, w::kHeaveWk));
+  s.pitch_weighted_rms = RootOfVariance(W(w::kPitchWe, w::kPitchWe));
+  // ISO 2631-1 at a point x forward of the centre of gravity (the cg first, x = 0).
+  const T pitch = kIso2631PitchFactor * RootOfVariance(W(w::kPitchWe, w::kPitchWe));
+  const auto place = [&](double x) {
+    const T var = P(o::kHeaveAcceleration, o::kHeaveAcceleration) +
+                  2.0 * x * P(o::kHeaveAcceleration, o::kPitchAcceleration) +
+                  x * x * P(o::kPitchAcceleration, o::kPitchAcceleration);
+    const T var_w = W(w::kHeaveWk, w::kHeaveWk) + 2.0 * x * W(w::kHeaveWk, w::kPitchWk) +
+                    x * x * W(w::kPitchWk, w::kPitchWk);
+    PlaceStatistics<T> c;
+    c.vertical_rms = RootOfVariance(var);
+    c.weighted_rms = RootOfVariance(var_w);
+    c.total_value = hypot(c.weighted_rms, pitch);
+    const T a2 = c.weighted_rms * c.weighted_rms;
+    c.weighted_fourth_moment = 3.0 * a2 * a2;
+    return c;
+  };
+  s.places.push_back(place(0.0));
+  for (const BodyPoint& p : v.points) s.places.push_back(place(p.x));
+  for (int a = 0; a < 2; ++a) {
+    const size_t k = static_cast<size_t>(a);
+    const AxleParameters& axle = a == 0 ? v.front : v.rear;
+    s.static_load[k] = StaticLoadOf<T>(v, dv, a);
+    s.tyre_stiffness[k] =
+        WithChange<T>(axle.tyre_stiffness, dv ? (a == 0 ? dv->front : dv->rear).tyre_stiffness : 0.0);
+    s.lift_off_probability[k] = GaussianLowerTail(
+        s.static_load[k], s.tyre_stiffness[k] * s.rms[static_cast<size_t>(o::kFrontTyreDeflection + a)]);
+    if (!axle.rattle_space) continue;
+    const T space(*axle.rattle_space);
+    const T stroke = s.rms[static_cast<size_t>(o::kFrontStroke + a)];
+    const T speed = WithChange<T>(design.road.speed, change ? change->road.speed : 0.0);
+    s.exceedance_probability[k] = 2.0 * GaussianLowerTail(space, stroke);
+    s.bump_stop_hits_per_km[k] =
+        2.0 * RiceCrossingRate(space, stroke, s.rms[static_cast<size_t>(o::kFrontStrokeVelocity + a)]) /
+        speed * 1000.0;
+  }
+  s.performance_index = performance_index;
+  return s;
+}
+
+// The derivatives of the differentiable outputs from the design sensitivity: the rms rows,
+// the performance index and the coefficients as it gives them, every other response row by
+// its formula on Duals of the covariances' derivatives and the design's own change.
+Eigen::MatrixXd GradientRows(const Design& design, const EquivalentLinearSolution& solution,
+                             const Eigen::Matrix3d& weighted, const OutputLayout& layout,
+                             const DesignSensitivity& s) {
   const Eigen::Index P = static_cast<Eigen::Index>(s.parameters.size());
-  Eigen::MatrixXd g(static_cast<Eigen::Index>(layout.differentiable().size()), P);
-  for (size_t r = 0; r < layout.differentiable().size(); ++r) {
-    const OutputLayout::Entry& e = layout.entries()[static_cast<size_t>(layout.differentiable()[r])];
-    const Eigen::Index row = static_cast<Eigen::Index>(r);
-    if (const int rms = RmsRow(e.id, e.instance); rms >= 0) {
-      g.row(row) = s.rms.row(rms);
-    } else if (e.id == OutputId::kPerformanceIndex) {
-      g.row(row) = s.performance_index;
-    } else if (e.id == OutputId::kEquivalentDamping) {
-      g.row(row) = s.coefficients.row(2 * e.instance);
-    } else if (e.id == OutputId::kEquivalentStiffness) {
-      g.row(row) = s.coefficients.row(2 * e.instance + 1);
-    } else {
-      throw std::logic_error("EvaluateDesign: no derivative for " + e.pointer);
+  const size_t n = layout.differentiable().size();
+  Eigen::MatrixXd g(static_cast<Eigen::Index>(n), P);
+  std::vector<Dual> tangent(static_cast<size_t>(layout.value_count()));
+  for (Eigen::Index j = 0; j < P; ++j) {
+    const size_t jj = static_cast<size_t>(j);
+    const Design change = UnitDesignTangent(s.parameters[jj]);
+    const Eigen::MatrixXd& dP = s.covariance[jj];
+    const Eigen::Matrix3d& dW = s.weighted_covariance[jj];
+    const Eigen::MatrixXd& C = solution.response.covariance;
+    FillResponseOutputs(layout, design,
+                        GaussianStatistics<Dual>(
+                            design, &change, [&](int a, int b) { return Dual(C(a, b), dP(a, b)); },
+                            [&](int a, int b) { return Dual(weighted(a, b), dW(a, b)); },
+                            Dual(solution.response.performance_index, s.performance_index[j])),
+                        kEvaluate, tangent);
+    for (size_t r = 0; r < n; ++r) {
+      const OutputLayout::Entry& e = layout.entries()[static_cast<size_t>(layout.differentiable()[r])];
+      const Eigen::Index row = static_cast<Eigen::Index>(r);
+      const DesignParameter& p = s.parameters[jj];
+      if (const int rms = RmsRow(e.id, e.instance); rms >= 0) {
+        g(row, j) = s.rms(rms, j);
+      } else if (e.id == OutputId::kPerformanceIndex) {
+        g(row, j) = s.performance_index[j];
+      } else if (e.id == OutputId::kEquivalentDamping) {
+        g(row, j) = s.coefficients(2 * e.instance, j);
+      } else if (e.id == OutputId::kEquivalentStiffness) {
+        g(row, j) = s.coefficients(2 * e.instance + 1, j);
+      } else if (e.id == OutputId::kRoughness) {
+        g(row, j) = p.field == DesignField::kRoughness ? 1.0 : 0.0;
+      } else if (e.id == OutputId::kSpeed) {
+        g(row, j) = p.field == DesignField::kSpeed ? 1.0 : 0.0;
+      } else if (e.declaration().group == OutputGroup::kResponse) {
+        g(row, j) = tangent[static_cast<size_t>(e.offset)].d;
+      } else {
+        throw std::logic_error("EvaluateDesign: no derivative for " + e.pointer);
+      }
     }
   }
   return g;
@@ -62,29 +180,9 @@ ResponseStatistics<double> GaussianResponseStatistics(const Design& design,
                                                       const Eigen::MatrixXd& covariance,
                                                       const Eigen::Matrix3d& weighted,
                                                       double performance_index) {
-  const RideMetrics m =
-      RideMetricsFromCovariance(design.vehicle, design.road.speed, covariance, weighted);
-  ResponseStatistics<double> s;
-  for (int i = 0; i < output::kCount; ++i) s.rms[static_cast<size_t>(i)] = std::sqrt(std::max(covariance(i, i), 0.0));
-  s.heave_weighted_rms = m.heave_acceleration_weighted;
-  s.pitch_weighted_rms = m.pitch_acceleration_weighted;
-  const auto place = [](const PointComfort& c) {
-    const double a2 = c.vertical_acceleration_weighted * c.vertical_acceleration_weighted;
-    return PlaceStatistics<double>{c.vertical_acceleration, c.vertical_acceleration_weighted,
-                                   c.total_value, 3.0 * a2 * a2};
-  };
-  s.places.push_back(place(m.cg));
-  for (const PointComfort& p : m.points) s.places.push_back(place(p));
-  s.lift_off_probability = {m.front_road_holding.lift_off_probability,
-                            m.rear_road_holding.lift_off_probability};
-  const std::optional<AxleWorkingSpace>* spaces[2] = {&m.front_working_space, &m.rear_working_space};
-  for (int a = 0; a < 2; ++a) {
-    if (!*spaces[a]) continue;
-    s.exceedance_probability[static_cast<size_t>(a)] = (*spaces[a])->exceedance_probability;
-    s.bump_stop_hits_per_km[static_cast<size_t>(a)] = (*spaces[a])->bump_stop_hits_per_km;
-  }
-  s.performance_index = performance_index;
-  return s;
+  return GaussianStatistics<double>(
+      design, nullptr, [&](int i, int j) { return covariance(i, j); },
+      [&](int i, int j) { return weighted(i, j); }, performance_index);
 }
 
 DesignEvaluation EvaluateDesign(const Design& design, const LinearizationOptions& options,
@@ -106,7 +204,10 @@ DesignEvaluation EvaluateDesign(const Design& design, const LinearizationOptions
                       ev.values);
   if (!gradient.empty()) {
     ev.parameters = gradient;
-    ev.gradient = GradientRows(*ev.layout, ComputeDesignSensitivity(design, e, gradient));
+    SensitivityOptions so;
+    so.weighted_covariance = true;
+    ev.gradient = GradientRows(design, e, ev.weighted_covariance, *ev.layout,
+                               ComputeDesignSensitivity(design, e, gradient, so));
   }
   return ev;
 }

@@ -33,9 +33,6 @@ T EstimatedVibrationDoseOf(const T& a_w, double hours) {
   return 1.4 * a_w * std::sqrt(std::sqrt(hours * kSecondsPerHour));
 }
 
-double ValueOf(double x) { return x; }
-double ValueOf(const Dual& x) { return x.v; }
-
 // The label values of the label rows.
 constexpr std::string_view kReactions[] = {
     "not uncomfortable", "a little uncomfortable", "fairly uncomfortable", "uncomfortable",
@@ -89,9 +86,6 @@ constexpr int AxleRow(int front_row, int axle) { return front_row + axle; }
 
 const AxleParameters& Axle(const Design& d, int axle) {
   return axle == 0 ? d.vehicle.front : d.vehicle.rear;
-}
-double StaticLoad(const Design& d, int axle) {
-  return axle == 0 ? FrontStaticLoad(d.vehicle) : RearStaticLoad(d.vehicle);
 }
 
 constexpr unsigned kBoth = kEvaluate | kSimulate;
@@ -153,85 +147,84 @@ std::vector<Row> MakeRows() {
           decl(Id::kHeaveAccelerationWeighted, "/rms/body/heave_acceleration_weighted", "m/s²",
                "ISO 2631-1 Wk-weighted rms heave acceleration at the centre of gravity",
                "ISO 2631-1 Wk-weighted rms vertical acceleration at the centre of gravity",
-               S::kOne, kBoth, false)),
+               S::kOne, kBoth, true)),
       Response<[](const Design&, const auto& s, int) { return s.pitch_weighted_rms; }>(
           decl(Id::kPitchAccelerationWeighted, "/rms/body/pitch_acceleration_weighted", "rad/s²",
                "ISO 2631-1 We-weighted rms pitch acceleration",
-               "ISO 2631-1 We-weighted rms pitch acceleration", S::kOne, kBoth, false)),
+               "ISO 2631-1 We-weighted rms pitch acceleration", S::kOne, kBoth, true)),
       Response<[](const Design&, const auto& s, int p) { return s.places[static_cast<size_t>(p + 1)].vertical_rms; }>(
           decl(Id::kPointVerticalAcceleration, "/rms/points/<point>/vertical_acceleration", "m/s²",
                "rms vertical acceleration at <point>",
-               "rms vertical acceleration at the point: heave + x pitch", S::kPoint, kBoth, false)),
+               "rms vertical acceleration at the point: heave + x pitch", S::kPoint, kBoth, true)),
       Response<[](const Design&, const auto& s, int p) { return s.places[static_cast<size_t>(p + 1)].weighted_rms; }>(
           decl(Id::kPointVerticalAccelerationWeighted, "/rms/points/<point>/vertical_acceleration_weighted",
                "m/s²", "ISO 2631-1 Wk-weighted rms vertical acceleration at <point>",
-               "ISO 2631-1 Wk-weighted rms vertical acceleration at the point", S::kPoint, kBoth, false)),
+               "ISO 2631-1 Wk-weighted rms vertical acceleration at the point", S::kPoint, kBoth, true)),
       Response<[](const Design&, const auto& s, int p) { return s.places[static_cast<size_t>(p)].total_value; }>(
           decl(Id::kTotalValue, "/comfort/<place>/total_value", "m/s²", "ISO 2631-1 total value at <place>",
                "ISO 2631-1 total value a_v = sqrt(a_wz^2 + (0.40 m/rad a_w,pitch)^2)", S::kPlace, kBoth,
-               false)),
+               true)),
       Response<[](const Design&, const auto& s, int p) {
         using T = std::decay_t<decltype(s.performance_index)>;
         return T(IndexOf(kReactions, ComfortReaction(ValueOf(s.places[static_cast<size_t>(p)].total_value))));
       }>(labelled(decl(Id::kComfortReaction, "/comfort/<place>/reaction", "", "ISO 2631-1 comfort reaction at <place>",
                        "ISO 2631-1 Annex C reaction to the total value", S::kPlace, kEvaluate, false),
                   kReactions)),
-      Response<[](const Design& d, const auto& s, int a) {
-        using T = std::decay_t<decltype(s.performance_index)>;
-        return T(StaticLoad(d, a));
-      }>(decl(Id::kStaticLoad, "/road_holding/<axle>/static_load", "N", "<axle> static tyre load",
-              "static tyre load (M b/L or M a/L + m) g, g = 9.80665 m/s^2", S::kAxle, kEvaluate, false)),
-      Response<[](const Design& d, const auto& s, int a) {
-        return Axle(d, a).tyre_stiffness * s.rms[AxleRow(o::kFrontTyreDeflection, a)];
+      Response<[](const Design&, const auto& s, int a) { return s.static_load[static_cast<size_t>(a)]; }>(
+          decl(Id::kStaticLoad, "/road_holding/<axle>/static_load", "N", "<axle> static tyre load",
+              "static tyre load (M b/L or M a/L + m) g, g = 9.80665 m/s^2", S::kAxle, kEvaluate, true)),
+      Response<[](const Design&, const auto& s, int a) {
+        return s.tyre_stiffness[static_cast<size_t>(a)] * s.rms[AxleRow(o::kFrontTyreDeflection, a)];
       }>(decl(Id::kDynamicLoad, "/road_holding/<axle>/dynamic_load", "N", "rms <axle> dynamic tyre load",
-              "rms dynamic tyre load, k_t times the rms tyre deflection", S::kAxle, kBoth, false)),
-      Response<[](const Design& d, const auto& s, int a) {
-        return Axle(d, a).tyre_stiffness * s.rms[AxleRow(o::kFrontTyreDeflection, a)] / StaticLoad(d, a);
+              "rms dynamic tyre load, k_t times the rms tyre deflection", S::kAxle, kBoth, true)),
+      Response<[](const Design&, const auto& s, int a) {
+        const size_t k = static_cast<size_t>(a);
+        return s.tyre_stiffness[k] * s.rms[AxleRow(o::kFrontTyreDeflection, a)] / s.static_load[k];
       }>(decl(Id::kDynamicLoadCoefficient, "/road_holding/<axle>/dynamic_load_coefficient", "-",
               "<axle> dynamic load coefficient", "rms dynamic tyre load over the static load",
-              S::kAxle, kBoth, false)),
+              S::kAxle, kBoth, true)),
       Response<[](const Design&, const auto& s, int a) { return s.lift_off_probability[static_cast<size_t>(a)]; }>(
           decl(Id::kLiftOffProbability, "/road_holding/<axle>/lift_off_probability", "-",
                "<axle> tyre lift-off probability",
                "probability that the tyre leaves the road (dynamic load below minus the static load): "
                "Gaussian in evaluate, the fraction of time in simulate",
-               S::kAxle, kBoth, false)),
+               S::kAxle, kBoth, true)),
       Response<[](const Design& d, const auto& s, int a) {
         using T = std::decay_t<decltype(s.performance_index)>;
         return T(*Axle(d, a).rattle_space);
       }>(decl(Id::kRattleSpace, "/working_space/<axle>/rattle_space", "m", "<axle> rattle space",
               "travel from static to the bump stop (the spec's rattle_space)", S::kRattleAxle, kEvaluate,
-              false)),
+              true)),
       Response<[](const Design&, const auto& s, int a) { return s.exceedance_probability[static_cast<size_t>(a)]; }>(
           decl(Id::kExceedanceProbability, "/working_space/<axle>/exceedance_probability", "-",
                "<axle> bump-stop exceedance probability",
                "probability that |stroke| exceeds the rattle space: Gaussian in evaluate, the fraction "
                "of time in simulate",
-               S::kRattleAxle, kBoth, false)),
+               S::kRattleAxle, kBoth, true)),
       Response<[](const Design&, const auto& s, int a) { return s.bump_stop_hits_per_km[static_cast<size_t>(a)]; }>(
           decl(Id::kBumpStopHitsPerKm, "/working_space/<axle>/bump_stop_hits_per_km", "1/km",
                "<axle> bump-stop hits per km",
                "up-crossings of +rattle space and down-crossings of -rattle space per km: Rice's "
                "formula in evaluate, counted in simulate",
-               S::kRattleAxle, kBoth, false)),
+               S::kRattleAxle, kBoth, true)),
       Response<[](const Design& d, const auto& s, int p) {
         return DailyExposureOf(s.places[static_cast<size_t>(p)].weighted_rms, d.health.exposure_hours);
       }>(decl(Id::kDailyExposure, "/health/<place>/daily_exposure", "m/s²",
               "ISO 2631-1 daily exposure A(8) at <place>",
               "A(8) = a_w sqrt(T / 8 h), a_w the Wk-weighted vertical rms, T = health.exposure_hours",
-              S::kPlace, kBoth, false)),
+              S::kPlace, kBoth, true)),
       Response<[](const Design& d, const auto& s, int p) {
         return VibrationDoseOf(s.places[static_cast<size_t>(p)].weighted_fourth_moment, d.health.exposure_hours);
       }>(decl(Id::kVibrationDoseValue, "/health/<place>/vibration_dose_value", "m/s^1.75",
               "vibration dose value at <place>",
               "VDV = (E[a_w^4] T)^(1/4): the Gaussian (3 a_w^4 T)^(1/4) in evaluate, counted from the "
               "simulated a_w in simulate",
-              S::kPlace, kBoth, false)),
+              S::kPlace, kBoth, true)),
       Response<[](const Design& d, const auto& s, int p) {
         return EstimatedVibrationDoseOf(s.places[static_cast<size_t>(p)].weighted_rms, d.health.exposure_hours);
       }>(decl(Id::kEstimatedVibrationDoseValue, "/health/<place>/estimated_vibration_dose_value", "m/s^1.75",
               "ISO 2631-1 estimated vibration dose value at <place>", "ISO 2631-1's eVDV = 1.4 a_w T^(1/4)",
-              S::kPlace, kBoth, false)),
+              S::kPlace, kBoth, true)),
       Response<[](const Design& d, const auto& s, int p) {
         using T = std::decay_t<decltype(s.performance_index)>;
         return T(HealthZone(DailyExposureOf(ValueOf(s.places[static_cast<size_t>(p)].weighted_rms),
@@ -247,7 +240,7 @@ std::vector<Row> MakeRows() {
                true))),
 
       Solution(decl(Id::kRoughness, "/road/roughness", "m", "road roughness c",
-                    "c in the road displacement PSD c V / omega^2, as resolved", S::kOne, kEvaluate, false),
+                    "c in the road displacement PSD c V / omega^2, as resolved", S::kOne, kEvaluate, true),
                [](const Design& d, const SolutionSummary&, int, int) { return d.road.roughness; }),
       Solution(labelled(decl(Id::kIso8608Class, "/road/iso8608_class", "", "ISO 8608 road class",
                              "the spec's class, or the one whose band holds the roughness", S::kOne,
@@ -258,7 +251,7 @@ std::vector<Row> MakeRows() {
                                                                   ? Iso8608ClassOf(d.road.roughness)
                                                                   : d.road.iso8608_class));
                }),
-      Solution(decl(Id::kSpeed, "/road/speed", "m/s", "speed", "forward speed V", S::kOne, kEvaluate, false),
+      Solution(decl(Id::kSpeed, "/road/speed", "m/s", "speed", "forward speed V", S::kOne, kEvaluate, true),
                [](const Design& d, const SolutionSummary&, int, int) { return d.road.speed; }),
       Solution(decl(Id::kIterations, "/linearization/iterations", "-", "fixed-point map evaluations",
                     "map evaluations of the fixed point, all stages", S::kOne, kEvaluate, false, K::kCount),
@@ -434,7 +427,8 @@ std::uint64_t OutputTableVersion() {
                                      static_cast<unsigned char>(d.kind),
                                      static_cast<unsigned char>(d.commands),
                                      static_cast<unsigned char>(d.rows),
-                                     static_cast<unsigned char>(d.columns)};
+                                     static_cast<unsigned char>(d.columns),
+                                     static_cast<unsigned char>(d.differentiable)};
       h = Mix(h, std::string_view(reinterpret_cast<const char*>(codes), sizeof codes));
       for (std::string_view label : d.labels) h = Mix(h, label);
     }

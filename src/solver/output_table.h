@@ -182,6 +182,10 @@ struct ResponseStatistics {
   std::array<T, 2> exceedance_probability{};      // front, rear (axles with a rattle space)
   std::array<T, 2> bump_stop_hits_per_km{};       // front, rear
   T performance_index{};                          // E[x'Qx + u'Ru] (controlled designs)
+  // The design's own numbers the road-holding rows read, with their derivative along a
+  // design direction (a Dual of exact derivatives; 0 for a standard error).
+  std::array<T, 2> static_load{};                 // [N] front, rear
+  std::array<T, 2> tyre_stiffness{};              // [N/m] front, rear
 };
 
 // What the solution rows read besides the design.

@@ -168,8 +168,9 @@ std::vector<DesignParameter> GradientParameters(const StudySpec& spec) {
     if (!output || !output->declaration->differentiable ||
         (output->declaration->controlled_only && !Controlled(spec))) {
       Fail(path, metric,
-           "a metric with an exact derivative: the unweighted rms of the axles and of the body "
-           "at the centre of gravity, /performance_index or /linearization/<axle>/C_eq, K_eq" +
+           "a metric with an exact derivative: every number of the response (rms, comfort, "
+           "road holding, working space, health), /performance_index, /road/roughness, "
+           "/road/speed or /linearization/<axle>/C_eq, K_eq; not a label or a count" +
                hint);
     }
   };

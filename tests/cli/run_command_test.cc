@@ -66,13 +66,14 @@ TEST(RunCommand, BadStudiesExitTwoWithOneLineNamingThePath) {
       {[](auto& s) { s["objectives"][0]["metric"] = "/comfort/driver/total_value"; },
        "halfcar run: error: /study/objectives/0/metric: \"/comfort/driver/total_value\" is not "
        "allowed"},
-      // The ride measures have no exact derivatives: a gradient optimizer is told what to use.
+      // The closed loop's spectral abscissa has no exact derivative: a gradient optimizer is
+      // told what to use.
       {[](auto& s) {
-         s["objectives"][0]["metric"] = "/comfort/cg/total_value";
+         s["objectives"][0]["metric"] = "/controller/spectral_abscissa";
          s["optimizer"] = {{"library", "ipopt"}, {"max_evaluations", 5}};
        },
-       "halfcar run: error: /study/objectives/0/metric: \"/comfort/cg/total_value\" is not allowed "
-       "(expected a metric with an exact derivative"},
+       "halfcar run: error: /study/objectives/0/metric: \"/controller/spectral_abscissa\" is not "
+       "allowed (expected a metric with an exact derivative"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     nlohmann::json study = kOptimize;

@@ -1,11 +1,14 @@
 #include "solver/design_evaluation.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "model/iso8608_road_class.h"
 #include "response/ride_metrics.h"
+#include "support/richardson.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -90,6 +93,118 @@ TEST(EvaluateDesign, GradientRowsAreTheSensitivitysOfTheDifferentiableOutputs) {
     } else if (entry.pointer == "/performance_index") {
       EXPECT_EQ(g, s.performance_index);
     }
+  }
+}
+
+
+// Every differentiable output's exact derivative along every design field against Richardson
+// differences of EvaluateDesign's values, the whole chain (fixed point, controller, spectral
+// and ISO-weighted covariances, the output table's formulas) differentiated at once. Each
+// derivative is compared as an elasticity on its own output's scale, (dy/dp) p / |y|, to
+// 1e-6 of itself plus 1e-9: the reference's own error (the fixed point to 1e-12, differences
+// over 1e-3 p) is about 1e-9, and a derivative below that cannot be told from zero by
+// differences; a wrong sign or factor fails wherever the elasticity exceeds that floor (a
+// lift-off probability of 1e-4 has elasticities of order 10).
+double ScaleAtZero(const Design& d, DesignParameter p) {
+  const double rho = std::min(d.control.front.control_force, d.control.rear.control_force);
+  const double M = d.vehicle.sprung_mass, I = d.vehicle.pitch_inertia, L = d.vehicle.wheelbase();
+  if (p.field == DesignField::kWeightHeaveAcceleration) return rho * M * M;
+  if (p.field == DesignField::kWeightPitchAcceleration) return rho * I * I / (L * L);
+  return 1.0;
+}
+
+void ExpectOutputGradientsMatch(const Design& d, const std::string& label) {
+  LinearizationOptions tight;
+  tight.tolerance = 1e-12;
+  tight.max_iterations = 1000;
+  const std::vector<DesignParameter> parameters = AllDesignParameters();
+  const DesignEvaluation e = EvaluateDesign(d, tight, parameters);
+  const std::vector<int>& rows = e.layout->differentiable();
+  const auto values = [&](const Design& at) {
+    const DesignEvaluation v = EvaluateDesign(at, tight);
+    EXPECT_EQ(v.layout->id(), e.layout->id());
+    Eigen::VectorXd y(static_cast<Eigen::Index>(rows.size()));
+    for (size_t r = 0; r < rows.size(); ++r) y[static_cast<Eigen::Index>(r)] = v.value(rows[r]);
+    return y;
+  };
+  const Eigen::VectorXd y = values(d);
+  double worst = 0, worst_small = 0;
+  int checked = 0;
+  for (size_t j = 0; j < parameters.size(); ++j) {
+    const DesignParameter p = parameters[j];
+    const double x = ValueOf(d, p);
+    const Eigen::VectorXd fd = testing::RichardsonDerivative(d, p, ScaleAtZero(d, p), values);
+    for (size_t r = 0; r < rows.size(); ++r) {
+      const Eigen::Index i = static_cast<Eigen::Index>(r);
+      const double exact = e.gradient(i, static_cast<Eigen::Index>(j));
+      const double scale = (x != 0 ? std::abs(x) : ScaleAtZero(d, p)) / (y[i] != 0 ? std::abs(y[i]) : 1.0);
+      const double error = std::abs(exact - fd[i]) * scale;
+      const double elasticity = std::abs(fd[i]) * scale;
+      if (elasticity >= 1e-4) {
+        worst = std::max(worst, error / elasticity);
+      } else {
+        worst_small = std::max(worst_small, error);
+      }
+      ++checked;
+      EXPECT_LE(error, 1e-6 * elasticity + 1e-9)
+          << label << ": d" << e.layout->entries()[static_cast<size_t>(rows[r])].pointer << "/d("
+          << Describe(p) << ") exact " << exact << " finite differences " << fd[i];
+    }
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2e", worst);
+  ::testing::Test::RecordProperty("worst_relative_error", text);
+  std::snprintf(text, sizeof text, "%.2e", worst_small);
+  ::testing::Test::RecordProperty("worst_error_of_small_elasticities", text);
+  ::testing::Test::RecordProperty("derivatives_checked", checked);
+}
+
+Design WithPointsRattleSpacesAndHealth(Design d, const std::string& road_class, double speed) {
+  d.vehicle.points = {{"driver", 0.3}, {"rear_passenger", -0.8}};
+  d.vehicle.front.rattle_space = 0.03;
+  d.vehicle.rear.rattle_space = 0.022;
+  d.health.exposure_hours = 2.5;
+  d.road.roughness = *Iso8608Roughness(road_class);
+  d.road.speed = speed;
+  return d;
+}
+
+TEST(EvaluateDesignGradient, EveryOutputOnClassCWithPreview) {
+  ExpectOutputGradientsMatch(WithPointsRattleSpacesAndHealth(testing::SeedDesign(2.0), "C", 25),
+                             "points, class C, P_d = 2 m");
+}
+
+TEST(EvaluateDesignGradient, EveryOutputOnClassEWithoutPreviewWhereTheTyresLiftOff) {
+  const Design d = WithPointsRattleSpacesAndHealth(testing::SeedDesign(0.0), "E", 30);
+  const DesignEvaluation e = EvaluateDesign(d, {});
+  // The probabilities are large enough here for their derivatives to be checked on their
+  // own scale, not only as round-off.
+  EXPECT_GT(e.value(*e.layout->Find("/road_holding/front/lift_off_probability")), 1e-6);
+  EXPECT_GT(e.value(*e.layout->Find("/working_space/rear/exceedance_probability")), 1e-3);
+  ExpectOutputGradientsMatch(d, "points, class E, P_d = 0");
+}
+
+TEST(EvaluateDesignGradient, EveryOutputOfThePassiveCarOnClassE) {
+  Design d = WithPointsRattleSpacesAndHealth(testing::SeedDesign(), "E", 20);
+  d.control.law = ControlLaw::kPassive;
+  ExpectOutputGradientsMatch(d, "passive, class E");
+}
+
+TEST(EvaluateDesignGradient, EveryOutputOfTheAccelerationWeightedController) {
+  Design d = WithPointsRattleSpacesAndHealth(testing::SeedDesign(), "D", 30);
+  d.control.body = {3e-2, 1e-2};
+  ExpectOutputGradientsMatch(d, "heave and pitch weighted, class D");
+}
+
+// Every numeric output has a derivative but the fixed point's own counts, labels and
+// matrices (and the rows the solution gives without one).
+TEST(EvaluateDesignGradient, EveryResponseNumberIsDifferentiable) {
+  const Design d = WithPointsRattleSpacesAndHealth(testing::SeedDesign(), "C", 25);
+  const DesignEvaluation e = EvaluateDesign(d, {});
+  for (const OutputLayout::Entry& entry : e.layout->entries()) {
+    const OutputDeclaration& decl = entry.declaration();
+    if (decl.group != OutputGroup::kResponse || decl.kind != OutputKind::kNumber) continue;
+    EXPECT_TRUE(decl.differentiable) << entry.pointer;
   }
 }
 
