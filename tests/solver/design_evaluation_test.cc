@@ -105,14 +105,6 @@ TEST(EvaluateDesign, GradientRowsAreTheSensitivitysOfTheDifferentiableOutputs) {
 // over 1e-3 p) is about 1e-9, and a derivative below that cannot be told from zero by
 // differences; a wrong sign or factor fails wherever the elasticity exceeds that floor (a
 // lift-off probability of 1e-4 has elasticities of order 10).
-double ScaleAtZero(const Design& d, DesignParameter p) {
-  const double rho = std::min(d.control.front.control_force, d.control.rear.control_force);
-  const double M = d.vehicle.sprung_mass, I = d.vehicle.pitch_inertia, L = d.vehicle.wheelbase();
-  if (p.field == DesignField::kWeightHeaveAcceleration) return rho * M * M;
-  if (p.field == DesignField::kWeightPitchAcceleration) return rho * I * I / (L * L);
-  return 1.0;
-}
-
 void ExpectOutputGradientsMatch(const Design& d, const std::string& label) {
   LinearizationOptions tight;
   tight.tolerance = 1e-12;
@@ -133,11 +125,11 @@ void ExpectOutputGradientsMatch(const Design& d, const std::string& label) {
   for (size_t j = 0; j < parameters.size(); ++j) {
     const DesignParameter p = parameters[j];
     const double x = ValueOf(d, p);
-    const Eigen::VectorXd fd = testing::RichardsonDerivative(d, p, ScaleAtZero(d, p), values);
+    const Eigen::VectorXd fd = testing::RichardsonDerivative(d, p, testing::ScaleAtZero(d, p), values);
     for (size_t r = 0; r < rows.size(); ++r) {
       const Eigen::Index i = static_cast<Eigen::Index>(r);
       const double exact = e.gradient(i, static_cast<Eigen::Index>(j));
-      const double scale = (x != 0 ? std::abs(x) : ScaleAtZero(d, p)) / (y[i] != 0 ? std::abs(y[i]) : 1.0);
+      const double scale = (x != 0 ? std::abs(x) : testing::ScaleAtZero(d, p)) / (y[i] != 0 ? std::abs(y[i]) : 1.0);
       const double error = std::abs(exact - fd[i]) * scale;
       const double elasticity = std::abs(fd[i]) * scale;
       if (elasticity >= 1e-4) {

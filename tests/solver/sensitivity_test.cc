@@ -20,6 +20,7 @@
 #include "model/design_parameter.h"
 #include "model/iso8608_road_class.h"
 #include "response/ride_metrics.h"
+#include "support/richardson.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -51,39 +52,8 @@ Eigen::VectorXd Solve(const Design& d) {
   return Outputs(SolveEquivalentLinearization(d, tight));
 }
 
-// The scale on which an output changes with a parameter that sits at 0: 1 for the preview
-// distance [m]; for an acceleration weight q the value at which q a^2 matches the control
-// force's cost rho u^2 (R = rho + q D^2, with D = 1/M for heave and L/I for pitch, both per
-// N): there the controller changes its nature. 5e-9 kg^2 ... ~2e-3 s^4/m^2 on the seed.
-double ScaleAtZero(const Design& d, DesignParameter p) {
-  const double rho = std::min(d.control.front.control_force, d.control.rear.control_force);
-  const double M = d.vehicle.sprung_mass, I = d.vehicle.pitch_inertia, L = d.vehicle.wheelbase();
-  if (p.field == DesignField::kWeightHeaveAcceleration) return rho * M * M;
-  if (p.field == DesignField::kWeightPitchAcceleration) return rho * I * I / (L * L);
-  return 1.0;
-}
-
-// Richardson extrapolation of central differences (one-sided at a lower bound of 0, with a
-// step of 1e-4 of the parameter's scale there).
 Eigen::VectorXd Reference(const Design& d, DesignParameter p) {
-  const double x = ValueOf(d, p);
-  auto at = [&](double value) {
-    Design e = d;
-    ValueOf(e, p) = value;
-    return Solve(e);
-  };
-  if (x == 0.0) {
-    const double h = 1e-4 * ScaleAtZero(d, p);
-    const Eigen::VectorXd f0 = at(0), f1 = at(h / 2), f2 = at(h), f4 = at(2 * h);
-    // Second-order one-sided differences at h and h/2, extrapolated (error O(h^3)).
-    const Eigen::VectorXd Dh = (-3 * f0 + 4 * f2 - f4) / (2 * h);
-    const Eigen::VectorXd Dh2 = (-3 * f0 + 4 * f1 - f2) / h;
-    return (4 * Dh2 - Dh) / 3;
-  }
-  const double h = 1e-3 * std::abs(x);
-  const Eigen::VectorXd Dh = (at(x + h) - at(x - h)) / (2 * h);
-  const Eigen::VectorXd Dh2 = (at(x + h / 2) - at(x - h / 2)) / h;
-  return (4 * Dh2 - Dh) / 3;
+  return testing::RichardsonDerivative(d, p, testing::ScaleAtZero(d, p), Solve);
 }
 
 void ExpectSensitivitiesMatch(const Design& d, const std::string& label) {
@@ -103,7 +73,7 @@ void ExpectSensitivitiesMatch(const Design& d, const std::string& label) {
       // Elasticity (dy/dp) (p / y); parameters at 0 scale by their ScaleAtZero, outputs at 0
       // by 1.
       const double scale =
-          (x != 0 ? std::abs(x) : ScaleAtZero(d, p)) / (y[i] != 0 ? std::abs(y[i]) : 1.0);
+          (x != 0 ? std::abs(x) : testing::ScaleAtZero(d, p)) / (y[i] != 0 ? std::abs(y[i]) : 1.0);
       EXPECT_NEAR(exact[i] * scale, fd[i] * scale, 1e-6)
           << label << ": d(output " << i << ")/d(" << Describe(p) << ") exact " << exact[i]
           << " finite differences " << fd[i];
@@ -195,23 +165,7 @@ Eigen::Matrix3d SolveWeighted(const Design& d) {
 }
 
 Eigen::Matrix3d WeightedReference(const Design& d, DesignParameter p) {
-  const double x = ValueOf(d, p);
-  auto at = [&](double value) {
-    Design e = d;
-    ValueOf(e, p) = value;
-    return SolveWeighted(e);
-  };
-  if (x == 0.0) {
-    const double h = 1e-4 * ScaleAtZero(d, p);
-    const Eigen::Matrix3d f0 = at(0), f1 = at(h / 2), f2 = at(h), f4 = at(2 * h);
-    const Eigen::Matrix3d Dh = (-3 * f0 + 4 * f2 - f4) / (2 * h);
-    const Eigen::Matrix3d Dh2 = (-3 * f0 + 4 * f1 - f2) / h;
-    return (4 * Dh2 - Dh) / 3;
-  }
-  const double h = 1e-3 * std::abs(x);
-  const Eigen::Matrix3d Dh = (at(x + h) - at(x - h)) / (2 * h);
-  const Eigen::Matrix3d Dh2 = (at(x + h / 2) - at(x - h / 2)) / h;
-  return (4 * Dh2 - Dh) / 3;
+  return testing::RichardsonDerivative(d, p, testing::ScaleAtZero(d, p), SolveWeighted);
 }
 
 void ExpectWeightedSensitivitiesMatch(const Design& d, const std::string& label) {
@@ -238,7 +192,7 @@ void ExpectWeightedSensitivitiesMatch(const Design& d, const std::string& label)
     for (int a = 0; a < 3; ++a) {
       for (int b = a; b < 3; ++b) {
         const double scale =
-            (x != 0 ? std::abs(x) : ScaleAtZero(d, p)) / std::sqrt(W(a, a) * W(b, b));
+            (x != 0 ? std::abs(x) : testing::ScaleAtZero(d, p)) / std::sqrt(W(a, a) * W(b, b));
         const double e_exact = exact(a, b) * scale, e_fd = fd(a, b) * scale;
         const double error = std::abs(e_exact - e_fd);
         if (std::abs(e_fd) >= 1e-4) {
