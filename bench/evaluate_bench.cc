@@ -2,6 +2,7 @@
 // its parts: Riccati solves cold (Schur, eigenvectors) and warm (Newton–Kleinman, chord),
 // the closed loop's modal decomposition, a modal Lyapunov solve, the spectral response; and
 // a slice of the reliability campaign, where the hard designs dominate.
+#include <string>
 #include <vector>
 
 #include <Eigen/LU>
@@ -127,6 +128,81 @@ void BM_EvaluateWithGradient10(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EvaluateWithGradient10)->Unit(benchmark::kMicrosecond);
+
+// A design with the ride measures' every part: two seats, bump stops, a 2.5 h exposure.
+Design RideDesign() {
+  Design d = SeedDesign();
+  d.vehicle.points = {{"driver", 0.3}, {"rear_passenger", -0.8}};
+  d.vehicle.front.rattle_space = 0.01;
+  d.vehicle.rear.rattle_space = 0.01;
+  return d;
+}
+
+// The 10 fields a passive-and-weights study varies.
+std::vector<DesignParameter> TenFields() {
+  using F = DesignField;
+  return {{F::kDamping, 0},       {F::kDamping, 1},
+          {F::kStiffness, 0},     {F::kStiffness, 1},
+          {F::kWeightTyreDeflection, 0}, {F::kWeightTyreDeflection, 1},
+          {F::kWeightSuspensionStroke, 0}, {F::kWeightSuspensionStroke, 1},
+          {F::kPreviewDistance, 0}, {F::kSpeed, 0}};
+}
+
+// The study's call without derivatives (EvaluateDesign: every output's value, the ride
+// measures included): the reference of the three below, in the same run.
+void BM_EvaluateDesignRide(benchmark::State& state) {
+  const Design d = RideDesign();
+  for (auto _ : state) benchmark::DoNotOptimize(EvaluateDesign(d, {}).values[0]);
+}
+BENCHMARK(BM_EvaluateDesignRide)->Unit(benchmark::kMicrosecond);
+
+// The same with the derivatives of every differentiable output along the 10 fields (the
+// forward pass, W's tangent included): what `halfcar evaluate --gradient` gives.
+void BM_EvaluateDesignRideGradient10(benchmark::State& state) {
+  const Design d = RideDesign();
+  const std::vector<DesignParameter> p = TenFields();
+  for (auto _ : state) benchmark::DoNotOptimize(EvaluateDesign(d, {}, p).gradient(0, 0));
+}
+BENCHMARK(BM_EvaluateDesignRideGradient10)->Unit(benchmark::kMicrosecond);
+
+// The same for the outputs a study reads: Arg(0) the ISO comfort front's two (the driver's
+// total value, the front dynamic load coefficient), Arg(1) a constrained comfort optimum's
+// four (+ the rear coefficient and the front exceedance probability). The reduced route.
+void BM_EvaluateDesignRideGradient10Of(benchmark::State& state) {
+  const Design d = RideDesign();
+  const std::vector<DesignParameter> p = TenFields();
+  std::vector<std::string> outputs = {"/comfort/driver/total_value",
+                                      "/road_holding/front/dynamic_load_coefficient"};
+  if (state.range(0) == 1) {
+    outputs.push_back("/road_holding/rear/dynamic_load_coefficient");
+    outputs.push_back("/working_space/front/exceedance_probability");
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(EvaluateDesign(d, {}, p, outputs).gradient(0, 0));
+  state.counters["outputs"] = static_cast<double>(outputs.size());
+}
+BENCHMARK(BM_EvaluateDesignRideGradient10Of)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The reduced gradient alone, at the converged ride design, along the 10 fields, by each
+// route: Arg(0) the route (0 forward, 1 adjoint), Arg(1) the seeds (1..8), Arg(2) whether
+// they read the weighted covariance W (0: rms seeds only). What CheaperRoute weighs.
+void BM_ReducedSensitivity(benchmark::State& state) {
+  const Design d = RideDesign();
+  const std::vector<DesignParameter> p = TenFields();
+  const EquivalentLinearSolution s = SolveEquivalentLinearization(d);
+  std::vector<CovarianceSeed> seeds(static_cast<size_t>(state.range(1)));
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    const int row = static_cast<int>(k) % output::kCount;
+    seeds[k].covariance(row, row) = 1.0;
+    if (state.range(2) == 1) seeds[k].weighted_covariance(k % 3, k % 3) = 1.0;
+  }
+  ReducedSensitivityOptions o;
+  o.route = state.range(0) == 0 ? SensitivityRoute::kForward : SensitivityRoute::kAdjoint;
+  for (auto _ : state) benchmark::DoNotOptimize(ComputeReducedSensitivity(d, s, p, seeds, o).gradient(0, 0));
+  state.SetLabel(ToString(o.route));
+}
+BENCHMARK(BM_ReducedSensitivity)
+    ->ArgsProduct({{0, 1}, {1, 2, 4, 8}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
 // The sensitivity pass alone, at the converged solution.
 void BM_Sensitivity10(benchmark::State& state) {

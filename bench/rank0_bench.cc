@@ -41,7 +41,7 @@ struct Typical {
   std::vector<std::string> metrics;
   Typical() {
     const TaskFunction function = MakeStudyTaskFunction(Designs(), MonteCarloOptions{});
-    outcome = function({study_task::kEvaluate, 1, EncodeDesignValues({{}, {20.0, 2.0}, {}}), {}}, 1);
+    outcome = function({study_task::kEvaluate, 1, EncodeDesignValues({{}, {20.0, 2.0}, {}, {}}), {}}, 1);
     DesignEvaluator evaluator(Designs(), nullptr);
     const DesignOutcome o = evaluator.EvaluateDesign({20.0, 2.0});
     for (const auto& e : o.layout->entries()) {
@@ -58,7 +58,7 @@ const Typical& typical() {
 // One evaluation: what a worker thread spends per design.
 void BM_Evaluate(benchmark::State& state) {
   const TaskFunction function = MakeStudyTaskFunction(Designs(), MonteCarloOptions{});
-  const Task task{study_task::kEvaluate, 1, EncodeDesignValues({{}, {20.0, 2.0}, {}}), {}};
+  const Task task{study_task::kEvaluate, 1, EncodeDesignValues({{}, {20.0, 2.0}, {}, {}}), {}};
   for (auto _ : state) benchmark::DoNotOptimize(function(task, 1));
 }
 BENCHMARK(BM_Evaluate)->Unit(benchmark::kMicrosecond);
@@ -108,7 +108,7 @@ BENCHMARK(BM_Rank0PerDesign)->Unit(benchmark::kMillisecond);
 void BM_PrepareTask(benchmark::State& state) {
   double v = 0;
   for (auto _ : state) {
-    const DesignValues d{{}, {20.0, v += 1e-6}, {}};
+    const DesignValues d{{}, {20.0, v += 1e-6}, {}, {}};
     benchmark::DoNotOptimize(EncodeDesignValues(d));
   }
 }

@@ -283,12 +283,13 @@ py::dict ReadTable(const std::string& file) {
 
 py::object Evaluate(const py::object& spec, const std::optional<std::string>& file,
                     const std::optional<std::string>& base_dir,
-                    const std::vector<std::string>& gradient) {
+                    const std::vector<std::string>& gradient,
+                    const std::vector<std::string>& gradient_of) {
   SpecInput in = TakeSpec(spec, file, base_dir);
   nlohmann::json result;
   {
     py::gil_scoped_release release;
-    result = EvaluateDocument(Document(in), in.base_dir, gradient, "gradient");
+    result = EvaluateDocument(Document(in), in.base_dir, gradient, "gradient", gradient_of, "gradient_of");
   }
   return ToPython(result);
 }
@@ -465,7 +466,8 @@ PYBIND11_MODULE(_core, m) {
   const auto file = py::arg("file") = py::none();
   const auto base_dir = py::arg("base_dir") = py::none();
   m.def("evaluate", &Evaluate, spec, file, base_dir,
-        py::arg("gradient") = std::vector<std::string>{});
+        py::arg("gradient") = std::vector<std::string>{},
+        py::arg("gradient_of") = std::vector<std::string>{});
   m.def("simulate", &Simulate, spec, file, base_dir, py::arg("histories") = false);
   m.def("fit", &Fit, spec, file, base_dir, py::arg("plot_dir") = py::none(),
         py::arg("plot_format") = "svg");

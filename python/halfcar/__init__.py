@@ -51,7 +51,7 @@ def _route(spec, base_dir):
     return spec, None, base_dir
 
 
-def evaluate(spec, gradient=None, *, base_dir=None):
+def evaluate(spec, gradient=None, *, gradient_of=None, base_dir=None):
     """Equivalent-linear rms response of one design: ``halfcar evaluate SPEC``.
 
     The Bouc-Wen springs are statistically linearized, the optimal preview LQR is designed on
@@ -69,11 +69,15 @@ def evaluate(spec, gradient=None, *, base_dir=None):
         ``"/vehicle/front/damping"``, ``"all"`` (every continuous field; no LQR weights for a
         passive design) or a list of them, as ``halfcar evaluate SPEC --gradient PTR``. The
         result then gains the CLI's ``gradient`` block, ``{output: {field: derivative}}``:
-        the exact derivatives, through the fixed point, of every rms entry,
-        ``/performance_index`` (controlled designs) and ``/linearization/<axle>/C_eq``,
-        ``K_eq``, e.g. ``result["gradient"]["/rms/body/heave_acceleration"]
-        ["/vehicle/front/damping"]`` in (m/s^2)/(N s/m). A pointer that names no such field
-        raises SpecError whose ``.path`` is that pointer. Fields: docs/spec.md.
+        the exact derivatives, through the fixed point, of every differentiable output (the
+        rms values, the ride, road-holding, working-space and health measures,
+        ``/performance_index`` and ``/linearization/<axle>/C_eq``, ``K_eq``), e.g.
+        ``result["gradient"]["/comfort/driver/total_value"]["/vehicle/front/damping"]`` in
+        (m/s^2)/(N s/m). A pointer that names no such field raises SpecError whose ``.path``
+        is that pointer. Fields: docs/spec.md.
+    gradient_of: None, or the outputs whose derivatives the block gives (a JSON Pointer or a
+        list), as ``--gradient-of``: a few outputs come by the cheaper reduced route. One that
+        is no differentiable output of the design raises SpecError.
     base_dir: the directory relative ``from_fit`` files resolve against; default: the spec
         file's directory, or the current directory for a dict.
 
@@ -93,11 +97,12 @@ def evaluate(spec, gradient=None, *, base_dir=None):
     point or the Riccati solution fails. Releases the GIL while it computes.
     """
     pointers = _gradient_pointers(gradient)
+    outputs = _gradient_pointers(gradient_of, "gradient_of", "a JSON Pointer string")
     document, file, base = _route(spec, base_dir)
-    return _core.evaluate(document, file, base, pointers)
+    return _core.evaluate(document, file, base, pointers, outputs)
 
 
-def _gradient_pointers(gradient):
+def _gradient_pointers(gradient, name="gradient", expected="a JSON Pointer string or \"all\""):
     if gradient is None:
         return []
     if isinstance(gradient, str):
@@ -105,7 +110,7 @@ def _gradient_pointers(gradient):
     pointers = list(gradient)
     for pointer in pointers:
         if not isinstance(pointer, str):
-            raise TypeError(f"gradient: expected a JSON Pointer string or \"all\", got "
+            raise TypeError(f"{name}: expected {expected}, got "
                             f"{type(pointer).__name__} {pointer!r}")
     return pointers
 

@@ -15,8 +15,8 @@ set xlabel 'rms heave acceleration at the centre of gravity [m/s²]' noenhanced
 set ylabel 'rms front tyre deflection [m]' noenhanced
 set grid
 set key outside below center horizontal height 1 noenhanced
-set xrange [0.743901563526918:1.1188338964841098]
-set yrange [0.0018206937376256903:0.004642401867674263]
+set xrange [0.743901563526918:1.118833896484108]
+set yrange [0.0018206937376256894:0.004642401867674263]
 plot 'evaluations.csv' skip 1 using ((strcol(57) eq 'false') ? column(28) : NaN):36 with points pt 6 ps 0.4 lc rgb '#c0c0c0' title 'infeasible evaluations', \
      'evaluations.csv' skip 1 using ((strcol(57) eq 'true') ? column(28) : NaN):36 with points pt 7 ps 0.3 lc rgb '#909090' title 'feasible evaluations', \
      'pareto.csv' skip 1 using 5:6 with linespoints pt 7 ps 0.8 lw 2 lc rgb '#0072B2' title 'non-dominated', \

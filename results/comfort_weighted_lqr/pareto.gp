@@ -15,8 +15,8 @@ set xlabel 'ISO 2631-1 total value at driver [m/s²]' noenhanced
 set ylabel 'front dynamic load coefficient [-]' noenhanced
 set grid
 set key outside below center horizontal height 1 noenhanced
-set xrange [0.5030959213408268:0.9435995289697605]
-set yrange [0.072024338767085:0.17962347312159527]
+set xrange [0.5030959355381304:0.9435992309978063]
+set yrange [0.07202433792363824:0.17962349190144272]
 plot 'evaluations.csv' skip 1 using ((strcol(81) eq 'false') ? column(9) : NaN):58 with points pt 6 ps 0.4 lc rgb '#c0c0c0' title 'infeasible evaluations', \
      'evaluations.csv' skip 1 using ((strcol(81) eq 'true') ? column(9) : NaN):58 with points pt 7 ps 0.3 lc rgb '#909090' title 'feasible evaluations', \
      'pareto.csv' skip 1 using 7:8 with linespoints pt 7 ps 0.8 lw 2 lc rgb '#0072B2' title 'non-dominated', \

@@ -15,8 +15,8 @@ set xlabel 'ISO 2631-1 total value at driver [m/s²]' noenhanced
 set ylabel 'front dynamic load coefficient [-]' noenhanced
 set grid
 set key outside below center horizontal height 1 noenhanced
-set xrange [0.7782342661790443:0.9531049333705716]
-set yrange [0.07205193972140185:0.1672758623006521]
+set xrange [0.778234328836896:0.953103617555692]
+set yrange [0.07205198797028856:0.16727485037479803]
 plot 'evaluations.csv' skip 1 using ((strcol(79) eq 'false') ? column(7) : NaN):56 with points pt 6 ps 0.4 lc rgb '#c0c0c0' title 'infeasible evaluations', \
      'evaluations.csv' skip 1 using ((strcol(79) eq 'true') ? column(7) : NaN):56 with points pt 7 ps 0.3 lc rgb '#909090' title 'feasible evaluations', \
      'pareto.csv' skip 1 using 5:6 with linespoints pt 7 ps 0.8 lw 2 lc rgb '#0072B2' title 'non-dominated', \

@@ -1,4 +1,4 @@
-// halfcar evaluate SPEC [-o FILE] [--gradient PTR ...]
+// halfcar evaluate SPEC [-o FILE] [--gradient PTR ...] [--gradient-of OUTPUT ...]
 #include <filesystem>
 #include <iostream>
 
@@ -14,6 +14,7 @@ struct EvaluateOptions {
   std::string spec_file;
   std::string output_file;
   std::vector<std::string> gradient;
+  std::vector<std::string> gradient_of;
 };
 }  // namespace
 
@@ -33,11 +34,17 @@ Command RegisterEvaluateCommand(CLI::App& parent) {
                   "Pointer such as /vehicle/front/damping (repeatable; \"all\": every "
                   "continuous field); adds \"gradient\": {output: {field: value}}")
       ->allow_extra_args(false);
+  app->add_option("--gradient-of", options->gradient_of,
+                  "only this output's derivatives, a JSON Pointer of the evaluate document such "
+                  "as /comfort/cg/total_value (repeatable; the few outputs a study reads come "
+                  "by the cheaper reduced route, docs/method.md section 9)")
+      ->allow_extra_args(false);
   return {app, [options]() {
             const std::string base =
                 std::filesystem::path(options->spec_file).parent_path().string();
             const nlohmann::json document = EvaluateDocument(
-                ReadJsonFile(options->spec_file), base, options->gradient, "--gradient");
+                ReadJsonFile(options->spec_file), base, options->gradient, "--gradient",
+                options->gradient_of, "--gradient-of");
             WriteJsonResult(document, options->output_file);
             for (const auto& w : document["warnings"]) {
               std::cerr << "halfcar evaluate: warning: " << w.get<std::string>() << "\n";

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "base/errors.h"
+#include "base/number_rule.h"
 #include "base/parallel_for.h"
 #include "fitting/bouc_wen_fit.h"
 #include "fitting/fit_plausibility.h"
@@ -21,13 +22,35 @@ namespace halfcar {
 
 nlohmann::json EvaluateDocument(const nlohmann::json& spec, const std::string& base_dir,
                                 const std::vector<std::string>& gradient,
-                                const std::string& gradient_option) {
+                                const std::string& gradient_option,
+                                const std::vector<std::string>& gradient_of,
+                                const std::string& gradient_of_option) {
   // Blocks used by other commands may sit in the same file.
   const DesignSpec design =
       ParseDesignSpec(spec, base_dir, {"monte_carlo", "name", "feasible", "constraint_violation", "corrected"});
   const std::vector<DesignParameter> parameters =
       ResolveGradientPointers(gradient, design.design, gradient_option);
-  const DesignEvaluation evaluation = EvaluateDesign(design.design, design.linearization, parameters);
+  if (!gradient_of.empty()) {
+    if (parameters.empty()) {
+      throw GradientPointerError(gradient_of_option + ": \"" + gradient_of.front() +
+                                     "\" needs the fields to differentiate along (" + gradient_option + ")",
+                                 gradient_of.front());
+    }
+    const std::shared_ptr<const OutputLayout> layout = LayoutOf(ShapeOf(design.design));
+    for (const std::string& pointer : gradient_of) {
+      const std::optional<int> entry = layout->Find(pointer);
+      const std::vector<int>& rows = layout->differentiable();
+      if (!entry || std::find(rows.begin(), rows.end(), *entry) == rows.end()) {
+        throw GradientPointerError(
+            NotAllowed(gradient_of_option, "\"" + pointer + "\"",
+                       "a differentiable output of this design, e.g. /comfort/cg/total_value, "
+                       "/road_holding/front/dynamic_load_coefficient (docs/spec.md)"),
+            pointer);
+      }
+    }
+  }
+  const DesignEvaluation evaluation =
+      EvaluateDesign(design.design, design.linearization, parameters, gradient_of);
   // The echo records the spring values used, not only where they came from.
   nlohmann::json document = EvaluationToJson(evaluation, InlineFittedSprings(spec, base_dir));
   document["warnings"] = PlausibilityWarnings(design.design, evaluation);

@@ -23,9 +23,14 @@ namespace halfcar {
 // `gradient`: JSON Pointers of spec fields (or "all", spec/design_pointer.h) whose exact
 // derivatives the document gains as its "gradient" block; a pointer that names no such field
 // throws InputError "<gradient_option>: ..." whose pointer() is that pointer.
+// `gradient_of`: the outputs (JSON Pointers) the block gives, all differentiable ones if
+// empty; one that is no differentiable output of the design, or any without `gradient`,
+// throws GradientPointerError "<gradient_of_option>: ...".
 nlohmann::json EvaluateDocument(const nlohmann::json& spec, const std::string& base_dir,
                                 const std::vector<std::string>& gradient = {},
-                                const std::string& gradient_option = "gradient");
+                                const std::string& gradient_option = "gradient",
+                                const std::vector<std::string>& gradient_of = {},
+                                const std::string& gradient_of_option = "gradient_of");
 
 // What `simulate` reads from a spec: the design blocks, the optional `monte_carlo` block and
 // an optional `name`.

@@ -81,6 +81,8 @@ nlohmann::json GradientToJson(const DesignEvaluation& ev) {
   for (const DesignParameter& p : ev.parameters) parameters.push_back(PointerOf(p));
   const std::vector<int>& rows = ev.layout->differentiable();
   for (size_t r = 0; r < rows.size(); ++r) {
+    // The rows EvaluateDesign's gradient_outputs left out are NaN throughout.
+    if (!parameters.empty() && ev.gradient.row(static_cast<Eigen::Index>(r)).array().isNaN().all()) continue;
     nlohmann::json& row = out[ev.layout->entries()[static_cast<size_t>(rows[r])].pointer] =
         nlohmann::json::object();
     for (size_t j = 0; j < parameters.size(); ++j) {

@@ -1,8 +1,10 @@
 #include "solver/design_evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 
@@ -174,6 +176,138 @@ Eigen::MatrixXd GradientRows(const Design& design, const EquivalentLinearSolutio
   return g;
 }
 
+// The same rows for the outputs `wanted` (indices into layout.differentiable(), ascending)
+// alone, by ComputeReducedSensitivity with each output's seed: its partial derivatives with
+// respect to the entries of P and W it reads, from one Dual pass per entry read (every
+// output at once), and its explicit change along each parameter from one pass per
+// parameter. The other rows are NaN. The seeds' passes cost microseconds; the reduced
+// route's adjoint pays a backward pass per output instead of a forward pass per parameter.
+Eigen::MatrixXd ReducedGradientRows(const Design& design, const EquivalentLinearSolution& solution,
+                                    const Eigen::Matrix3d& weighted, const OutputLayout& layout,
+                                    const std::vector<DesignParameter>& parameters,
+                                    const std::vector<int>& wanted) {
+  const Eigen::Index P = static_cast<Eigen::Index>(parameters.size());
+  const Eigen::MatrixXd& C = solution.response.covariance;
+  const double pi = solution.response.performance_index;
+  std::vector<const OutputLayout::Entry*> entries;
+  for (int r : wanted) {
+    entries.push_back(&layout.entries()[static_cast<size_t>(layout.differentiable()[static_cast<size_t>(r)])]);
+  }
+  // The rows the statistics' formulas give (not an rms, which is its own seed, nor the
+  // performance index, which the reduced route differentiates itself).
+  const auto by_formula = [](const OutputLayout::Entry& e) {
+    return RmsRow(e.id, e.instance) < 0 && e.id != OutputId::kPerformanceIndex &&
+           e.declaration().group == OutputGroup::kResponse;
+  };
+
+  // A seed per output that reads P or W (seed_of[k], -1 for none).
+  std::vector<CovarianceSeed> seeds;
+  std::vector<int> seed_of(wanted.size(), -1);
+  bool performance_index = false, formulas = false;
+  for (size_t k = 0; k < wanted.size(); ++k) {
+    const OutputLayout::Entry& e = *entries[k];
+    performance_index = performance_index || e.id == OutputId::kPerformanceIndex;
+    const int rms = RmsRow(e.id, e.instance);
+    if (rms < 0 && !by_formula(e)) continue;
+    seed_of[k] = static_cast<int>(seeds.size());
+    seeds.emplace_back();
+    if (rms >= 0) {
+      const double value = std::sqrt(std::max(C(rms, rms), 0.0));
+      seeds.back().covariance(rms, rms) = value > 0 ? 1.0 / (2 * value) : 0.0;
+    }
+    formulas = formulas || by_formula(e);
+  }
+
+  Eigen::MatrixXd explicit_change = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(wanted.size()), P);
+  if (formulas) {
+    // Which entries of P and W the statistics read (upper triangles).
+    std::vector<std::pair<int, int>> p_read, w_read;
+    const auto note = [](std::vector<std::pair<int, int>>& read, int a, int b) {
+      const std::pair<int, int> e(std::min(a, b), std::max(a, b));
+      if (std::find(read.begin(), read.end(), e) == read.end()) read.push_back(e);
+    };
+    GaussianStatistics<double>(
+        design, nullptr, [&](int a, int b) { note(p_read, a, b); return C(a, b); },
+        [&](int a, int b) { note(w_read, a, b); return weighted(a, b); }, pi);
+    // Every output's change along one unit change of an entry of P or W (both (a, b) and
+    // (b, a), -1: none), or of the design (`change`).
+    std::vector<Dual> tangent(static_cast<size_t>(layout.value_count()));
+    const auto pass = [&](const Design* change, std::pair<int, int> p_unit, std::pair<int, int> w_unit) {
+      const auto unit = [](std::pair<int, int> u, int a, int b) {
+        return (u.first == a && u.second == b) || (u.first == b && u.second == a) ? 1.0 : 0.0;
+      };
+      FillResponseOutputs(
+          layout, design,
+          GaussianStatistics<Dual>(
+              design, change, [&](int a, int b) { return Dual(C(a, b), unit(p_unit, a, b)); },
+              [&](int a, int b) { return Dual(weighted(a, b), unit(w_unit, a, b)); }, Dual(pi, 0.0)),
+          kEvaluate, tangent);
+    };
+    // The symmetric unit change moves y by d: the seed halves it over (a, b) and (b, a).
+    const auto add = [](auto& seed, int a, int b, double d) {
+      seed(a, b) += a == b ? d : d / 2;
+      if (a != b) seed(b, a) += d / 2;
+    };
+    constexpr std::pair<int, int> kNone(-1, -1);
+    for (const auto& [a, b] : p_read) {
+      pass(nullptr, {a, b}, kNone);
+      for (size_t k = 0; k < wanted.size(); ++k) {
+        if (by_formula(*entries[k])) {
+          add(seeds[static_cast<size_t>(seed_of[k])].covariance, a, b, tangent[static_cast<size_t>(entries[k]->offset)].d);
+        }
+      }
+    }
+    for (const auto& [a, b] : w_read) {
+      pass(nullptr, kNone, {a, b});
+      for (size_t k = 0; k < wanted.size(); ++k) {
+        if (by_formula(*entries[k])) {
+          add(seeds[static_cast<size_t>(seed_of[k])].weighted_covariance, a, b,
+              tangent[static_cast<size_t>(entries[k]->offset)].d);
+        }
+      }
+    }
+    for (Eigen::Index j = 0; j < P; ++j) {
+      const Design change = UnitDesignTangent(parameters[static_cast<size_t>(j)]);
+      pass(&change, kNone, kNone);
+      for (size_t k = 0; k < wanted.size(); ++k) {
+        if (by_formula(*entries[k])) {
+          explicit_change(static_cast<Eigen::Index>(k), j) = tangent[static_cast<size_t>(entries[k]->offset)].d;
+        }
+      }
+    }
+  }
+
+  ReducedSensitivityOptions ro;
+  ro.performance_index = performance_index;
+  const ReducedSensitivity r = ComputeReducedSensitivity(design, solution, parameters, seeds, ro);
+  Eigen::MatrixXd g = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(layout.differentiable().size()), P,
+                                                std::numeric_limits<double>::quiet_NaN());
+  for (size_t k = 0; k < wanted.size(); ++k) {
+    const OutputLayout::Entry& e = *entries[k];
+    for (Eigen::Index j = 0; j < P; ++j) {
+      const DesignParameter& p = parameters[static_cast<size_t>(j)];
+      double value = 0;
+      if (seed_of[k] >= 0) {
+        value = r.gradient(seed_of[k], j) + explicit_change(static_cast<Eigen::Index>(k), j);
+      } else if (e.id == OutputId::kPerformanceIndex) {
+        value = r.performance_index[j];
+      } else if (e.id == OutputId::kEquivalentDamping) {
+        value = r.coefficients(2 * e.instance, j);
+      } else if (e.id == OutputId::kEquivalentStiffness) {
+        value = r.coefficients(2 * e.instance + 1, j);
+      } else if (e.id == OutputId::kRoughness) {
+        value = p.field == DesignField::kRoughness ? 1.0 : 0.0;
+      } else if (e.id == OutputId::kSpeed) {
+        value = p.field == DesignField::kSpeed ? 1.0 : 0.0;
+      } else {
+        throw std::logic_error("EvaluateDesign: no derivative for " + e.pointer);
+      }
+      g(wanted[k], j) = value;
+    }
+  }
+  return g;
+}
+
 }  // namespace
 
 ResponseStatistics<double> GaussianResponseStatistics(const Design& design,
@@ -186,7 +320,8 @@ ResponseStatistics<double> GaussianResponseStatistics(const Design& design,
 }
 
 DesignEvaluation EvaluateDesign(const Design& design, const LinearizationOptions& options,
-                                const std::vector<DesignParameter>& gradient) {
+                                const std::vector<DesignParameter>& gradient,
+                                const std::vector<std::string>& gradient_outputs) {
   DesignEvaluation ev;
   ev.solution = SolveEquivalentLinearization(design, options);
   const EquivalentLinearSolution& e = ev.solution;
@@ -202,7 +337,18 @@ DesignEvaluation EvaluateDesign(const Design& design, const LinearizationOptions
                       kEvaluate, ev.values);
   FillSolutionOutputs(*ev.layout, design, {&e, options.method, SpectralAbscissa(e.gains.Ac)},
                       ev.values);
-  if (!gradient.empty()) {
+  if (!gradient.empty() && !gradient_outputs.empty()) {
+    ev.parameters = gradient;
+    std::vector<int> wanted;
+    const std::vector<int>& rows = ev.layout->differentiable();
+    for (size_t r = 0; r < rows.size(); ++r) {
+      const std::string& pointer = ev.layout->entries()[static_cast<size_t>(rows[r])].pointer;
+      if (std::find(gradient_outputs.begin(), gradient_outputs.end(), pointer) != gradient_outputs.end()) {
+        wanted.push_back(static_cast<int>(r));
+      }
+    }
+    ev.gradient = ReducedGradientRows(design, e, ev.weighted_covariance, *ev.layout, gradient, wanted);
+  } else if (!gradient.empty()) {
     ev.parameters = gradient;
     SensitivityOptions so;
     so.weighted_covariance = true;

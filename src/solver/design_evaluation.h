@@ -5,6 +5,7 @@
 // derivatives when asked. A C++ program that links halfcar::solver gets every number
 // `halfcar evaluate` prints.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,8 +38,16 @@ struct DesignEvaluation {
 // Throws SolverError when the fixed point fails (as SolveEquivalentLinearization) or, with
 // `gradient` parameters, when the derivatives do not exist (as ComputeDesignSensitivity);
 // std::invalid_argument when !options.IsValid().
+//
+// `gradient_outputs` (JSON Pointers of the layout's entries) restricts the derivatives to
+// those outputs: their rows of `gradient` are filled, the others are NaN, and pointers with
+// no derivative row are ignored. A study reads only its objectives and constraints; their
+// gradients come by ComputeReducedSensitivity, whose adjoint costs a backward pass per
+// output rather than a forward pass per parameter. Empty: every differentiable output, by
+// the forward pass.
 DesignEvaluation EvaluateDesign(const Design& design, const LinearizationOptions& options,
-                                const std::vector<DesignParameter>& gradient = {});
+                                const std::vector<DesignParameter>& gradient = {},
+                                const std::vector<std::string>& gradient_outputs = {});
 
 // The statistics of the response outputs for the Gaussian response with output covariance
 // `covariance` (output:: rows), weighted body covariance `weighted` (response/ride_metrics.h)

@@ -233,34 +233,6 @@ Eigen::MatrixXd WeightedRows(const Eigen::MatrixXd& O) {
   return R;
 }
 
-// <Wbar_k, dW> along every direction of `m` (K x directions) by the adjoint of the weighted
-// route; `value` receives W.
-Eigen::MatrixXd WeightedContractions(const MapDifferentiation& m,
-                                     const ModalDecomposition& closed_loop,
-                                     const std::vector<Eigen::Matrix3d>& seeds,
-                                     Eigen::Matrix3d* value) {
-  const Eigen::Index K = static_cast<Eigen::Index>(seeds.size());
-  const Eigen::Index D = static_cast<Eigen::Index>(m.directions());
-  const FilteredGramianAdjoint adjoint(m.loop(), m.hits(), WeightedRows(m.Ox()), WeightedRows(m.Or()),
-                                       WeightedBodyFilters(), closed_loop, WeightedBodyFilterModes());
-  // W = 2 pi c V G, as WeightedBodyCovariance forms it.
-  const Eigen::Matrix3d G = adjoint.value();
-  if (value) *value = m.q() * G;
-  std::vector<Eigen::MatrixXd> gseeds;
-  for (const Eigen::Matrix3d& s : seeds) gseeds.push_back(m.q() * s);
-  const std::vector<ClosedLoopGradient> gradients = adjoint.Gradients(gseeds);
-  Eigen::MatrixXd C(K, D);
-  for (Eigen::Index k = 0; k < D; ++k) {
-    const StageTangent& s = m.stage(static_cast<std::size_t>(k));
-    const Eigen::MatrixXd dOx = WeightedRows(s.dOx), dOr = WeightedRows(s.dOr);
-    for (Eigen::Index j = 0; j < K; ++j) {
-      C(j, k) = s.dq * seeds[static_cast<std::size_t>(j)].cwiseProduct(G).sum() +
-                Contract(gradients[static_cast<std::size_t>(j)], s.loop, dOx, dOr);
-    }
-  }
-  return C;
-}
-
 // The six seeds reading W's distinct entries: W_aa, and (W_ab + W_ba) / 2 for a < b.
 std::vector<Eigen::Matrix3d> WeightedEntrySeeds() {
   std::vector<Eigen::Matrix3d> seeds;
@@ -273,6 +245,59 @@ std::vector<Eigen::Matrix3d> WeightedEntrySeeds() {
     }
   }
   return seeds;
+}
+
+// <Wbar_k, dW> along every direction of `m` (K x directions) by the adjoint of the weighted
+// route; `value` receives W. A backward pass per seed: the zero seeds get none, and more
+// than six are contracted from the six entries' (the result is linear in the seed).
+Eigen::MatrixXd WeightedContractions(const MapDifferentiation& m,
+                                     const ModalDecomposition& closed_loop,
+                                     const std::vector<Eigen::Matrix3d>& all_seeds,
+                                     Eigen::Matrix3d* value) {
+  std::vector<Eigen::Matrix3d> seeds;
+  std::vector<Eigen::Index> seed_of;  // all_seeds[k] is seeds[seed_of[k]], -1: zero
+  for (const Eigen::Matrix3d& s : all_seeds) {
+    const bool zero = s.cwiseAbs().maxCoeff() == 0.0;
+    seed_of.push_back(zero ? -1 : static_cast<Eigen::Index>(seeds.size()));
+    if (!zero) seeds.push_back(s);
+  }
+  if (seeds.size() > 6) {
+    const std::vector<Eigen::Matrix3d> entries = WeightedEntrySeeds();
+    const Eigen::MatrixXd E = WeightedContractions(m, closed_loop, entries, value);
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(all_seeds.size()), E.cols());
+    for (size_t k = 0; k < all_seeds.size(); ++k) {
+      const Eigen::Matrix3d& s = all_seeds[k];
+      int e = 0;
+      for (int a = 0; a < 3; ++a) {
+        for (int b = a; b < 3; ++b, ++e) {
+          // <S, dW> = sum_a S_aa dW_aa + sum_{a<b} (S_ab + S_ba) dW_ab; entry e reads dW_ab.
+          C.row(static_cast<Eigen::Index>(k)) += (a == b ? s(a, a) : s(a, b) + s(b, a)) * E.row(e);
+        }
+      }
+    }
+    return C;
+  }
+  const Eigen::Index D = static_cast<Eigen::Index>(m.directions());
+  const FilteredGramianAdjoint adjoint(m.loop(), m.hits(), WeightedRows(m.Ox()), WeightedRows(m.Or()),
+                                       WeightedBodyFilters(), closed_loop, WeightedBodyFilterModes());
+  // W = 2 pi c V G, as WeightedBodyCovariance forms it.
+  const Eigen::Matrix3d G = adjoint.value();
+  if (value) *value = m.q() * G;
+  std::vector<Eigen::MatrixXd> gseeds;
+  for (const Eigen::Matrix3d& s : seeds) gseeds.push_back(m.q() * s);
+  const std::vector<ClosedLoopGradient> gradients = adjoint.Gradients(gseeds);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(all_seeds.size()), D);
+  for (Eigen::Index k = 0; k < D; ++k) {
+    const StageTangent& s = m.stage(static_cast<std::size_t>(k));
+    const Eigen::MatrixXd dOx = WeightedRows(s.dOx), dOr = WeightedRows(s.dOr);
+    for (size_t i = 0; i < all_seeds.size(); ++i) {
+      const Eigen::Index j = seed_of[i];
+      if (j < 0) continue;
+      C(static_cast<Eigen::Index>(i), k) = s.dq * seeds[static_cast<std::size_t>(j)].cwiseProduct(G).sum() +
+                                           Contract(gradients[static_cast<std::size_t>(j)], s.loop, dOx, dOr);
+    }
+  }
+  return C;
 }
 
 // The rows and columns a set of seeds touches.
@@ -545,8 +570,12 @@ SensitivityRoute CheaperRoute(int seeds, int parameters) {
   // docs/method.md §9. The forward mode costs about kForwardPerDirection per direction
   // (4 + P), the adjoint kAdjointBase plus kAdjointPerSeed per seed (the fixed point's four
   // included) and kAdjointPerDirection per direction's stage tangents.
-  constexpr double kForwardPerDirection = 1.0, kAdjointBase = 0.0, kAdjointPerSeed = 1.0,
-                   kAdjointPerDirection = 0.0;
+  // The ride design along 10 fields (14 directions), seeds on P only: forward 343 us
+  // whatever the seeds; adjoint 234, 274, 372, 505 us for 1, 2, 4, 8 seeds: 39 us per seed
+  // (fixed point's four included) and 39 us for the 14 directions, against the forward
+  // mode's 24.5 us per direction. W's seeds cost the same on both routes and do not count.
+  constexpr double kForwardPerDirection = 1.0, kAdjointBase = 0.0, kAdjointPerSeed = 1.6,
+                   kAdjointPerDirection = 0.11;
   const double forward = kForwardPerDirection * (4 + parameters);
   const double adjoint = kAdjointBase + kAdjointPerSeed * (4 + seeds) + kAdjointPerDirection * (4 + parameters);
   return adjoint < forward ? SensitivityRoute::kAdjoint : SensitivityRoute::kForward;

@@ -73,12 +73,19 @@ void DesignEvaluator::SetMetrics(std::vector<std::string> metric_names,
   places_.clear();
 }
 
-void DesignEvaluator::SetGradient(std::vector<DesignParameter> parameters) {
+void DesignEvaluator::SetGradient(std::vector<DesignParameter> parameters,
+                                  std::vector<std::string> outputs) {
   gradient_ = std::move(parameters);
+  gradient_outputs_ = gradient_.empty() ? std::vector<std::string>{} : std::move(outputs);
   // A record with gradients answers more than one without: they are different records. The
-  // study's designs and the gradient's parameters are named by a digest, the values follow.
+  // study's designs and the gradient's parameters and outputs are named by a digest, the
+  // values follow.
   std::string context = designs_->context() + "\ngradient";
   for (const DesignParameter& p : gradient_) context += " " + PointerOf(p);
+  if (!gradient_outputs_.empty()) {
+    context += "\nof";
+    for (const std::string& o : gradient_outputs_) context += " " + o;
+  }
   const XXH128_hash_t h = XXH3_128bits(context.data(), context.size());
   key_prefix_.clear();
   Append(key_prefix_, &h.low64, 1);
@@ -88,7 +95,7 @@ void DesignEvaluator::SetGradient(std::vector<DesignParameter> parameters) {
 }
 
 DesignValues DesignEvaluator::ValuesOf(const std::vector<double>& values) const {
-  return {fixed_values_, values, gradient_};
+  return {fixed_values_, values, gradient_, gradient_outputs_};
 }
 
 std::string DesignEvaluator::KeyOf(const DesignValues& design) const {

@@ -88,11 +88,12 @@ class DesignEvaluator {
   // metrics must be finite numbers in every successful output, else the evaluation fails
   // (e.g. /performance_index of a passive design). Not thread-safe.
   void SetMetrics(std::vector<std::string> metric_names, std::vector<std::string> required);
-  // Exact derivatives of every output with respect to the variables (which must all name
-  // continuous design fields, in this order): each evaluation then also carries its
-  // "gradient" block and ProblemEvaluation::jacobian. Records computed with and without
-  // gradients are kept apart in the store. Not thread-safe.
-  void SetGradient(std::vector<DesignParameter> parameters);
+  // Exact derivatives of the outputs `outputs` (JSON Pointers; empty: every differentiable
+  // output) with respect to the variables (which must all name continuous design fields, in
+  // this order): each evaluation then also carries its "gradient" block and
+  // ProblemEvaluation::jacobian, NaN in the rows of the other outputs. Records computed with
+  // other gradients are kept apart in the store. Not thread-safe.
+  void SetGradient(std::vector<DesignParameter> parameters, std::vector<std::string> outputs = {});
   bool gradient() const { return !gradient_.empty(); }
   // The values at the fixed (for_each) paths of the designs evaluated from now on; not
   // thread-safe.
@@ -189,6 +190,7 @@ class DesignEvaluator {
   TaskFunction function_;
   std::vector<std::string> metric_names_, required_;
   std::vector<DesignParameter> gradient_;
+  std::vector<std::string> gradient_outputs_;
   std::string key_prefix_;  // KeyOf's digest
   std::vector<double> fixed_values_;
   // Layouts by id, and the metrics' places in each (filled on first use).

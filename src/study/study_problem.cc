@@ -212,7 +212,12 @@ std::vector<double> FirstDesignValues(const StudySpec& spec) {
 StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator, int threads) {
   StudyProblem s;
   const bool exact = UsesExactGradient(spec);
-  if (exact) evaluator.SetGradient(GradientParameters(spec));
+  // Only the objectives' and constraints' derivatives: the reduced route's adjoint pays per
+  // output read, not per parameter.
+  std::vector<std::string> required;
+  for (const auto& o : spec.objectives) required.push_back(o.metric);
+  for (const auto& k : spec.constraints) required.push_back(k.metric);
+  if (exact) evaluator.SetGradient(GradientParameters(spec), required);
   std::vector<std::shared_ptr<const OutputLayout>> layouts;
   const DesignOutcome first = CheckMetrics(spec, evaluator, FirstDesignValues(spec), &layouts);
   s.warnings = StudyPlausibility(spec, evaluator, first);
@@ -231,9 +236,6 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
       if (e.declaration().kind == OutputKind::kLabel && !listed && !skipped) s.metrics.push_back(e.pointer);
     }
   }
-  std::vector<std::string> required;
-  for (const auto& o : spec.objectives) required.push_back(o.metric);
-  for (const auto& k : spec.constraints) required.push_back(k.metric);
   for (const auto& m : required) {
     if (std::find(s.metrics.begin(), s.metrics.end(), m) == s.metrics.end()) s.metrics.push_back(m);
   }

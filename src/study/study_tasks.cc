@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstring>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -29,6 +31,7 @@ class Writer {
   void Put(const double* v, size_t n) {
     out_.append(reinterpret_cast<const char*>(v), n * sizeof(double));
   }
+  void PutBytes(std::string_view bytes) { out_.append(bytes); }
   std::string Take() { return std::move(out_); }
 
  private:
@@ -51,6 +54,12 @@ class Reader {
     bytes_.remove_prefix(n * sizeof(double));
     return true;
   }
+  bool GetBytes(std::string& out, size_t n) {
+    if (n > bytes_.size()) return false;
+    out.assign(bytes_.substr(0, n));
+    bytes_.remove_prefix(n);
+    return true;
+  }
   bool done() const { return bytes_.empty(); }
 
  private:
@@ -68,7 +77,8 @@ TaskOutcome Evaluate(const StudyDesigns& designs, const Task& task) {
     const std::optional<DesignValues> in = DecodeDesignValues(task.input);
     if (!in) throw std::invalid_argument("a design task whose input is not a design's values");
     const DesignSpec d = designs.Read(in->fixed, in->values);
-    const DesignEvaluation e = EvaluateDesign(d.design, d.linearization, in->gradient);
+    const DesignEvaluation e =
+        EvaluateDesign(d.design, d.linearization, in->gradient, in->gradient_outputs);
     o.output = EncodeEvaluationValues({e.layout->id(), e.values, e.gradient});
   } catch (const InputError& e) {
     o.failure = TaskFailure::kInput;
@@ -144,6 +154,11 @@ std::string EncodeDesignValues(const DesignValues& d) {
     w.Put(static_cast<std::uint8_t>(p.field));
     w.Put(static_cast<std::uint8_t>(p.axle));
   }
+  w.Put(static_cast<std::uint32_t>(d.gradient_outputs.size()));
+  for (const std::string& pointer : d.gradient_outputs) {
+    w.Put(static_cast<std::uint32_t>(pointer.size()));
+    w.PutBytes(pointer);
+  }
   return w.Take();
 }
 
@@ -165,6 +180,14 @@ std::optional<DesignValues> DecodeDesignValues(std::string_view bytes) {
       return std::nullopt;
     }
     d.gradient.push_back({static_cast<DesignField>(field), axle});
+  }
+  std::uint32_t outputs = 0;
+  if (!r.Get(outputs)) return std::nullopt;
+  for (std::uint32_t k = 0; k < outputs; ++k) {
+    std::uint32_t size = 0;
+    std::string pointer;
+    if (!r.Get(size) || !r.GetBytes(pointer, size)) return std::nullopt;
+    d.gradient_outputs.push_back(std::move(pointer));
   }
   if (!r.done()) return std::nullopt;
   return d;

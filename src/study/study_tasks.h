@@ -48,6 +48,9 @@ MonteCarloOptions WithPointSettings(MonteCarloOptions options, const nlohmann::j
 struct DesignValues {
   std::vector<double> fixed, values;
   std::vector<DesignParameter> gradient;
+  // The outputs (JSON Pointers) whose derivatives are wanted; empty: every differentiable
+  // one (EvaluateDesign's gradient_outputs).
+  std::vector<std::string> gradient_outputs;
 };
 std::string EncodeDesignValues(const DesignValues& design);
 std::optional<DesignValues> DecodeDesignValues(std::string_view bytes);

@@ -131,6 +131,43 @@ def test_gradient_bad_pointer_is_a_spec_error_at_that_pointer(cli, tmp_path, poi
     assert error.value.path == pointer
 
 
+def test_gradient_of_a_few_outputs_is_the_full_blocks_rows(cli, tmp_path):
+    # The reduced route (the outputs' seeds, then the adjoint) against the forward pass of
+    # every output: the same derivatives to round-off, and only the outputs asked for.
+    spec = json.loads(SEED.read_text())
+    spec["vehicle"]["points"] = [{"name": "driver", "x": 0.3}]
+    spec["vehicle"]["front"]["rattle_space"] = 0.03
+    file = write_json(tmp_path / "seated.json", spec)
+    outputs = ["/comfort/driver/total_value", "/road_holding/front/dynamic_load_coefficient",
+               "/working_space/front/exceedance_probability"]
+    flags = [a for o in outputs for a in ("--gradient-of", o)]
+    expected = cli.json("evaluate", file, "--gradient", "all", *flags)
+    result = halfcar.evaluate(spec, gradient="all", gradient_of=outputs)
+    assert_same(result, expected)
+    assert sorted(result["gradient"]) == sorted(outputs)
+    full = halfcar.evaluate(spec, gradient="all")["gradient"]
+    for output in outputs:
+        row = np.array(list(full[output].values()))
+        scale = np.max(np.abs(row))
+        assert scale > 0
+        for field, derivative in full[output].items():
+            assert abs(result["gradient"][output][field] - derivative) <= 1e-9 * scale, (output, field)
+
+
+@pytest.mark.parametrize("output,fields", [("/comfort/passenger/total_value", ["/road/speed"]),
+                                           ("/linearization/iterations", ["/road/speed"]),
+                                           ("/comfort/cg/total_value", [])])
+def test_gradient_of_a_bad_output_is_a_spec_error(cli, output, fields):
+    flags = [a for f in fields for a in ("--gradient", f)]
+    code, message = cli.error("evaluate", SEED, *flags, "--gradient-of", output)
+    assert code == 2 and message.startswith(f'--gradient-of: "{output}"'), message
+    with pytest.raises(halfcar.SpecError) as error:
+        halfcar.evaluate(SEED, gradient=fields, gradient_of=output)
+    python_message = message.replace("--gradient-of: ", "gradient_of: ", 1).replace("(--gradient)", "(gradient)")
+    assert str(error.value) == python_message
+    assert error.value.path == output
+
+
 def test_gradient_takes_strings_only():
     with pytest.raises(TypeError, match="gradient"):
         halfcar.evaluate(SEED, gradient=["/road/speed", 3])

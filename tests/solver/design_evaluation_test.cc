@@ -1,5 +1,6 @@
 #include "solver/design_evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -186,6 +187,75 @@ TEST(EvaluateDesignGradient, EveryOutputOfTheAccelerationWeightedController) {
   Design d = WithPointsRattleSpacesAndHealth(testing::SeedDesign(), "D", 30);
   d.control.body = {3e-2, 1e-2};
   ExpectOutputGradientsMatch(d, "heave and pitch weighted, class D");
+}
+
+// The derivatives of a few outputs (`gradient_outputs`) come by another route than every
+// output's: the outputs' seeds on P and W from Dual passes of the statistics, then the
+// reduced sensitivity, by the adjoint for a study's few outputs along every field and by the
+// forward mode for many. Both must give the forward pass's numbers, to round-off on each
+// derivative's own scale (its row's largest along the fields), and NaN in the other rows.
+void ExpectOutputSubsetGradientsMatch(const Design& d, const std::vector<std::string>& outputs) {
+  const std::vector<DesignParameter> parameters = AllDesignParameters();
+  const DesignEvaluation full = EvaluateDesign(d, {}, parameters);
+  const DesignEvaluation part = EvaluateDesign(d, {}, parameters, outputs);
+  ASSERT_EQ(part.gradient.rows(), full.gradient.rows());
+  ASSERT_EQ(part.gradient.cols(), full.gradient.cols());
+  const std::vector<int>& rows = full.layout->differentiable();
+  int compared = 0;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const Eigen::Index i = static_cast<Eigen::Index>(r);
+    const std::string& pointer = full.layout->entries()[static_cast<size_t>(rows[r])].pointer;
+    const bool wanted = std::find(outputs.begin(), outputs.end(), pointer) != outputs.end();
+    if (!wanted) {
+      EXPECT_TRUE(part.gradient.row(i).array().isNaN().all()) << pointer;
+      continue;
+    }
+    ++compared;
+    const double scale = full.gradient.row(i).cwiseAbs().maxCoeff();
+    for (Eigen::Index j = 0; j < full.gradient.cols(); ++j) {
+      EXPECT_NEAR(part.gradient(i, j), full.gradient(i, j), 1e-9 * scale + 1e-300)
+          << pointer << " along " << Describe(parameters[static_cast<size_t>(j)]);
+    }
+  }
+  EXPECT_GT(compared, 0);
+}
+
+// A study's outputs: comfort at a seat, road holding, working space, an rms, the index.
+const std::vector<std::string> kStudyOutputs = {
+    "/comfort/driver/total_value", "/road_holding/front/dynamic_load_coefficient",
+    "/working_space/rear/exceedance_probability", "/rms/front/tyre_deflection",
+    "/performance_index", "/not/an/output"};
+
+std::vector<std::string> EveryDifferentiableOutput(const Design& d) {
+  const DesignEvaluation e = EvaluateDesign(d, {});
+  std::vector<std::string> all;
+  for (int r : e.layout->differentiable()) all.push_back(e.layout->entries()[static_cast<size_t>(r)].pointer);
+  return all;
+}
+
+TEST(EvaluateDesignGradient, AStudysOutputsByTheReducedRouteAreTheForwardPasss) {
+  const Design designs[] = {WithPointsRattleSpacesAndHealth(testing::SeedDesign(2.0), "C", 25),
+                            WithPointsRattleSpacesAndHealth(testing::SeedDesign(0.0), "E", 30),
+                            [] {
+                              Design d = WithPointsRattleSpacesAndHealth(testing::SeedDesign(), "E", 20);
+                              d.control.law = ControlLaw::kPassive;
+                              return d;
+                            }(),
+                            [] {
+                              Design d = WithPointsRattleSpacesAndHealth(testing::SeedDesign(), "D", 30);
+                              d.control.body = {3e-2, 1e-2};
+                              return d;
+                            }()};
+  // The adjoint for a study's few outputs along the 33 fields, the forward mode for all.
+  ASSERT_EQ(CheaperRoute(5, static_cast<int>(AllDesignParameters().size())), SensitivityRoute::kAdjoint);
+  for (const Design& d : designs) {
+    ExpectOutputSubsetGradientsMatch(d, kStudyOutputs);
+    ExpectOutputSubsetGradientsMatch(d, {"/comfort/rear_passenger/total_value"});
+    const std::vector<std::string> all = EveryDifferentiableOutput(d);
+    ASSERT_EQ(CheaperRoute(static_cast<int>(all.size()), static_cast<int>(AllDesignParameters().size())),
+              SensitivityRoute::kForward);
+    ExpectOutputSubsetGradientsMatch(d, all);
+  }
 }
 
 // Every numeric output has a derivative but the fixed point's own counts, labels and

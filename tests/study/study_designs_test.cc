@@ -130,13 +130,20 @@ TEST(StudyDesigns, ChoiceFieldsReadAsTheirDocumentsDo) {
 }
 
 TEST(StudyTasks, RecordsReadBackAndBadBytesAreRefused) {
-  const DesignValues d{{20.0}, {1.5, -0.0, 3e-300}, {{DesignField::kDamping, 1}, {DesignField::kSpeed, 0}}};
+  const DesignValues d{{20.0},
+                       {1.5, -0.0, 3e-300},
+                       {{DesignField::kDamping, 1}, {DesignField::kSpeed, 0}},
+                       {"/comfort/driver/total_value", ""}};
   const std::optional<DesignValues> back = DecodeDesignValues(EncodeDesignValues(d));
   ASSERT_TRUE(back);
   EXPECT_EQ(back->fixed, d.fixed);
   EXPECT_EQ(back->values, d.values);
   EXPECT_TRUE(std::signbit(back->values[1]));
   EXPECT_EQ(back->gradient, d.gradient);
+  EXPECT_EQ(back->gradient_outputs, d.gradient_outputs);
+  const std::string design_bytes = EncodeDesignValues(d);
+  EXPECT_FALSE(DecodeDesignValues(design_bytes.substr(0, design_bytes.size() - 1)));
+  EXPECT_FALSE(DecodeDesignValues(design_bytes + "x"));
   EvaluationValues e;
   e.layout = 0x1234567890abcdefULL;
   e.values = {1.0, 2.0, NAN};
@@ -162,7 +169,7 @@ TEST(StudyTasks, RecordsReadBackAndBadBytesAreRefused) {
   const TaskOutcome bad = f({study_task::kEvaluate, 1, "garbage", {}}, 1);
   EXPECT_EQ(bad.failure, TaskFailure::kOther);
   EXPECT_NE(bad.reason.find("evaluation error"), std::string::npos);
-  const TaskOutcome invalid = f({study_task::kEvaluate, 1, EncodeDesignValues({{}, {-3.0}, {}}), {}}, 1);
+  const TaskOutcome invalid = f({study_task::kEvaluate, 1, EncodeDesignValues({{}, {-3.0}, {}, {}}), {}}, 1);
   EXPECT_EQ(invalid.failure, TaskFailure::kInput);
   EXPECT_EQ(invalid.reason.rfind("invalid design: /road/speed: -3.0 is not allowed", 0), 0u) << invalid.reason;
 }
