@@ -167,7 +167,9 @@ BENCHMARK(BM_EvaluateDesignRideGradient10)->Unit(benchmark::kMicrosecond);
 
 // The same for the outputs a study reads: Arg(0) the ISO comfort front's two (the driver's
 // total value, the front dynamic load coefficient), Arg(1) a constrained comfort optimum's
-// four (+ the rear coefficient and the front exceedance probability). The reduced route.
+// four (+ the rear coefficient and the front exceedance probability), Arg(2) the paper's
+// front's two rms values (heave acceleration, front tyre deflection), which do not read the
+// weighted covariance. The reduced route.
 void BM_EvaluateDesignRideGradient10Of(benchmark::State& state) {
   const Design d = RideDesign();
   const std::vector<DesignParameter> p = TenFields();
@@ -177,10 +179,11 @@ void BM_EvaluateDesignRideGradient10Of(benchmark::State& state) {
     outputs.push_back("/road_holding/rear/dynamic_load_coefficient");
     outputs.push_back("/working_space/front/exceedance_probability");
   }
+  if (state.range(0) == 2) outputs = {"/rms/body/heave_acceleration", "/rms/front/tyre_deflection"};
   for (auto _ : state) benchmark::DoNotOptimize(EvaluateDesign(d, {}, p, outputs).gradient(0, 0));
   state.counters["outputs"] = static_cast<double>(outputs.size());
 }
-BENCHMARK(BM_EvaluateDesignRideGradient10Of)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluateDesignRideGradient10Of)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // The reduced gradient alone, at the converged ride design, along the 10 fields, by each
 // route: Arg(0) the route (0 forward, 1 adjoint), Arg(1) the seeds (1..8), Arg(2) whether

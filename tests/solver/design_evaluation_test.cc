@@ -101,12 +101,34 @@ TEST(EvaluateDesign, GradientRowsAreTheSensitivitysOfTheDifferentiableOutputs) {
 // Every differentiable output's exact derivative along every design field against Richardson
 // differences of EvaluateDesign's values, the whole chain (fixed point, controller, spectral
 // and ISO-weighted covariances, the output table's formulas) differentiated at once. Each
-// derivative is compared as an elasticity on its own output's scale, (dy/dp) p / |y|, to
-// 1e-6 of itself plus 1e-9: the reference's own error (the fixed point to 1e-12, differences
-// over 1e-3 p) is about 1e-9, and a derivative below that cannot be told from zero by
-// differences; a wrong sign or factor fails wherever the elasticity exceeds that floor (a
-// lift-off probability of 1e-4 has elasticities of order 10).
-void ExpectOutputGradientsMatch(const Design& d, const std::string& label) {
+// derivative is compared as an elasticity e = (dy/dp) p / |y| on its own output's scale, to
+// 1e-6 of itself plus the reference's own error:
+// - its noise: the fixed point to 1e-12 over steps of 1e-3 p gives 1e-9 in D_h, 2e-9 in
+//   D_h/2 and up to 3e-9 after Richardson's (4 D_h/2 - D_h)/3, so the floor is 5e-9; a
+//   derivative below it cannot be told from zero by differences;
+// - its truncation: for y ~ exp(a p) (a deep Gaussian tail, a lift-off probability of 1e-48
+//   has e ~ 200) the extrapolation leaves (a h)^4 / 480 = (1e-3 e)^4 / 480 of itself.
+// A wrong sign or factor fails wherever the elasticity exceeds the floor.
+struct GradientCheck {
+  double worst = 0, worst_small = 0;  // relative error (elasticities >= 1e-4); error below
+  int checked = 0;
+
+  void Add(const GradientCheck& o) {
+    worst = std::max(worst, o.worst);
+    worst_small = std::max(worst_small, o.worst_small);
+    checked += o.checked;
+  }
+  void Record() const {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.2e", worst);
+    ::testing::Test::RecordProperty("worst_relative_error", text);
+    std::snprintf(text, sizeof text, "%.2e", worst_small);
+    ::testing::Test::RecordProperty("worst_error_of_small_elasticities", text);
+    ::testing::Test::RecordProperty("derivatives_checked", checked);
+  }
+};
+
+GradientCheck CheckOutputGradients(const Design& d, const std::string& label) {
   LinearizationOptions tight;
   tight.tolerance = 1e-12;
   tight.max_iterations = 1000;
@@ -139,17 +161,17 @@ void ExpectOutputGradientsMatch(const Design& d, const std::string& label) {
         worst_small = std::max(worst_small, error);
       }
       ++checked;
-      EXPECT_LE(error, 1e-6 * elasticity + 1e-9)
+      const double truncation = std::pow(1e-3 * elasticity, 4) / 480;
+      EXPECT_LE(error, (1e-6 + 2 * truncation) * elasticity + 5e-9)
           << label << ": d" << e.layout->entries()[static_cast<size_t>(rows[r])].pointer << "/d("
           << Describe(p) << ") exact " << exact << " finite differences " << fd[i];
     }
   }
-  char text[64];
-  std::snprintf(text, sizeof text, "%.2e", worst);
-  ::testing::Test::RecordProperty("worst_relative_error", text);
-  std::snprintf(text, sizeof text, "%.2e", worst_small);
-  ::testing::Test::RecordProperty("worst_error_of_small_elasticities", text);
-  ::testing::Test::RecordProperty("derivatives_checked", checked);
+  return {worst, worst_small, checked};
+}
+
+void ExpectOutputGradientsMatch(const Design& d, const std::string& label) {
+  CheckOutputGradients(d, label).Record();
 }
 
 Design WithPointsRattleSpacesAndHealth(Design d, const std::string& road_class, double speed) {
@@ -187,6 +209,47 @@ TEST(EvaluateDesignGradient, EveryOutputOfTheAccelerationWeightedController) {
   Design d = WithPointsRattleSpacesAndHealth(testing::SeedDesign(), "D", 30);
   d.control.body = {3e-2, 1e-2};
   ExpectOutputGradientsMatch(d, "heave and pitch weighted, class D");
+}
+
+// The 8 designs of the sensitivity's own tests (sensitivity_test), each given two seats,
+// rattle spaces and an exposure on its own road: every ride measure along every field.
+TEST(EvaluateDesignGradient, EveryOutputOnTheSensitivitysEightDesigns) {
+  const auto seated = [](Design d) {
+    d.vehicle.points = {{"driver", 0.3}, {"rear_passenger", -0.8}};
+    d.vehicle.front.rattle_space = 0.03;
+    d.vehicle.rear.rattle_space = 0.022;
+    d.health.exposure_hours = 2.5;
+    return d;
+  };
+  const auto hysteretic = [](Design d, double n, double beta, double gamma, double alpha) {
+    for (AxleParameters* a : {&d.vehicle.front, &d.vehicle.rear}) {
+      a->bouc_wen.n = n;
+      if (beta > 0) a->bouc_wen.beta = beta;
+      if (gamma > 0) a->bouc_wen.gamma = gamma;
+      if (alpha > 0) a->alpha = alpha;
+    }
+    return d;
+  };
+  Design passive = testing::SeedDesign();
+  passive.control.law = ControlLaw::kPassive;
+  Design plain = testing::SeedDesign(0.0);
+  plain.control.wheelbase_preview = false;
+  Design slow = testing::SeedDesign(10.0);
+  slow.road.speed = 5;
+  Design high_gain = testing::SeedDesign();
+  high_gain.control.front.control_force = high_gain.control.rear.control_force = 1e-10;
+  const std::pair<std::string, Design> designs[] = {
+      {"seed", testing::SeedDesign()},
+      {"passive", passive},
+      {"plain LQR", plain},
+      {"P_d = 0", testing::SeedDesign(0.0)},
+      {"n = 1.5", hysteretic(testing::SeedDesign(), 1.5, 0, 0, 0)},
+      {"strong hysteresis", hysteretic(testing::SeedDesign(), 1.0, 30, 60, 0.05)},
+      {"V = 5 m/s, P_d = 10 m", slow},
+      {"high gain", high_gain}};
+  GradientCheck all;
+  for (const auto& [label, d] : designs) all.Add(CheckOutputGradients(seated(d), label));
+  all.Record();
 }
 
 // The derivatives of a few outputs (`gradient_outputs`) come by another route than every
