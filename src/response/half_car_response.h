@@ -65,7 +65,7 @@ struct HalfCarResponse {
   AxleRms front, rear;
   double heave_acceleration = 0;  // [m/s^2] rms at the centre of gravity
   double pitch_acceleration = 0;  // [rad/s^2] rms
-  double performance_index = 0;   // E[x'Qx + u'Ru] (zero for passive)
+  double performance_index = 0;   // E[x'Qx + 2x'Mu + u'Ru] (zero for passive)
   GaussianStrokeStatistics front_stroke, rear_stroke;  // (v, z) statistics for linearization
   Eigen::MatrixXd covariance;     // kCount x kCount, E[o o']
 };

@@ -235,8 +235,9 @@ std::vector<Row> MakeRows() {
                        S::kPlace, kEvaluate, false),
                   kZones)),
       Response<[](const Design&, const auto& s, int) { return s.performance_index; }>(controlled(
-          decl(Id::kPerformanceIndex, "/performance_index", "-", "LQR performance index E[x'Qx + u'Ru]",
-               "the LQR cost rate E[x'Qx + u'Ru] of the controller's own weights", S::kOne, kEvaluate,
+          decl(Id::kPerformanceIndex, "/performance_index", "-", "LQR performance index J",
+               "the LQR cost rate E[x'Qx + 2x'Mu + u'Ru] of the controller's own weights, the body "
+               "accelerations' q a^2 included", S::kOne, kEvaluate,
                true))),
 
       Solution(decl(Id::kRoughness, "/road/roughness", "m", "road roughness c",

@@ -181,7 +181,7 @@ struct ResponseStatistics {
   std::array<T, 2> lift_off_probability{};        // front, rear
   std::array<T, 2> exceedance_probability{};      // front, rear (axles with a rattle space)
   std::array<T, 2> bump_stop_hits_per_km{};       // front, rear
-  T performance_index{};                          // E[x'Qx + u'Ru] (controlled designs)
+  T performance_index{};                          // E[x'Qx + 2x'Mu + u'Ru] (controlled designs)
   // The design's own numbers the road-holding rows read, with their derivative along a
   // design direction (a Dual of exact derivatives; 0 for a standard error).
   std::array<T, 2> static_load{};                 // [N] front, rear

@@ -341,7 +341,7 @@ Eigen::MatrixXd CovarianceContractions(const MapDifferentiation& m,
   return C;
 }
 
-// The performance index E[x'Qx + u'Ru] as a seed on P (weights on the weighted outputs'
+// The performance index E[x'Qx + 2x'Mu + u'Ru] as a seed on P (weights on the weighted outputs'
 // variances) and its weights' change along a design direction.
 Eigen::MatrixXd PerformanceSeed(const ControlParameters& c) {
   Eigen::MatrixXd s = Eigen::MatrixXd::Zero(o::kCount, o::kCount);
@@ -422,7 +422,7 @@ DesignSensitivity ComputeDesignSensitivity(const Design& d, const EquivalentLine
       s.rms(r, col) = rms > 0 ? total(r, r) / (2 * rms) : 0.0;
     }
     if (sol.gains.active) {
-      // E[x'Qx + u'Ru] = sum of weight * mean square over the weighted outputs.
+      // E[x'Qx + 2x'Mu + u'Ru] = sum of weight * mean square over the weighted outputs.
       const ControlParameters& c = d.control;
       const ControlParameters& dc = directions[4 + j].ddesign.control;
       const std::pair<int, std::pair<double, double>> terms[] = {
