@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -9,8 +10,10 @@
 #include <gtest/gtest.h>
 
 #include "control/lyapunov.h"
+#include "model/design_parameter.h"
 #include "support/design_campaign.h"
 #include "support/heap_leftovers.h"
+#include "support/richardson.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -181,6 +184,126 @@ TEST(PreviewLqr, PassiveLawHasNoGains) {
   EXPECT_EQ(g.feedback.norm(), 0.0);
   EXPECT_EQ((g.Ac - m.A).norm(), 0.0);
   EXPECT_DOUBLE_EQ(g.rear_horizon, (1.011 + 1.803) / 20.0);
+}
+
+// The controller as one value for the differences, 10 x 35: [S Ac N K' P' (T1, T2)], and the
+// blocks compared one by one, each on its own scale.
+struct ControllerBlock {
+  const char* name;
+  int col, cols;
+};
+constexpr ControllerBlock kControllerBlocks[] = {
+    {"S", 0, 10},        {"Ac", 10, 10},           {"N", 20, 10},
+    {"feedback", 30, 2}, {"preview input", 32, 2}, {"horizons", 34, 1}};
+
+Eigen::MatrixXd Controller(const Eigen::MatrixXd& S, const Eigen::MatrixXd& Ac,
+                           const Eigen::MatrixXd& N, const Eigen::MatrixXd& feedback,
+                           const Eigen::MatrixXd& preview_input, double T1, double T2) {
+  Eigen::MatrixXd x(state::kSize, 35);
+  x << S, Ac, N, feedback.transpose(), preview_input.transpose(), Eigen::VectorXd::Zero(10);
+  x(0, 34) = T1;
+  x(1, 34) = T2;
+  return x;
+}
+
+// DifferentiatePreviewLqr against Richardson differences of DesignPreviewLqr on the model of
+// the moved design (BuildLinearHalfCar), with the model's tangent from
+// BuildLinearHalfCarTangent as the sensitivities form it. Along every design field (the
+// vehicle's fields change the model and, through the cg distances, the rear horizon and the
+// acceleration rows; speed and preview distance the horizons; the weights the cost; the
+// Bouc–Wen law and the road nothing at fixed coefficients) and along each coefficient.
+void ExpectControllerTangentMatches(const Design& d, const LinearizedHysteresis& front,
+                                    const LinearizedHysteresis& rear, const std::string& label) {
+  const LinearHalfCar model = BuildLinearHalfCar(d.vehicle, front, rear);
+  const PreviewLqrGains gains = DesignPreviewLqr(model, d.vehicle, d.control, d.road.speed);
+  const ModalDecomposition closed_loop = Diagonalize(gains.Ac);
+  auto exact = [&](const Design& dd, const LinearizedHysteresis& dfront,
+                   const LinearizedHysteresis& drear) {
+    const LinearHalfCarTangent dmodel =
+        BuildLinearHalfCarTangent(d.vehicle, dd.vehicle, dfront, drear);
+    const PreviewLqrTangent t =
+        DifferentiatePreviewLqr(model, dmodel, d.vehicle, dd.vehicle, d.control, dd.control,
+                                d.road.speed, dd.road.speed, gains, closed_loop);
+    return Controller(t.dS, t.dAc, t.dN, t.dfeedback, t.dpreview_input, t.dfront_horizon,
+                      t.drear_horizon);
+  };
+  // The reference's Riccati solves run to the round-off floor: at the default residual
+  // tolerance, 1e-13, S's error at the moved designs comes to 2e-7 of a derivative that is
+  // small against S (elasticity 2e-3 along campaign 231's rear unsprung mass).
+  CareOptions floor;
+  floor.residual_tolerance = 1e-16;
+  auto design = [&](const Design& e, const LinearizedHysteresis& f, const LinearizedHysteresis& r) {
+    const PreviewLqrGains g = DesignPreviewLqr(BuildLinearHalfCar(e.vehicle, f, r), e.vehicle,
+                                               e.control, e.road.speed, nullptr, floor);
+    return Controller(g.S, g.Ac, g.N, g.feedback, g.preview_input, g.front_horizon, g.rear_horizon);
+  };
+  // Each block on its own scale to 1e-7 (1.8e-9 the worst measured, along the coefficients K),
+  // and every entry above 1e-4 of it to 1e-4 of itself (4e-6 measured; below that the
+  // differences' rounding, up to 2e-9 of the scale, is too large a share of an entry).
+  auto expect = [&](const Eigen::MatrixXd& x, const Eigen::MatrixXd& fd, const std::string& along) {
+    for (const ControllerBlock& b : kControllerBlocks) {
+      const testing::Disagreement e =
+          testing::Compare(x.middleCols(b.col, b.cols), fd.middleCols(b.col, b.cols), 1e-4);
+      EXPECT_LT(e.on_scale, 1e-7) << label << ": d " << b.name << " along " << along;
+      EXPECT_LT(e.on_entry, 1e-4) << label << ": d " << b.name << " along " << along << ", entry ("
+                                  << e.row << ", " << e.col << ") exact " << x(e.row, b.col + e.col)
+                                  << ", differences " << fd(e.row, b.col + e.col);
+    }
+  };
+  for (const DesignParameter p : AllDesignParameters()) {
+    const Eigen::MatrixXd fd = testing::RichardsonDerivative(
+        d, p, testing::ScaleAtZero(d, p), [&](const Design& e) { return design(e, front, rear); });
+    expect(exact(UnitDesignTangent(p), {0, 0}, {0, 0}), fd, Describe(p));
+  }
+  const char* names[4] = {"C_f", "K_f", "C_r", "K_r"};
+  const double theta[4] = {front.C, front.K, rear.C, rear.K};
+  for (int k = 0; k < 4; ++k) {
+    double u[4] = {0, 0, 0, 0};
+    u[k] = 1;
+    auto at = [&](double t) {
+      double x[4] = {theta[0], theta[1], theta[2], theta[3]};
+      x[k] += t;
+      return design(d, {x[0], x[1]}, {x[2], x[3]});
+    };
+    expect(exact(ZeroDesignTangent(), {u[0], u[1]}, {u[2], u[3]}),
+           testing::RichardsonAlong(at, 1e-3 * std::abs(theta[k])), names[k]);
+  }
+}
+
+TEST(DifferentiatePreviewLqr, MatchesRichardsonDifferencesOnTheSeedVehicle) {
+  ExpectControllerTangentMatches(testing::SeedDesign(), {1.495, -0.091}, {1.496, -0.087}, "seed");
+}
+
+TEST(DifferentiatePreviewLqr, MatchesRichardsonDifferencesWithAccelerationWeights) {
+  // The cross-term route (R and M of the body-acceleration rows, which move with the model).
+  Design d = testing::SeedDesign();
+  d.control.body = {3e-2, 1e-2};
+  ExpectControllerTangentMatches(d, {1.495, -0.091}, {1.496, -0.087}, "acceleration weighted");
+}
+
+TEST(DifferentiatePreviewLqr, MatchesRichardsonDifferencesWithoutPreview) {
+  // P_d = 0 without wheelbase preview: along the preview distance both the derivative and the
+  // differences are one-sided.
+  Design d = testing::SeedDesign(0.0);
+  d.control.wheelbase_preview = false;
+  ExpectControllerTangentMatches(d, {1.495, -0.091}, {1.496, -0.087}, "no preview");
+}
+
+TEST(DifferentiatePreviewLqr, MatchesRichardsonDifferencesOnACampaignDesign) {
+  const Design d = testing::CampaignDesign(testing::kCampaignSeed, 231);
+  ASSERT_EQ(d.control.law, ControlLaw::kPreviewLqr);
+  ExpectControllerTangentMatches(d, {1.83, -1.75}, {0.9, -2.03}, "campaign 231");
+  Design weighted = d;
+  weighted.control.body = {1e-2, 3e-2};
+  ExpectControllerTangentMatches(weighted, {1.83, -1.75}, {0.9, -2.03},
+                                 "campaign 231, acceleration weighted");
+}
+
+TEST(DifferentiatePreviewLqr, MatchesRichardsonDifferencesForThePassiveLaw) {
+  // Only the open loop and the rear horizon change.
+  Design d = testing::SeedDesign();
+  d.control.law = ControlLaw::kPassive;
+  ExpectControllerTangentMatches(d, {1.495, -0.091}, {1.496, -0.087}, "passive");
 }
 
 }  // namespace

@@ -1,10 +1,18 @@
 #include "control/riccati.h"
 
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include "base/errors.h"
 #include "control/preview_lqr.h"
+#include "support/design_campaign.h"
+#include "support/richardson.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -133,6 +141,97 @@ TEST_F(HalfCarCare, ChordFromAFarStartRefreshesItsBasisOrGivesUp) {
   const std::optional<CareSolution> bad = CareByChord(
       model_.A, model_.G, Q_, R_, -1e6 * Eigen::MatrixXd::Identity(10, 10), passive);
   EXPECT_FALSE(bad.has_value());
+}
+
+// CareSensitivity at the Schur solution against Richardson differences of the eigenvector
+// method's, along changes of each datum alone and of all of them at once. Every direction
+// changes each entry by a random multiple (of order 1) of itself, so that the differences'
+// step of 1e-3 is of order 1e-3 of every value: A's nonzeros; B's and R's, which change
+// N = B R^-1 B'; Q on its support (Q is diagonal here), so that Q stays semidefinite either way.
+// The eigenvector method's polish reaches a residual of 1e-16 where Schur's Newton steps stop
+// near 1e-14: with the Schur method the differences carried up to 6e-8 of the derivative.
+void ExpectCareSensitivityMatches(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                  const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                                  const std::string& label) {
+  using Eigen::MatrixXd;
+  ASSERT_TRUE(Q.isDiagonal(0.0) && R.isDiagonal(0.0));
+  const MatrixXd S = CareBySchur(A, B, Q, R).S;
+  const MatrixXd R_inv = R.inverse();
+  const MatrixXd Ac = A - B * R_inv * B.transpose() * S;
+  const ModalDecomposition closed_loop = Diagonalize(Ac);
+  CareOptions floor;
+  floor.residual_tolerance = 1e-16;
+  std::mt19937 rng(41);
+  std::normal_distribution<double> normal;
+  auto relative = [&](const MatrixXd& X) {
+    MatrixXd dX(X.rows(), X.cols());
+    for (Eigen::Index j = 0; j < X.cols(); ++j) {
+      for (Eigen::Index i = 0; i < X.rows(); ++i) dX(i, j) = X(i, j) * normal(rng);
+    }
+    return dX;
+  };
+  // D^1/2 (E + E') D^1/2 / 2 for D diagonal >= 0: symmetric, zero outside D's support.
+  auto symmetric = [&](const MatrixXd& D) {
+    const MatrixXd root = D.diagonal().cwiseSqrt().asDiagonal();
+    const MatrixXd E = relative(MatrixXd::Ones(D.rows(), D.cols()));
+    return MatrixXd(root * (E + E.transpose()) * root / 2);
+  };
+  struct Direction {
+    const char* name;
+    MatrixXd dA, dB, dQ, dR;
+  };
+  const MatrixXd zA = MatrixXd::Zero(A.rows(), A.cols()), zB = MatrixXd::Zero(B.rows(), B.cols());
+  const MatrixXd zR = MatrixXd::Zero(R.rows(), R.cols());
+  const MatrixXd dA = relative(A), dB = relative(B), dQ = symmetric(Q), dR = symmetric(R);
+  const std::vector<Direction> directions = {{"A", dA, zB, zA, zR},
+                                             {"B", zA, dB, zA, zR},
+                                             {"R", zA, zB, zA, dR},
+                                             {"Q", zA, zB, dQ, zR},
+                                             {"A, B, Q and R", dA, dB, dQ, dR}};
+  for (const Direction& d : directions) {
+    // N = B R^-1 B': dN = dB R^-1 B' + B R^-1 dB' - B R^-1 dR R^-1 B'.
+    const MatrixXd dN = d.dB * R_inv * B.transpose() + B * R_inv * d.dB.transpose() -
+                        B * R_inv * d.dR * R_inv * B.transpose();
+    const MatrixXd exact = CareSensitivity(closed_loop, S, d.dA, dN, d.dQ);
+    auto at = [&](double t) {
+      return MatrixXd(
+          CareByEigenvectors(A + t * d.dA, B + t * d.dB, Q + t * d.dQ, R + t * d.dR, floor)
+              .value()
+              .S);
+    };
+    const MatrixXd fd = testing::RichardsonAlong(at, 1e-3);
+    // dS to 1e-9 of its largest entry (2e-11 the worst measured) and every entry above 1e-6 of
+    // it to 1e-6 of itself (1.2e-8 measured).
+    const testing::Disagreement e = testing::Compare(exact, fd, 1e-6);
+    EXPECT_LT(e.on_scale, 1e-9) << label << ", along " << d.name;
+    EXPECT_LT(e.on_entry, 1e-6) << label << ", along " << d.name << ": entry (" << e.row << ", "
+                                << e.col << ") exact " << exact(e.row, e.col) << ", differences "
+                                << fd(e.row, e.col);
+    EXPECT_EQ(exact, exact.transpose()) << label << ", along " << d.name;
+    // The equation it solves, the CARE differentiated, to round-off in the modal basis (6e-12
+    // of its terms measured, with dear control).
+    const MatrixXd SdA = S * d.dA;
+    const MatrixXd residual =
+        Ac.transpose() * exact + exact * Ac + SdA.transpose() + SdA - S * dN * S + d.dQ;
+    const double scale =
+        2 * (Ac.transpose() * exact).norm() + 2 * SdA.norm() + (S * dN * S).norm() + d.dQ.norm();
+    EXPECT_LT(residual.norm(), 1e-10 * scale) << label << ", along " << d.name;
+  }
+}
+
+TEST(CareSensitivity, MatchesRichardsonDifferencesOfTheRiccatiSolution) {
+  const Design seed = testing::SeedDesign();
+  const LinearHalfCar m = BuildLinearHalfCar(seed.vehicle, {1.495, -0.091}, {1.496, -0.087});
+  ExpectCareSensitivityMatches(m.A, m.G, LqrStateWeight(seed.control),
+                               LqrControlWeight(seed.control), "seed");
+  // Control a thousand times dearer: a slow closed loop, S of another shape.
+  ExpectCareSensitivityMatches(m.A, m.G, LqrStateWeight(seed.control),
+                               1e3 * LqrControlWeight(seed.control), "dear control");
+  // Another vehicle, weights and coefficients (those of a fixed-point iterate).
+  const Design d = testing::CampaignDesign(testing::kCampaignSeed, 231);
+  const LinearHalfCar c = BuildLinearHalfCar(d.vehicle, {1.83, -1.75}, {0.9, -2.03});
+  ExpectCareSensitivityMatches(c.A, c.G, LqrStateWeight(d.control), LqrControlWeight(d.control),
+                               "campaign 231");
 }
 
 TEST(Care, UnstabilizableSystemIsReported) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 #include <random>
 #include <vector>
 
@@ -9,6 +10,8 @@
 #include <boost/math/special_functions/beta.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 #include <gtest/gtest.h>
+
+#include "support/richardson.h"
 
 namespace halfcar {
 namespace {
@@ -160,6 +163,65 @@ TEST(GaussianBoucWen, PaperUnitExponentFormulaFromTheNotes) {
   EXPECT_NEAR(lin.C, p.A - c * (p.gamma * Evz / sv + p.beta * sz), 1e-15);
   EXPECT_NEAR(lin.K, -c * (p.gamma * sv + p.beta * Evz / sz), 1e-15);
 }
+
+// LinearizeBoucWenJacobian column by column against Richardson differences of
+// LinearizeBoucWen in that argument alone. Steps of 1e-3 of each argument (of 1 for rho = 0).
+struct JacobianCase {
+  const char* name;
+  BoucWenParameters law;
+  GaussianStrokeStatistics statistics;
+};
+void PrintTo(const JacobianCase& c, std::ostream* os) { *os << c.name; }
+
+class LinearizationJacobianTest : public ::testing::TestWithParam<JacobianCase> {};
+
+TEST_P(LinearizationJacobianTest, MatchesRichardsonDifferencesInEveryArgument) {
+  const JacobianCase cs = GetParam();
+  const BoucWenParameters& p = cs.law;
+  const GaussianStrokeStatistics& s = cs.statistics;
+  const LinearizationJacobian J = LinearizeBoucWenJacobian(p, s);
+  Eigen::Matrix<double, 2, 7> jacobian;
+  jacobian << J.statistics, J.law;
+  const char* names[7] = {"sigma_v", "sigma_z", "rho", "A", "beta", "gamma", "n"};
+  // (C, K) with argument k moved by t.
+  auto coefficients = [&](int k, double t) {
+    BoucWenParameters q = p;
+    GaussianStrokeStatistics r = s;
+    double* x[7] = {&r.velocity_std, &r.z_std, &r.correlation, &q.A, &q.beta, &q.gamma, &q.n};
+    *x[k] += t;
+    const LinearizedHysteresis c = LinearizeBoucWen(q, r);
+    return Eigen::Vector2d(c.C, c.K);
+  };
+  const double value[7] = {s.velocity_std, s.z_std, s.correlation, p.A, p.beta, p.gamma, p.n};
+  for (int k = 0; k < 7; ++k) {
+    const Eigen::Vector2d exact = jacobian.col(k);
+    const double h = 1e-3 * (value[k] != 0.0 ? std::abs(value[k]) : 1.0);
+    const Eigen::Vector2d fd =
+        testing::RichardsonAlong([&](double t) { return coefficients(k, t); }, h);
+    // To 1e-7 of the column's largest entry (2e-9 the worst measured: n = 3, where C differs
+    // from A by 1e-6 and its rounding over the step is what is left) and every entry above
+    // 1e-6 of it to 1e-4 of itself (3e-7 measured).
+    const testing::Disagreement e = testing::Compare(exact, fd, 1e-6);
+    EXPECT_LT(e.on_scale, 1e-7) << cs.name << ": d(C, K)/d " << names[k] << " exact "
+                                << exact.transpose() << ", differences " << fd.transpose();
+    EXPECT_LT(e.on_entry, 1e-4) << cs.name << ": d" << (e.row == 0 ? "C" : "K") << "/d " << names[k]
+                                << " exact " << exact(e.row) << ", differences " << fd(e.row);
+  }
+}
+
+// The seed vehicle's law and stroke statistics, both signs of rho and rho = 0, n from 1 to 4,
+// hysteresis from weak (beta |z|^n 1e-6 of A at n = 3) to strong, rho close to 1.
+INSTANTIATE_TEST_SUITE_P(
+    LawsAndStatistics, LinearizationJacobianTest,
+    ::testing::Values(JacobianCase{"seed", {1.5, 0.5, 0.5, 1.0}, {0.2275, 0.01195, 0.31}},
+                      JacobianCase{"n 1 rho < 0", {1.5, 0.7, 0.4, 1.0}, {0.23, 0.012, -0.6}},
+                      JacobianCase{"n 1.05 rho 0.97", {1.5, 0.5, 0.9, 1.05}, {0.2, 0.01, 0.97}},
+                      JacobianCase{"n 1.5 rho < 0", {1.5, 0.7, 0.4, 1.5}, {0.23, 0.012, -0.8}},
+                      JacobianCase{"n 1.5 rho 0", {1.5, 0.7, 0.4, 1.5}, {0.23, 0.012, 0.0}},
+                      JacobianCase{"n 2 strong", {1.2, 30, 60, 2.0}, {0.3, 0.02, 0.5}},
+                      JacobianCase{"n 2.5", {0.8, 200, 5, 2.5}, {0.1, 0.05, -0.3}},
+                      JacobianCase{"n 3", {1.5, 0.7, 0.4, 3.0}, {0.23, 0.012, 0.9}},
+                      JacobianCase{"n 4 rho -0.95", {1.0, 1000, 100, 4.0}, {0.5, 0.1, -0.95}}));
 
 }  // namespace
 }  // namespace halfcar

@@ -2,10 +2,14 @@
 
 #include <cstring>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "model/design_parameter.h"
 #include "numerics/lanes.h"
+#include "support/design_campaign.h"
+#include "support/richardson.h"
 #include "support/seed_vehicle.h"
 
 namespace halfcar {
@@ -162,6 +166,81 @@ TEST(HalfCarModel, BodyAccelerationsInvertTheAxleKinematics) {
   const Eigen::Vector2d hp = BodyAccelerations(v, v.front.cg_distance * th, -v.rear.cg_distance * th);
   EXPECT_NEAR(hp(0), 0.0, 1e-15);
   EXPECT_NEAR(hp(1), th, 1e-15);
+}
+
+// [A G D] of the equivalent linear model, one value for the differences, and the tangent's
+// [dA dG 0] (D does not depend on the parameters).
+using ModelMatrices = Eigen::Matrix<double, kSize, kSize + 4>;
+
+ModelMatrices Matrices(const VehicleParameters& v, const LinearizedHysteresis& front,
+                       const LinearizedHysteresis& rear) {
+  const LinearHalfCar m = BuildLinearHalfCar(v, front, rear);
+  ModelMatrices x;
+  x << m.A, m.G, m.D;
+  return x;
+}
+
+ModelMatrices Matrices(const LinearHalfCarTangent& t) {
+  ModelMatrices x;
+  x << t.dA, t.dG, InputMatrix::Zero();
+  return x;
+}
+
+// The model's entries are products and quotients of the parameters, each computed once: its
+// differences carry round-off of the order of 1e-16 / 1e-3 of each entry, so every entry above
+// 1e-12 of the largest is held to 1e-8 of itself (1.1e-12 the worst measured), and the whole
+// to 1e-10 of the largest (4e-13 measured).
+void ExpectModelTangentMatches(const Design& d, const LinearizedHysteresis& front,
+                               const LinearizedHysteresis& rear, const std::string& label) {
+  auto expect = [&](const ModelMatrices& exact, const ModelMatrices& fd, const std::string& along) {
+    const testing::Disagreement e = testing::Compare(exact, fd, 1e-12);
+    EXPECT_LT(e.on_scale, 1e-10) << label << ", along " << along;
+    EXPECT_LT(e.on_entry, 1e-8) << label << ", along " << along << ": entry (" << e.row << ", "
+                                << e.col << ") exact " << exact(e.row, e.col) << ", differences "
+                                << fd(e.row, e.col);
+  };
+  // Every design field: the vehicle's fields change A and G, the others (Bouc–Wen law, road,
+  // controller) must leave them alone.
+  for (const DesignParameter p : AllDesignParameters()) {
+    const ModelMatrices exact = Matrices(
+        BuildLinearHalfCarTangent(d.vehicle, UnitDesignTangent(p).vehicle, {0, 0}, {0, 0}));
+    const ModelMatrices fd = testing::RichardsonDerivative(
+        d, p, testing::ScaleAtZero(d, p),
+        [&](const Design& e) { return Matrices(e.vehicle, front, rear); });
+    expect(exact, fd, Describe(p));
+  }
+  // The equivalent coefficients C_f, K_f, C_r, K_r.
+  const char* names[4] = {"C_f", "K_f", "C_r", "K_r"};
+  const double theta[4] = {front.C, front.K, rear.C, rear.K};
+  for (int k = 0; k < 4; ++k) {
+    double u[4] = {0, 0, 0, 0};
+    u[k] = 1;
+    const ModelMatrices exact = Matrices(BuildLinearHalfCarTangent(
+        d.vehicle, ZeroDesignTangent().vehicle, {u[0], u[1]}, {u[2], u[3]}));
+    auto at = [&](double t) {
+      double x[4] = {theta[0], theta[1], theta[2], theta[3]};
+      x[k] += t;
+      return Matrices(d.vehicle, {x[0], x[1]}, {x[2], x[3]});
+    };
+    expect(exact, testing::RichardsonAlong(at, 1e-3 * std::abs(theta[k])), names[k]);
+  }
+}
+
+TEST(BuildLinearHalfCarTangent, MatchesRichardsonDifferencesOnTheSeedVehicle) {
+  ExpectModelTangentMatches(testing::SeedDesign(), {1.495, -0.091}, {1.496, -0.087}, "seed");
+}
+
+TEST(BuildLinearHalfCarTangent, MatchesRichardsonDifferencesWithLinearSprings) {
+  // alpha = 1: the hysteretic column of the mechanical rows vanishes, its derivative does not.
+  ExpectModelTangentMatches(testing::SeedDesign(2.0, 1.0), {1.5, -0.1}, {1.5, -0.1}, "alpha 1");
+}
+
+TEST(BuildLinearHalfCarTangent, MatchesRichardsonDifferencesOnACampaignDesign) {
+  // Other masses, geometry and stiffnesses, alpha and coefficients far from the seed's.
+  for (int index : {231, 7}) {
+    ExpectModelTangentMatches(testing::CampaignDesign(testing::kCampaignSeed, index), {1.83, -1.75},
+                              {0.9, -2.03}, "campaign " + std::to_string(index));
+  }
 }
 
 }  // namespace
