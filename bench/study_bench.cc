@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "spec/json_reader.h"
 #include "study/evaluation_store.h"
 #include "study/study_runner.h"
 
@@ -76,5 +77,45 @@ void BM_SeedPaperSweepFromStore(benchmark::State& state) {
 BENCHMARK(BM_SeedPaperSweepFromStore)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// studies/laden_unladen.json (Ipopt on exact gradients, 2 threads) with its 8 scenarios, with
+// the first alone (unladen, 15 m/s, class B: the same machinery on one scenario), and as a
+// plain study of that scenario's design (no scenarios). The target: 8 scenarios at
+// most 8.5 times one scenario's wall time.
+void BM_LadenUnladenOptimize(benchmark::State& state) {
+  const std::string file = std::string(HALFCAR_SOURCE_DIR) + "/studies/laden_unladen.json";
+  nlohmann::json doc = ReadJsonFile(file);
+  nlohmann::json& study = doc["study"];
+  const long scenarios = state.range(0);
+  if (scenarios == 0) {
+    doc.merge_patch(study["scenarios"][0]["patch"]);
+    study.erase("scenarios");
+    for (const char* list : {"objectives", "constraints"}) {
+      for (auto& entry : study[list]) entry.erase("over");
+    }
+  } else {
+    study["scenarios"].erase(study["scenarios"].begin() + scenarios, study["scenarios"].end());
+  }
+  StudySpec spec = ParseStudySpec(doc, fs::path(file).parent_path().string());
+  spec.threads = 2;
+  RunOptions options;
+  options.out_dir = ScratchDir("laden_unladen_" + std::to_string(scenarios)).string();
+  options.plots = false;
+  options.report = false;
+  options.progress = false;
+  long rows = 0, computed = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    fs::remove_all(options.out_dir);
+    state.ResumeTiming();
+    const RunResult r = RunStudy(spec, options);
+    rows = r.evaluations;
+    computed = r.computed;
+  }
+  state.counters["evaluations"] = static_cast<double>(rows);
+  state.counters["designs"] = static_cast<double>(computed);
+  fs::remove_all(options.out_dir);
+}
+BENCHMARK(BM_LadenUnladenOptimize)->Arg(0)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 BENCHMARK_MAIN();

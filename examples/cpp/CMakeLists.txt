@@ -2,7 +2,7 @@
 #   cmake -S examples/cpp -B build-examples -DCMAKE_PREFIX_PATH=<prefix>
 cmake_minimum_required(VERSION 3.25)
 project(halfcar_examples LANGUAGES CXX)
-find_package(halfcar 0.7 REQUIRED)
+find_package(halfcar 0.8 REQUIRED)
 
 # One design: its rms responses and their exact derivatives (the inner solver).
 add_executable(evaluate_design evaluate_design.cc)

@@ -94,9 +94,124 @@ double ConstraintViolation(const Problem& problem, const ProblemEvaluation& eval
 
 void RequireOptimizer(const OptimizerOptions& options) { internal::BackendOf(options).Require(); }
 
+namespace {
+
+OptimizationResult OptimizeDirect(const Problem& problem, const OptimizerOptions& options,
+                                  const Eigen::VectorXd& start_unit, ProgressCallback progress);
+
+// The epigraph form of min_x max_k f_k(x): min over (x, t) of t subject to f_k(x) - t <= 0
+// and the problem's own constraints. Smooth where the max is not (two f_k tie at a minimax
+// optimum), so gradient-based optimizers converge on it. t's range is taken from the start
+// design: four times the larger of |max f_k| and the spread of the f_k about max f_k.
+OptimizationResult OptimizeEpigraph(const Problem& problem, const OptimizerOptions& options,
+                                    const Eigen::VectorXd& start_unit, ProgressCallback progress) {
+  const Objective objective = problem.objectives.front();
+  const Eigen::Index n = static_cast<Eigen::Index>(problem.variables.size());
+  const Eigen::Index m = static_cast<Eigen::Index>(problem.metric_names.size());
+  Eigen::VectorXd x0(n);
+  if (start_unit.size() == n) {
+    x0 = FromUnit(problem, start_unit.cwiseMax(0.0).cwiseMin(1.0));
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) x0[i] = problem.variables[static_cast<size_t>(i)].initial;
+  }
+  const ProblemEvaluation first = internal::SafeEvaluate(problem, x0);
+  double top = -std::numeric_limits<double>::infinity(), bottom = -top;
+  for (int k : objective.epigraph_of) {
+    const double v = first.ok ? first.metrics[k] : NAN;
+    top = std::max(top, v);
+    bottom = std::min(bottom, v);
+  }
+  // A start that fails gives no range: the max itself, as derivative-free optimizers see it.
+  if (!first.ok || !std::isfinite(top) || !std::isfinite(bottom)) {
+    return OptimizeDirect(problem, options, start_unit, std::move(progress));
+  }
+  const double reach = 2 * std::max({std::abs(top), top - bottom, 1e-300});
+  const std::vector<int> of = objective.epigraph_of;
+  Problem e = problem;
+  e.variables.push_back({"epigraph t of " + problem.metric_names[static_cast<size_t>(objective.metric)],
+                         top - reach, top + reach, top, VariableScale::kLinear});
+  e.metric_names.push_back("t");
+  for (int k : of) e.metric_names.push_back(problem.metric_names[static_cast<size_t>(k)] + " - t");
+  e.objectives = {Objective{static_cast<int>(m), false, {}}};
+  for (size_t i = 0; i < of.size(); ++i) {
+    Constraint c;
+    c.metric = static_cast<int>(m + 1 + static_cast<Eigen::Index>(i));
+    c.max = 0.0;
+    c.scale = std::max(std::abs(top), top - bottom) > 0 ? std::max(std::abs(top), top - bottom) : 1.0;
+    e.constraints.push_back(c);
+  }
+  const Eigen::Index extra = 1 + static_cast<Eigen::Index>(of.size());
+  const auto extend = [&problem, of, n, m, extra](ProblemEvaluation v, double t) {
+    v = internal::CheckedEvaluation(problem, std::move(v));
+    Eigen::VectorXd metrics = Eigen::VectorXd::Constant(m + extra, NAN);
+    if (v.metrics.size() == m) metrics.head(m) = v.metrics;
+    if (v.ok) {
+      metrics[m] = t;
+      for (size_t i = 0; i < of.size(); ++i) metrics[m + 1 + static_cast<Eigen::Index>(i)] = v.metrics[of[i]] - t;
+    }
+    v.metrics = std::move(metrics);
+    if (problem.supplies_jacobian) {
+      Eigen::MatrixXd j = Eigen::MatrixXd::Constant(m + extra, n + 1, NAN);
+      if (v.jacobian.rows() == m && v.jacobian.cols() == n) {
+        j.topLeftCorner(m, n) = v.jacobian;
+        j.col(n).head(m).setZero();
+        j.row(m).setZero();
+        j(m, n) = 1;
+        for (size_t i = 0; i < of.size(); ++i) {
+          const Eigen::Index r = m + 1 + static_cast<Eigen::Index>(i);
+          j.row(r).head(n) = v.jacobian.row(of[i]);
+          j(r, n) = -1;
+        }
+      }
+      v.jacobian = std::move(j);
+    }
+    return v;
+  };
+  e.evaluate = [&problem, extend, n](const Eigen::VectorXd& xt) {
+    return extend(internal::SafeEvaluate(problem, xt.head(n)), xt[n]);
+  };
+  e.evaluate_batch = [&problem, extend, n](const std::vector<Eigen::VectorXd>& xts) {
+    std::vector<Eigen::VectorXd> xs;
+    for (const Eigen::VectorXd& xt : xts) xs.push_back(xt.head(n));
+    std::vector<ProblemEvaluation> out = EvaluateBatch(problem, xs);
+    for (size_t i = 0; i < out.size(); ++i) out[i] = extend(std::move(out[i]), xts[i][n]);
+    return out;
+  };
+  Eigen::VectorXd start(n + 1);
+  start.head(n) = ToUnit(problem, x0);
+  start[n] = 0.5;  // t = max f_k at the start design
+  OptimizationResult r = OptimizeDirect(e, options, start, std::move(progress));
+  // Back to the problem's own terms: its variables and metrics.
+  if (r.x.size() == n + 1) {
+    r.x.conservativeResize(n);
+  }
+  if (r.best.metrics.size() == m + extra) r.best.metrics.conservativeResize(m);
+  if (r.best.jacobian.rows() == m + extra && r.best.jacobian.cols() == n + 1) {
+    r.best.jacobian = Eigen::MatrixXd(r.best.jacobian.topLeftCorner(m, n));
+  }
+  // The objective history in the problem's terms: t bounds the max from above at every
+  // feasible point, and equals it at the optimum.
+  r.evaluations += 1;
+  if (first.ok && r.best.ok) r.message += (r.message.empty() ? "" : "; ") + std::string("minimax by its epigraph form");
+  return r;
+}
+
+}  // namespace
+
 OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& options,
                             const Eigen::VectorXd& start_unit, ProgressCallback progress) {
   if (const std::string error = CheckProblem(problem); !error.empty()) throw InputError(error);
+  if (problem.objectives.size() == 1 && !problem.objectives.front().epigraph_of.empty() &&
+      options.UsesGradient()) {
+    return OptimizeEpigraph(problem, options, start_unit, std::move(progress));
+  }
+  return OptimizeDirect(problem, options, start_unit, std::move(progress));
+}
+
+namespace {
+
+OptimizationResult OptimizeDirect(const Problem& problem, const OptimizerOptions& options,
+                                  const Eigen::VectorXd& start_unit, ProgressCallback progress) {
   if (std::string why; !options.IsValid(&why)) {
     throw std::invalid_argument("OptimizerOptions: " + why);
   }
@@ -204,5 +319,7 @@ OptimizationResult Optimize(const Problem& problem, const OptimizerOptions& opti
   }
   return best;
 }
+
+}  // namespace
 
 }  // namespace halfcar

@@ -298,8 +298,15 @@ void EpsilonConstraintSweep(const Problem& problem, const ParetoOptions& options
     Problem sub = problem;
     sub.objectives = {problem.objectives[0]};
     for (int k = 1; k < count; ++k) {
-      sub.constraints.push_back(
-          EpsilonConstraint(problem, anchors, k, levels[static_cast<size_t>(i)][k - 1]));
+      const Constraint c = EpsilonConstraint(problem, anchors, k, levels[static_cast<size_t>(i)][k - 1]);
+      // A bound on a max is a bound on each of its metrics (and smooth).
+      const std::vector<int>& of = problem.objectives[static_cast<size_t>(k)].epigraph_of;
+      if (of.empty()) sub.constraints.push_back(c);
+      for (int metric : of) {
+        Constraint each = c;
+        each.metric = metric;
+        sub.constraints.push_back(each);
+      }
     }
     return sub;
   };
@@ -347,7 +354,7 @@ void WeightedSumSweep(const Problem& problem, const ParetoOptions& options,
     };
     Problem sub = problem;
     sub.metric_names.push_back("weighted_sum");
-    sub.objectives = {Objective{static_cast<int>(metric_count), false}};
+    sub.objectives = {Objective{static_cast<int>(metric_count), false, {}}};
     sub.evaluate = [&problem, with_sum](const Eigen::VectorXd& x) {
       return with_sum(internal::SafeEvaluate(problem, x));
     };

@@ -92,6 +92,13 @@ std::string CheckProblem(const Problem& problem) {
       message << "objective metric index " << o.metric << " is outside [0, " << metrics << ")";
       return message.str();
     }
+    for (int k : o.epigraph_of) {
+      if (k < 0 || k >= metrics) {
+        message << "objective epigraph metric index " << k << " is outside [0, " << metrics << ")";
+        return message.str();
+      }
+    }
+    if (!o.epigraph_of.empty() && o.maximize) return "an objective that is a max is minimized, not maximized";
   }
   for (const Constraint& c : problem.constraints) {
     if (c.metric < 0 || c.metric >= metrics) {

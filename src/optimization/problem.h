@@ -37,6 +37,11 @@ struct ProblemEvaluation {
 struct Objective {
   int metric = 0;                // index into metrics
   bool maximize = false;
+  // Optional: the metrics whose largest value `metric` is (a worst case over scenarios; not
+  // with maximize). max is not differentiable where two of them tie, so gradient-based
+  // optimizers minimize its epigraph form instead: an extra variable t subject to each of
+  // these <= t (Optimize, EpigraphProblem).
+  std::vector<int> epigraph_of;
 };
 
 struct Constraint {

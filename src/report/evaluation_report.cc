@@ -8,6 +8,7 @@
 #include "base/number_text.h"
 #include "base/version.h"
 #include "spec/design_pointer.h"
+#include "spec/scenario_metric.h"
 
 namespace halfcar {
 
@@ -103,9 +104,15 @@ nlohmann::json EvaluationToJson(const DesignEvaluation& ev, const nlohmann::json
 }
 
 std::string MetricLabel(const std::string& pointer) {
-  const std::optional<OutputMatch> match = MatchOutput(pointer);
+  const std::optional<OutputMatch> match = MatchOutput(std::string(ScenarioOutput(pointer)));
   if (!match) return pointer;
-  const std::string quantity = OutputLabel(*match->declaration, match->instance);
+  std::string quantity = OutputLabel(*match->declaration, match->instance);
+  // A scenario's metric, or an aggregate over them: "driver ISO 2631-1 total value, max over
+  // scenarios", "..., laden_15".
+  if (const std::string_view scenario = ScenarioOf(pointer); !scenario.empty()) {
+    const bool aggregate = scenario == "max" || scenario == "mean" || scenario == "weighted";
+    quantity += ", " + std::string(scenario) + (aggregate ? " over scenarios" : "");
+  }
   if (match->declaration->unit.empty()) return quantity;
   return quantity + " [" + std::string(match->declaration->unit) + "]";
 }
@@ -143,7 +150,13 @@ std::string MetricLabel(const std::string& pointer, double scale) {
 namespace {
 
 // The quantity a design field is ("front damping", "ISO 8608 road class"), or "".
-std::string VariableQuantity(const std::string& path) {
+std::string VariableQuantity(const std::string& scenario_path) {
+  // A per_scenario variable's column: the field's quantity in that scenario.
+  if (const std::string_view scenario = ScenarioOf(scenario_path); !scenario.empty()) {
+    const std::string quantity = VariableQuantity(std::string(ScenarioOutput(scenario_path)));
+    return quantity.empty() ? quantity : quantity + ", " + std::string(scenario);
+  }
+  const std::string& path = scenario_path;
   if (const std::optional<DesignParameter> p = DesignParameterAt(path)) return Describe(*p);
   if (const DesignChoiceField* choice = DesignChoiceAt(path)) {
     return choice->choice == DesignChoice::kRoadClass ? "ISO 8608 road class" : "control law";
@@ -158,7 +171,8 @@ std::string VariableQuantity(const std::string& path) {
 
 }  // namespace
 
-std::string VariableUnit(const std::string& path) {
+std::string VariableUnit(const std::string& scenario_path) {
+  const std::string path(ScenarioOutput(scenario_path));
   if (const std::optional<DesignParameter> p = DesignParameterAt(path)) return UnitOf(p->field);
   if (path == "/vehicle/front/rattle_space" || path == "/vehicle/rear/rattle_space") return "m";
   if (path == "/health/exposure_hours") return "h";
@@ -166,7 +180,7 @@ std::string VariableUnit(const std::string& path) {
 }
 
 std::string MetricUnit(const std::string& pointer) {
-  const std::optional<OutputMatch> match = MatchOutput(pointer);
+  const std::optional<OutputMatch> match = MatchOutput(std::string(ScenarioOutput(pointer)));
   return match ? std::string(match->declaration->unit) : "";
 }
 

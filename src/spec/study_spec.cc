@@ -57,6 +57,7 @@ double EvaluationsAtMost(const StudySpec& spec) {
 const std::vector<std::string> kDesignBlocks = {"vehicle", "road", "control", "health",
                                                  "linearization"};
 
+
 const nlohmann::json& ArrayAt(ObjectReader& r, std::string_view key, bool allow_empty = false) {
   const nlohmann::json& v = r.Value(key);
   if (!v.is_array() || (!allow_empty && v.empty())) {
@@ -128,9 +129,113 @@ std::vector<double> ChoiceArray(ObjectReader& r, std::string_view key,
   return out;
 }
 
+const std::vector<std::string> kAggregateNames = {"max", "mean", "weighted", "each"};
+
+// A scenario's name: a file name part (best_design.<name>.json) and a JSON Pointer token.
+bool IsScenarioName(const std::string& name) {
+  if (name.empty() || name.size() > 64 || name == "." || name == "..") return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+// The patched design must read; an error in a value the patch gives is named at that value
+// (/study/scenarios/2/patch/vehicle/sprung_mass), any other as the patched design's.
+void CheckScenarioDesign(const nlohmann::json& design, const nlohmann::json& patch,
+                         const std::string& where, const std::string& base_dir) {
+  try {
+    ParseDesignSpec(design, base_dir);
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    bool in_patch = false;
+    if (e.has_pointer() && !e.pointer().empty()) {
+      try {
+        in_patch = patch.contains(nlohmann::json::json_pointer(e.pointer()));
+      } catch (const nlohmann::json::exception&) {
+        // A pointer the reader made is well formed; if not, the error is the design's.
+      }
+    }
+    const std::string prefix = e.pointer() + ": ";
+    if (in_patch && message.rfind(prefix, 0) == 0) {
+      throw InputError::AtPointer(where + "/patch" + e.pointer(), message.substr(prefix.size()));
+    }
+    throw InputError::AtPointer(where + "/patch", "the study's design with this patch does not read: " + message);
+  }
+}
+
+std::vector<StudyScenario> ReadScenarios(ObjectReader& s, const StudySpec& spec) {
+  std::vector<StudyScenario> out;
+  if (!s.Has("scenarios")) return out;
+  const nlohmann::json& list = ArrayAt(s, "scenarios");
+  if (list.size() > 64) Fail(s.PathOf("scenarios"), list.size(), "at most 64 scenarios");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string where = s.PathOf("scenarios") + "/" + std::to_string(i);
+    ObjectReader r(list[i], where);
+    StudyScenario scenario;
+    scenario.name = r.String("name");
+    if (!IsScenarioName(scenario.name)) {
+      Fail(r.PathOf("name"), scenario.name,
+           "a name of letters, digits, '_', '-' and '.' (up to 64; it names files and columns)");
+    }
+    if (std::find(kAggregateNames.begin(), kAggregateNames.end(), scenario.name) != kAggregateNames.end()) {
+      Fail(r.PathOf("name"), scenario.name,
+           "a name other than max, mean, weighted and each (the aggregates' columns)");
+    }
+    for (const StudyScenario& other : out) {
+      if (other.name == scenario.name) Fail(r.PathOf("name"), scenario.name, "a name no other scenario has");
+    }
+    const nlohmann::json& patch = r.Value("patch");
+    if (!patch.is_object()) Fail(r.PathOf("patch"), patch, "a JSON merge patch over the design (an object)");
+    for (const auto& [key, value] : patch.items()) {
+      if (std::find(kDesignBlocks.begin(), kDesignBlocks.end(), key) == kDesignBlocks.end()) {
+        Fail(r.PathOf("patch") + "/" + key, value,
+             "a design block: vehicle, road, control, health or linearization");
+      }
+    }
+    scenario.patch = patch;
+    scenario.weight = r.NumberOr("weight", 1.0, NumberRule::Positive());
+    r.Finish();
+    nlohmann::json design = spec.design;
+    design.merge_patch(patch);
+    CheckScenarioDesign(design, patch, where, spec.base_dir);
+    scenario.design = InlineFittedSprings(design, spec.base_dir);
+    out.push_back(std::move(scenario));
+  }
+  return out;
+}
+
+// An objective's or constraint's "over": absent without scenarios and for a metric of one
+// scenario; with scenarios `fallback` if not given.
+ScenarioAggregate ReadOver(ObjectReader& r, const StudySpec& spec, const std::string& metric,
+                           const std::vector<std::string>& allowed, ScenarioAggregate fallback) {
+  const bool one = metric.rfind("/scenarios/", 0) == 0;
+  if (spec.scenarios.empty() || one) {
+    if (r.Has("over")) {
+      Fail(r.PathOf("over"), r.Value("over"),
+           spec.scenarios.empty()
+               ? "no \"over\": the study has no scenarios (/study/scenarios)"
+               : "no \"over\" for a metric of one scenario (/scenarios/<name>/...)");
+    }
+    if (one && spec.scenarios.empty()) {
+      Fail(r.PathOf("metric"), metric, "a metric of the evaluate output: the study has no scenarios");
+    }
+    return ScenarioAggregate::kNone;
+  }
+  const std::string over = r.ChoiceOr("over", ToString(fallback), allowed);
+  for (ScenarioAggregate a : {ScenarioAggregate::kMax, ScenarioAggregate::kMean,
+                              ScenarioAggregate::kWeighted, ScenarioAggregate::kEach}) {
+    if (over == ToString(a)) return a;
+  }
+  return fallback;
+}
+
 StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
   StudyVariable v;
   v.path = r.String("path");
+  v.per_scenario = r.BooleanOr("per_scenario", false);
+  if (v.per_scenario && spec.scenarios.empty()) {
+    Fail(r.PathOf("per_scenario"), true, "false: the study has no scenarios (/study/scenarios)");
+  }
   v.choice = DesignChoiceAt(v.path);
   if (v.choice && spec.kind != StudyKind::kSweep) {
     Fail(r.PathOf("path"), v.path,
@@ -333,7 +438,8 @@ bool ReadSweepGrid(ObjectReader& s, const std::vector<StudyVariable>& variables)
 }
 
 // As many objectives as `kind` needs: one to optimize, two or three for a Pareto front.
-std::vector<StudyObjective> ReadObjectives(ObjectReader& s, StudyKind kind) {
+std::vector<StudyObjective> ReadObjectives(ObjectReader& s, const StudySpec& spec) {
+  const StudyKind kind = spec.kind;
   std::vector<StudyObjective> out;
   if (const nlohmann::json* objectives = s.Find("objectives")) {
     const std::string path = s.PathOf("objectives");
@@ -344,6 +450,14 @@ std::vector<StudyObjective> ReadObjectives(ObjectReader& s, StudyKind kind) {
       objective.metric = o.String("metric");
       CheckMetricSyntax(o, objective.metric);
       objective.maximize = o.ChoiceOr("sense", "min", {"min", "max"}) == "max";
+      objective.over = ReadOver(o, spec, objective.metric, {"max", "mean", "weighted"},
+                                ScenarioAggregate::kMax);
+      if (objective.over == ScenarioAggregate::kMax && objective.maximize) {
+        Fail(o.PathOf("over"), "max", "mean or weighted for an objective to maximize (the worst "
+                                      "case of a maximized metric is its min)");
+      }
+      objective.output = std::string(ScenarioOutput(objective.metric));
+      objective.metric = AggregateMetric(objective.metric, objective.over);
       o.Finish();
       out.push_back(objective);
     }
@@ -358,7 +472,7 @@ std::vector<StudyObjective> ReadObjectives(ObjectReader& s, StudyKind kind) {
   return out;
 }
 
-std::vector<StudyConstraint> ReadConstraints(ObjectReader& s) {
+std::vector<StudyConstraint> ReadConstraints(ObjectReader& s, const StudySpec& spec) {
   std::vector<StudyConstraint> out;
   if (const nlohmann::json* constraints = s.Find("constraints")) {
     const std::string path = s.PathOf("constraints");
@@ -371,6 +485,12 @@ std::vector<StudyConstraint> ReadConstraints(ObjectReader& s) {
       if (c.Has("min")) constraint.min = c.Number("min", NumberRule::Any());
       if (c.Has("max")) constraint.max = c.Number("max", NumberRule::Any());
       if (c.Has("scale")) constraint.scale = c.Number("scale", NumberRule::Positive());
+      constraint.over = ReadOver(c, spec, constraint.metric, kAggregateNames, ScenarioAggregate::kEach);
+      if (constraint.over == ScenarioAggregate::kMax && constraint.min) {
+        Fail(c.PathOf("over"), "max",
+             "each, mean or weighted for a constraint with a min (the max of the scenarios' "
+             "values above a bound is not what a lower bound asks)");
+      }
       if (!constraint.min && !constraint.max) {
         Fail(c.path(), (*constraints)[i], "a constraint with \"min\", \"max\" or both");
       }
@@ -378,6 +498,18 @@ std::vector<StudyConstraint> ReadConstraints(ObjectReader& s) {
         Fail(c.path(), {{"min", *constraint.min}, {"max", *constraint.max}}, "min <= max");
       }
       c.Finish();
+      constraint.index = i;
+      constraint.output = std::string(ScenarioOutput(constraint.metric));
+      if (constraint.over == ScenarioAggregate::kEach || constraint.over == ScenarioAggregate::kMax) {
+        for (const StudyScenario& scenario : spec.scenarios) {
+          StudyConstraint one = constraint;
+          one.metric = ScenarioMetric(scenario.name, constraint.output);
+          one.over = ScenarioAggregate::kNone;
+          out.push_back(one);
+        }
+        continue;
+      }
+      constraint.metric = AggregateMetric(constraint.metric, constraint.over);
       out.push_back(constraint);
     }
   }
@@ -593,6 +725,30 @@ const char* ToString(StudyKind kind) {
   return "?";
 }
 
+namespace {
+
+// What multi-scenario studies do not do (yet): each a clear error, never a silent single
+// scenario.
+void CheckScenarioSupport(const ObjectReader& s, const StudySpec& spec) {
+  if (spec.scenarios.empty()) return;
+  const auto refuse = [&](const std::string& key, const std::string& why) {
+    throw AtPath(s.PathOf(key), why + " (/study/scenarios); run one study per scenario instead");
+  };
+  if (spec.kind == StudyKind::kSweep) refuse("kind", "kind \"sweep\" takes no scenarios: optimize and pareto do");
+  if (spec.for_each) refuse("for_each", "for_each and scenarios do not combine: schedule the variables with \"per_scenario\"");
+  if (spec.kind == StudyKind::kPareto && spec.pareto.method == ParetoMethod::kWeightedSum) {
+    for (const StudyObjective& o : spec.objectives) {
+      if (o.over == ScenarioAggregate::kMax) {
+        refuse("pareto", "a weighted-sum front of a worst case (\"over\": \"max\") is not available: "
+                         "use \"method\": \"epsilon_constraint\" or \"nsga2\"");
+      }
+    }
+  }
+  if (s.Has("verify")) refuse("verify", "the Monte Carlo verification of a multi-scenario study is not available");
+}
+
+}  // namespace
+
 nlohmann::json MergeDesignBlocks(ObjectReader& root, const std::string& base_dir) {
   namespace fs = std::filesystem;
   nlohmann::json design = nlohmann::json::object();
@@ -639,15 +795,17 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   ObjectReader s = root.Object("study");
   spec.kind = ReadKind(s);
   spec.threads = ReadThreads(s, spec.threads);
+  spec.scenarios = ReadScenarios(s, spec);
   spec.variables = ReadVariables(s, spec);
   if (spec.kind == StudyKind::kSweep) spec.grid = ReadSweepGrid(s, spec.variables);
-  spec.objectives = ReadObjectives(s, spec.kind);
-  spec.constraints = ReadConstraints(s);
+  spec.objectives = ReadObjectives(s, spec);
+  spec.constraints = ReadConstraints(s, spec);
   const SearchOptions search = ReadSearch(s, spec.kind);
   spec.optimizer = search.optimizer;
   spec.pareto = search.pareto;
   spec.pareto_plot_all = search.pareto_plot_all;
   if (spec.kind == StudyKind::kOptimize) spec.for_each = ReadForEach(s, spec);
+  CheckScenarioSupport(s, spec);
   spec.verify = ReadVerify(s, spec);
   if (spec.kind == StudyKind::kSweep) {
     spec.figures = ReadFigures(s, spec);
@@ -674,9 +832,32 @@ StudySpec LoadStudySpec(const std::string& file) {
 std::vector<Variable> ToOptimizationVariables(const StudySpec& spec) {
   std::vector<Variable> out;
   for (const auto& v : spec.variables) {
-    out.push_back({v.path, v.lower, v.upper, v.initial, v.scale});
+    if (!v.per_scenario) out.push_back({v.path, v.lower, v.upper, v.initial, v.scale});
+  }
+  for (const StudyScenario& scenario : spec.scenarios) {
+    for (const auto& v : spec.variables) {
+      if (v.per_scenario) {
+        out.push_back({ScenarioMetric(scenario.name, v.path), v.lower, v.upper, v.initial, v.scale});
+      }
+    }
   }
   return out;
+}
+
+const char* ToString(ScenarioAggregate over) {
+  switch (over) {
+    case ScenarioAggregate::kNone: return "none";
+    case ScenarioAggregate::kMax: return "max";
+    case ScenarioAggregate::kMean: return "mean";
+    case ScenarioAggregate::kWeighted: return "weighted";
+    case ScenarioAggregate::kEach: return "each";
+  }
+  return "?";
+}
+
+std::string AggregateMetric(const std::string& metric, ScenarioAggregate over) {
+  if (over == ScenarioAggregate::kNone || over == ScenarioAggregate::kEach) return metric;
+  return ScenarioMetric(ToString(over), metric);
 }
 
 }  // namespace halfcar

@@ -4,6 +4,7 @@
 // saying what to vary, what to measure and how to search. Schema and examples: docs/studies.md.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -13,11 +14,33 @@
 #include "spec/design_pointer.h"
 #include "spec/json_reader.h"
 #include "spec/monte_carlo_spec.h"
+#include "spec/scenario_metric.h"
 
 namespace halfcar {
 
 enum class StudyKind { kSweep, kOptimize, kPareto };
 const char* ToString(StudyKind kind);
+
+// Multi-scenario studies (`study.scenarios`, docs/studies.md): every design is evaluated in
+// each scenario, its design merge-patched (RFC 7386) by the scenario's patch. A metric of one
+// scenario is /scenarios/<name><output pointer>; an objective or constraint names an output
+// pointer and how its values over the scenarios combine.
+struct StudyScenario {
+  std::string name;          // letters, digits, '_', '-', '.'; not an aggregate's name
+  nlohmann::json patch;      // a merge patch over the study's design blocks
+  double weight = 1;         // in "weighted": sum_s w_s f_s / sum_s w_s
+  nlohmann::json design;     // the study's design with the patch applied (fitted springs inline)
+};
+
+enum class ScenarioAggregate {
+  kNone,      // no scenarios, or a metric of one scenario (/scenarios/<name>/...)
+  kMax,       // the worst case, max_s f_s
+  kMean,      // the plain mean over the scenarios
+  kWeighted,  // the scenarios' weighted mean
+  kEach,      // a constraint: one in every scenario
+};
+const char* ToString(ScenarioAggregate over);  // "max", "mean", "weighted", "each"
+
 
 struct StudyVariable {
   std::string path;            // JSON Pointer into the design
@@ -27,17 +50,32 @@ struct StudyVariable {
   std::vector<double> values;  // sweep
   double lower = 0, upper = 1, initial = 0.5;  // optimize / pareto, physical units
   VariableScale scale = VariableScale::kLinear;
+  // Multi-scenario studies: a value of its own in every scenario (the optimizers see one
+  // variable per scenario, /scenarios/<name><path>), else one shared by all.
+  bool per_scenario = false;
 };
 
 struct StudyObjective {
-  std::string metric;  // JSON Pointer into the evaluate output
+  // JSON Pointer into the evaluate output; with scenarios the evaluations' metric: the
+  // aggregate's (/scenarios/max/comfort/driver/total_value) or one scenario's.
+  std::string metric;
   bool maximize = false;
+  // With scenarios: how `output`'s values in the scenarios combine (max, the default, mean or
+  // weighted); kNone for a metric of one scenario (/scenarios/<name>/...).
+  ScenarioAggregate over = ScenarioAggregate::kNone;
+  std::string output;  // the output pointer itself (`metric` without its /scenarios/<name>)
 };
 
+// With scenarios a constraint "over": "each" (the default) or "max" is read as one
+// constraint per scenario, on /scenarios/<name><output> (max_s f_s <= b is f_s <= b in every
+// scenario, and smooth); "mean" and "weighted" as one on the aggregate's metric.
 struct StudyConstraint {
-  std::string metric;
+  std::string metric;  // as StudyObjective::metric
   std::optional<double> min, max;
   std::optional<double> scale;  // typical magnitude of the metric (default |bound|)
+  ScenarioAggregate over = ScenarioAggregate::kNone;  // kMean, kWeighted or kNone
+  std::string output;
+  size_t index = 0;  // its place in /study/constraints
 };
 
 // One plot of a sweep: metric `y` against variable `x`, one curve per value of variable
@@ -111,6 +149,7 @@ struct StudySpec {
   nlohmann::json design;     // merged design blocks (vehicle, road, control[, linearization])
   std::string base_dir;      // relative file references in the design resolve against this
   bool grid = true;          // sweep: full grid of the variables' values, else listed points
+  std::vector<StudyScenario> scenarios;  // empty: one design per evaluation
   std::vector<StudyVariable> variables;
   std::vector<StudyObjective> objectives;
   std::vector<StudyConstraint> constraints;
@@ -139,7 +178,13 @@ StudySpec LoadStudySpec(const std::string& file);
 // merge patch, RFC 7386). Not validated here.
 nlohmann::json MergeDesignBlocks(ObjectReader& root, const std::string& base_dir);
 
-// The variables as the optimizers see them (metrics and evaluate are filled by the runner).
+// The variables as the optimizers see them (metrics and evaluate are filled by the runner):
+// the shared ones in their order, then per scenario its own values of the per_scenario ones.
 std::vector<Variable> ToOptimizationVariables(const StudySpec& spec);
+
+// The metric an objective or constraint names in the evaluations: `metric` itself, or with
+// an aggregate /scenarios/<max|mean|weighted><metric>. (An "each" constraint names one
+// metric per scenario: ScenarioMetric(name, metric).)
+std::string AggregateMetric(const std::string& metric, ScenarioAggregate over);
 
 }  // namespace halfcar

@@ -1,11 +1,13 @@
 #include "study/base_design.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "base/errors.h"
 #include "report/evaluation_report.h"
 #include "solver/design_evaluation.h"
 #include "spec/json_pointer.h"
+#include "spec/scenario_metric.h"
 
 namespace halfcar {
 
@@ -22,17 +24,49 @@ nlohmann::json BaseDesignSummary(const StudySpec& spec, const StudyProblem& prob
     nlohmann::json entry = nlohmann::json::object();
     if (spec.for_each) entry["fixed"] = {{spec.for_each->path, fixed[0]}};
     nlohmann::json values = nlohmann::json::object();
-    for (size_t i = 0; i < spec.variables.size(); ++i) values[spec.variables[i].path] = start[i];
+    const std::vector<std::string>& columns = evaluator.variable_paths();
+    for (size_t i = 0; i < columns.size(); ++i) values[columns[i]] = start[i];
     entry["values"] = values;
+    const StudyDesigns& designs_of = evaluator.designs();
+    const int scenarios = designs_of.scenario_count();
     try {
-      const DesignSpec design = evaluator.designs().Read(fixed, start);
-      const DesignEvaluation e = EvaluateDesign(design.design, design.linearization);
-      nlohmann::json document = nlohmann::json::object();
-      WriteOutputs(*e.layout, e.values, document);
+      // Each output document: the design's, or each scenario's.
+      std::vector<nlohmann::json> documents;
+      for (int k = 0; k < std::max(scenarios, 1); ++k) {
+        const int s = scenarios > 0 ? k : -1;
+        const DesignSpec design = (s >= 0 ? designs_of.InScenario(s) : designs_of)
+                                      .Read(fixed, designs_of.ScenarioValues(start, s));
+        const DesignEvaluation e = EvaluateDesign(design.design, design.linearization);
+        documents.emplace_back(nlohmann::json::object());
+        WriteOutputs(*e.layout, e.values, documents.back());
+      }
+      const auto value_in = [&](int k, const std::string& output) {
+        const auto v = ReadMetric(documents[static_cast<size_t>(k)], output);
+        return v && std::isfinite(*v) ? *v : NAN;
+      };
+      double total_weight = 0;
+      for (int k = 0; k < scenarios; ++k) total_weight += designs_of.scenario(k).weight;
       nlohmann::json metrics = nlohmann::json::object();
       for (const std::string& m : problem.metrics) {
-        const auto v = ReadMetric(document, m);
-        metrics[m] = v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json();
+        double v = NAN;
+        const std::string_view name = ScenarioOf(m);
+        const std::string output(ScenarioOutput(m));
+        if (scenarios == 0) {
+          v = value_in(0, m);
+        } else if (name == "max" || name == "mean" || name == "weighted") {
+          v = name == "max" ? -INFINITY : 0.0;
+          for (int k = 0; k < scenarios; ++k) {
+            const double x = value_in(k, output);
+            if (name == "max") v = std::isnan(x) || std::isnan(v) ? NAN : std::max(v, x);
+            if (name == "mean") v += x / scenarios;
+            if (name == "weighted") v += designs_of.scenario(k).weight / total_weight * x;
+          }
+        } else {
+          for (int k = 0; k < scenarios; ++k) {
+            if (designs_of.scenario(k).name == name) v = value_in(k, output);
+          }
+        }
+        metrics[m] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
       }
       entry["ok"] = true;
       entry["metrics"] = metrics;

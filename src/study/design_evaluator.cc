@@ -69,6 +69,24 @@ void DesignEvaluator::SetMetrics(std::vector<std::string> metric_names,
                                  std::vector<std::string> required) {
   metric_names_ = std::move(metric_names);
   required_ = std::move(required);
+  sources_.clear();
+  for (const std::string& name : metric_names_) {
+    MetricSource source;
+    source.output = name;
+    const std::string_view scenario = designs_->scenario_count() > 0 ? ScenarioOf(name) : std::string_view();
+    if (!scenario.empty()) {
+      source.output = std::string(ScenarioOutput(name));
+      for (int k = 0; k < designs_->scenario_count(); ++k) {
+        if (designs_->scenario(k).name == scenario) source.scenario = k;
+      }
+      for (ScenarioAggregate a : {ScenarioAggregate::kMax, ScenarioAggregate::kMean, ScenarioAggregate::kWeighted}) {
+        if (scenario == ToString(a)) source.over = a;
+      }
+      // A name that is neither resolves to no output (NaN), as an unknown pointer does.
+      if (source.scenario < 0 && source.over == ScenarioAggregate::kNone) source.output.clear();
+    }
+    sources_.push_back(std::move(source));
+  }
   std::lock_guard lock(layouts_mutex_);
   places_.clear();
 }
@@ -86,20 +104,49 @@ void DesignEvaluator::SetGradient(std::vector<DesignParameter> parameters,
     context += "\nof";
     for (const std::string& o : gradient_outputs_) context += " " + o;
   }
-  const XXH128_hash_t h = XXH3_128bits(context.data(), context.size());
-  key_prefix_.clear();
-  Append(key_prefix_, &h.low64, 1);
-  Append(key_prefix_, &h.high64, 1);
+  const auto digest = [&](const std::string& designs) {
+    const std::string text = designs + context.substr(designs_->context().size());
+    const XXH128_hash_t h = XXH3_128bits(text.data(), text.size());
+    std::string prefix;
+    Append(prefix, &h.low64, 1);
+    Append(prefix, &h.high64, 1);
+    return prefix;
+  };
+  key_prefix_ = digest(designs_->context());
+  // A scenario's designs are its patched design's: a record serves every study that has the
+  // same scenario, whatever the others.
+  scenario_prefixes_.clear();
+  for (int k = 0; k < designs_->scenario_count(); ++k) {
+    scenario_prefixes_.push_back(digest(designs_->InScenario(k).context()));
+  }
   std::lock_guard lock(layouts_mutex_);
   places_.clear();
 }
 
 DesignValues DesignEvaluator::ValuesOf(const std::vector<double>& values) const {
-  return {fixed_values_, values, gradient_, gradient_outputs_};
+  return {fixed_values_, designs_->ScenarioValues(values, -1), gradient_, gradient_outputs_};
+}
+
+std::vector<DesignValues> DesignEvaluator::ScenarioValuesOf(const std::vector<double>& point) const {
+  const int count = designs_->scenario_count();
+  if (count == 0) return {ValuesOf(point)};
+  std::vector<DesignValues> out;
+  for (int k = 0; k < count; ++k) {
+    out.push_back({fixed_values_, designs_->ScenarioValues(point, k), gradient_, gradient_outputs_, k});
+  }
+  return out;
+}
+
+std::string DesignEvaluator::RowKey(const std::vector<std::string>& keys) {
+  if (keys.size() == 1) return keys.front();
+  std::string key;
+  for (const std::string& k : keys) key += k;
+  return key;
 }
 
 std::string DesignEvaluator::KeyOf(const DesignValues& design) const {
-  std::string key = key_prefix_;
+  std::string key = design.scenario >= 0 ? scenario_prefixes_.at(static_cast<size_t>(design.scenario))
+                                         : key_prefix_;
   Append(key, design.fixed.data(), design.fixed.size());
   Append(key, design.values.data(), design.values.size());
   return key;
@@ -122,7 +169,11 @@ nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values) cons
 
 nlohmann::json DesignEvaluator::DesignAt(const std::vector<double>& values,
                                          const std::vector<double>& fixed_values) const {
-  return designs_->Document(fixed_values, values);
+  return designs_->Document(fixed_values, designs_->ScenarioValues(values, -1));
+}
+
+nlohmann::json DesignEvaluator::ScenarioDesignAt(const std::vector<double>& values, int s) const {
+  return designs_->InScenario(s).Document(fixed_values_, designs_->ScenarioValues(values, s));
 }
 
 DesignOutcome DesignEvaluator::OutcomeOf(const std::string& key, const DesignValues& design,
@@ -142,7 +193,9 @@ DesignOutcome DesignEvaluator::OutcomeOf(const std::string& key, const DesignVal
       // The first outcome of a layout: the one the design's shape gives, if it is that one.
       try {
         std::shared_ptr<const OutputLayout> layout =
-            LayoutOf(ShapeOf(designs_->Read(design.fixed, design.values).design));
+            LayoutOf(ShapeOf((design.scenario >= 0 ? designs_->InScenario(design.scenario) : *designs_)
+                                 .Read(design.fixed, design.values)
+                                 .design));
         if (layout->id() == decoded->layout) it = layouts_.emplace(layout->id(), layout).first;
       } catch (const InputError&) {
       }
@@ -169,8 +222,8 @@ const DesignEvaluator::MetricPlaces& DesignEvaluator::PlacesIn(
   for (size_t r = 0; r < layout->differentiable().size(); ++r) {
     differentiable_row[static_cast<size_t>(layout->differentiable()[r])] = static_cast<int>(r);
   }
-  for (const std::string& name : metric_names_) {
-    const std::optional<int> entry = layout->Find(name);
+  for (const MetricSource& source : sources_) {
+    const std::optional<int> entry = layout->Find(source.output);
     const OutputKind kind = entry ? layout->entries()[static_cast<size_t>(*entry)].declaration().kind
                                   : OutputKind::kLabel;
     // A label's value is its index (a column of strings); a matrix is no metric.
@@ -341,6 +394,108 @@ DesignOutcome DesignEvaluator::EvaluateDesign(const std::vector<double>& values)
   return Settle({design}, {KeyOf(design)}, here, nullptr).front();
 }
 
+std::vector<DesignOutcome> DesignEvaluator::EvaluateScenarios(const std::vector<double>& values) {
+  const std::vector<DesignValues> designs = ScenarioValuesOf(values);
+  std::vector<std::string> keys;
+  for (const DesignValues& d : designs) keys.push_back(KeyOf(d));
+  LocalTaskExecutor here(function_, static_cast<int>(std::min<size_t>(designs.size(), static_cast<size_t>(threads_))));
+  return Settle(designs, keys, here, nullptr);
+}
+
+ProblemEvaluation DesignEvaluator::Metrics(const std::vector<DesignOutcome>& outcomes) const {
+  if (designs_->scenario_count() == 0) return Metrics(outcomes.front());
+  ProblemEvaluation e;
+  e.ok = true;
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    e.wall_time += outcomes[k].wall_time;
+    if (!outcomes[k].ok && e.ok) {
+      e.ok = false;
+      e.reason = "scenario " + designs_->scenario(static_cast<int>(k)).name + ": " + outcomes[k].reason;
+    }
+  }
+  const Eigen::Index m = static_cast<Eigen::Index>(metric_names_.size());
+  const Eigen::Index columns = static_cast<Eigen::Index>(designs_->columns().size());
+  e.metrics = Eigen::VectorXd::Constant(m, kNaN);
+  const bool exact = !gradient_.empty();
+  if (exact) e.jacobian = Eigen::MatrixXd::Constant(m, columns, kNaN);
+  if (!e.ok) return e;
+  std::vector<const MetricPlaces*> places;
+  for (const DesignOutcome& o : outcomes) places.push_back(&PlacesIn(o.layout));
+  // Metric i of scenario k, and its derivatives along the point's values (all NaN if the
+  // output has none).
+  Eigen::RowVectorXd row(columns);
+  const auto value = [&](Eigen::Index i, size_t k) {
+    const int offset = places[k]->offset[static_cast<size_t>(i)];
+    return offset >= 0 ? outcomes[k].values[static_cast<size_t>(offset)] : kNaN;
+  };
+  const auto derivative = [&](Eigen::Index i, size_t k) {
+    row.setConstant(kNaN);
+    const int r = places[k]->gradient_row[static_cast<size_t>(i)];
+    const Eigen::MatrixXd& g = outcomes[k].gradient;
+    if (!exact || r < 0 || r >= g.rows() || g.cols() != static_cast<Eigen::Index>(gradient_.size())) return;
+    row.setZero();
+    for (Eigen::Index j = 0; j < g.cols(); ++j) {
+      row[static_cast<Eigen::Index>(designs_->ColumnOf(static_cast<size_t>(j), static_cast<int>(k)))] += g(r, j);
+    }
+  };
+  double total_weight = 0;
+  for (int k = 0; k < designs_->scenario_count(); ++k) total_weight += designs_->scenario(k).weight;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const MetricSource& source = sources_[static_cast<size_t>(i)];
+    if (source.scenario >= 0) {
+      const size_t k = static_cast<size_t>(source.scenario);
+      e.metrics[i] = value(i, k);
+      if (exact) {
+        derivative(i, k);
+        e.jacobian.row(i) = row;
+      }
+      continue;
+    }
+    if (source.over == ScenarioAggregate::kNone) continue;
+    if (source.over == ScenarioAggregate::kMax) {
+      // The first scenario of the largest value (NaN if any is NaN); the derivative is that
+      // scenario's (where two tie the max has none: the epigraph form is what gradient-based
+      // optimizers see).
+      size_t worst = 0;
+      bool nan = false;
+      for (size_t k = 0; k < outcomes.size(); ++k) {
+        const double v = value(i, k);
+        nan = nan || std::isnan(v);
+        if (v > value(i, worst)) worst = k;
+      }
+      e.metrics[i] = nan ? kNaN : value(i, worst);
+      if (exact && !nan) {
+        derivative(i, worst);
+        e.jacobian.row(i) = row;
+      }
+      continue;
+    }
+    double sum = 0;
+    Eigen::RowVectorXd gradient = Eigen::RowVectorXd::Zero(columns);
+    for (size_t k = 0; k < outcomes.size(); ++k) {
+      const double w = source.over == ScenarioAggregate::kMean
+                           ? 1.0 / static_cast<double>(outcomes.size())
+                           : designs_->scenario(static_cast<int>(k)).weight / total_weight;
+      sum += w * value(i, k);
+      if (exact) {
+        derivative(i, k);
+        gradient += w * row;
+      }
+    }
+    e.metrics[i] = sum;
+    if (exact) e.jacobian.row(i) = gradient;
+  }
+  for (size_t r = 0; r < required_.size(); ++r) {
+    const int i = places.front()->required[r];
+    if (i < 0 || !std::isfinite(e.metrics[i])) {
+      e.ok = false;
+      e.reason = "metric " + required_[r] + " is not a finite number in this design's output";
+      break;
+    }
+  }
+  return e;
+}
+
 ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
   ProblemEvaluation e;
   e.ok = outcome.ok;
@@ -375,6 +530,16 @@ ProblemEvaluation DesignEvaluator::Metrics(const DesignOutcome& outcome) const {
 
 ProblemEvaluation DesignEvaluator::Evaluate(const std::vector<double>& values, long order) {
   std::vector<long> position = ReservePositions(1, order).front();
+  if (designs_->scenario_count() > 0) {
+    const std::vector<DesignValues> designs = ScenarioValuesOf(values);
+    std::vector<std::string> keys;
+    for (const DesignValues& d : designs) keys.push_back(KeyOf(d));
+    LocalTaskExecutor here(function_, static_cast<int>(std::min<size_t>(designs.size(), static_cast<size_t>(threads_))));
+    const std::vector<DesignOutcome> outcomes = Settle(designs, keys, executor_ ? *executor_ : here, nullptr);
+    std::lock_guard lock(mutex_);
+    RecordLocked(outcomes, values, std::move(position));
+    return rows_.back().evaluation;
+  }
   const DesignValues design = ValuesOf(values);
   LocalTaskExecutor here(function_, 1);
   const DesignOutcome outcome =
@@ -389,21 +554,23 @@ std::vector<ProblemEvaluation> DesignEvaluator::EvaluateBatch(
     const std::function<void(long)>& done) {
   std::vector<std::vector<long>> positions =
       ReservePositions(static_cast<long>(points.size()), first_order);
-  // Each distinct design is settled once, for the first point that names it.
-  std::vector<size_t> first_of(points.size());
+  // Each distinct design is settled once, for the first point that names it; with scenarios
+  // a point names one design per scenario.
+  std::vector<std::vector<size_t>> first_of(points.size());
   std::vector<DesignValues> designs;
   std::vector<std::string> keys;
   {
     std::map<std::string, size_t> seen;
     for (size_t i = 0; i < points.size(); ++i) {
-      DesignValues design = ValuesOf(points[i]);
-      std::string key = KeyOf(design);
-      const auto [it, inserted] = seen.emplace(key, keys.size());
-      if (inserted) {
-        designs.push_back(std::move(design));
-        keys.push_back(std::move(key));
+      for (DesignValues& design : ScenarioValuesOf(points[i])) {
+        std::string key = KeyOf(design);
+        const auto [it, inserted] = seen.emplace(key, keys.size());
+        if (inserted) {
+          designs.push_back(std::move(design));
+          keys.push_back(std::move(key));
+        }
+        first_of[i].push_back(it->second);
       }
-      first_of[i] = it->second;
     }
   }
   LocalTaskExecutor here(function_, threads);
@@ -413,7 +580,13 @@ std::vector<ProblemEvaluation> DesignEvaluator::EvaluateBatch(
   results.reserve(points.size());
   std::lock_guard lock(mutex_);
   for (size_t i = 0; i < points.size(); ++i) {
-    RecordLocked(outcomes[first_of[i]], points[i], std::move(positions[i]));
+    if (designs_->scenario_count() == 0) {
+      RecordLocked(outcomes[first_of[i].front()], points[i], std::move(positions[i]));
+    } else {
+      std::vector<DesignOutcome> mine;
+      for (size_t k : first_of[i]) mine.push_back(outcomes[k]);
+      RecordLocked(mine, points[i], std::move(positions[i]));
+    }
     results.push_back(rows_.back().evaluation);
   }
   return results;
@@ -458,6 +631,25 @@ void DesignEvaluator::RecordLocked(const DesignOutcome& outcome, const std::vect
   if (!e.ok) ++failed_;
   rows_.push_back({std::move(position), DesignIdLocked(outcome.key), fixed_values_, values,
                    std::move(e)});
+}
+
+void DesignEvaluator::RecordLocked(const std::vector<DesignOutcome>& outcomes,
+                                   const std::vector<double>& values, std::vector<long> position) {
+  if (taken_ > 0 && !(last_taken_ < position)) {
+    throw std::logic_error("DesignEvaluator: a row recorded after TakeRecords sorts before the rows taken");
+  }
+  ProblemEvaluation e = Metrics(outcomes);
+  if (!e.ok) ++failed_;
+  std::vector<std::string> keys;
+  bool computed = false;
+  for (const DesignOutcome& o : outcomes) {
+    keys.push_back(o.key);
+    computed = computed || !o.from_store;
+  }
+  const long design = DesignIdLocked(RowKey(keys));
+  // Computed in this run if any of its scenarios was.
+  if (computed) computed_here_[static_cast<size_t>(design)] = true;
+  rows_.push_back({std::move(position), design, fixed_values_, values, std::move(e)});
 }
 
 long DesignEvaluator::DesignIdLocked(const std::string& key) {

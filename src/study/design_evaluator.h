@@ -11,6 +11,7 @@
 // in the order of its points, independent jobs (RunIndependent) as if they had run one after
 // another. A design is computed at most once per run, even when batches of several threads
 // ask for it at the same moment.
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <functional>
@@ -107,7 +108,15 @@ class DesignEvaluator {
                           const std::vector<double>& fixed_values) const;
 
   // Thread-safe; computed in the calling thread, never through the executor. Not recorded.
+  // With scenarios: the shared design (the study's own, unpatched).
   DesignOutcome EvaluateDesign(const std::vector<double>& values);
+  // The point's design in every scenario (one outcome, the study's own design, without
+  // scenarios), on the threads SetThreads gives. Not recorded.
+  std::vector<DesignOutcome> EvaluateScenarios(const std::vector<double>& values);
+  // The complete design document of scenario s at these values.
+  nlohmann::json ScenarioDesignAt(const std::vector<double>& values, int s) const;
+  // The threads a single evaluation's scenarios run on (without an executor); default 1.
+  void SetThreads(int threads) { threads_ = std::max(1, threads); }
   // Thread-safe; recorded with `order` (-1 = call sequence).
   ProblemEvaluation Evaluate(const std::vector<double>& values, long order = -1);
   // Evaluates the designs of `points` on `threads` threads or the executor (each distinct
@@ -124,9 +133,16 @@ class DesignEvaluator {
   // the exception of the lowest-numbered failed job, if any, is rethrown.
   void RunIndependent(int count, int concurrency, const std::function<void(int)>& job);
   ProblemEvaluation Metrics(const DesignOutcome& outcome) const;
+  // A point's metrics from its outcome in every scenario (StudyDesigns order): a metric of
+  // one scenario (/scenarios/<name>/...) from that scenario's, an aggregate
+  // (/scenarios/max|mean|weighted/...) over all of them, with derivatives along the point's
+  // values (a shared variable's column sums its scenarios' derivatives: it moves all of them).
+  ProblemEvaluation Metrics(const std::vector<DesignOutcome>& outcomes) const;
 
   const std::vector<std::string>& metric_names() const { return metric_names_; }
-  const std::vector<std::string>& variable_paths() const { return designs_->variable_paths(); }
+  // The names of a point's values: the variables' paths (with scenarios, per_scenario ones
+  // once per scenario as /scenarios/<name><path>; StudyDesigns::columns).
+  const std::vector<std::string>& variable_paths() const { return designs_->columns(); }
   const std::vector<std::string>& fixed_paths() const { return designs_->fixed_paths(); }
   // The rows recorded and not yet taken, sorted by order.
   std::vector<EvaluationRecord> records() const;
@@ -170,9 +186,20 @@ class DesignEvaluator {
     std::vector<int> offset, gradient_row;
     std::vector<int> required;  // indices into the metrics
   };
+  // A metric as the scenarios give it: the output pointer, of one scenario (-1: without
+  // scenarios) or an aggregate over all.
+  struct MetricSource {
+    std::string output;
+    int scenario = -1;
+    ScenarioAggregate over = ScenarioAggregate::kNone;
+  };
 
   // The design at these values with the current fixed values and gradient.
   DesignValues ValuesOf(const std::vector<double>& values) const;
+  // The point's design in every scenario (ValuesOf without scenarios).
+  std::vector<DesignValues> ScenarioValuesOf(const std::vector<double>& point) const;
+  // The key of a point's row: its design's, or its scenarios' keys one after another.
+  static std::string RowKey(const std::vector<std::string>& keys);
   // The store key of a design: the study's digest (its designs, the gradient's parameters),
   // then the values' bytes.
   std::string KeyOf(const DesignValues& design) const;
@@ -189,9 +216,12 @@ class DesignEvaluator {
   TaskExecutor* executor_ = nullptr;
   TaskFunction function_;
   std::vector<std::string> metric_names_, required_;
+  std::vector<MetricSource> sources_;  // one per metric
+  int threads_ = 1;
   std::vector<DesignParameter> gradient_;
   std::vector<std::string> gradient_outputs_;
   std::string key_prefix_;  // KeyOf's digest
+  std::vector<std::string> scenario_prefixes_;  // the same of each scenario's designs
   std::vector<double> fixed_values_;
   // Layouts by id, and the metrics' places in each (filled on first use).
   mutable std::mutex layouts_mutex_;
@@ -226,6 +256,9 @@ class DesignEvaluator {
                                     const std::function<void(long)>& done);
   void Complete(const std::string& key, DesignOutcome outcome);
   void RecordLocked(const DesignOutcome& outcome, const std::vector<double>& values,
+                    std::vector<long> position);
+  // A point's row from its scenarios' outcomes.
+  void RecordLocked(const std::vector<DesignOutcome>& outcomes, const std::vector<double>& values,
                     std::vector<long> position);
   // The untaken rows as records, sorted, with their sources following the taken rows.
   std::vector<EvaluationRecord> RecordsLocked() const;

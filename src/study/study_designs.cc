@@ -1,5 +1,6 @@
 #include "study/study_designs.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "model/iso8608_road_class.h"
@@ -36,6 +37,8 @@ StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
                            std::vector<std::string> variable_paths)
     : base_(std::move(base)), base_dir_(std::move(base_dir)),
       fixed_paths_(std::move(fixed_paths)), variable_paths_(std::move(variable_paths)) {
+  columns_ = variable_paths_;
+  per_scenario_.assign(variable_paths_.size(), false);
   context_ = CanonicalDesignText(base_);
   for (const auto* paths : {&fixed_paths_, &variable_paths_}) {
     context_ += "\n";
@@ -74,11 +77,60 @@ StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
   }
 }
 
+StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
+                           std::vector<std::string> fixed_paths,
+                           std::vector<std::string> variable_paths,
+                           std::vector<DesignScenario> scenarios, std::vector<bool> per_scenario)
+    : StudyDesigns(std::move(base), std::move(base_dir), std::move(fixed_paths),
+                   std::move(variable_paths)) {
+  per_scenario.resize(variable_paths_.size(), false);
+  if (scenarios.empty()) per_scenario.assign(variable_paths_.size(), false);
+  per_scenario_ = std::move(per_scenario);
+  scenarios_ = std::move(scenarios);
+  for (const DesignScenario& s : scenarios_) {
+    scenario_designs_.emplace_back(s.design, base_dir_, fixed_paths_, variable_paths_);
+  }
+  columns_.clear();
+  for (size_t j = 0; j < variable_paths_.size(); ++j) {
+    if (!per_scenario_[j]) columns_.push_back(variable_paths_[j]);
+  }
+  for (const DesignScenario& s : scenarios_) {
+    for (size_t j = 0; j < variable_paths_.size(); ++j) {
+      if (per_scenario_[j]) columns_.push_back(ScenarioMetric(s.name, variable_paths_[j]));
+    }
+  }
+}
+
 StudyDesigns StudyDesigns::Of(const StudySpec& spec) {
   std::vector<std::string> fixed, variables;
   if (spec.for_each) fixed.push_back(spec.for_each->path);
-  for (const StudyVariable& v : spec.variables) variables.push_back(v.path);
-  return StudyDesigns(spec.design, spec.base_dir, std::move(fixed), std::move(variables));
+  std::vector<bool> per_scenario;
+  for (const StudyVariable& v : spec.variables) {
+    variables.push_back(v.path);
+    per_scenario.push_back(v.per_scenario);
+  }
+  std::vector<DesignScenario> scenarios;
+  for (const StudyScenario& s : spec.scenarios) scenarios.push_back({s.name, s.weight, s.design});
+  return StudyDesigns(spec.design, spec.base_dir, std::move(fixed), std::move(variables),
+                      std::move(scenarios), std::move(per_scenario));
+}
+
+size_t StudyDesigns::ColumnOf(size_t variable, int s) const {
+  size_t shared = 0, own = 0, before = 0;
+  for (size_t j = 0; j < per_scenario_.size(); ++j) {
+    if (!per_scenario_[j]) ++shared;
+    if (per_scenario_[j]) ++own;
+    if (j < variable && per_scenario_[j] == per_scenario_[variable]) ++before;
+  }
+  if (!per_scenario_[variable]) return before;
+  return shared + static_cast<size_t>(std::max(s, 0)) * own + before;
+}
+
+std::vector<double> StudyDesigns::ScenarioValues(const std::vector<double>& point, int s) const {
+  if (columns_.size() == variable_paths_.size() && scenarios_.empty()) return point;
+  std::vector<double> values(variable_paths_.size());
+  for (size_t j = 0; j < values.size(); ++j) values[j] = point.at(ColumnOf(j, s));
+  return values;
 }
 
 nlohmann::json StudyDesigns::Document(const std::vector<double>& fixed,

@@ -19,16 +19,45 @@
 
 namespace halfcar {
 
+// A multi-scenario study's scenarios (study.scenarios) as its designs see them.
+struct DesignScenario {
+  std::string name;
+  double weight = 1;
+  nlohmann::json design;  // the study's design with the scenario's patch applied
+};
+
 class StudyDesigns {
  public:
   StudyDesigns(nlohmann::json base, std::string base_dir, std::vector<std::string> fixed_paths,
                std::vector<std::string> variable_paths);
-  // The designs of `spec`: its design, the for_each path (if any), the variables' paths.
+  // The same designs in each of `scenarios`, with the variables marked in `per_scenario`
+  // (one flag per variable path) taking a value of their own in every scenario.
+  StudyDesigns(nlohmann::json base, std::string base_dir, std::vector<std::string> fixed_paths,
+               std::vector<std::string> variable_paths, std::vector<DesignScenario> scenarios,
+               std::vector<bool> per_scenario);
+  // The designs of `spec`: its design, the for_each path (if any), the variables' paths, its
+  // scenarios.
   static StudyDesigns Of(const StudySpec& spec);
 
   const std::vector<std::string>& fixed_paths() const { return fixed_paths_; }
+  // The design fields the variables set, one per variable.
   const std::vector<std::string>& variable_paths() const { return variable_paths_; }
   const std::string& base_dir() const { return base_dir_; }
+
+  // Scenarios (none: a point's values are the variables' values, one per path). With
+  // scenarios a point (what the optimizers vary) holds the shared variables' values, then
+  // each scenario's values of the per_scenario ones; `columns` names them: the path, or
+  // /scenarios/<name><path>.
+  int scenario_count() const { return static_cast<int>(scenarios_.size()); }
+  const DesignScenario& scenario(int s) const { return scenarios_[static_cast<size_t>(s)]; }
+  // The designs of scenario s: its patched design with the same paths.
+  const StudyDesigns& InScenario(int s) const { return scenario_designs_[static_cast<size_t>(s)]; }
+  const std::vector<std::string>& columns() const { return columns_; }
+  // The variables' values (one per path) of a point in scenario s; s = -1: the shared design's
+  // (per_scenario variables at the first scenario's values).
+  std::vector<double> ScenarioValues(const std::vector<double>& point, int s) const;
+  // The point's column of variable `variable` in scenario s (the same for every s if shared).
+  size_t ColumnOf(size_t variable, int s) const;
 
   // The design document at these values.
   nlohmann::json Document(const std::vector<double>& fixed, const std::vector<double>& values) const;
@@ -61,6 +90,10 @@ class StudyDesigns {
   std::vector<Field> fields_;
   std::vector<Choice> choices_;
   bool base_has_weights_ = false;
+  std::vector<DesignScenario> scenarios_;
+  std::vector<StudyDesigns> scenario_designs_;
+  std::vector<bool> per_scenario_;
+  std::vector<std::string> columns_;
 };
 
 }  // namespace halfcar

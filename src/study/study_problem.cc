@@ -11,6 +11,7 @@
 #include "spec/design_pointer.h"
 #include "spec/json_pointer.h"
 #include "spec/json_reader.h"
+#include "spec/scenario_metric.h"
 #include "study/sweep.h"
 
 namespace halfcar {
@@ -51,12 +52,20 @@ nlohmann::json OutputsDocument(const std::vector<std::shared_ptr<const OutputLay
 DesignOutcome CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
                            const std::vector<double>& first,
                            std::vector<std::shared_ptr<const OutputLayout>>* layouts) {
-  const DesignOutcome probe = evaluator.EvaluateDesign(first);
-  if (!probe.ok) {
-    throw SolverError("the study's first design cannot be evaluated, so its metrics cannot be "
-                      "checked: " + probe.reason);
+  const std::vector<DesignOutcome> probes = evaluator.EvaluateScenarios(first);
+  for (size_t k = 0; k < probes.size(); ++k) {
+    if (probes[k].ok) continue;
+    const std::string in = spec.scenarios.empty() ? "" : " in scenario " + spec.scenarios[k].name;
+    throw SolverError("the study's first design cannot be evaluated" + in +
+                      ", so its metrics cannot be checked: " + probes[k].reason);
   }
-  *layouts = StudyLayouts(spec, probe.layout);
+  const DesignOutcome& probe = probes.front();
+  layouts->clear();
+  for (const DesignOutcome& p : probes) {
+    for (const auto& layout : StudyLayouts(spec, p.layout)) {
+      if (std::find(layouts->begin(), layouts->end(), layout) == layouts->end()) layouts->push_back(layout);
+    }
+  }
   const std::vector<std::string> numbers = NumericLeaves(OutputsDocument(*layouts));
   const std::string expected =
       "a JSON Pointer to a number in the evaluate output (e.g. /rms/body/heave_acceleration, "
@@ -92,11 +101,29 @@ DesignOutcome CheckMetrics(const StudySpec& spec, DesignEvaluator& evaluator,
     }
     Fail(path, metric, expected + hint + "; halfcar outputs lists every output");
   };
+  // With scenarios a metric is /scenarios/<scenario or aggregate><output>: the name must be
+  // one, the output one of the outputs'.
+  const auto check_named = [&](const std::string& path, const std::string& metric) {
+    if (spec.scenarios.empty()) return check(path, metric);
+    const std::string_view name = ScenarioOf(metric);
+    bool known = name == "max" || name == "mean" || name == "weighted";
+    std::string names;
+    for (const StudyScenario& scenario : spec.scenarios) {
+      known = known || scenario.name == name;
+      names += (names.empty() ? "" : ", ") + scenario.name;
+    }
+    if (!known) {
+      Fail(path, metric, "/scenarios/<name><output pointer> of a scenario of the study (" + names +
+                             "), or an output pointer with \"over\"");
+    }
+    check(path, std::string(ScenarioOutput(metric)));
+  };
   for (size_t i = 0; i < spec.objectives.size(); ++i) {
-    check("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric);
+    check_named("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric);
   }
   for (size_t i = 0; i < spec.constraints.size(); ++i) {
-    check("/study/constraints/" + std::to_string(i) + "/metric", spec.constraints[i].metric);
+    const size_t index = spec.scenarios.empty() ? i : spec.constraints[i].index;
+    check_named("/study/constraints/" + std::to_string(index) + "/metric", spec.constraints[i].metric);
   }
   for (size_t i = 0; i < spec.figures.size(); ++i) {
     check("/study/figures/" + std::to_string(i) + "/y", spec.figures[i].y);
@@ -118,8 +145,14 @@ std::vector<std::string> StudyPlausibility(const StudySpec& spec, const DesignEv
   evaluation.values = first.values;
   std::vector<double> fixed;
   if (spec.for_each) fixed.push_back(spec.for_each->values.front());
-  const Design design = evaluator.designs().Read(fixed, FirstDesignValues(spec)).design;
-  for (const std::string& w : PlausibilityWarnings(design, evaluation)) out.push_back("first design: " + w);
+  // With scenarios: the first scenario's design (`first` is its outcome).
+  const StudyDesigns& designs = evaluator.designs();
+  const int scenario = designs.scenario_count() > 0 ? 0 : -1;
+  const std::vector<double> values = designs.ScenarioValues(FirstDesignValues(spec), scenario);
+  const Design design = (scenario >= 0 ? designs.InScenario(0) : designs).Read(fixed, values).design;
+  const std::string where =
+      scenario >= 0 ? "first design (scenario " + designs.scenario(0).name + "): " : "first design: ";
+  for (const std::string& w : PlausibilityWarnings(design, evaluation)) out.push_back(where + w);
   const auto check = [&](const std::string& path, const std::vector<double>& values, const std::string& at) {
     const std::optional<DesignParameter> p = DesignParameterAt(path);
     if (!p) return;
@@ -150,6 +183,17 @@ bool Controlled(const StudySpec& spec) {
   return law && law->value("law", "") == "preview_lqr";
 }
 
+// The metric an objective or constraint names in the study document (before scenarios expand
+// or aggregate it), for messages.
+std::string GivenMetric(const StudySpec& spec, const std::string& path, const std::string& metric) {
+  try {
+    const nlohmann::json& given = spec.document.at(nlohmann::json::json_pointer(path));
+    if (given.is_string()) return given.get<std::string>();
+  } catch (const nlohmann::json::exception&) {
+  }
+  return metric;
+}
+
 // The design fields the variables name, for exact gradients; InputError naming the variable
 // (or the metric) that has no exact derivative.
 std::vector<DesignParameter> GradientParameters(const StudySpec& spec) {
@@ -164,10 +208,10 @@ std::vector<DesignParameter> GradientParameters(const StudySpec& spec) {
     parameters.push_back(*p);
   }
   auto check = [&](const std::string& path, const std::string& metric) {
-    const std::optional<OutputMatch> output = MatchOutput(metric);
+    const std::optional<OutputMatch> output = MatchOutput(std::string(ScenarioOutput(metric)));
     if (!output || !output->declaration->differentiable ||
         (output->declaration->controlled_only && !Controlled(spec))) {
-      Fail(path, metric,
+      Fail(path, GivenMetric(spec, path, metric),
            "a metric with an exact derivative: every number of the response (rms, comfort, "
            "road holding, working space, health), /performance_index, /road/roughness, "
            "/road/speed or /linearization/<axle>/C_eq, K_eq; not a label or a count" +
@@ -178,7 +222,8 @@ std::vector<DesignParameter> GradientParameters(const StudySpec& spec) {
     check("/study/objectives/" + std::to_string(i) + "/metric", spec.objectives[i].metric);
   }
   for (size_t i = 0; i < spec.constraints.size(); ++i) {
-    check("/study/constraints/" + std::to_string(i) + "/metric", spec.constraints[i].metric);
+    const size_t index = spec.scenarios.empty() ? i : spec.constraints[i].index;
+    check("/study/constraints/" + std::to_string(index) + "/metric", spec.constraints[i].metric);
   }
   return parameters;
 }
@@ -205,19 +250,31 @@ double StudyProblem::Metric(const ProblemEvaluation& evaluation, const std::stri
 std::vector<double> FirstDesignValues(const StudySpec& spec) {
   if (spec.kind == StudyKind::kSweep) return SweepPoints(spec, 0, 1).front();
   std::vector<double> v;
-  for (const auto& variable : spec.variables) v.push_back(variable.initial);
+  for (const Variable& variable : ToOptimizationVariables(spec)) v.push_back(variable.initial);
   return v;
 }
 
 StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator, int threads) {
   StudyProblem s;
   const bool exact = UsesExactGradient(spec);
+  evaluator.SetThreads(threads);
   // Only the objectives' and constraints' derivatives: the reduced route's adjoint pays per
-  // output read, not per parameter.
-  std::vector<std::string> required;
+  // output read, not per parameter. With scenarios every scenario's value of each is required
+  // too (an aggregate is made of them).
+  std::vector<std::string> required, outputs;
   for (const auto& o : spec.objectives) required.push_back(o.metric);
   for (const auto& k : spec.constraints) required.push_back(k.metric);
-  if (exact) evaluator.SetGradient(GradientParameters(spec), required);
+  for (const std::string& m : std::vector<std::string>(required)) {
+    const std::string output(ScenarioOutput(m));
+    if (std::find(outputs.begin(), outputs.end(), output) == outputs.end()) outputs.push_back(output);
+  }
+  for (const StudyScenario& scenario : spec.scenarios) {
+    for (const std::string& output : outputs) {
+      const std::string m = ScenarioMetric(scenario.name, output);
+      if (std::find(required.begin(), required.end(), m) == required.end()) required.push_back(m);
+    }
+  }
+  if (exact) evaluator.SetGradient(GradientParameters(spec), outputs);
   std::vector<std::shared_ptr<const OutputLayout>> layouts;
   const DesignOutcome first = CheckMetrics(spec, evaluator, FirstDesignValues(spec), &layouts);
   s.warnings = StudyPlausibility(spec, evaluator, first);
@@ -228,12 +285,21 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
   for (const auto& paths : {evaluator.fixed_paths(), evaluator.variable_paths()}) {
     skip.insert(skip.end(), paths.begin(), paths.end());
   }
-  s.metrics = NumericLeaves(OutputsDocument(layouts), skip);
+  std::vector<std::string> outputs_listed = NumericLeaves(OutputsDocument(layouts), skip);
   for (const auto& layout : layouts) {
     for (const OutputLayout::Entry& e : layout->entries()) {
-      const bool listed = std::find(s.metrics.begin(), s.metrics.end(), e.pointer) != s.metrics.end();
+      const bool listed = std::find(outputs_listed.begin(), outputs_listed.end(), e.pointer) != outputs_listed.end();
       const bool skipped = std::find(skip.begin(), skip.end(), e.pointer) != skip.end();
-      if (e.declaration().kind == OutputKind::kLabel && !listed && !skipped) s.metrics.push_back(e.pointer);
+      if (e.declaration().kind == OutputKind::kLabel && !listed && !skipped) outputs_listed.push_back(e.pointer);
+    }
+  }
+  // With scenarios every output once per scenario, scenario after scenario; the aggregates
+  // the objectives and constraints name follow.
+  if (spec.scenarios.empty()) {
+    s.metrics = std::move(outputs_listed);
+  } else {
+    for (const StudyScenario& scenario : spec.scenarios) {
+      for (const std::string& m : outputs_listed) s.metrics.push_back(ScenarioMetric(scenario.name, m));
     }
   }
   for (const auto& m : required) {
@@ -241,14 +307,23 @@ StudyProblem MakeStudyProblem(const StudySpec& spec, DesignEvaluator& evaluator,
   }
   evaluator.SetMetrics(s.metrics, required);
   for (const std::string& m : s.metrics) {
-    const std::optional<OutputMatch> match = MatchOutput(m);
+    const std::optional<OutputMatch> match = MatchOutput(std::string(ScenarioOutput(m)));
     s.declarations.push_back(match ? match->declaration : nullptr);
   }
 
   Problem& p = s.problem;
   p.variables = ToOptimizationVariables(spec);
   p.metric_names = s.metrics;
-  for (const auto& o : spec.objectives) p.objectives.push_back({s.MetricIndex(o.metric), o.maximize});
+  for (const auto& o : spec.objectives) {
+    Objective objective{s.MetricIndex(o.metric), o.maximize, {}};
+    // The worst case: gradient-based optimizers see its epigraph form.
+    if (o.over == ScenarioAggregate::kMax) {
+      for (const StudyScenario& scenario : spec.scenarios) {
+        objective.epigraph_of.push_back(s.MetricIndex(ScenarioMetric(scenario.name, std::string(ScenarioOutput(o.metric)))));
+      }
+    }
+    p.objectives.push_back(objective);
+  }
   for (const auto& k : spec.constraints) {
     p.constraints.push_back({s.MetricIndex(k.metric), k.min, k.max, k.scale});
   }

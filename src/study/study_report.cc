@@ -137,17 +137,30 @@ std::string Overview(const StudyFolder& f) {
          Esc(f.fixed_paths[0]) + "</code></td><td>" + values + "</td></tr>\n";
   }
   h += "</tbody>\n</table>\n<ul class=\"search\">\n";
+  // With scenarios: over what each objective and constraint holds.
+  const json scenario_list = study.value("scenarios", json::array());
+  const size_t scenario_count = scenario_list.is_array() ? scenario_list.size() : 0;
+  const auto over = [&](const json& entry, const char* fallback) {
+    if (scenario_count == 0 || Text(entry, "metric").rfind("/scenarios/", 0) == 0) return std::string();
+    const std::string how = Text(entry, "over", fallback);
+    if (how == "each" || how == "max") {
+      return std::string(entry.contains("min") || std::string(fallback) == "each" ? ", in each of the " : ", the worst of the ") +
+             std::to_string(scenario_count) + " scenarios";
+    }
+    return ", " + Esc(how) + " over the " + std::to_string(scenario_count) + " scenarios";
+  };
   const json objectives = study.value("objectives", json::array());
   for (const auto& o : objectives.is_array() ? objectives : json::array()) {
     h += "<li>objective: " + std::string(Text(o, "sense", "min") == "max" ? "maximize " : "minimize ") +
-         Esc(MetricLabel(Text(o, "metric"))) + " <code>" + Esc(Text(o, "metric")) + "</code></li>\n";
+         Esc(MetricLabel(Text(o, "metric"))) + over(o, "max") + " <code>" + Esc(Text(o, "metric")) + "</code></li>\n";
   }
   const json constraints = study.value("constraints", json::array());
   for (const auto& c : constraints.is_array() ? constraints : json::array()) {
     std::string bound;
     if (c.contains("min")) bound += " ≥ " + Shown(c["min"]);
     if (c.contains("max")) bound += std::string(bound.empty() ? "" : " and") + " ≤ " + Shown(c["max"]);
-    h += "<li>constraint: " + Esc(MetricLabel(Text(c, "metric"))) + bound + " <code>" + Esc(Text(c, "metric")) + "</code></li>\n";
+    h += "<li>constraint: " + Esc(MetricLabel(Text(c, "metric"))) + bound + over(c, "each") + " <code>" +
+         Esc(Text(c, "metric")) + "</code></li>\n";
   }
   auto optimizer = [&](const json& o) {
     if (!o.is_object()) return std::string();

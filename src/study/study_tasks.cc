@@ -66,7 +66,7 @@ class Reader {
   std::string_view bytes_;
 };
 
-constexpr std::uint32_t kDesignMagic = 0x31564448;      // "HDV1"
+constexpr std::uint32_t kDesignMagic = 0x32564448;      // "HDV2"
 constexpr std::uint32_t kEvaluationMagic = 0x31564548;  // "HEV1"
 
 // `gradient` empty: no derivatives.
@@ -76,7 +76,11 @@ TaskOutcome Evaluate(const StudyDesigns& designs, const Task& task) {
   try {
     const std::optional<DesignValues> in = DecodeDesignValues(task.input);
     if (!in) throw std::invalid_argument("a design task whose input is not a design's values");
-    const DesignSpec d = designs.Read(in->fixed, in->values);
+    if (in->scenario >= designs.scenario_count()) {
+      throw std::invalid_argument("a design task of a scenario the study does not have");
+    }
+    const DesignSpec d = (in->scenario >= 0 ? designs.InScenario(in->scenario) : designs)
+                             .Read(in->fixed, in->values);
     const DesignEvaluation e =
         EvaluateDesign(d.design, d.linearization, in->gradient, in->gradient_outputs);
     o.output = EncodeEvaluationValues({e.layout->id(), e.values, e.gradient});
@@ -159,6 +163,7 @@ std::string EncodeDesignValues(const DesignValues& d) {
     w.Put(static_cast<std::uint32_t>(pointer.size()));
     w.PutBytes(pointer);
   }
+  w.Put(static_cast<std::int32_t>(d.scenario));
   return w.Take();
 }
 
@@ -189,7 +194,9 @@ std::optional<DesignValues> DecodeDesignValues(std::string_view bytes) {
     if (!r.Get(size) || !r.GetBytes(pointer, size)) return std::nullopt;
     d.gradient_outputs.push_back(std::move(pointer));
   }
-  if (!r.done()) return std::nullopt;
+  std::int32_t scenario = -1;
+  if (!r.Get(scenario) || scenario < -1 || !r.done()) return std::nullopt;
+  d.scenario = scenario;
   return d;
 }
 

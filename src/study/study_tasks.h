@@ -51,6 +51,9 @@ struct DesignValues {
   // The outputs (JSON Pointers) whose derivatives are wanted; empty: every differentiable
   // one (EvaluateDesign's gradient_outputs).
   std::vector<std::string> gradient_outputs;
+  // A multi-scenario study's scenario (StudyDesigns::InScenario) whose design this is; -1: the
+  // study's own design.
+  int scenario = -1;
 };
 std::string EncodeDesignValues(const DesignValues& design);
 std::optional<DesignValues> DecodeDesignValues(std::string_view bytes);

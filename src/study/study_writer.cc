@@ -149,6 +149,13 @@ void StudyWriter::WriteBestDesign(const std::vector<double>& values, const Probl
     spec["constraint_violation"] = f["constraint_violation"];
   }
   WriteFileAtomically(File("best_design.json"), spec.dump(2) + "\n");
+  // Each scenario's complete design: what `halfcar evaluate` of that case takes.
+  for (int k = 0; k < evaluator_.designs().scenario_count(); ++k) {
+    const std::string& name = evaluator_.designs().scenario(k).name;
+    nlohmann::json one = evaluator_.ScenarioDesignAt(values, k);
+    one["name"] = spec_.name + " (" + name + ")";
+    WriteFileAtomically(File("best_design." + name + ".json"), one.dump(2) + "\n");
+  }
 }
 
 nlohmann::json StudyWriter::MetricsJson(const ProblemEvaluation& e) const {
@@ -159,6 +166,11 @@ nlohmann::json StudyWriter::MetricsJson(const ProblemEvaluation& e) const {
   };
   for (const auto& o : spec_.objectives) put(o.metric);
   for (const auto& k : spec_.constraints) put(k.metric);
+  // With scenarios each scenario's value of every output they name, side by side.
+  for (const StudyScenario& scenario : spec_.scenarios) {
+    for (const auto& o : spec_.objectives) put(ScenarioMetric(scenario.name, std::string(ScenarioOutput(o.metric))));
+    for (const auto& k : spec_.constraints) put(ScenarioMetric(scenario.name, std::string(ScenarioOutput(k.metric))));
+  }
   return out;
 }
 

@@ -426,7 +426,8 @@ TEST(MpiRun, ShippedStudiesGiveTheCommittedResults) {
   const fs::path dir = testing::FreshDir("mpi_shipped");
   const std::vector<std::pair<std::string, int>> studies = {
       {"comfort_vs_road_holding", 3}, {"preview_per_speed", 2}, {"seed_paper", 2},
-      {"iso_comfort_vs_road_holding", 2}, {"strong_hysteresis_verified", 2}};
+      {"iso_comfort_vs_road_holding", 2}, {"strong_hysteresis_verified", 2},
+      {"laden_unladen", 2}};
   for (const auto& [name, ranks] : studies) {
     SCOPED_TRACE(name);
     const fs::path out = dir / name;

@@ -82,7 +82,7 @@ TEST(MaxViolation, LargestScaledExcessOrZero) {
 
 TEST(MinimizeSenseObjective, MaximizedObjectivesAreNegated) {
   Problem problem = SmallProblem();
-  problem.objectives = {Objective{1, false}, Objective{2, true}};
+  problem.objectives = {Objective{1, false, {}}, Objective{2, true, {}}};
   const Eigen::Vector3d metrics(7, 3, 5);
   EXPECT_EQ(MinimizeSenseObjective(problem, 0, metrics), 3.0);
   EXPECT_EQ(MinimizeSenseObjective(problem, 1, metrics), -5.0);

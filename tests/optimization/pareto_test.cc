@@ -138,7 +138,7 @@ Problem ThreeWells() {
         return Eigen::Vector3d((x - a).squaredNorm(), (x - b).squaredNorm(),
                                (x - c).squaredNorm());
       });
-  problem.objectives = {Objective{0, false}, Objective{1, false}, Objective{2, false}};
+  problem.objectives = {Objective{0, false, {}}, Objective{1, false, {}}, Objective{2, false, {}}};
   return problem;
 }
 

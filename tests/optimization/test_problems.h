@@ -25,7 +25,7 @@ inline Problem MakeProblem(std::vector<Variable> variables, std::vector<std::str
   Problem problem;
   problem.variables = std::move(variables);
   problem.metric_names = std::move(metrics);
-  problem.objectives = {Objective{0, false}};
+  problem.objectives = {Objective{0, false, {}}};
   problem.evaluate = [f](const Eigen::VectorXd& x) {
     ProblemEvaluation evaluation;
     evaluation.ok = true;
@@ -64,7 +64,7 @@ inline Problem TwoParabolas() {
         return Eigen::Vector2d(x[0] * x[0] + x[1] * x[1],
                                (x[0] - 2) * (x[0] - 2) + x[1] * x[1]);
       });
-  problem.objectives = {Objective{0, false}, Objective{1, false}};
+  problem.objectives = {Objective{0, false, {}}, Objective{1, false, {}}};
   return problem;
 }
 

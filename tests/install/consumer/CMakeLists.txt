@@ -5,7 +5,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(halfcar_carex_consumer LANGUAGES CXX)
 set(HALFCAR_SOURCE_DIR "" CACHE PATH "halfcar's source tree (tests/support/carex.*)")
-find_package(halfcar 0.7 REQUIRED)
+find_package(halfcar 0.8 REQUIRED)
 find_library(SLICOT_LIBRARY slicot REQUIRED)
 add_executable(carex_schur carex_schur.cc ${HALFCAR_SOURCE_DIR}/tests/support/carex.cc)
 target_include_directories(carex_schur PRIVATE ${HALFCAR_SOURCE_DIR}/tests)
