@@ -582,8 +582,9 @@ std::optional<StudyVerify> ReadVerify(ObjectReader& s, const StudySpec& spec) {
   v.Finish();
   // The metrics simulate gives: the response outputs it marks.
   std::vector<std::string> all;
-  for (const auto& o : spec.objectives) all.push_back(o.metric);
-  for (const auto& c : spec.constraints) all.push_back(c.metric);
+  // With scenarios: the outputs, each simulated in every scenario.
+  for (const auto& o : spec.objectives) all.push_back(std::string(ScenarioOutput(o.metric)));
+  for (const auto& c : spec.constraints) all.push_back(std::string(ScenarioOutput(c.metric)));
   for (const std::string& m : all) {
     const std::optional<OutputMatch> match = MatchOutput(m);
     const bool simulated = match && match->declaration->group == OutputGroup::kResponse &&
@@ -744,7 +745,6 @@ void CheckScenarioSupport(const ObjectReader& s, const StudySpec& spec) {
       }
     }
   }
-  if (s.Has("verify")) refuse("verify", "the Monte Carlo verification of a multi-scenario study is not available");
 }
 
 }  // namespace
@@ -807,6 +807,11 @@ StudySpec ParseStudySpec(const nlohmann::json& document, const std::string& base
   if (spec.kind == StudyKind::kOptimize) spec.for_each = ReadForEach(s, spec);
   CheckScenarioSupport(s, spec);
   spec.verify = ReadVerify(s, spec);
+  if (!spec.scenarios.empty() && spec.verify && spec.verify->correct) {
+    throw AtPath(s.PathOf("verify") + "/correct",
+                 "true is not allowed with scenarios (/study/scenarios): the Monte Carlo correction "
+                 "of a multi-scenario optimum is not available; verify it without correct");
+  }
   if (spec.kind == StudyKind::kSweep) {
     spec.figures = ReadFigures(s, spec);
     spec.monte_carlo = ReadMonteCarloFigures(s, spec);

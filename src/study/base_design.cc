@@ -44,8 +44,6 @@ nlohmann::json BaseDesignSummary(const StudySpec& spec, const StudyProblem& prob
         const auto v = ReadMetric(documents[static_cast<size_t>(k)], output);
         return v && std::isfinite(*v) ? *v : NAN;
       };
-      double total_weight = 0;
-      for (int k = 0; k < scenarios; ++k) total_weight += designs_of.scenario(k).weight;
       nlohmann::json metrics = nlohmann::json::object();
       for (const std::string& m : problem.metrics) {
         double v = NAN;
@@ -53,14 +51,17 @@ nlohmann::json BaseDesignSummary(const StudySpec& spec, const StudyProblem& prob
         const std::string output(ScenarioOutput(m));
         if (scenarios == 0) {
           v = value_in(0, m);
-        } else if (name == "max" || name == "mean" || name == "weighted") {
-          v = name == "max" ? -INFINITY : 0.0;
+        } else if (name == "max") {
+          v = -INFINITY;
           for (int k = 0; k < scenarios; ++k) {
             const double x = value_in(k, output);
-            if (name == "max") v = std::isnan(x) || std::isnan(v) ? NAN : std::max(v, x);
-            if (name == "mean") v += x / scenarios;
-            if (name == "weighted") v += designs_of.scenario(k).weight / total_weight * x;
+            v = std::isnan(x) || std::isnan(v) ? NAN : std::max(v, x);
           }
+        } else if (name == "mean" || name == "weighted") {
+          const std::vector<double> shares = designs_of.AggregateShares(
+              name == "mean" ? ScenarioAggregate::kMean : ScenarioAggregate::kWeighted);
+          v = 0;
+          for (int k = 0; k < scenarios; ++k) v += shares[static_cast<size_t>(k)] * value_in(k, output);
         } else {
           for (int k = 0; k < scenarios; ++k) {
             if (designs_of.scenario(k).name == name) v = value_in(k, output);

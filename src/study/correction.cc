@@ -69,7 +69,7 @@ std::vector<CorrectedRun> CorrectOptimizeStudy(const StudySpec& spec, const Stud
     const OptimizationResult& run = optimum.runs[i];
     // A run without a design has nothing to correct (nor to verify); one whose best evaluation
     // failed is a run the mapping declines, in words.
-    if (run.x.size() != static_cast<Eigen::Index>(spec.variables.size())) continue;
+    if (run.x.size() != static_cast<Eigen::Index>(problem.problem.variables.size())) continue;
     if (optimum.for_each_values.empty()) {
       out.push_back(CorrectRun(spec, problem, problem.problem, spec.optimizer, run, "optimum", {}, true,
                                evaluator, store, progress, executor, threads));

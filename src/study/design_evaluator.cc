@@ -438,8 +438,6 @@ ProblemEvaluation DesignEvaluator::Metrics(const std::vector<DesignOutcome>& out
       row[static_cast<Eigen::Index>(designs_->ColumnOf(static_cast<size_t>(j), static_cast<int>(k)))] += g(r, j);
     }
   };
-  double total_weight = 0;
-  for (int k = 0; k < designs_->scenario_count(); ++k) total_weight += designs_->scenario(k).weight;
   for (Eigen::Index i = 0; i < m; ++i) {
     const MetricSource& source = sources_[static_cast<size_t>(i)];
     if (source.scenario >= 0) {
@@ -472,10 +470,9 @@ ProblemEvaluation DesignEvaluator::Metrics(const std::vector<DesignOutcome>& out
     }
     double sum = 0;
     Eigen::RowVectorXd gradient = Eigen::RowVectorXd::Zero(columns);
+    const std::vector<double> shares = designs_->AggregateShares(source.over);
     for (size_t k = 0; k < outcomes.size(); ++k) {
-      const double w = source.over == ScenarioAggregate::kMean
-                           ? 1.0 / static_cast<double>(outcomes.size())
-                           : designs_->scenario(static_cast<int>(k)).weight / total_weight;
+      const double w = shares[k];
       sum += w * value(i, k);
       if (exact) {
         derivative(i, k);

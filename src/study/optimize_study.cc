@@ -24,7 +24,7 @@ OptimizeStudyResult RunOptimizeStudy(const StudySpec& spec, const StudyProblem& 
                     options.max_evaluations, progress);
     OptimizationResult run = Optimize(problem.problem, options, start, report.OptimizerCallback());
     report.Finish(run.evaluations, run.failed_evaluations);
-    const bool have = run.x.size() == static_cast<Eigen::Index>(spec.variables.size());
+    const bool have = run.x.size() == static_cast<Eigen::Index>(problem.problem.variables.size());
     if (have && IsFeasible(problem.problem, run.best, options.constraint_tolerance)) {
       start = ToUnit(problem.problem, run.x);
     }

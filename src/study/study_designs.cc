@@ -126,6 +126,15 @@ size_t StudyDesigns::ColumnOf(size_t variable, int s) const {
   return shared + static_cast<size_t>(std::max(s, 0)) * own + before;
 }
 
+std::vector<double> StudyDesigns::AggregateShares(ScenarioAggregate over) const {
+  std::vector<double> shares(scenarios_.size(), 1.0 / static_cast<double>(std::max<size_t>(scenarios_.size(), 1)));
+  if (over != ScenarioAggregate::kWeighted) return shares;
+  double total = 0;
+  for (const DesignScenario& s : scenarios_) total += s.weight;
+  for (size_t k = 0; k < scenarios_.size(); ++k) shares[k] = scenarios_[k].weight / total;
+  return shares;
+}
+
 std::vector<double> StudyDesigns::ScenarioValues(const std::vector<double>& point, int s) const {
   if (columns_.size() == variable_paths_.size() && scenarios_.empty()) return point;
   std::vector<double> values(variable_paths_.size());

@@ -58,6 +58,9 @@ class StudyDesigns {
   std::vector<double> ScenarioValues(const std::vector<double>& point, int s) const;
   // The point's column of variable `variable` in scenario s (the same for every s if shared).
   size_t ColumnOf(size_t variable, int s) const;
+  // Each scenario's share in a mean (1/S) or weighted (w_s / sum w) aggregate: the aggregate
+  // is sum_s share_s f_s, and its derivative the same sum of theirs.
+  std::vector<double> AggregateShares(ScenarioAggregate over) const;
 
   // The design document at these values.
   nlohmann::json Document(const std::vector<double>& fixed, const std::vector<double>& values) const;

@@ -818,6 +818,9 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
   const auto& variable_paths = evaluator_.variable_paths();
   CsvTable t;
   t.header = {"design"};
+  const StudyDesigns& designs = evaluator_.designs();
+  const bool scenarios = designs.scenario_count() > 0;
+  if (scenarios) t.header.push_back("scenario");
   for (const auto& p : fixed_paths) t.header.push_back(p);
   for (const auto& p : variable_paths) t.header.push_back(p);
   // With a correction, each metric's bias too: what a corrected design's Monte Carlo is judged
@@ -835,6 +838,8 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
   nlohmann::json disagreeing = nlohmann::json::array();
   for (const DesignVerification& v : result.designs) {
     std::vector<std::string> row{v.design.label};
+    const std::string scenario = v.design.scenario >= 0 ? designs.scenario(v.design.scenario).name : "";
+    if (scenarios) row.push_back(scenario);
     for (size_t k = 0; k < v.design.fixed.size(); ++k) row.push_back(DesignValueText(fixed_paths[k], v.design.fixed[k]));
     for (size_t k = 0; k < v.design.values.size(); ++k) row.push_back(DesignValueText(variable_paths[k], v.design.values[k]));
     nlohmann::json metrics = nlohmann::json::object();
@@ -871,6 +876,7 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
                             {"status", v.ok ? "ok" : "failed"},
                             {"agrees", v.ok && v.judged ? nlohmann::json(v.agrees) : nlohmann::json()},
                             {"metrics", metrics}};
+    if (scenarios) entry["scenario"] = scenario;
     if (!fixed_paths.empty()) {
       nlohmann::json fixed = nlohmann::json::object();
       for (size_t k = 0; k < fixed_paths.size(); ++k) fixed[fixed_paths[k]] = DesignValueJson(fixed_paths[k], v.design.fixed[k]);
@@ -886,7 +892,8 @@ nlohmann::json StudyWriter::WriteVerification(const VerificationResult& result) 
   for (size_t col = 0; col < t.header.size(); ++col) {
     const std::string& name = t.header[col];
     std::string unit;
-    if (col >= 1 && col < 1 + fixed_paths.size() + variable_paths.size()) {
+    const size_t first = scenarios ? 2 : 1;
+    if (col >= first && col < first + fixed_paths.size() + variable_paths.size()) {
       unit = VariableUnit(name);
     } else if (name == "wall_time") {
       unit = "s";

@@ -13,6 +13,7 @@
 #include "report/evaluation_report.h"
 #include "solver/output_table.h"
 #include "spec/json_pointer.h"
+#include "spec/scenario_metric.h"
 #include "study/progress.h"
 #include "study/study_tasks.h"
 
@@ -94,7 +95,7 @@ std::vector<ReportedDesign> ReportedDesigns(const StudySpec& spec, const StudyPr
                                             const OptimizeStudyResult* optimize,
                                             const ParetoResult* pareto) {
   std::vector<ReportedDesign> out;
-  const size_t n = spec.variables.size();
+  const size_t n = problem.problem.variables.size();  // with scenarios: the scheduled blocks too
   if (sweep && sweep->best) {
     out.push_back({"best", sweep->best->fixed, sweep->best->values, sweep->best->evaluation, {}});
   }
@@ -156,10 +157,26 @@ std::string UnjudgedReason(const StudyVerify& verify, const std::string& metric)
 
 VerificationResult VerifyDesigns(const StudySpec& spec, const StudyVerify& verify,
                                  const DesignEvaluator& evaluator, const StudyProblem& problem,
-                                 const std::vector<ReportedDesign>& designs, EvaluationStore& store,
-                                 bool progress, TaskExecutor* executor, int threads) {
+                                 const std::vector<ReportedDesign>& designs_reported,
+                                 EvaluationStore& store, bool progress, TaskExecutor* executor,
+                                 int threads) {
   const auto start = std::chrono::steady_clock::now();
   VerificationResult out;
+  // With scenarios every reported design once per scenario, "optimum in laden_30_D".
+  const StudyDesigns& study_designs = evaluator.designs();
+  std::vector<ReportedDesign> expanded;
+  if (study_designs.scenario_count() > 0) {
+    for (const ReportedDesign& d : designs_reported) {
+      for (int k = 0; k < study_designs.scenario_count(); ++k) {
+        ReportedDesign one = d;
+        one.label += " in " + study_designs.scenario(k).name;
+        one.scenario = k;
+        expanded.push_back(std::move(one));
+      }
+    }
+  }
+  const std::vector<ReportedDesign>& designs =
+      study_designs.scenario_count() > 0 ? expanded : designs_reported;
   Progress report("verify", static_cast<long>(designs.size()), progress, "simulations");
   const nlohmann::json key_block = KeyBlock(verify);
   nlohmann::json task_block = verify.monte_carlo_block.is_object() ? verify.monte_carlo_block
@@ -176,7 +193,9 @@ VerificationResult VerifyDesigns(const StudySpec& spec, const StudyVerify& verif
   };
   for (size_t d = 0; d < n; ++d) {
     try {
-      nlohmann::json document = evaluator.DesignAt(designs[d].values, designs[d].fixed);
+      nlohmann::json document = designs[d].scenario >= 0
+                                    ? evaluator.ScenarioDesignAt(designs[d].values, designs[d].scenario)
+                                    : evaluator.DesignAt(designs[d].values, designs[d].fixed);
       keys[d] = "verify " + CanonicalDesignText({{"design", document}, {"monte_carlo", key_block}});
       document["monte_carlo"] = task_block;
       documents[d] = std::move(document);
@@ -258,7 +277,10 @@ VerificationResult VerifyDesigns(const StudySpec& spec, const StudyVerify& verif
       const double bias = k < v.design.bias.size() ? v.design.bias[k] : 0.0;
       MetricCheck c{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, std::nullopt};
       const bool have = v.design.evaluation.ok;
-      c.equivalent_linear = have ? problem.Metric(v.design.evaluation, metric)
+      // A scenario's equivalent-linear value is that scenario's column.
+      const std::string column =
+          v.design.scenario >= 0 ? ScenarioMetric(study_designs.scenario(v.design.scenario).name, metric) : metric;
+      c.equivalent_linear = have ? problem.Metric(v.design.evaluation, column)
                                  : v.ok ? At(p, "equivalent_linear", metric) : kNaN;
       if (v.ok) {
         c.band_limited_linear = At(p, "band_limited_linear", metric);

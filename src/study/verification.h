@@ -30,6 +30,9 @@ struct ReportedDesign {
   // the others: the correction predicts that the Monte Carlo differs from the band-limited
   // linear value by it, and the Monte Carlo is compared with that.
   std::vector<double> bias;
+  // A multi-scenario study's design in one scenario (its index, -1: none): VerifyDesigns
+  // simulates each reported design in every scenario.
+  int scenario = -1;
 };
 
 // The designs a study's result reports: a sweep's best point; an optimize study's optimum,

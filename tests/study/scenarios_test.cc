@@ -82,7 +82,7 @@ TEST(ScenarioSpec, EveryBadScenarioNamesItsPathValueAndWhatIsAllowed) {
   EXPECT_EQ(with("/study/scenarios", nlohmann::json::array()).rfind("/study/scenarios:", 0), 0u);
   EXPECT_EQ(with("/study/objectives/0/over", "each").rfind("/study/objectives/0/over: \"each\"", 0), 0u);
   EXPECT_EQ(with("/study/variables/0/per_scenario", 1).rfind("/study/variables/0/per_scenario:", 0), 0u);
-  EXPECT_EQ(with("/study/verify", nlohmann::json::object()).rfind("/study/verify:", 0), 0u);
+  EXPECT_EQ(with("/study/verify", {{"correct", true}}).rfind("/study/verify/correct:", 0), 0u);
   EXPECT_EQ(with("/study/kind", "sweep").rfind("/study/", 0), 0u);
 
   // Without scenarios neither "over" nor "per_scenario" nor a scenario's metric.
@@ -335,6 +335,54 @@ TEST(ScenarioStudy, TheSameRowsOnAnyThreadCount) {
                              "/scenarios/max/rms/body/heave_acceleration",
                              "/scenarios/fast/vehicle/rear/damping", "/vehicle/front/damping"}) {
     EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
+  }
+}
+
+// Verification simulates the optimum in every scenario. On linear springs (alpha = 1) the
+// nonlinear car is the linear one, so each scenario's Monte Carlo agrees with its band-limited
+// linear value, and its equivalent-linear value is that scenario's column of the optimum.
+TEST(ScenarioStudy, VerificationSimulatesTheOptimumInEveryScenario) {
+  nlohmann::json doc = OptimizeStudy(
+      TwoScenarios(),
+      nlohmann::json::parse(R"([{"path": "/vehicle/front/damping", "lower": 300, "upper": 6000, "scale": "log"}])"),
+      {{"metric", "/rms/body/heave_acceleration"}, {"over", "max"}});
+  for (const char* axle : {"front", "rear"}) doc["vehicle"][axle]["alpha"] = 1.0;
+  doc["study"]["constraints"] = {{{"metric", "/rms/front/suspension_stroke"}, {"max", 0.02}}};
+  doc["study"]["verify"] = {{"monte_carlo", {{"realizations", 4}, {"duration", 12}, {"transient", 2},
+                                             {"seed", 7}, {"threads", 1}}}};
+  const StudySpec spec = ParseStudySpec(doc, "");
+  ASSERT_EQ(spec.verify->metrics,
+            (std::vector<std::string>{"/rms/body/heave_acceleration", "/rms/front/suspension_stroke"}));
+  const auto dir = testing::FreshDir("scenario_verify");
+  RunOptions options;
+  options.out_dir = dir.string();
+  options.plots = false;
+  options.progress = false;
+  const RunResult r = RunStudy(spec, options);
+  ASSERT_TRUE(r.feasible) << r.infeasibility;
+  const nlohmann::json summary = r.summary;
+  const nlohmann::json& verification = summary["verification"];
+  ASSERT_EQ(verification["designs_verified"], 2);
+  const nlohmann::json& metrics = summary["result"]["best"]["metrics"];
+  const testing::CsvRows rows = testing::ReadCsv(dir / "verification.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  const auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+  };
+  const char* scenarios[] = {"empty", "laden"};
+  for (size_t k = 0; k < 2; ++k) {
+    const auto& row = rows[k + 1];
+    EXPECT_EQ(row[0], std::string("optimum in ") + scenarios[k]);
+    EXPECT_EQ(row[column("scenario")], scenarios[k]);
+    for (const std::string m : {"/rms/body/heave_acceleration", "/rms/front/suspension_stroke"}) {
+      const double el = std::stod(row[column(m + " equivalent_linear")]);
+      EXPECT_NEAR(el, metrics[ScenarioMetric(scenarios[k], m)].get<double>(), 1e-12 * el) << m;
+      const double band = std::stod(row[column(m + " band_limited_linear")]);
+      const double mc = std::stod(row[column(m + " monte_carlo")]);
+      const double se = std::stod(row[column(m + " monte_carlo_stderr")]);
+      EXPECT_GT(se, 0);
+      EXPECT_LE(std::abs(mc - band), 4 * se) << scenarios[k] << " " << m;
+    }
   }
 }
 
