@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "base/did_you_mean.h"
+#include "base/number_text.h"
 #include "solver/output_table.h"
 #include "spec/design_spec.h"
 #include "spec/json_pointer.h"
@@ -232,9 +233,34 @@ ScenarioAggregate ReadOver(ObjectReader& r, const StudySpec& spec, const std::st
 StudyVariable ReadVariable(ObjectReader r, const StudySpec& spec) {
   StudyVariable v;
   v.path = r.String("path");
-  v.per_scenario = r.BooleanOr("per_scenario", false);
-  if (v.per_scenario && spec.scenarios.empty()) {
-    Fail(r.PathOf("per_scenario"), true, "false: the study has no scenarios (/study/scenarios)");
+  if (const nlohmann::json* schedule = r.Find("per_scenario")) {
+    const std::string allowed =
+        "true, false or the JSON Pointer of a design field the scenarios set (\"/road/speed\": "
+        "one value per speed)";
+    if (schedule->is_boolean()) {
+      v.per_scenario = schedule->get<bool>();
+    } else if (schedule->is_string() && !schedule->get<std::string>().empty() &&
+               schedule->get<std::string>().front() == '/') {
+      v.per_scenario = true;
+      v.schedule_by = schedule->get<std::string>();
+    } else {
+      Fail(r.PathOf("per_scenario"), *schedule, allowed);
+    }
+    if (v.per_scenario && spec.scenarios.empty()) {
+      Fail(r.PathOf("per_scenario"), *schedule, "false: the study has no scenarios (/study/scenarios)");
+    }
+    for (size_t k = 0; k < spec.scenarios.size() && !v.schedule_by.empty(); ++k) {
+      bool has = false;
+      try {
+        const nlohmann::json& at = spec.scenarios[k].design.at(nlohmann::json::json_pointer(v.schedule_by));
+        has = at.is_number() || at.is_string();
+      } catch (const nlohmann::json::exception&) {
+      }
+      if (!has) {
+        Fail(r.PathOf("per_scenario"), *schedule,
+             allowed + "; scenario " + spec.scenarios[k].name + "'s design has no number or text there");
+      }
+    }
   }
   v.choice = DesignChoiceAt(v.path);
   if (v.choice && spec.kind != StudyKind::kSweep) {
@@ -834,16 +860,42 @@ StudySpec LoadStudySpec(const std::string& file) {
   return ParseStudySpec(document, std::filesystem::path(file).parent_path().string());
 }
 
+VariableSchedule ScheduleOf(const StudySpec& spec, size_t variable) {
+  const StudyVariable& v = spec.variables.at(variable);
+  VariableSchedule out;
+  if (!v.per_scenario) return out;
+  const std::string field = v.schedule_by.substr(v.schedule_by.rfind('/') + 1);
+  for (const StudyScenario& scenario : spec.scenarios) {
+    std::string name = scenario.name;
+    if (!v.schedule_by.empty()) {
+      const nlohmann::json& at = scenario.design.at(nlohmann::json::json_pointer(v.schedule_by));
+      name = field + "=" + (at.is_string() ? at.get<std::string>() : FormatNumber(at.get<double>()));
+    }
+    const auto known = std::find(out.blocks.begin(), out.blocks.end(), name);
+    out.block_of.push_back(static_cast<int>(known - out.blocks.begin()));
+    if (known == out.blocks.end()) out.blocks.push_back(name);
+  }
+  return out;
+}
+
 std::vector<Variable> ToOptimizationVariables(const StudySpec& spec) {
   std::vector<Variable> out;
   for (const auto& v : spec.variables) {
     if (!v.per_scenario) out.push_back({v.path, v.lower, v.upper, v.initial, v.scale});
   }
-  for (const StudyScenario& scenario : spec.scenarios) {
-    for (const auto& v : spec.variables) {
-      if (v.per_scenario) {
-        out.push_back({ScenarioMetric(scenario.name, v.path), v.lower, v.upper, v.initial, v.scale});
-      }
+  // Scenario after scenario, the blocks that scenario opens (every one per_scenario: true).
+  std::vector<VariableSchedule> schedules;
+  for (size_t j = 0; j < spec.variables.size(); ++j) schedules.push_back(ScheduleOf(spec, j));
+  std::vector<std::vector<bool>> opened(spec.variables.size());
+  for (size_t k = 0; k < spec.scenarios.size(); ++k) {
+    for (size_t j = 0; j < spec.variables.size(); ++j) {
+      const StudyVariable& v = spec.variables[j];
+      if (!v.per_scenario) continue;
+      const auto b = static_cast<size_t>(schedules[j].block_of[k]);
+      opened[j].resize(schedules[j].blocks.size(), false);
+      if (opened[j][b]) continue;
+      opened[j][b] = true;
+      out.push_back({ScenarioMetric(schedules[j].blocks[b], v.path), v.lower, v.upper, v.initial, v.scale});
     }
   }
   return out;

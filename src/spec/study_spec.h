@@ -51,8 +51,19 @@ struct StudyVariable {
   double lower = 0, upper = 1, initial = 0.5;  // optimize / pareto, physical units
   VariableScale scale = VariableScale::kLinear;
   // Multi-scenario studies: a value of its own in every scenario (the optimizers see one
-  // variable per scenario, /scenarios/<name><path>), else one shared by all.
+  // variable per scenario, /scenarios/<name><path>), else one shared by all; with
+  // `schedule_by` (a design field's pointer, "/road/speed") one per value that field takes
+  // in the scenarios.
   bool per_scenario = false;
+  std::string schedule_by;
+};
+
+// A scheduled variable's blocks over the scenarios: the block each scenario takes its value
+// from, and each block's name in its column (/scenarios/<name><path>): the scenario's own name,
+// or "<field>=<value>" (speed=15) for a variable scheduled by a design field.
+struct VariableSchedule {
+  std::vector<int> block_of;        // per scenario; empty: shared by all
+  std::vector<std::string> blocks;  // block names, in order of their first scenario
 };
 
 struct StudyObjective {
@@ -181,6 +192,9 @@ nlohmann::json MergeDesignBlocks(ObjectReader& root, const std::string& base_dir
 // The variables as the optimizers see them (metrics and evaluate are filled by the runner):
 // the shared ones in their order, then per scenario its own values of the per_scenario ones.
 std::vector<Variable> ToOptimizationVariables(const StudySpec& spec);
+
+// Variable `variable`'s schedule over the study's scenarios.
+VariableSchedule ScheduleOf(const StudySpec& spec, size_t variable);
 
 // The metric an objective or constraint names in the evaluations: `metric` itself, or with
 // an aggregate /scenarios/<max|mean|weighted><metric>. (An "each" constraint names one

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "model/iso8608_road_class.h"
 #include "spec/design_pointer.h"
@@ -38,7 +39,6 @@ StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
     : base_(std::move(base)), base_dir_(std::move(base_dir)),
       fixed_paths_(std::move(fixed_paths)), variable_paths_(std::move(variable_paths)) {
   columns_ = variable_paths_;
-  per_scenario_.assign(variable_paths_.size(), false);
   context_ = CanonicalDesignText(base_);
   for (const auto* paths : {&fixed_paths_, &variable_paths_}) {
     context_ += "\n";
@@ -80,23 +80,38 @@ StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
 StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
                            std::vector<std::string> fixed_paths,
                            std::vector<std::string> variable_paths,
-                           std::vector<DesignScenario> scenarios, std::vector<bool> per_scenario)
+                           std::vector<DesignScenario> scenarios,
+                           std::vector<VariableSchedule> schedules)
     : StudyDesigns(std::move(base), std::move(base_dir), std::move(fixed_paths),
                    std::move(variable_paths)) {
-  per_scenario.resize(variable_paths_.size(), false);
-  if (scenarios.empty()) per_scenario.assign(variable_paths_.size(), false);
-  per_scenario_ = std::move(per_scenario);
   scenarios_ = std::move(scenarios);
+  if (scenarios_.empty()) return;
   for (const DesignScenario& s : scenarios_) {
     scenario_designs_.emplace_back(s.design, base_dir_, fixed_paths_, variable_paths_);
   }
+  schedules.resize(variable_paths_.size());
+  // The shared variables first, then scenario after scenario the blocks it opens
+  // (ToOptimizationVariables' order).
+  const size_t count = scenarios_.size();
   columns_.clear();
+  column_of_.assign(variable_paths_.size(), std::vector<size_t>(count));
   for (size_t j = 0; j < variable_paths_.size(); ++j) {
-    if (!per_scenario_[j]) columns_.push_back(variable_paths_[j]);
+    if (!schedules[j].block_of.empty()) continue;
+    column_of_[j].assign(count, columns_.size());
+    columns_.push_back(variable_paths_[j]);
   }
-  for (const DesignScenario& s : scenarios_) {
+  std::vector<std::vector<size_t>> block_column(variable_paths_.size());
+  for (size_t k = 0; k < count; ++k) {
     for (size_t j = 0; j < variable_paths_.size(); ++j) {
-      if (per_scenario_[j]) columns_.push_back(ScenarioMetric(s.name, variable_paths_[j]));
+      const VariableSchedule& schedule = schedules[j];
+      if (schedule.block_of.empty()) continue;
+      const auto b = static_cast<size_t>(schedule.block_of.at(k));
+      block_column[j].resize(schedule.blocks.size(), SIZE_MAX);
+      if (block_column[j][b] == SIZE_MAX) {
+        block_column[j][b] = columns_.size();
+        columns_.push_back(ScenarioMetric(schedule.blocks[b], variable_paths_[j]));
+      }
+      column_of_[j][k] = block_column[j][b];
     }
   }
 }
@@ -104,26 +119,20 @@ StudyDesigns::StudyDesigns(nlohmann::json base, std::string base_dir,
 StudyDesigns StudyDesigns::Of(const StudySpec& spec) {
   std::vector<std::string> fixed, variables;
   if (spec.for_each) fixed.push_back(spec.for_each->path);
-  std::vector<bool> per_scenario;
-  for (const StudyVariable& v : spec.variables) {
-    variables.push_back(v.path);
-    per_scenario.push_back(v.per_scenario);
+  std::vector<VariableSchedule> schedules;
+  for (size_t j = 0; j < spec.variables.size(); ++j) {
+    variables.push_back(spec.variables[j].path);
+    schedules.push_back(ScheduleOf(spec, j));
   }
   std::vector<DesignScenario> scenarios;
   for (const StudyScenario& s : spec.scenarios) scenarios.push_back({s.name, s.weight, s.design});
   return StudyDesigns(spec.design, spec.base_dir, std::move(fixed), std::move(variables),
-                      std::move(scenarios), std::move(per_scenario));
+                      std::move(scenarios), std::move(schedules));
 }
 
 size_t StudyDesigns::ColumnOf(size_t variable, int s) const {
-  size_t shared = 0, own = 0, before = 0;
-  for (size_t j = 0; j < per_scenario_.size(); ++j) {
-    if (!per_scenario_[j]) ++shared;
-    if (per_scenario_[j]) ++own;
-    if (j < variable && per_scenario_[j] == per_scenario_[variable]) ++before;
-  }
-  if (!per_scenario_[variable]) return before;
-  return shared + static_cast<size_t>(std::max(s, 0)) * own + before;
+  if (scenarios_.empty()) return variable;
+  return column_of_.at(variable).at(static_cast<size_t>(std::max(s, 0)));
 }
 
 std::vector<double> StudyDesigns::AggregateShares(ScenarioAggregate over) const {
@@ -136,7 +145,7 @@ std::vector<double> StudyDesigns::AggregateShares(ScenarioAggregate over) const 
 }
 
 std::vector<double> StudyDesigns::ScenarioValues(const std::vector<double>& point, int s) const {
-  if (columns_.size() == variable_paths_.size() && scenarios_.empty()) return point;
+  if (scenarios_.empty()) return point;
   std::vector<double> values(variable_paths_.size());
   for (size_t j = 0; j < values.size(); ++j) values[j] = point.at(ColumnOf(j, s));
   return values;

@@ -30,11 +30,11 @@ class StudyDesigns {
  public:
   StudyDesigns(nlohmann::json base, std::string base_dir, std::vector<std::string> fixed_paths,
                std::vector<std::string> variable_paths);
-  // The same designs in each of `scenarios`, with the variables marked in `per_scenario`
-  // (one flag per variable path) taking a value of their own in every scenario.
+  // The same designs in each of `scenarios`, each variable path on its schedule (one per
+  // path; an empty one: shared by all scenarios).
   StudyDesigns(nlohmann::json base, std::string base_dir, std::vector<std::string> fixed_paths,
                std::vector<std::string> variable_paths, std::vector<DesignScenario> scenarios,
-               std::vector<bool> per_scenario);
+               std::vector<VariableSchedule> schedules);
   // The designs of `spec`: its design, the for_each path (if any), the variables' paths, its
   // scenarios.
   static StudyDesigns Of(const StudySpec& spec);
@@ -95,7 +95,8 @@ class StudyDesigns {
   bool base_has_weights_ = false;
   std::vector<DesignScenario> scenarios_;
   std::vector<StudyDesigns> scenario_designs_;
-  std::vector<bool> per_scenario_;
+  // column_of_[j][s]: the point's column of variable j in scenario s.
+  std::vector<std::vector<size_t>> column_of_;
   std::vector<std::string> columns_;
 };
 

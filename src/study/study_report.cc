@@ -127,6 +127,13 @@ std::string Overview(const StudyFolder& f) {
       range += Text(v, "scale") == "log" ? " (log scale)" : "";
       if (v.contains("initial")) range += ", from " + Shown(v["initial"]);
     }
+    // A scheduled variable: one value per scenario, or per value of a design field.
+    if (v.contains("per_scenario") && v["per_scenario"].is_string()) {
+      const std::string by = v["per_scenario"].get<std::string>();
+      range += "; one value per " + Esc(by.substr(by.rfind('/') + 1)) + " (<code>" + Esc(by) + "</code>)";
+    } else if (v.contains("per_scenario") && v["per_scenario"] == true) {
+      range += "; one value per scenario";
+    }
     h += "<tr><td>" + Esc(VariableLabel(path)) + "</td><td><code>" + Esc(path) + "</code></td><td>" + range + "</td></tr>\n";
   }
   if (!f.fixed_paths.empty()) {

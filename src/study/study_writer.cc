@@ -477,7 +477,7 @@ nlohmann::json StudyWriter::OptimizationJson(const OptimizationResult& r,
       {"evaluations", r.evaluations},
       {"failed_evaluations", r.failed_evaluations},
       {"wall_time", r.wall_time}};
-  if (r.x.size() == static_cast<Eigen::Index>(spec_.variables.size())) {
+  if (r.x.size() == static_cast<Eigen::Index>(problem_.problem.variables.size())) {
     const auto x = ToStd(r.x);
     out["best"] = {{"values", ValuesJson(x)}, {"metrics", MetricsJson(r.best)}};
     out["best"].update(FeasibilityJson(r.best));
@@ -636,7 +636,7 @@ nlohmann::json StudyWriter::WritePareto(const ParetoResult& r) {
     return row;
   };
   CsvTable front, knee;
-  for (const auto& v : spec_.variables) front.header.push_back(v.path);
+  for (const auto& column : evaluator_.variable_paths()) front.header.push_back(column);
   for (const auto& o : spec_.objectives) front.header.push_back(o.metric);
   for (const auto& k : spec_.constraints) front.header.push_back(k.metric);
   knee.header = front.header;
@@ -685,7 +685,7 @@ void StudyWriter::QueueParetoPlot() {
   // the feasible ones grey, the infeasible ones faint, and (unless the study's pareto block
   // asks for "plot_range": "all") the axes span the feasible ones, so that designs far off
   // the constraints do not squash the front into a corner.
-  const int nv = static_cast<int>(spec_.variables.size());
+  const int nv = static_cast<int>(problem_.problem.variables.size());
   const int nf = static_cast<int>(evaluator_.fixed_paths().size());
   const int o0 = problem_.MetricIndex(spec_.objectives[0].metric);
   const int o1 = problem_.MetricIndex(spec_.objectives[1].metric);

@@ -338,6 +338,68 @@ TEST(ScenarioStudy, TheSameRowsOnAnyThreadCount) {
   }
 }
 
+// A variable scheduled by a design field takes one value per value of that field: two speeds
+// over three scenarios make two blocks, shared by the scenarios of one speed.
+TEST(ScenarioSpec, AVariableScheduledByAFieldTakesOneValuePerValueOfIt) {
+  nlohmann::json scenarios = TwoScenarios();  // 20 and 30 m/s
+  scenarios.push_back({{"name", "fast_empty"}, {"patch", {{"road", {{"speed", 30}}}}}});
+  nlohmann::json doc = OptimizeStudy(
+      scenarios,
+      nlohmann::json::parse(R"([{"path": "/vehicle/front/damping", "lower": 300, "upper": 6000},
+                                {"path": "/vehicle/rear/damping", "lower": 300, "upper": 6000,
+                                 "per_scenario": "/road/speed"}])"),
+      {{"metric", "/rms/body/heave_acceleration"}});
+  const StudySpec spec = ParseStudySpec(doc, "");
+  const std::vector<Variable> variables = ToOptimizationVariables(spec);
+  ASSERT_EQ(variables.size(), 3u);
+  EXPECT_EQ(variables[1].name, "/scenarios/speed=20/vehicle/rear/damping");
+  EXPECT_EQ(variables[2].name, "/scenarios/speed=30/vehicle/rear/damping");
+  const StudyDesigns designs = StudyDesigns::Of(spec);
+  EXPECT_EQ(designs.columns(), (std::vector<std::string>{"/vehicle/front/damping",
+                                                          "/scenarios/speed=20/vehicle/rear/damping",
+                                                          "/scenarios/speed=30/vehicle/rear/damping"}));
+  const std::vector<double> point = {1000, 1500, 2500};
+  EXPECT_EQ(designs.ScenarioValues(point, 0), (std::vector<double>{1000, 1500}));
+  EXPECT_EQ(designs.ScenarioValues(point, 1), (std::vector<double>{1000, 2500}));
+  EXPECT_EQ(designs.ScenarioValues(point, 2), (std::vector<double>{1000, 2500}));
+  // A field some scenario's design lacks, or a value that is neither true, false nor a pointer.
+  doc["study"]["variables"][1]["per_scenario"] = "/control/preview_distance";
+  EXPECT_EQ(ErrorOf(doc).rfind("/study/variables/1/per_scenario: \"/control/preview_distance\"", 0), 0u)
+      << ErrorOf(doc);
+  doc["study"]["variables"][1]["per_scenario"] = "speed";
+  EXPECT_EQ(ErrorOf(doc).rfind("/study/variables/1/per_scenario: \"speed\"", 0), 0u) << ErrorOf(doc);
+}
+
+// A Pareto front of two worst cases: every front point is feasible and non-dominated, and the
+// front's columns are the aggregates'.
+TEST(ScenarioStudy, AParetoFrontOfWorstCases) {
+  nlohmann::json doc = OptimizeStudy(
+      TwoScenarios(),
+      nlohmann::json::parse(R"([{"path": "/vehicle/front/damping", "lower": 300, "upper": 6000, "scale": "log"},
+                                {"path": "/vehicle/rear/damping", "lower": 300, "upper": 6000, "scale": "log"}])"),
+      {{"metric", "/rms/body/heave_acceleration"}});
+  doc["study"]["kind"] = "pareto";
+  doc["study"]["objectives"].push_back({{"metric", "/rms/front/suspension_stroke"}});
+  doc["study"]["pareto"] = {{"points", 5}};
+  const StudySpec spec = ParseStudySpec(doc, "");
+  const auto dir = testing::FreshDir("scenario_pareto");
+  RunOptions options;
+  options.out_dir = dir.string();
+  options.plots = false;
+  options.progress = false;
+  const RunResult r = RunStudy(spec, options);
+  ASSERT_TRUE(r.feasible) << r.infeasibility;
+  const testing::CsvRows front = testing::ReadCsv(dir / "pareto.csv");
+  ASSERT_GE(front.size(), 4u);
+  ASSERT_EQ(front[0][2], "/scenarios/max/rms/body/heave_acceleration");
+  ASSERT_EQ(front[0][3], "/scenarios/max/rms/front/suspension_stroke");
+  for (size_t i = 2; i < front.size(); ++i) {
+    // Sorted along the first objective, so the second falls.
+    EXPECT_GE(std::stod(front[i][2]), std::stod(front[i - 1][2]));
+    EXPECT_LE(std::stod(front[i][3]), std::stod(front[i - 1][3]) * (1 + 1e-9));
+  }
+}
+
 // Verification simulates the optimum in every scenario. On linear springs (alpha = 1) the
 // nonlinear car is the linear one, so each scenario's Monte Carlo agrees with its band-limited
 // linear value, and its equivalent-linear value is that scenario's column of the optimum.
