@@ -571,8 +571,12 @@ std::vector<ProblemEvaluation> DesignEvaluator::EvaluateBatch(
     }
   }
   LocalTaskExecutor here(function_, threads);
+  // Progress counts points: with scenarios, a point per scenario count of designs.
+  const long per_point = std::max(1, designs_->scenario_count());
+  const std::function<void(long)> settled =
+      done && per_point > 1 ? std::function<void(long)>([&done, per_point](long k) { done(k / per_point); }) : done;
   const std::vector<DesignOutcome> outcomes =
-      Settle(designs, keys, executor_ ? *executor_ : here, done);
+      Settle(designs, keys, executor_ ? *executor_ : here, settled);
   std::vector<ProblemEvaluation> results;
   results.reserve(points.size());
   std::lock_guard lock(mutex_);
